@@ -1,0 +1,69 @@
+//! The library's one error type: every failure carries the context a user needs to fix it.
+
+use std::path::PathBuf;
+
+/// Result alias for the library.
+pub type Result<T> = std::result::Result<T, Error>;
+
+/// Every way the library can fail, each with the file, element or field involved.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A file could not be read.
+    #[error("{path}: cannot read: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+    /// The URDF is malformed or does not describe the expected robot.
+    #[error("{path}: {element}: {reason}")]
+    Urdf {
+        /// The URDF file.
+        path: PathBuf,
+        /// The element (link or joint name, or the XML part) at fault.
+        element: String,
+        /// Why it is rejected.
+        reason: String,
+    },
+    /// A vector has the wrong number of entries.
+    #[error("{what}: expected {required} values, got {input}")]
+    SizeMismatch {
+        /// What the vector is.
+        what: String,
+        /// Entries given.
+        input: usize,
+        /// Entries required.
+        required: usize,
+    },
+    /// A joint value is outside its limits.
+    #[error("{what}: joint {joint} = {value} is outside its limits [{lower}, {upper}]")]
+    JointLimit {
+        /// What the vector is.
+        what: String,
+        /// Joint number, 1-based.
+        joint: usize,
+        /// The offending value.
+        value: f64,
+        /// Lower limit.
+        lower: f64,
+        /// Upper limit.
+        upper: f64,
+    },
+    /// A matrix that must be invertible or positive definite is not.
+    #[error("{what} is singular or not positive definite{detail}")]
+    Singular {
+        /// Which matrix.
+        what: String,
+        /// Extra context (may be empty).
+        detail: String,
+    },
+    /// A numerical procedure failed (did not converge, produced a non-finite value).
+    #[error("{what}: {reason}")]
+    Numerical {
+        /// Which procedure.
+        what: String,
+        /// Why it failed.
+        reason: String,
+    },
+}

@@ -1,0 +1,12 @@
+//! vs6d-sim: a headless batch simulator for visual servoing of a torque-controlled
+//! Stäubli TX90 observed by an eye-to-hand stereo rig.
+//!
+//! The flow runs one way: scenario → solve → simulate → record → plot. The simulation
+//! core returns values and never prints or writes files; only the CLI does I/O.
+
+pub mod error;
+pub mod physics;
+pub mod robot;
+pub mod vision;
+
+pub use error::{Error, Result};

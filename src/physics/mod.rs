@@ -1,0 +1,1 @@
+//! The rapier plant: the simulated TX90 under joint-torque control.

@@ -1,0 +1,135 @@
+//! Recursive Newton–Euler dynamics in link (body) frames.
+//!
+//! One routine, [`rnea_reference`], computes M(q)·q̈_r + C(q, q̇)·q̇_r + g(q) for a reference
+//! velocity q̇_r and acceleration q̈_r distinct from the actual q̇ (Slotine–Li form). Its C
+//! is the factorisation with Ṁ − 2C skew-symmetric: each body contributes
+//! Jᵀ(G·J̇ + (G·ad_V − ad_Vᵀ·G)·J). With q̇_r = q̇ it is the ordinary inverse dynamics.
+
+use nalgebra::{Isometry3, Vector3};
+
+use super::kinematics::parent_from_link;
+use super::model::{RobotModel, DOF};
+use super::spatial::{Force, Motion, SpatialInertia};
+use super::{JointMatrix, JointVector};
+use crate::error::{Error, Result};
+
+/// Per-link quantities of one forward pass, shared by the dynamics and the regressor.
+#[derive(Debug, Clone)]
+pub struct ForwardPass {
+    /// parent_from_link for each link.
+    pub parent_from: [Isometry3<f64>; DOF],
+    /// Actual link velocity V_i (link frame).
+    pub vel: [Motion; DOF],
+    /// Reference link velocity V_r,i (link frame).
+    pub vel_ref: [Motion; DOF],
+    /// Reference link acceleration A_r,i including the gravity offset (link frame).
+    pub acc_ref: [Motion; DOF],
+}
+
+/// The forward (base → tip) pass: link velocities and reference accelerations.
+/// With `gravity` the base is given the acceleration −g, which adds g(q) to the torques.
+pub fn forward_pass(
+    model: &RobotModel,
+    q: &JointVector,
+    qd: &JointVector,
+    qd_ref: &JointVector,
+    qdd_ref: &JointVector,
+    gravity: bool,
+) -> ForwardPass {
+    let mut out = ForwardPass {
+        parent_from: [Isometry3::identity(); DOF],
+        vel: [Motion::default(); DOF],
+        vel_ref: [Motion::default(); DOF],
+        acc_ref: [Motion::default(); DOF],
+    };
+    let g = if gravity { -model.gravity } else { Vector3::zeros() };
+    let (mut v, mut v_r, mut a_r) = (Motion::default(), Motion::default(), Motion { v: g, w: Vector3::zeros() });
+    for i in 0..DOF {
+        let x = parent_from_link(model, i, q[i]);
+        let s = model.joints[i].axis.into_inner();
+        v = v.to_child(&x) + Motion::angular(&s, qd[i]);
+        v_r = v_r.to_child(&x) + Motion::angular(&s, qd_ref[i]);
+        a_r = a_r.to_child(&x) + Motion::angular(&s, qdd_ref[i]) + v_r.cross(&Motion::angular(&s, qd[i]));
+        out.parent_from[i] = x;
+        out.vel[i] = v;
+        out.vel_ref[i] = v_r;
+        out.acc_ref[i] = a_r;
+    }
+    out
+}
+
+/// M(q)·q̈_r + C(q, q̇)·q̇_r (+ g(q) with `gravity`), with the skew-consistent C.
+pub fn rnea_reference(
+    model: &RobotModel,
+    q: &JointVector,
+    qd: &JointVector,
+    qd_ref: &JointVector,
+    qdd_ref: &JointVector,
+    gravity: bool,
+) -> JointVector {
+    let fp = forward_pass(model, q, qd, qd_ref, qdd_ref, gravity);
+    let mut tau = JointVector::zeros();
+    let mut carried = Force::default();
+    for i in (0..DOF).rev() {
+        let g = SpatialInertia::from_parameters(&model.joints[i].inertial.parameters());
+        let (v, v_r) = (fp.vel[i], fp.vel_ref[i]);
+        let wrench = g.apply(&fp.acc_ref[i]) + g.apply(&v.cross(&v_r)) + v.cross_force(&g.apply(&v_r));
+        let total = wrench + carried;
+        tau[i] = model.joints[i].axis.dot(&total.n);
+        carried = total.to_parent(&fp.parent_from[i]);
+    }
+    tau
+}
+
+/// Inverse dynamics τ = M(q)q̈ + C(q, q̇)q̇ + g(q).
+pub fn inverse_dynamics(model: &RobotModel, q: &JointVector, qd: &JointVector, qdd: &JointVector) -> JointVector {
+    rnea_reference(model, q, qd, qd, qdd, true)
+}
+
+/// Gravity torques g(q).
+pub fn gravity_torque(model: &RobotModel, q: &JointVector) -> JointVector {
+    let z = JointVector::zeros();
+    rnea_reference(model, q, &z, &z, &z, true)
+}
+
+/// Bias torques C(q, q̇)q̇ + g(q).
+pub fn bias_torque(model: &RobotModel, q: &JointVector, qd: &JointVector) -> JointVector {
+    rnea_reference(model, q, qd, qd, &JointVector::zeros(), true)
+}
+
+/// The joint-space mass matrix M(q), column by column from RNEA.
+pub fn mass_matrix(model: &RobotModel, q: &JointVector) -> JointMatrix {
+    let z = JointVector::zeros();
+    let mut m = JointMatrix::zeros();
+    for j in 0..DOF {
+        let col = rnea_reference(model, q, &z, &z, &JointVector::ith(j, 1.0), false);
+        m.set_column(j, &col);
+    }
+    // RNEA columns are symmetric to rounding; make it exact.
+    (m + m.transpose()) * 0.5
+}
+
+/// The Coriolis/centrifugal matrix C(q, q̇) of the skew-consistent factorisation.
+pub fn coriolis_matrix(model: &RobotModel, q: &JointVector, qd: &JointVector) -> JointMatrix {
+    let z = JointVector::zeros();
+    let mut c = JointMatrix::zeros();
+    for j in 0..DOF {
+        c.set_column(j, &rnea_reference(model, q, qd, &JointVector::ith(j, 1.0), &z, false));
+    }
+    c
+}
+
+/// Forward dynamics q̈ = M(q)⁻¹(τ − C(q, q̇)q̇ − g(q)); an error when M is not positive definite.
+pub fn forward_dynamics(model: &RobotModel, q: &JointVector, qd: &JointVector, tau: &JointVector) -> Result<JointVector> {
+    let m = mass_matrix(model, q);
+    let chol = m.cholesky().ok_or_else(|| Error::Singular {
+        what: "mass matrix M(q)".into(),
+        detail: format!(" at q = {:?}", q.as_slice()),
+    })?;
+    let qdd = chol.solve(&(tau - bias_torque(model, q, qd)));
+    if qdd.iter().all(|x| x.is_finite()) {
+        Ok(qdd)
+    } else {
+        Err(Error::Numerical { what: "forward dynamics".into(), reason: "non-finite acceleration".into() })
+    }
+}

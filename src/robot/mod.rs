@@ -1,0 +1,18 @@
+//! The project's own model of the TX90: what the controller knows about the robot.
+//!
+//! Read from the URDF with urdf-rs. Forward kinematics, geometric Jacobians, recursive
+//! Newton–Euler dynamics, the mass matrix and the inertial-parameter regressor. The
+//! controller uses only this model and the measured q, q̇; it never reads rapier's state.
+
+pub mod dynamics;
+pub mod kinematics;
+pub mod model;
+pub mod regressor;
+pub mod spatial;
+
+pub use model::{Inertial, Joint, RobotModel, DOF};
+
+/// A vector of one value per joint.
+pub type JointVector = nalgebra::Vector6<f64>;
+/// A 6×6 joint-space matrix.
+pub type JointMatrix = nalgebra::Matrix6<f64>;

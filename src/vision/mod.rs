@@ -1,0 +1,1 @@
+//! Cameras, the stereo rig, triangulation and pose estimation.
