@@ -95,7 +95,7 @@
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="0.1"/>
-      <inertia ixx="0.0000833" ixy="0.0" ixz="0.0" iyy="0.0000833" iyz="0.0" izz="0.0001667"/>
+      <inertia ixx="0.0000833" ixy="0.0" ixz="0.0" iyy="0.0000833" iyz="0.0" izz="0.0001666"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0" rpy="0 0 0"/>

@@ -216,7 +216,8 @@ fn check_inertial(name: &str, inertial: &Inertial) -> std::result::Result<(), St
     }
     let eig = inertial.inertia.symmetric_eigen().eigenvalues;
     let (a, b, c) = (eig[0], eig[1], eig[2]);
-    let tol = 1e-12;
+    // Rounded URDF values of thin bodies sit on the triangle inequality's edge.
+    let tol = 1e-9 + 1e-4 * (a.abs() + b.abs() + c.abs());
     if eig.iter().any(|e| !e.is_finite() || *e < -tol) || a + b < c - tol || b + c < a - tol || a + c < b - tol {
         return Err(format!(
             "inertia of {name} has principal moments ({a:.3e}, {b:.3e}, {c:.3e}), which no rigid body has"
