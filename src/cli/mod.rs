@@ -1,0 +1,40 @@
+//! Subcommands, one file each. Each handler does its I/O at the edge and calls the library.
+
+pub mod args;
+pub mod bench;
+pub mod robot;
+
+use clap::{Parser, Subcommand};
+
+/// vs6d-sim: visual servoing of a torque-controlled Stäubli TX90 seen by an eye-to-hand
+/// stereo rig. Reproduces the simulations of Cai et al., "Orthogonal Image Features for
+/// Visual Servoing of a 6 DOF Manipulator with Uncalibrated Stereo Cameras".
+///
+/// Units are SI (m, rad, s, N·m) unless a name says otherwise; JSON goes to stdout,
+/// diagnostics to stderr.
+#[derive(Debug, Parser)]
+#[command(name = "vs6d-sim", version, about, long_about)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Evaluate the robot model and the physics plant at one state: forward kinematics,
+    /// the marker Jacobian, the mass matrix, gravity and bias torques, and the joint
+    /// acceleration from the model and from one rapier step.
+    Robot(robot::RobotArgs),
+    /// Measure the cost of the pieces of the simulation (µs per call) and print it.
+    Bench(bench::BenchArgs),
+}
+
+/// Dispatch a parsed command line.
+pub fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Command::Robot(a) => robot::run(&a),
+        Command::Bench(a) => bench::run(&a),
+    }
+}

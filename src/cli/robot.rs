@@ -1,0 +1,90 @@
+//! `vs6d-sim robot`: the model and the plant at one state.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use clap::Args;
+use serde_json::json;
+use vs6d_sim::physics::{acceleration_under, PlantConfig};
+use vs6d_sim::robot::dynamics::{bias_torque, forward_dynamics, gravity_torque, mass_matrix};
+use vs6d_sim::robot::kinematics::{frame_jacobian, frame_pose, link_poses};
+use vs6d_sim::robot::{JointVector, RobotModel};
+
+use super::args::{matrix6_rows, parse_joint_vector, pose_rows, vec6};
+
+/// Arguments of `vs6d-sim robot`.
+#[derive(Debug, Args)]
+#[command(after_help = "Example:\n  vs6d-sim robot --q 0,0,1.5708,0,0,0 --qd 0.1,0,0,0,0,0 --json")]
+pub struct RobotArgs {
+    /// The robot description.
+    #[arg(long, default_value = "urdf/tx90.urdf")]
+    pub urdf: PathBuf,
+    /// Joint angles q1,…,q6 in rad (within the joint limits).
+    #[arg(long, value_parser = parse_joint_vector, allow_hyphen_values = true, default_value = "0,0,0,0,0,0")]
+    pub q: JointVector,
+    /// Joint velocities in rad/s.
+    #[arg(long, value_parser = parse_joint_vector, allow_hyphen_values = true, default_value = "0,0,0,0,0,0")]
+    pub qd: JointVector,
+    /// Joint torques in N·m applied for the accelerations (default: zero, so the arm falls).
+    #[arg(long, value_parser = parse_joint_vector, allow_hyphen_values = true, default_value = "0,0,0,0,0,0")]
+    pub tau: JointVector,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Run the subcommand.
+pub fn run(args: &RobotArgs) -> anyhow::Result<()> {
+    let model = RobotModel::from_urdf_file(&args.urdf)?;
+    model.check_limits(&args.q, "--q").map_err(anyhow::Error::from)?;
+    let flange = model.frame("flange").with_context(|| format!("{}: no link named flange", args.urdf.display()))?;
+    let marker = model.frame("marker").with_context(|| format!("{}: no link named marker", args.urdf.display()))?;
+    let poses = link_poses(&model, &args.q);
+    let base_from_flange = frame_pose(&poses, flange);
+    let base_from_marker = frame_pose(&poses, marker);
+    let jac = frame_jacobian(&model, &poses, marker);
+    let m = mass_matrix(&model, &args.q);
+    let g = gravity_torque(&model, &args.q);
+    let b = bias_torque(&model, &args.q, &args.qd);
+    let qdd_model = forward_dynamics(&model, &args.q, &args.qd, &args.tau)?;
+    let qdd_physics = acceleration_under(&model, &PlantConfig::default(), &args.q, &args.qd, &args.tau)?;
+    if args.json {
+        let out = json!({
+            "q": vec6(&args.q),
+            "base_from_flange": pose_rows(&base_from_flange),
+            "base_from_marker": pose_rows(&base_from_marker),
+            "jacobian_marker": matrix6_rows(&jac),
+            "mass_matrix": matrix6_rows(&m),
+            "gravity_torque": vec6(&g),
+            "bias_torque": vec6(&b),
+            "qdd_model": vec6(&qdd_model),
+            "qdd_physics": vec6(&qdd_physics),
+        });
+        println!("{}", serde_json::to_string_pretty(&out)?);
+        return Ok(());
+    }
+    let row = |v: &JointVector| v.iter().map(|x| format!("{x:10.4}")).collect::<Vec<_>>().join(" ");
+    let t = base_from_flange.translation.vector;
+    let tm = base_from_marker.translation.vector;
+    let (r, p, y) = base_from_marker.rotation.euler_angles();
+    println!("robot {} ({})", model.name, args.urdf.display());
+    println!("q (rad)              {}", row(&args.q));
+    println!("q̇ (rad/s)            {}", row(&args.qd));
+    println!("τ (N·m)              {}", row(&args.tau));
+    println!("flange position (m)  {:.4} {:.4} {:.4}", t.x, t.y, t.z);
+    println!("marker position (m)  {:.4} {:.4} {:.4}", tm.x, tm.y, tm.z);
+    println!("marker rpy (deg)     {:.2} {:.2} {:.2}", r.to_degrees(), p.to_degrees(), y.to_degrees());
+    println!("marker Jacobian [v; ω], base frame, columns = joints:");
+    for i in 0..6 {
+        println!("  {}", row(&jac.row(i).transpose()));
+    }
+    println!("mass matrix M(q) (kg·m²):");
+    for i in 0..6 {
+        println!("  {}", row(&m.row(i).transpose()));
+    }
+    println!("gravity g(q) (N·m)   {}", row(&g));
+    println!("bias C q̇ + g (N·m)   {}", row(&b));
+    println!("q̈ model (rad/s²)     {}", row(&qdd_model));
+    println!("q̈ physics (rad/s²)   {}", row(&qdd_physics));
+    Ok(())
+}
