@@ -172,7 +172,8 @@ fn potential(m: &RobotModel, q: &JointVector) -> f64 {
 fn lagrangian_torque(m: &RobotModel, q: &JointVector, qd: &JointVector, qdd: &JointVector) -> JointVector {
     let h = 1e-5;
     let mq = mass_matrix_from_com_jacobians(m, q);
-    let m_dot = (mass_matrix_from_com_jacobians(m, &(q + qd * h)) - mass_matrix_from_com_jacobians(m, &(q - qd * h)))
+    let m_dot = (mass_matrix_from_com_jacobians(m, &(q + qd * h))
+        - mass_matrix_from_com_jacobians(m, &(q - qd * h)))
         / (2.0 * h);
     let mut tau = mq * qdd + m_dot * qd;
     for i in 0..6 {

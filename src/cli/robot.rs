@@ -37,8 +37,10 @@ pub struct RobotArgs {
 pub fn run(args: &RobotArgs) -> anyhow::Result<()> {
     let model = RobotModel::from_urdf_file(&args.urdf)?;
     model.check_limits(&args.q, "--q").map_err(anyhow::Error::from)?;
-    let flange = model.frame("flange").with_context(|| format!("{}: no link named flange", args.urdf.display()))?;
-    let marker = model.frame("marker").with_context(|| format!("{}: no link named marker", args.urdf.display()))?;
+    let flange =
+        model.frame("flange").with_context(|| format!("{}: no link named flange", args.urdf.display()))?;
+    let marker =
+        model.frame("marker").with_context(|| format!("{}: no link named marker", args.urdf.display()))?;
     let poses = link_poses(&model, &args.q);
     let base_from_flange = frame_pose(&poses, flange);
     let base_from_marker = frame_pose(&poses, marker);

@@ -43,7 +43,8 @@ pub fn forward_pass(
         acc_ref: [Motion::default(); DOF],
     };
     let g = if gravity { -model.gravity } else { Vector3::zeros() };
-    let (mut v, mut v_r, mut a_r) = (Motion::default(), Motion::default(), Motion { v: g, w: Vector3::zeros() });
+    let (mut v, mut v_r, mut a_r) =
+        (Motion::default(), Motion::default(), Motion { v: g, w: Vector3::zeros() });
     for i in 0..DOF {
         let x = parent_from_link(model, i, q[i]);
         let s = model.joints[i].axis.into_inner();
@@ -82,7 +83,12 @@ pub fn rnea_reference(
 }
 
 /// Inverse dynamics τ = M(q)q̈ + C(q, q̇)q̇ + g(q).
-pub fn inverse_dynamics(model: &RobotModel, q: &JointVector, qd: &JointVector, qdd: &JointVector) -> JointVector {
+pub fn inverse_dynamics(
+    model: &RobotModel,
+    q: &JointVector,
+    qd: &JointVector,
+    qdd: &JointVector,
+) -> JointVector {
     rnea_reference(model, q, qd, qd, qdd, true)
 }
 
@@ -120,7 +126,12 @@ pub fn coriolis_matrix(model: &RobotModel, q: &JointVector, qd: &JointVector) ->
 }
 
 /// Forward dynamics q̈ = M(q)⁻¹(τ − C(q, q̇)q̇ − g(q)); an error when M is not positive definite.
-pub fn forward_dynamics(model: &RobotModel, q: &JointVector, qd: &JointVector, tau: &JointVector) -> Result<JointVector> {
+pub fn forward_dynamics(
+    model: &RobotModel,
+    q: &JointVector,
+    qd: &JointVector,
+    tau: &JointVector,
+) -> Result<JointVector> {
     let m = mass_matrix(model, q);
     let chol = m.cholesky().ok_or_else(|| Error::Singular {
         what: "mass matrix M(q)".into(),

@@ -5,6 +5,7 @@
 //! controller uses only this model and the measured q, q̇; it never reads rapier's state.
 
 pub mod dynamics;
+pub mod ik;
 pub mod kinematics;
 pub mod model;
 pub mod regressor;

@@ -127,8 +127,8 @@ pub struct RobotModel {
 impl RobotModel {
     /// Read and check a URDF file.
     pub fn from_urdf_file(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
+        let text =
+            std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
         Self::from_urdf_str(&text, path)
     }
 
@@ -184,10 +184,7 @@ impl RobotModel {
 
     /// The standard inertial parameters of all six links, stacked (60 values).
     pub fn parameters(&self) -> nalgebra::DVector<f64> {
-        nalgebra::DVector::from_iterator(
-            10 * DOF,
-            self.joints.iter().flat_map(|j| j.inertial.parameters()),
-        )
+        nalgebra::DVector::from_iterator(10 * DOF, self.joints.iter().flat_map(|j| j.inertial.parameters()))
     }
 }
 
@@ -218,7 +215,11 @@ fn check_inertial(name: &str, inertial: &Inertial) -> std::result::Result<(), St
     let (a, b, c) = (eig[0], eig[1], eig[2]);
     // Rounded URDF values of thin bodies sit on the triangle inequality's edge.
     let tol = 1e-9 + 1e-4 * (a.abs() + b.abs() + c.abs());
-    if eig.iter().any(|e| !e.is_finite() || *e < -tol) || a + b < c - tol || b + c < a - tol || a + c < b - tol {
+    if eig.iter().any(|e| !e.is_finite() || *e < -tol)
+        || a + b < c - tol
+        || b + c < a - tol
+        || a + c < b - tol
+    {
         return Err(format!(
             "inertia of {name} has principal moments ({a:.3e}, {b:.3e}, {c:.3e}), which no rigid body has"
         ));
@@ -259,7 +260,10 @@ fn build(robot: &urdf_rs::Robot, urdf_err: &dyn Fn(&str, String) -> Error) -> Re
             }
         };
         let child = link_by_name(&joint.child.link).ok_or_else(|| {
-            urdf_err(&format!("joint {}", joint.name), format!("child link {} does not exist", joint.child.link))
+            urdf_err(
+                &format!("joint {}", joint.name),
+                format!("child link {} does not exist", joint.child.link),
+            )
         })?;
         let origin = pose(&joint.origin);
         let inertial = inertial_of(child);
