@@ -66,4 +66,23 @@ pub enum Error {
         /// Why it failed.
         reason: String,
     },
+    /// A scenario file is malformed or asks for something impossible.
+    #[error("{}: {field}: {reason}", location(file, *line))]
+    Scenario {
+        /// The file at fault (the scenario or its include).
+        file: PathBuf,
+        /// 1-based line of the field, when known.
+        line: Option<usize>,
+        /// Dotted field path, e.g. `table_px.initial`.
+        field: String,
+        /// Why it is rejected.
+        reason: String,
+    },
+}
+
+fn location(file: &std::path::Path, line: Option<usize>) -> String {
+    match line {
+        Some(l) => format!("{}:{l}", file.display()),
+        None => file.display().to_string(),
+    }
 }

@@ -5,8 +5,10 @@
 //! core returns values and never prints or writes files; only the CLI does I/O.
 
 pub mod error;
+pub mod laws;
 pub mod physics;
 pub mod robot;
+pub mod scenario;
 pub mod vision;
 
 pub use error::{Error, Result};

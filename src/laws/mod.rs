@@ -1,0 +1,3 @@
+//! The visual-servoing laws behind one interface, and their building blocks.
+
+pub mod virtual_cameras;

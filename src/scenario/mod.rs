@@ -1,0 +1,10 @@
+//! Scenario files: the TOML spec, loading with an optional shared include, validation
+//! with file/line/field errors, and solving Table I pixels into marker poses and joint
+//! configurations.
+
+pub mod load;
+pub mod spec;
+pub mod validate;
+
+pub use load::{load, Scenario};
+pub use spec::ScenarioSpec;

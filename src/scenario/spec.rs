@@ -1,0 +1,237 @@
+//! The TOML-facing structs of a scenario file. Every table rejects unknown fields.
+
+use std::path::PathBuf;
+
+use serde::{Deserialize, Serialize};
+
+use crate::robot::ik::IkBranch;
+
+/// Four (u, v) pixel positions, points 1–4 of Table I.
+pub type Quad = [[f64; 2]; 4];
+
+/// One scenario file as written (before the include is merged in).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFileSpec {
+    /// A file (relative to this one) supplying the tables this file leaves out.
+    pub include: Option<PathBuf>,
+    /// Scenario name (defaults to the file stem).
+    pub name: Option<String>,
+    /// What the scenario is for.
+    pub description: Option<String>,
+    /// Simulated time (s).
+    pub duration_s: Option<f64>,
+    /// Laws to run: any of `6dvs`, `ibvs`, `pbvs`, `2.5dvs`.
+    pub laws: Option<Vec<String>>,
+    /// The robot.
+    pub robot: Option<RobotSpec>,
+    /// The marker on the flange.
+    pub marker: Option<MarkerSpec>,
+    /// The stereo rig.
+    pub rig: Option<RigSpec>,
+    /// Table I pixels.
+    pub table_px: Option<TablePxSpec>,
+    /// Periods of the multi-rate loop.
+    pub timing: Option<TimingSpec>,
+    /// Pixel noise.
+    pub noise: Option<NoiseSpec>,
+    /// The controller-side camera model error (Test 2).
+    pub camera_error: Option<CameraErrorSpec>,
+    /// A later change of the setpoint (Test 4).
+    pub setpoint_change: Option<SetpointChangeSpec>,
+}
+
+/// A scenario with the include merged and the defaults filled in.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ScenarioSpec {
+    /// Scenario name.
+    pub name: String,
+    /// What the scenario is for.
+    pub description: String,
+    /// Simulated time (s).
+    pub duration_s: f64,
+    /// Laws to run.
+    pub laws: Vec<String>,
+    /// The robot.
+    pub robot: RobotSpec,
+    /// The marker.
+    pub marker: MarkerSpec,
+    /// The stereo rig.
+    pub rig: RigSpec,
+    /// Table I pixels.
+    pub table_px: TablePxSpec,
+    /// Loop periods.
+    pub timing: TimingSpec,
+    /// Pixel noise.
+    pub noise: NoiseSpec,
+    /// Controller-side camera error, if any.
+    pub camera_error: Option<CameraErrorSpec>,
+    /// Setpoint change, if any.
+    pub setpoint_change: Option<SetpointChangeSpec>,
+}
+
+/// The robot description and the IK branch every endpoint is solved in.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotSpec {
+    /// URDF path, relative to the file that names it.
+    pub urdf: PathBuf,
+    /// Which IK branch to use for the endpoints.
+    #[serde(default)]
+    pub ik_branch: IkBranch,
+}
+
+/// The square marker plate.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MarkerSpec {
+    /// Side length (m).
+    pub side_m: f64,
+}
+
+/// One pinhole camera: intrinsics and its pose in the base frame.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CameraSpec {
+    /// Focal length along u (px).
+    pub fx_px: f64,
+    /// Focal length along v (px).
+    pub fy_px: f64,
+    /// Principal point u (px).
+    pub cx_px: f64,
+    /// Principal point v (px).
+    pub cy_px: f64,
+    /// Image width (px).
+    #[serde(default = "default_width")]
+    pub width_px: u32,
+    /// Image height (px).
+    #[serde(default = "default_height")]
+    pub height_px: u32,
+    /// Optical centre in the base frame (m).
+    pub position_m: [f64; 3],
+    /// A point in the base frame on the optical axis (m).
+    pub look_at_m: [f64; 3],
+    /// The base-frame direction that appears "up" in the image (default +z).
+    #[serde(default = "default_up")]
+    pub up: [f64; 3],
+}
+
+fn default_width() -> u32 {
+    640
+}
+fn default_height() -> u32 {
+    480
+}
+fn default_up() -> [f64; 3] {
+    [0.0, 0.0, 1.0]
+}
+
+/// The stereo rig: left camera C_l and right camera, both fixed in the world.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RigSpec {
+    /// The left camera (the paper's C_l; Table I is in its image).
+    pub left: CameraSpec,
+    /// The right camera.
+    pub right: CameraSpec,
+}
+
+/// Table I: left-camera pixels of the four marker corners.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TablePxSpec {
+    /// Initial configuration, points 1–4.
+    pub initial: Quad,
+    /// Desired configuration, points 1–4.
+    pub desired: Quad,
+}
+
+/// Periods of the multi-rate loop (s).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TimingSpec {
+    /// Physics step.
+    pub physics_dt_s: f64,
+    /// Joint torque control period.
+    pub control_dt_s: f64,
+    /// Pose-estimate (Kalman predict) and VS-law period.
+    pub estimate_dt_s: f64,
+    /// Camera frame period.
+    pub camera_dt_s: f64,
+    /// Delay between a frame's exposure and its availability.
+    pub latency_s: f64,
+}
+
+impl Default for TimingSpec {
+    fn default() -> Self {
+        Self {
+            physics_dt_s: 0.001,
+            control_dt_s: 0.001,
+            estimate_dt_s: 0.004,
+            camera_dt_s: 0.030,
+            latency_s: 0.0,
+        }
+    }
+}
+
+/// Pixel noise of the real cameras.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct NoiseSpec {
+    /// Standard deviation of Gaussian pixel noise (px).
+    pub sigma_px: f64,
+    /// Round observed pixels to whole pixels.
+    pub round_to_pixel: bool,
+    /// Seed of the noise generator.
+    pub seed: u64,
+}
+
+impl Default for NoiseSpec {
+    fn default() -> Self {
+        Self { sigma_px: 0.0, round_to_pixel: false, seed: 1 }
+    }
+}
+
+/// How the controller's camera model departs from the true one (paper Test 2).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CameraErrorSpec {
+    /// f̂ = focal_scale · f.
+    pub focal_scale: f64,
+    /// T̂ = extrinsic_scale · T (read per variant).
+    pub extrinsic_scale: f64,
+    /// Variants to run: `nominal` (no error), `literal` (every entry of [R|t] scaled, used
+    /// as is), `consistent` (rotation angle and translation scaled, R̂ stays a rotation).
+    pub variants: Vec<CameraModelVariant>,
+}
+
+/// One reading of the controller-side camera model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CameraModelVariant {
+    /// The true camera model.
+    Nominal,
+    /// f̂ = s_f·f and every entry of [R|t] times s_T.
+    Literal,
+    /// f̂ = s_f·f, rotation angle and translation times s_T.
+    Consistent,
+}
+
+/// A setpoint change during the run (paper Test 4).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SetpointChangeSpec {
+    /// When the change happens (s).
+    pub at_s: f64,
+    /// What changes.
+    pub kind: SetpointChangeKind,
+}
+
+/// Kinds of setpoint change.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SetpointChangeKind {
+    /// Before `at_s` the goal is the desired position with the initial orientation; from
+    /// `at_s` on it is the full desired pose, so only the orientation changes.
+    OrientationOnly,
+}

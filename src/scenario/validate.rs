@@ -1,0 +1,180 @@
+//! Checks of a merged scenario that serde's types cannot express. Each failure names the
+//! file, line and field.
+
+use super::load::{Scenario, ALL_LAWS};
+use super::spec::{CameraSpec, Quad};
+use crate::error::Result;
+
+/// Validate every field of a loaded scenario.
+pub fn validate(s: &Scenario) -> Result<()> {
+    let spec = &s.spec;
+    positive(s, "duration_s", spec.duration_s)?;
+    if spec.laws.is_empty() {
+        return Err(s.error("laws", "the list is empty; name at least one of 6dvs, ibvs, pbvs, 2.5dvs"));
+    }
+    for (i, law) in spec.laws.iter().enumerate() {
+        if !ALL_LAWS.contains(&law.as_str()) {
+            return Err(s.error(
+                &format!("laws.{i}"),
+                format!("unknown law {law:?}; known: {}", ALL_LAWS.join(", ")),
+            ));
+        }
+        if spec.laws[..i].contains(law) {
+            return Err(s.error(&format!("laws.{i}"), format!("law {law:?} is listed twice")));
+        }
+    }
+    positive(s, "marker.side_m", spec.marker.side_m)?;
+    camera(s, "rig.left", &spec.rig.left)?;
+    camera(s, "rig.right", &spec.rig.right)?;
+    quad(s, "table_px.initial", &spec.table_px.initial, &spec.rig.left)?;
+    quad(s, "table_px.desired", &spec.table_px.desired, &spec.rig.left)?;
+    let t = &spec.timing;
+    for (name, v) in [
+        ("timing.physics_dt_s", t.physics_dt_s),
+        ("timing.control_dt_s", t.control_dt_s),
+        ("timing.estimate_dt_s", t.estimate_dt_s),
+        ("timing.camera_dt_s", t.camera_dt_s),
+    ] {
+        positive(s, name, v)?;
+        if v > spec.duration_s {
+            return Err(
+                s.error(name, format!("period {v} s is longer than duration_s = {} s", spec.duration_s))
+            );
+        }
+        let ratio = v / t.physics_dt_s;
+        if (ratio - ratio.round()).abs() > 1e-6 * ratio.max(1.0) {
+            return Err(s.error(
+                name,
+                format!(
+                    "period {v} s must be a whole multiple of timing.physics_dt_s = {} s",
+                    t.physics_dt_s
+                ),
+            ));
+        }
+    }
+    if !(t.latency_s.is_finite() && t.latency_s >= 0.0) {
+        return Err(s.error("timing.latency_s", format!("must be zero or positive, got {}", t.latency_s)));
+    }
+    if !(spec.noise.sigma_px.is_finite() && spec.noise.sigma_px >= 0.0) {
+        return Err(
+            s.error("noise.sigma_px", format!("must be zero or positive, got {}", spec.noise.sigma_px))
+        );
+    }
+    if let Some(e) = &spec.camera_error {
+        positive(s, "camera_error.focal_scale", e.focal_scale)?;
+        positive(s, "camera_error.extrinsic_scale", e.extrinsic_scale)?;
+        if e.variants.is_empty() {
+            return Err(
+                s.error("camera_error.variants", "the list is empty; use nominal, literal, consistent")
+            );
+        }
+        for (i, v) in e.variants.iter().enumerate() {
+            if e.variants[..i].contains(v) {
+                return Err(s.error(&format!("camera_error.variants.{i}"), format!("{v:?} is listed twice")));
+            }
+        }
+    }
+    if let Some(c) = &spec.setpoint_change {
+        if !(c.at_s.is_finite() && c.at_s > 0.0 && c.at_s < spec.duration_s) {
+            return Err(s.error(
+                "setpoint_change.at_s",
+                format!("{} s must lie inside the run (0, duration_s = {} s)", c.at_s, spec.duration_s),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn positive(s: &Scenario, field: &str, v: f64) -> Result<()> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(s.error(field, format!("must be a positive number, got {v}")))
+    }
+}
+
+fn camera(s: &Scenario, field: &str, c: &CameraSpec) -> Result<()> {
+    positive(s, &format!("{field}.fx_px"), c.fx_px)?;
+    positive(s, &format!("{field}.fy_px"), c.fy_px)?;
+    if c.width_px == 0 || c.height_px == 0 {
+        return Err(s.error(&format!("{field}.width_px"), "image size must be positive"));
+    }
+    if !(c.cx_px > 0.0 && c.cx_px < c.width_px as f64 && c.cy_px > 0.0 && c.cy_px < c.height_px as f64) {
+        return Err(s.error(
+            &format!("{field}.cx_px"),
+            format!(
+                "principal point ({}, {}) must lie inside the {}×{} image",
+                c.cx_px, c.cy_px, c.width_px, c.height_px
+            ),
+        ));
+    }
+    let all = c.position_m.iter().chain(&c.look_at_m).chain(&c.up);
+    if all.clone().any(|x| !x.is_finite()) {
+        return Err(s.error(&format!("{field}.position_m"), "position_m, look_at_m and up must be finite"));
+    }
+    let p = nalgebra::Vector3::from(c.position_m);
+    let view = nalgebra::Vector3::from(c.look_at_m) - p;
+    if view.norm() < 1e-6 {
+        return Err(s.error(&format!("{field}.look_at_m"), "look_at_m must differ from position_m"));
+    }
+    let up = nalgebra::Vector3::from(c.up);
+    if up.norm() < 1e-9 || view.normalize().cross(&up.normalize()).norm() < 1e-3 {
+        return Err(
+            s.error(&format!("{field}.up"), "up must not be zero or parallel to the viewing direction")
+        );
+    }
+    Ok(())
+}
+
+/// Twice the signed area (shoelace, v axis down: positive = clockwise on screen).
+pub fn signed_area2(q: &Quad) -> f64 {
+    (0..4).map(|i| q[i][0] * q[(i + 1) % 4][1] - q[(i + 1) % 4][0] * q[i][1]).sum()
+}
+
+fn segments_cross(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> bool {
+    let orient =
+        |p: [f64; 2], q: [f64; 2], r: [f64; 2]| (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]);
+    let (o1, o2, o3, o4) = (orient(a, b, c), orient(a, b, d), orient(c, d, a), orient(c, d, b));
+    o1 * o2 < 0.0 && o3 * o4 < 0.0
+}
+
+fn quad(s: &Scenario, field: &str, q: &Quad, cam: &CameraSpec) -> Result<()> {
+    for (i, p) in q.iter().enumerate() {
+        if !(p[0].is_finite() && p[1].is_finite())
+            || p[0] < 0.0
+            || p[1] < 0.0
+            || p[0] >= cam.width_px as f64
+            || p[1] >= cam.height_px as f64
+        {
+            return Err(s.error(
+                field,
+                format!(
+                    "point {} ({}, {}) lies outside the {}×{} left image",
+                    i + 1,
+                    p[0],
+                    p[1],
+                    cam.width_px,
+                    cam.height_px
+                ),
+            ));
+        }
+    }
+    if segments_cross(q[0], q[1], q[2], q[3]) || segments_cross(q[1], q[2], q[3], q[0]) {
+        return Err(s.error(
+            field,
+            "the quadrilateral 1-2-3-4 intersects itself; list the corners in order around it",
+        ));
+    }
+    let area = signed_area2(q) / 2.0;
+    if area.abs() < 4.0 {
+        return Err(s.error(field, format!("the quadrilateral is degenerate (area {area:.2} px²)")));
+    }
+    if area < 0.0 {
+        return Err(s.error(
+            field,
+            "corners 1→4 run counter-clockwise in the image, which shows the marker's back; \
+             the marker's corners run clockwise seen from its front",
+        ));
+    }
+    Ok(())
+}
