@@ -1,0 +1,219 @@
+//! The adaptive second-order sliding-mode controller (DESIGN §7, the paper's ref. [27]),
+//! split in its two halves: the task-space reference ẋ_r built from the feature error, and
+//! the joint torque law that tracks q̇_r = J_s⁺ ẋ_r.
+//!
+//!     S    = Δẋ + αΔx
+//!     S_d  = S(t0)·exp(−κ(t − t0))
+//!     S_δ  = S − S_d
+//!     ẋ_r  = ẋ_d − αΔx + S_d − γ ∫ tanh(β_s S_δ) dt
+//!     S_q  = q̇ − q̇_r
+//!     τ    = −K_d S_q + Y_r θ̂ ,   θ̂̇ = −Γ Y_rᵀ S_q
+//!
+//! with Y_r θ = M(q) q̈_r + C(q, q̇) q̇_r + g(q). Features of mixed units (px, rad) are
+//! divided by a per-component unit inside tanh and multiplied back outside, so γ and β_s
+//! read the same for every law.
+
+use nalgebra::{DVector, SVector};
+use serde::{Deserialize, Serialize};
+
+use crate::robot::dynamics::gravity_torque;
+use crate::robot::regressor::{regressor, N_PARAMS};
+use crate::robot::{JointVector, RobotModel};
+
+/// Which joint torque law closes the inner loop.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ControllerMode {
+    /// τ = −K_d S_q + Y_r θ̂ with online adaptation of θ̂ (the paper's controller).
+    AdaptiveSlidingMode,
+    /// τ = −K_d (q̇ − q̇_r) + g(q): velocity tracking with gravity compensation only.
+    PdGravity,
+}
+
+/// Gains of the controller (scenario `[controller]` table).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ControllerSpec {
+    /// Joint torque law.
+    pub mode: ControllerMode,
+    /// α: decay rate of the feature error on the sliding surface (1/s).
+    pub alpha_per_s: f64,
+    /// κ: decay rate of the desired surface S_d (1/s).
+    pub kappa_per_s: f64,
+    /// γ: gain of the integral of tanh(β_s S_δ), in feature units per s² (scaled by unit).
+    pub gamma_per_s2: f64,
+    /// β_s: sharpness of tanh, per (feature unit per s).
+    pub beta_s: f64,
+    /// K_d: joint damping gains (N·m·s/rad).
+    pub kd: [f64; 6],
+    /// Γ: adaptation gain (scalar times identity; 0 disables adaptation).
+    pub adaptation_gain: f64,
+    /// Damping of the pseudo-inverse J_s⁺ (relative to the largest singular value).
+    pub pinv_damping: f64,
+    /// q̇_r is scaled down uniformly to stay below this fraction of each joint's max speed.
+    pub max_speed_fraction: f64,
+}
+
+impl Default for ControllerSpec {
+    fn default() -> Self {
+        Self {
+            mode: ControllerMode::AdaptiveSlidingMode,
+            alpha_per_s: 0.4,
+            kappa_per_s: 2.0,
+            gamma_per_s2: 0.02,
+            beta_s: 1.0,
+            kd: [400.0, 400.0, 200.0, 40.0, 30.0, 10.0],
+            adaptation_gain: 0.05,
+            pinv_damping: 1e-3,
+            max_speed_fraction: 0.5,
+        }
+    }
+}
+
+impl ControllerSpec {
+    /// Check every gain; the error names the field.
+    pub fn check(&self) -> Result<(), (String, String)> {
+        let pos = |name: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err((name.to_string(), format!("must be a positive number, got {v}")))
+            }
+        };
+        let nonneg = |name: &str, v: f64| {
+            if v.is_finite() && v >= 0.0 {
+                Ok(())
+            } else {
+                Err((name.to_string(), format!("must be zero or positive, got {v}")))
+            }
+        };
+        pos("controller.alpha_per_s", self.alpha_per_s)?;
+        pos("controller.kappa_per_s", self.kappa_per_s)?;
+        nonneg("controller.gamma_per_s2", self.gamma_per_s2)?;
+        pos("controller.beta_s", self.beta_s)?;
+        for (i, k) in self.kd.iter().enumerate() {
+            pos(&format!("controller.kd.{i}"), *k)?;
+        }
+        nonneg("controller.adaptation_gain", self.adaptation_gain)?;
+        nonneg("controller.pinv_damping", self.pinv_damping)?;
+        if !(self.max_speed_fraction > 0.0 && self.max_speed_fraction <= 1.0) {
+            return Err((
+                "controller.max_speed_fraction".into(),
+                format!("must lie in (0, 1], got {}", self.max_speed_fraction),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The task-space half: builds ẋ_r from Δx and Δẋ; reset at t0 and at a setpoint change.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SlidingReference {
+    t0: f64,
+    s0: DVector<f64>,
+    integral: DVector<f64>,
+    started: bool,
+}
+
+/// One evaluation of the sliding reference, for recording.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReferenceOutput {
+    /// ẋ_r (feature units per s).
+    pub xdot_r: DVector<f64>,
+    /// ‖S‖ of the sliding surface, unit-scaled.
+    pub s_norm: f64,
+    /// ‖S_δ‖, unit-scaled.
+    pub s_delta_norm: f64,
+}
+
+impl SlidingReference {
+    /// A reference for `n` features, started on the first call.
+    pub fn new(n: usize) -> Self {
+        Self { t0: 0.0, s0: DVector::zeros(n), integral: DVector::zeros(n), started: false }
+    }
+
+    /// Restart S_d and the integral at the next call (a new setpoint).
+    pub fn restart(&mut self) {
+        self.started = false;
+    }
+
+    /// ẋ_r at time `t` from the error Δx and its rate Δẋ (ẋ_d = 0: a fixed goal).
+    pub fn update(
+        &mut self,
+        spec: &ControllerSpec,
+        t: f64,
+        dt: f64,
+        dx: &DVector<f64>,
+        dx_dot: &DVector<f64>,
+        units: &DVector<f64>,
+    ) -> ReferenceOutput {
+        let s = dx_dot + dx * spec.alpha_per_s;
+        if !self.started || self.s0.len() != s.len() {
+            self.t0 = t;
+            self.s0 = s.clone();
+            self.integral = DVector::zeros(s.len());
+            self.started = true;
+        }
+        let s_d = &self.s0 * (-spec.kappa_per_s * (t - self.t0)).exp();
+        let s_delta = &s - &s_d;
+        let scaled_delta = s_delta.component_div(units);
+        self.integral += scaled_delta.map(|x| (spec.beta_s * x).tanh()).component_mul(units) * dt;
+        let xdot_r = -dx * spec.alpha_per_s + &s_d - &self.integral * spec.gamma_per_s2;
+        ReferenceOutput { xdot_r, s_norm: s.component_div(units).norm(), s_delta_norm: scaled_delta.norm() }
+    }
+}
+
+/// The joint half: tracks q̇_r with −K_d S_q + Y_r θ̂ (or PD + gravity).
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointController {
+    spec: ControllerSpec,
+    theta_hat: SVector<f64, N_PARAMS>,
+}
+
+/// One evaluation of the joint controller, for recording.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TorqueOutput {
+    /// Commanded torque (before the plant's saturation), N·m.
+    pub tau: JointVector,
+    /// ‖S_q‖ = ‖q̇ − q̇_r‖ (rad/s).
+    pub s_q_norm: f64,
+}
+
+impl JointController {
+    /// A controller whose initial parameter estimate θ̂ is that of `model`.
+    pub fn new(spec: &ControllerSpec, model: &RobotModel) -> Self {
+        Self { spec: spec.clone(), theta_hat: SVector::from_iterator(model.parameters().iter().copied()) }
+    }
+
+    /// The current parameter estimate θ̂.
+    pub fn theta_hat(&self) -> &SVector<f64, N_PARAMS> {
+        &self.theta_hat
+    }
+
+    /// Torque for measured (q, q̇) and reference (q̇_r, q̈_r); adapts θ̂ over `dt`.
+    pub fn torque(
+        &mut self,
+        model: &RobotModel,
+        q: &JointVector,
+        qd: &JointVector,
+        qd_r: &JointVector,
+        qdd_r: &JointVector,
+        dt: f64,
+    ) -> TorqueOutput {
+        let s_q = qd - qd_r;
+        let kd = JointVector::from(self.spec.kd);
+        let damping = -kd.component_mul(&s_q);
+        let tau = match self.spec.mode {
+            ControllerMode::PdGravity => damping + gravity_torque(model, q),
+            ControllerMode::AdaptiveSlidingMode => {
+                let y = regressor(model, q, qd, qd_r, qdd_r);
+                let feedforward = y * self.theta_hat;
+                if self.spec.adaptation_gain > 0.0 {
+                    self.theta_hat -= (y.transpose() * s_q) * (self.spec.adaptation_gain * dt);
+                }
+                damping + feedforward
+            }
+        };
+        TorqueOutput { tau, s_q_norm: s_q.norm() }
+    }
+}
