@@ -66,4 +66,20 @@ pub enum Error {
         /// Why it failed.
         reason: String,
     },
+    /// A geometric estimate (triangulation, rigid fit, PnP) cannot be made from the data.
+    #[error("{what}: {reason}")]
+    Estimation {
+        /// Which estimate.
+        what: String,
+        /// Why the data do not determine it.
+        reason: String,
+    },
+    /// An image point an estimate needs was not observed.
+    #[error("{what}: corner {corner} is not visible")]
+    NotVisible {
+        /// Which estimate and camera.
+        what: String,
+        /// Corner number, 1-based.
+        corner: usize,
+    },
 }

@@ -1,1 +1,19 @@
 //! Cameras, the stereo rig, triangulation and pose estimation.
+//!
+//! The true rig produces a `StereoObservation` of the marker (`observe`); the controller's own
+//! camera model turns it back into geometry (`triangulate_corners`, `marker_pose_from_stereo`,
+//! `solve_pnp`). Nothing here assumes the model's rotation is orthonormal.
+
+pub mod camera;
+pub mod kabsch;
+pub mod noise;
+pub mod pnp;
+pub mod rig;
+pub mod triangulate;
+
+pub use camera::{cam_from_base_looking_at, Camera, MIN_DEPTH};
+pub use kabsch::{kabsch_rotation, marker_pose_from_points, marker_pose_from_stereo};
+pub use noise::{PixelNoise, Rng};
+pub use pnp::{solve_pnp, solve_pnp_all, PnpSolution};
+pub use rig::{observe, observe_points, Marker, StereoObservation, StereoRig};
+pub use triangulate::{triangulate, triangulate_corners, triangulate_in_left, MIN_PARALLAX_RAD};

@@ -1,0 +1,169 @@
+//! Marker pose from its triangulated corners: Kabsch rotation, centre as position (DESIGN §5).
+
+use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
+
+use super::rig::{Marker, StereoObservation, StereoRig};
+use super::triangulate::triangulate_corners;
+use crate::error::{Error, Result};
+
+/// Smallest ratio of the second to the first singular value of the cross-covariance for which
+/// the points span a plane; below it they are (nearly) collinear and the rotation about their
+/// line is undetermined.
+const MIN_SPREAD_RATIO: f64 = 1e-6;
+
+/// The rotation R minimising Σ |R·(model_i − model̄) − (measured_i − measured̄)|² (Kabsch, with
+/// the determinant fix so R is proper even when the best orthogonal map is a reflection).
+///
+/// Fails on fewer than three point pairs, mismatched lengths, or (nearly) collinear points.
+pub fn kabsch_rotation(
+    model: &[Vector3<f64>],
+    measured: &[Vector3<f64>],
+) -> Result<Rotation3<f64>> {
+    let fail = |reason: String| Error::Estimation {
+        what: "rigid fit (Kabsch)".to_string(),
+        reason,
+    };
+    if model.len() != measured.len() {
+        return Err(Error::SizeMismatch {
+            what: "rigid fit (Kabsch): measured points".to_string(),
+            input: measured.len(),
+            required: model.len(),
+        });
+    }
+    if model.len() < 3 {
+        return Err(fail(format!(
+            "{} point pairs, at least 3 are needed",
+            model.len()
+        )));
+    }
+    let model_mean = centroid(model);
+    let measured_mean = centroid(measured);
+    let cross_covariance: Matrix3<f64> = model
+        .iter()
+        .zip(measured)
+        .map(|(m, p)| (p - measured_mean) * (m - model_mean).transpose())
+        .sum();
+    if !cross_covariance.iter().all(|x| x.is_finite()) {
+        return Err(fail("the points are not finite".to_string()));
+    }
+    let svd = cross_covariance.svd(true, true);
+    let (u, v_t) = (
+        svd.u.expect("SVD was asked for U"),
+        svd.v_t.expect("SVD was asked for V"),
+    );
+    let mut s = svd.singular_values;
+    let mut order = [0, 1, 2];
+    order.sort_by(|&a, &b| s[b].total_cmp(&s[a]));
+    if s[order[1]] <= MIN_SPREAD_RATIO * s[order[0]] {
+        return Err(fail("the points are collinear (or coincident)".to_string()));
+    }
+    // measured ≈ R·model gives H = Σ p·mᵀ = U S Vᵀ and R = U·diag(1, 1, d)·Vᵀ, where the
+    // sign d flips the least significant axis if U·Vᵀ would be a reflection.
+    let d = (u * v_t).determinant().signum();
+    s.fill(1.0);
+    s[order[2]] = d;
+    let r = u * Matrix3::from_diagonal(&s) * v_t;
+    Ok(Rotation3::from_matrix_unchecked(r))
+}
+
+/// The marker pose `base_from_marker` fitted to its four corners measured in the base frame:
+/// position = centre (mean) of the four points, rotation = Kabsch rotation of the model
+/// corners onto them.
+///
+/// The marker's corners are centred on its frame origin (as `Marker::square` builds them), so
+/// the centre of the measured points is the least-squares position of that origin.
+pub fn marker_pose_from_points(
+    marker: &Marker,
+    points_base: &[Vector3<f64>; 4],
+) -> Result<Isometry3<f64>> {
+    let rotation = kabsch_rotation(&marker.corners, points_base)?;
+    let centre = centroid(points_base);
+    Ok(Isometry3::from_parts(
+        Translation3::from(centre),
+        UnitQuaternion::from_rotation_matrix(&rotation),
+    ))
+}
+
+/// The marker pose in the base frame from a stereo observation: triangulate each corner, then
+/// fit (the PBVS and 6DVS measurement).
+pub fn marker_pose_from_stereo(
+    rig: &StereoRig,
+    marker: &Marker,
+    observation: &StereoObservation,
+) -> Result<Isometry3<f64>> {
+    marker_pose_from_points(marker, &triangulate_corners(rig, observation)?)
+}
+
+fn centroid(points: &[Vector3<f64>]) -> Vector3<f64> {
+    points.iter().sum::<Vector3<f64>>() / points.len() as f64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vision::camera::tests::arb_isometry;
+    use crate::vision::noise::PixelNoise;
+    use crate::vision::rig::observe;
+    use crate::vision::rig::tests::{facing_rig, test_rig};
+    use nalgebra::Point3;
+    use proptest::prelude::*;
+
+    proptest! {
+        #[test]
+        fn recovers_a_random_pose_from_exact_corners(pose in arb_isometry(), side in 0.05f64..0.3) {
+            let marker = Marker::square(side);
+            let found = marker_pose_from_points(&marker, &marker.corners_in_base(&pose)).unwrap();
+            prop_assert!((found.translation.vector - pose.translation.vector).norm() < 1e-12);
+            prop_assert!(found.rotation.angle_to(&pose.rotation) < 1e-12);
+        }
+
+        #[test]
+        fn rotation_is_proper_for_scrambled_points(
+            pts in prop::array::uniform4(prop::array::uniform3(-1.0f64..1.0)),
+            pose in arb_isometry(),
+        ) {
+            // A mirrored copy: the best orthogonal map is a reflection; the fit must stay proper.
+            let model: Vec<Vector3<f64>> = pts.iter().map(|p| Vector3::from(*p)).collect();
+            let measured: Vec<Vector3<f64>> = model
+                .iter()
+                .map(|m| (pose * Point3::new(-m.x, m.y, m.z)).coords)
+                .collect();
+            if let Ok(r) = kabsch_rotation(&model, &measured) {
+                let m = r.matrix();
+                prop_assert!((m.determinant() - 1.0).abs() < 1e-9);
+                prop_assert!((m.transpose() * m - Matrix3::identity()).norm() < 1e-9);
+            }
+        }
+    }
+
+    #[test]
+    fn marker_seen_by_the_rig_is_recovered() {
+        let rig = test_rig();
+        let marker = Marker::square(0.1);
+        let pose = facing_rig(Vector3::new(0.05, 0.1, -0.05), 0.7);
+        let exact = observe(&rig, &marker, &pose, &mut PixelNoise::none());
+        let found = marker_pose_from_stereo(&rig, &marker, &exact).unwrap();
+        assert!((found.translation.vector - pose.translation.vector).norm() < 1e-9);
+        assert!(found.rotation.angle_to(&pose.rotation) < 1e-9);
+
+        let noisy = observe(&rig, &marker, &pose, &mut PixelNoise::new(0.5, false, 3));
+        let found = marker_pose_from_stereo(&rig, &marker, &noisy).unwrap();
+        assert!((found.translation.vector - pose.translation.vector).norm() < 0.01);
+        assert!(found.rotation.angle_to(&pose.rotation) < 0.15);
+    }
+
+    #[test]
+    fn collinear_points_are_rejected() {
+        let line = [0.0, 1.0, 2.0, 3.0].map(|s| Vector3::new(s, 2.0 * s, -s));
+        let marker = Marker::square(0.1);
+        let err = marker_pose_from_points(&marker, &line).unwrap_err();
+        assert!(err.to_string().contains("collinear"), "{err}");
+        let same = [Vector3::new(1.0, 1.0, 1.0); 4];
+        assert!(marker_pose_from_points(&marker, &same).is_err());
+        assert!(kabsch_rotation(&marker.corners[..2], &line[..2]).is_err());
+        assert!(matches!(
+            kabsch_rotation(&marker.corners, &line[..3]),
+            Err(Error::SizeMismatch { .. })
+        ));
+    }
+}
