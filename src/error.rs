@@ -82,6 +82,24 @@ pub enum Error {
         /// Corner number, 1-based.
         corner: usize,
     },
+    /// A settings struct has a field with an invalid value.
+    #[error("{what}: {field}: {reason}")]
+    Config {
+        /// Which settings.
+        what: String,
+        /// The field at fault.
+        field: String,
+        /// Why it is rejected.
+        reason: String,
+    },
+    /// The physics engine could not be set up as required.
+    #[error("physics: {what}: {reason}")]
+    Physics {
+        /// The part of the plant involved (link, joint, multibody).
+        what: String,
+        /// What went wrong.
+        reason: String,
+    },
     /// A scenario file is malformed or asks for something impossible.
     #[error("{}: {field}: {reason}", location(file, *line))]
     Scenario {

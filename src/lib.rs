@@ -10,6 +10,7 @@ pub mod laws;
 pub mod physics;
 pub mod robot;
 pub mod scenario;
+pub mod sim;
 pub mod vision;
 
 pub use error::{Error, Result};

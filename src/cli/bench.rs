@@ -55,7 +55,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     let regressor_us = median_us(args.repeats, 5_000, |_| {
         black_box(regressor(&model, black_box(&q), &qd, &qd, &qdd));
     });
-    let mut physics = |iterations: usize| -> anyhow::Result<f64> {
+    let physics = |iterations: usize| -> anyhow::Result<f64> {
         let config = PlantConfig { solver_iterations: iterations, ..PlantConfig::default() };
         let mut plant = Plant::new(&model, &config)?;
         plant.set_state(&q, &JointVector::zeros())?;

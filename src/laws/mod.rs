@@ -1,3 +1,59 @@
-//! The visual-servoing laws behind one interface, and their building blocks.
+//! The visual-servoing laws behind one interface.
+//!
+//! A law turns the (filtered) stereo pixels of the four marker corners into a feature
+//! error e and its image Jacobian J_img = ∂e/∂V, V = [v; ω] the twist of the marker centre
+//! in the base frame. One shared path ([`joint_path`]) multiplies by the robot Jacobian
+//! J(q) of the marker centre and inverts: q̇_r = J_s⁺ ẋ_r. Every law uses only the
+//! controller-side model: the (possibly wrong) camera model, the robot model, the marker.
+//!
+//! A fifth law is one new file implementing [`Law`] and one line in [`registry::build`].
 
+pub mod dvs25;
+pub mod euler;
+pub mod ibvs;
+pub mod joint_path;
+pub mod pbvs;
+pub mod registry;
+pub mod sixdvs;
 pub mod virtual_cameras;
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::error::Result;
+use crate::vision::{Marker, StereoObservation, StereoRig};
+
+/// What every law may know: the controller's camera model and the marker geometry.
+#[derive(Debug, Clone, Copy)]
+pub struct LawContext<'a> {
+    /// The controller's model of the stereo rig (f̂, T̂ in Test 2).
+    pub rig: &'a StereoRig,
+    /// The marker (corner positions in its frame).
+    pub marker: &'a Marker,
+}
+
+/// One evaluation of a law.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LawEval {
+    /// The feature vector s (for recording).
+    pub s: DVector<f64>,
+    /// The error e = s − s_d (angles wrapped, or the law's own error).
+    pub e: DVector<f64>,
+    /// ∂e/∂V with V = [v; ω] of the marker centre in the base frame (n × 6).
+    pub j_img: DMatrix<f64>,
+    /// Corners the law could not use (lost in an image), 0-based.
+    pub unused_corners: Vec<usize>,
+}
+
+/// A visual-servoing law.
+pub trait Law: Send + Sync {
+    /// Registry name: `6dvs`, `ibvs`, `pbvs`, `2.5dvs`.
+    fn name(&self) -> &'static str;
+    /// Number of features.
+    fn dim(&self) -> usize;
+    /// Fix the goal from the desired stereo pixels (seen by the real cameras at the goal).
+    fn set_goal(&mut self, ctx: &LawContext, desired: &StereoObservation) -> Result<()>;
+    /// Evaluate at the current pixels.
+    fn evaluate(&self, ctx: &LawContext, current: &StereoObservation) -> Result<LawEval>;
+    /// A typical magnitude of each feature (px, rad, m), to scale the sliding-mode terms.
+    fn units(&self) -> DVector<f64>;
+}

@@ -3,6 +3,7 @@
 //! configurations.
 
 pub mod load;
+pub mod solve;
 pub mod spec;
 pub mod validate;
 

@@ -1,0 +1,125 @@
+//! Stereo IBVS: the 16 pixel coordinates of the 4 corners in both cameras, with the
+//! interaction matrix of each point from its stereo depth (16 × 6).
+//!
+//! Eye-to-hand: the points move with the end effector, so a pixel's rate is
+//! ∂π/∂X_c · R̂_c · (v + ω × (P_i − c)) — the opposite sign of the eye-in-hand
+//! L·(camera twist). Which interaction matrix is inverted is a scenario choice.
+
+use nalgebra::{DMatrix, DVector, Matrix3x6, Vector3};
+use serde::{Deserialize, Serialize};
+
+use super::{Law, LawContext, LawEval};
+use crate::error::Result;
+use crate::vision::{triangulate_corners, Camera, StereoObservation};
+
+/// Which interaction matrix IBVS inverts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Interaction {
+    /// L at the current features and depths.
+    Current,
+    /// L* at the desired features and depths (constant).
+    Desired,
+    /// ½(L + L*).
+    Mean,
+}
+
+/// The stereo IBVS law.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ibvs {
+    /// The interaction matrix choice.
+    pub interaction: Interaction,
+    goal: Option<(DVector<f64>, DMatrix<f64>)>,
+}
+
+/// The 16 features of an observation, in the order left u1 v1 … u4 v4, right u1 v1 … v4.
+pub fn stacked_pixels(obs: &StereoObservation) -> (DVector<f64>, Vec<bool>) {
+    let mut s = DVector::zeros(16);
+    let mut seen = vec![false; 8];
+    for (c, side) in [&obs.left, &obs.right].iter().enumerate() {
+        for (i, p) in side.iter().enumerate() {
+            if let Some(p) = p {
+                s[8 * c + 2 * i] = p.x;
+                s[8 * c + 2 * i + 1] = p.y;
+                seen[4 * c + i] = true;
+            }
+        }
+    }
+    (s, seen)
+}
+
+/// The 16 × 6 image Jacobian at triangulated corner positions `points` (base frame).
+pub fn interaction(left: &Camera, right: &Camera, points: &[Vector3<f64>; 4]) -> DMatrix<f64> {
+    let centre = points.iter().sum::<Vector3<f64>>() / 4.0;
+    let mut j = DMatrix::zeros(16, 6);
+    for (c, cam) in [left, right].iter().enumerate() {
+        for (i, p) in points.iter().enumerate() {
+            let mut lever = Matrix3x6::zeros();
+            lever.fixed_view_mut::<3, 3>(0, 0).copy_from(&nalgebra::Matrix3::identity());
+            lever.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-(p - centre).cross_matrix()));
+            let rows = cam.point_jacobian_cam(&cam.to_camera(p)) * cam.rotation * lever;
+            j.view_mut((8 * c + 2 * i, 0), (2, 6)).copy_from(&rows);
+        }
+    }
+    j
+}
+
+impl Ibvs {
+    /// An IBVS law with this interaction choice.
+    pub fn new(interaction: Interaction) -> Self {
+        Self { interaction, goal: None }
+    }
+}
+
+impl Law for Ibvs {
+    fn name(&self) -> &'static str {
+        "ibvs"
+    }
+
+    fn dim(&self) -> usize {
+        16
+    }
+
+    fn set_goal(&mut self, ctx: &LawContext, desired: &StereoObservation) -> Result<()> {
+        let points = triangulate_corners(ctx.rig, desired)?;
+        let (s, _) = stacked_pixels(desired);
+        self.goal = Some((s, interaction(&ctx.rig.left, &ctx.rig.right, &points)));
+        Ok(())
+    }
+
+    fn evaluate(&self, ctx: &LawContext, current: &StereoObservation) -> Result<LawEval> {
+        let (goal, l_star) = self.goal.as_ref().expect("set_goal before evaluate");
+        let (s, seen) = stacked_pixels(current);
+        let mut e = &s - goal;
+        let mut j_img = match self.interaction {
+            Interaction::Desired => l_star.clone(),
+            Interaction::Current | Interaction::Mean => {
+                let points = triangulate_corners(ctx.rig, current)?;
+                let l = interaction(&ctx.rig.left, &ctx.rig.right, &points);
+                if self.interaction == Interaction::Mean {
+                    (l + l_star) * 0.5
+                } else {
+                    l
+                }
+            }
+        };
+        let mut unused = Vec::new();
+        for (k, ok) in seen.iter().enumerate() {
+            if !ok {
+                // A lost point: its rows are dropped from the law.
+                unused.push(k % 4);
+                for r in [2 * k, 2 * k + 1] {
+                    e[r] = 0.0;
+                    j_img.row_mut(r).fill(0.0);
+                }
+            }
+        }
+        unused.sort_unstable();
+        unused.dedup();
+        Ok(LawEval { s, e, j_img, unused_corners: unused })
+    }
+
+    fn units(&self) -> DVector<f64> {
+        DVector::from_element(16, 10.0)
+    }
+}

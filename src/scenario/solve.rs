@@ -1,0 +1,280 @@
+//! From Table I pixels to the simulated world: the cameras of the rig, the marker pose of
+//! each endpoint (planar PnP in the true left camera), its joint configuration (IK in the
+//! scenario's branch), and its reprojection in both cameras.
+
+use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion, Vector2, Vector3};
+
+use super::load::Scenario;
+use super::spec::{CameraErrorSpec, CameraModelVariant, CameraSpec, Quad, RigSpec, SetpointChangeKind};
+use crate::error::{Error, Result};
+use crate::robot::ik::solve_branch;
+use crate::robot::{JointVector, RobotModel};
+use crate::vision::{
+    cam_from_base_looking_at, observe, solve_pnp_all, Camera, Marker, PixelNoise, StereoObservation,
+    StereoRig,
+};
+
+/// Two PnP solutions whose worst residuals differ by less than this fit "as well".
+pub const PNP_AMBIGUITY_PX: f64 = 0.5;
+
+/// The true camera described by a spec.
+pub fn camera_from_spec(spec: &CameraSpec) -> Camera {
+    let pose = cam_from_base_looking_at(&spec.position_m.into(), &spec.look_at_m.into(), &spec.up.into());
+    Camera::from_pose(spec.fx_px, spec.fy_px, spec.cx_px, spec.cy_px, spec.width_px, spec.height_px, &pose)
+}
+
+/// The true stereo rig.
+pub fn rig_from_spec(spec: &RigSpec) -> StereoRig {
+    StereoRig { left: camera_from_spec(&spec.left), right: camera_from_spec(&spec.right) }
+}
+
+/// The controller's model of one camera under a variant of the calibration error.
+pub fn model_camera(truth: &Camera, error: &CameraErrorSpec, variant: CameraModelVariant) -> Camera {
+    let mut c = *truth;
+    if variant == CameraModelVariant::Nominal {
+        return c;
+    }
+    c.fx *= error.focal_scale;
+    c.fy *= error.focal_scale;
+    match variant {
+        CameraModelVariant::Nominal => {}
+        CameraModelVariant::Literal => {
+            c.rotation *= error.extrinsic_scale;
+            c.translation *= error.extrinsic_scale;
+        }
+        CameraModelVariant::Consistent => {
+            let r = Rotation3::from_matrix(&truth.rotation);
+            let scaled = Rotation3::from_scaled_axis(r.scaled_axis() * error.extrinsic_scale);
+            c.rotation = scaled.into_inner();
+            c.translation *= error.extrinsic_scale;
+        }
+    }
+    c
+}
+
+/// The controller's model of the rig.
+pub fn model_rig(
+    truth: &StereoRig,
+    error: Option<&CameraErrorSpec>,
+    variant: CameraModelVariant,
+) -> StereoRig {
+    match error {
+        None => *truth,
+        Some(e) => StereoRig {
+            left: model_camera(&truth.left, e, variant),
+            right: model_camera(&truth.right, e, variant),
+        },
+    }
+}
+
+/// One solved endpoint of a scenario.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Endpoint {
+    /// `initial`, `desired`, or `intermediate` (Test 4: desired position, initial orientation).
+    pub name: String,
+    /// Joint configuration (rad).
+    pub q: JointVector,
+    /// Marker pose in the base frame.
+    pub base_from_marker: Isometry3<f64>,
+    /// The pose's corners in the true left camera (px).
+    pub left_px: [Vector2<f64>; 4],
+    /// The pose's corners in the true right camera (px).
+    pub right_px: [Vector2<f64>; 4],
+    /// The file's pixels (None for a derived endpoint).
+    pub table_px: Option<Quad>,
+    /// Max over the 8 coordinates of |left_px − table_px| (px).
+    pub max_reprojection_error_px: f64,
+    /// Smallest distance of any corner to any image border, both cameras (px).
+    pub min_border_margin_px: f64,
+    /// How the PnP ambiguity was resolved, in words.
+    pub pnp_choice: String,
+}
+
+impl Endpoint {
+    /// The noise-free stereo observation of this endpoint.
+    pub fn observation(&self) -> StereoObservation {
+        StereoObservation { left: self.left_px.map(Some), right: self.right_px.map(Some) }
+    }
+}
+
+/// A scenario with every endpoint solved.
+#[derive(Debug, Clone)]
+pub struct Solved {
+    /// The true rig.
+    pub rig: StereoRig,
+    /// The marker.
+    pub marker: Marker,
+    /// The robot model (from the scenario's URDF).
+    pub model: RobotModel,
+    /// Endpoints: initial, desired, then any derived ones.
+    pub endpoints: Vec<Endpoint>,
+}
+
+impl Solved {
+    /// The endpoint called `name`.
+    pub fn endpoint(&self, name: &str) -> Option<&Endpoint> {
+        self.endpoints.iter().find(|e| e.name == name)
+    }
+}
+
+/// Smallest distance of any seen corner to the image border; −∞ if one is not seen.
+pub fn border_margin(cam: &Camera, px: &[Option<Vector2<f64>>; 4]) -> f64 {
+    px.iter()
+        .map(|p| match p {
+            Some(p) => p.x.min(p.y).min(cam.width as f64 - p.x).min(cam.height as f64 - p.y),
+            None => f64::NEG_INFINITY,
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+fn endpoint_from_pose(
+    scenario: &Scenario,
+    solved_rig: &StereoRig,
+    marker: &Marker,
+    model: &RobotModel,
+    name: &str,
+    field: &str,
+    base_from_marker: Isometry3<f64>,
+) -> Result<Endpoint> {
+    let frame = model.frame("marker").ok_or_else(|| Error::Urdf {
+        path: scenario.urdf_path.clone(),
+        element: "link marker".into(),
+        reason: "missing: the marker frame is required".into(),
+    })?;
+    let q =
+        solve_branch(model, frame, &base_from_marker, scenario.spec.robot.ik_branch, &JointVector::zeros())
+            .map_err(|e| scenario.error(field, format!("{name} endpoint: {e}")))?;
+    let obs = observe(solved_rig, marker, &base_from_marker, &mut PixelNoise::none());
+    for (side, cam, px) in [("left", &solved_rig.left, &obs.left), ("right", &solved_rig.right, &obs.right)] {
+        if let Some(i) = px.iter().position(Option::is_none) {
+            return Err(scenario.error(
+                field,
+                format!("{name} endpoint: corner {} is not visible in the {side} camera", i + 1),
+            ));
+        }
+        let _ = cam;
+    }
+    let margin = border_margin(&solved_rig.left, &obs.left).min(border_margin(&solved_rig.right, &obs.right));
+    Ok(Endpoint {
+        name: name.to_string(),
+        q,
+        base_from_marker,
+        left_px: obs.left.map(|p| p.expect("checked visible")),
+        right_px: obs.right.map(|p| p.expect("checked visible")),
+        table_px: None,
+        max_reprojection_error_px: 0.0,
+        min_border_margin_px: margin,
+        pnp_choice: String::new(),
+    })
+}
+
+/// Solve one Table I quadrilateral: every PnP pose that fits as well as the best, the first
+/// (by residual, then by nearness in rotation to `prefer_near`) that is reachable and seen
+/// by both cameras.
+fn endpoint_from_pixels(
+    scenario: &Scenario,
+    rig: &StereoRig,
+    marker: &Marker,
+    model: &RobotModel,
+    name: &str,
+    field: &str,
+    table: &Quad,
+    prefer_near: Option<&UnitQuaternion<f64>>,
+) -> Result<Endpoint> {
+    let pixels = table.map(|p| Some(Vector2::new(p[0], p[1])));
+    let solutions = solve_pnp_all(&rig.left, marker, &pixels)
+        .map_err(|e| scenario.error(field, format!("{name}: {e}")))?;
+    let best = solutions.first().map(|s| s.max_px).unwrap_or(f64::INFINITY);
+    let base_from_left = Isometry3::from_parts(
+        Translation3::from(-(rig.left.rotation.transpose() * rig.left.translation)),
+        UnitQuaternion::from_matrix(&rig.left.rotation.transpose()),
+    );
+    let mut candidates: Vec<_> = solutions
+        .iter()
+        .filter(|s| s.max_px <= best + PNP_AMBIGUITY_PX)
+        .map(|s| (s, base_from_left * s.cam_from_marker))
+        .collect();
+    if let Some(near) = prefer_near {
+        candidates.sort_by(|a, b| a.1.rotation.angle_to(near).total_cmp(&b.1.rotation.angle_to(near)));
+    }
+    let mut last_err = None;
+    for (k, (sol, pose)) in candidates.iter().enumerate() {
+        match endpoint_from_pose(scenario, rig, marker, model, name, field, *pose) {
+            Ok(mut ep) => {
+                ep.table_px = Some(*table);
+                ep.max_reprojection_error_px = ep
+                    .left_px
+                    .iter()
+                    .zip(table)
+                    .map(|(p, t)| (p.x - t[0]).abs().max((p.y - t[1]).abs()))
+                    .fold(0.0, f64::max);
+                ep.pnp_choice = format!(
+                    "{} PnP pose(s) fit within {PNP_AMBIGUITY_PX} px of the best; took #{} (max residual {:.3} px{})",
+                    candidates.len(),
+                    k + 1,
+                    sol.max_px,
+                    if prefer_near.is_some() { ", ordered by rotation nearest the initial pose" } else { ", ordered by residual" }
+                );
+                return Ok(ep);
+            }
+            Err(e) => last_err = Some(e),
+        }
+    }
+    Err(last_err.unwrap_or_else(|| scenario.error(field, format!("{name}: PnP found no pose"))))
+}
+
+/// Solve every endpoint of a scenario.
+pub fn solve(scenario: &Scenario) -> Result<Solved> {
+    let model = RobotModel::from_urdf_file(&scenario.urdf_path)
+        .map_err(|e| scenario.error("robot.urdf", e.to_string()))?;
+    let rig = rig_from_spec(&scenario.spec.rig);
+    let marker = Marker::square(scenario.spec.marker.side_m);
+    let t = &scenario.spec.table_px;
+    let initial = endpoint_from_pixels(
+        scenario,
+        &rig,
+        &marker,
+        &model,
+        "initial",
+        "table_px.initial",
+        &t.initial,
+        None,
+    )?;
+    let desired = endpoint_from_pixels(
+        scenario,
+        &rig,
+        &marker,
+        &model,
+        "desired",
+        "table_px.desired",
+        &t.desired,
+        Some(&initial.base_from_marker.rotation),
+    )?;
+    let mut endpoints = vec![initial, desired];
+    if let Some(change) = &scenario.spec.setpoint_change {
+        match change.kind {
+            SetpointChangeKind::OrientationOnly => {
+                let pose = Isometry3::from_parts(
+                    endpoints[1].base_from_marker.translation,
+                    endpoints[0].base_from_marker.rotation,
+                );
+                let ep = endpoint_from_pose(
+                    scenario,
+                    &rig,
+                    &marker,
+                    &model,
+                    "intermediate",
+                    "setpoint_change",
+                    pose,
+                )?;
+                endpoints.push(ep);
+            }
+        }
+    }
+    Ok(Solved { rig, marker, model, endpoints })
+}
+
+/// A unit vector helper for look-at specs.
+pub fn direction(from: &[f64; 3], to: &[f64; 3]) -> Vector3<f64> {
+    (Vector3::from(*to) - Vector3::from(*from)).normalize()
+}

@@ -1,0 +1,136 @@
+//! The plain data a run returns: samples, events and the outcome. No I/O.
+
+use nalgebra::{DVector, Isometry3, Vector2, Vector6};
+use serde::Serialize;
+
+use crate::robot::JointVector;
+
+/// One recorded instant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sample {
+    /// Simulated time (s).
+    pub t: f64,
+    /// Joint angles (rad).
+    pub q: JointVector,
+    /// Joint velocities (rad/s).
+    pub qd: JointVector,
+    /// Torque applied by the plant after saturation and friction (N·m).
+    pub tau: JointVector,
+    /// Commanded torque (N·m).
+    pub tau_command: JointVector,
+    /// True marker pose in the base frame.
+    pub base_from_marker: Isometry3<f64>,
+    /// True (noise-free) pixels of the corners, left camera; None when out of the image.
+    pub left_px: [Option<Vector2<f64>>; 4],
+    /// True pixels, right camera.
+    pub right_px: [Option<Vector2<f64>>; 4],
+    /// The law's features s at the last law update.
+    pub s: DVector<f64>,
+    /// The law's error e at the last law update.
+    pub e: DVector<f64>,
+    /// The joint-velocity reference q̇_r (rad/s).
+    pub qd_r: JointVector,
+    /// The commanded task-space reference ẋ_r (feature units per s).
+    pub xdot_r: DVector<f64>,
+    /// True twist [v; ω] of the marker centre, base frame.
+    pub twist: Vector6<f64>,
+    /// ‖S‖ of the sliding surface (unit-scaled).
+    pub s_norm: f64,
+    /// ‖S_q‖ = ‖q̇ − q̇_r‖ (rad/s).
+    pub s_q_norm: f64,
+    /// ‖θ̂ − θ̂(0)‖ / ‖θ̂(0)‖, how far adaptation moved the parameters.
+    pub theta_drift: f64,
+    /// Index of the goal in force.
+    pub goal: usize,
+}
+
+/// What can happen during a run, besides the samples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EventKind {
+    /// A camera frame was not delivered.
+    FrameLost,
+    /// A corner left an image (or came back).
+    CornerVisibility,
+    /// The goal changed.
+    SetpointChange,
+    /// A joint torque hit its limit (start of a saturated stretch).
+    Saturation,
+    /// The law could not be evaluated; q̇_r held at zero.
+    LawHold,
+    /// A joint reached a position limit.
+    LimitHit,
+    /// The run ended with a status.
+    Status,
+}
+
+/// One event.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Event {
+    /// Simulated time (s).
+    pub t: f64,
+    /// Kind.
+    pub kind: EventKind,
+    /// Words for a person.
+    pub detail: String,
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// Error below tolerance and staying there.
+    Converged,
+    /// Time ran out.
+    NotConverged,
+    /// The law's joint reference vanished while the error stayed above tolerance.
+    LocalMinimum,
+    /// Non-finite values, sustained torque saturation, or a limit crossed.
+    Diverged,
+}
+
+impl Status {
+    /// The §11 name.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Status::Converged => "converged",
+            Status::NotConverged => "not_converged",
+            Status::LocalMinimum => "local_minimum",
+            Status::Diverged => "diverged",
+        }
+    }
+}
+
+/// One goal the run servoes to.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Goal {
+    /// From this time on (s).
+    pub from_t: f64,
+    /// Name of the endpoint.
+    pub name: String,
+    /// True marker pose of the goal.
+    pub base_from_marker: Isometry3<f64>,
+    /// True pixels of the goal, left camera.
+    pub left_px: [Vector2<f64>; 4],
+    /// True pixels of the goal, right camera.
+    pub right_px: [Vector2<f64>; 4],
+}
+
+/// Everything one run produced.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    /// Law name.
+    pub law: String,
+    /// Variant name (`nominal`, `literal`, `consistent`, or the law setting).
+    pub variant: String,
+    /// The goals, in time order.
+    pub goals: Vec<Goal>,
+    /// Recorded samples.
+    pub samples: Vec<Sample>,
+    /// Events in time order.
+    pub events: Vec<Event>,
+    /// Set when the run was stopped early as diverged.
+    pub diverged: Option<String>,
+    /// Law-hold time (s): how long the law could not be evaluated.
+    pub hold_s: f64,
+}
