@@ -2,24 +2,16 @@
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use vs6d_sim::vision::{
-    cam_from_base_looking_at, marker_pose_from_stereo, observe, solve_pnp_all, triangulate_corners,
-    Camera, Marker, PixelNoise, StereoRig,
+    cam_from_base_looking_at, marker_pose_from_stereo, observe, solve_pnp_all, triangulate_corners, Camera,
+    Marker, PixelNoise, StereoRig,
 };
 
 fn rig() -> StereoRig {
     let target = Vector3::new(0.6, 0.0, 0.5);
     let camera = |eye: Vector3<f64>| {
-        Camera::centred(
-            800.0,
-            640,
-            480,
-            &cam_from_base_looking_at(&eye, &target, &Vector3::z()),
-        )
+        Camera::centred(800.0, 640, 480, &cam_from_base_looking_at(&eye, &target, &Vector3::z()))
     };
-    StereoRig {
-        left: camera(Vector3::new(0.8, 1.5, 0.3)),
-        right: camera(Vector3::new(1.2, 1.4, 0.3)),
-    }
+    StereoRig { left: camera(Vector3::new(0.8, 1.5, 0.3)), right: camera(Vector3::new(1.2, 1.4, 0.3)) }
 }
 
 fn marker_pose() -> Isometry3<f64> {

@@ -72,12 +72,7 @@ impl Camera {
     /// let cam = Camera::centred(800.0, 640, 480, &Isometry3::identity());
     /// assert_eq!((cam.cx, cam.cy), (320.0, 240.0));
     /// ```
-    pub fn centred(
-        focal_px: f64,
-        width: u32,
-        height: u32,
-        cam_from_base: &Isometry3<f64>,
-    ) -> Camera {
+    pub fn centred(focal_px: f64, width: u32, height: u32, cam_from_base: &Isometry3<f64>) -> Camera {
         let (cx, cy) = (f64::from(width) / 2.0, f64::from(height) / 2.0);
         Camera::from_pose(focal_px, focal_px, cx, cy, width, height, cam_from_base)
     }
@@ -102,9 +97,7 @@ impl Camera {
 
     /// Eq. (3) inverted: a camera-frame point in base coordinates (None if R is singular).
     pub fn to_base(&self, p_cam: &Vector3<f64>) -> Option<Vector3<f64>> {
-        self.rotation
-            .try_inverse()
-            .map(|r_inv| r_inv * (p_cam - self.translation))
+        self.rotation.try_inverse().map(|r_inv| r_inv * (p_cam - self.translation))
     }
 
     /// The optical centre in base coordinates (None if R is singular).
@@ -120,10 +113,7 @@ impl Camera {
     /// The pinhole image of a camera-frame point, u = fx·x/z + cx, v = fy·y/z + cy, with no
     /// check on depth or image bounds.
     pub fn pixel_of_camera_point(&self, p_cam: &Vector3<f64>) -> Vector2<f64> {
-        Vector2::new(
-            self.fx * p_cam.x / p_cam.z + self.cx,
-            self.fy * p_cam.y / p_cam.z + self.cy,
-        )
+        Vector2::new(self.fx * p_cam.x / p_cam.z + self.cx, self.fy * p_cam.y / p_cam.z + self.cy)
     }
 
     /// The pixel and depth (camera z, m) of a base-frame point in front of the camera,
@@ -135,28 +125,18 @@ impl Camera {
 
     /// The pixel of a base-frame point, or None if it is behind the camera or outside the image.
     pub fn project(&self, p_base: &Vector3<f64>) -> Option<Vector2<f64>> {
-        self.project_unchecked(p_base)
-            .map(|(pixel, _)| pixel)
-            .filter(|pixel| self.contains(pixel))
+        self.project_unchecked(p_base).map(|(pixel, _)| pixel).filter(|pixel| self.contains(pixel))
     }
 
     /// Whether a pixel lies in the image, [0, width) × [0, height).
     pub fn contains(&self, pixel: &Vector2<f64>) -> bool {
-        (0.0..f64::from(self.width)).contains(&pixel.x)
-            && (0.0..f64::from(self.height)).contains(&pixel.y)
+        (0.0..f64::from(self.width)).contains(&pixel.x) && (0.0..f64::from(self.height)).contains(&pixel.y)
     }
 
     /// d(u, v)/d(X_cam): the pinhole Jacobian at a camera-frame point (z ≠ 0).
     pub fn point_jacobian_cam(&self, p_cam: &Vector3<f64>) -> Matrix2x3<f64> {
         let (x, y, z) = (p_cam.x, p_cam.y, p_cam.z);
-        Matrix2x3::new(
-            self.fx / z,
-            0.0,
-            -self.fx * x / (z * z),
-            0.0,
-            self.fy / z,
-            -self.fy * y / (z * z),
-        )
+        Matrix2x3::new(self.fx / z, 0.0, -self.fx * x / (z * z), 0.0, self.fy / z, -self.fy * y / (z * z))
     }
 
     /// d(u, v)/d(X_base): the projection Jacobian at a base-frame point (chain rule through R).
@@ -195,16 +175,12 @@ pub(crate) mod tests {
 
     /// A random rigid pose: rotation vector in a ball of radius π, translation in a 2 m cube.
     pub(crate) fn arb_isometry() -> impl Strategy<Value = Isometry3<f64>> {
-        (
-            prop::array::uniform3(-1.8f64..1.8),
-            prop::array::uniform3(-2.0f64..2.0),
-        )
-            .prop_map(|(r, t)| {
-                Isometry3::from_parts(
-                    Translation3::new(t[0], t[1], t[2]),
-                    UnitQuaternion::from_scaled_axis(Vector3::from(r)),
-                )
-            })
+        (prop::array::uniform3(-1.8f64..1.8), prop::array::uniform3(-2.0f64..2.0)).prop_map(|(r, t)| {
+            Isometry3::from_parts(
+                Translation3::new(t[0], t[1], t[2]),
+                UnitQuaternion::from_scaled_axis(Vector3::from(r)),
+            )
+        })
     }
 
     fn test_camera(cam_from_base: &Isometry3<f64>) -> Camera {
@@ -214,11 +190,7 @@ pub(crate) mod tests {
     #[test]
     fn looking_at_keeps_up_up_and_right_right() {
         // Camera on +x looking back at the origin (along −x), base z up: base +y is image right.
-        let pose = cam_from_base_looking_at(
-            &Vector3::new(2.0, 0.0, 0.0),
-            &Vector3::zeros(),
-            &Vector3::z(),
-        );
+        let pose = cam_from_base_looking_at(&Vector3::new(2.0, 0.0, 0.0), &Vector3::zeros(), &Vector3::z());
         let cam = test_camera(&pose);
         let centre = cam.project(&Vector3::zeros()).unwrap();
         let above = cam.project(&Vector3::new(0.0, 0.0, 0.1)).unwrap();
@@ -244,11 +216,7 @@ pub(crate) mod tests {
     fn point_outside_image_is_not_seen() {
         let cam = test_camera(&Isometry3::identity());
         // u = 810·x/1 + 318: x = 0.4 gives u = 642 > 640; x = −0.4 gives u < 0.
-        for p in [
-            Vector3::new(0.4, 0.0, 1.0),
-            Vector3::new(-0.4, 0.0, 1.0),
-            Vector3::new(0.0, 0.31, 1.0),
-        ] {
+        for p in [Vector3::new(0.4, 0.0, 1.0), Vector3::new(-0.4, 0.0, 1.0), Vector3::new(0.0, 0.31, 1.0)] {
             assert!(cam.project(&p).is_none(), "{p:?}");
             assert!(cam.project_unchecked(&p).is_some());
         }
@@ -258,11 +226,7 @@ pub(crate) mod tests {
 
     #[test]
     fn projection_matrix_agrees_with_project() {
-        let pose = cam_from_base_looking_at(
-            &Vector3::new(1.0, 2.0, 0.5),
-            &Vector3::zeros(),
-            &Vector3::z(),
-        );
+        let pose = cam_from_base_looking_at(&Vector3::new(1.0, 2.0, 0.5), &Vector3::zeros(), &Vector3::z());
         let mut cam = test_camera(&pose);
         cam.rotation *= 1.1;
         cam.translation *= 1.1;

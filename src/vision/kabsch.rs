@@ -15,14 +15,8 @@ const MIN_SPREAD_RATIO: f64 = 1e-6;
 /// the determinant fix so R is proper even when the best orthogonal map is a reflection).
 ///
 /// Fails on fewer than three point pairs, mismatched lengths, or (nearly) collinear points.
-pub fn kabsch_rotation(
-    model: &[Vector3<f64>],
-    measured: &[Vector3<f64>],
-) -> Result<Rotation3<f64>> {
-    let fail = |reason: String| Error::Estimation {
-        what: "rigid fit (Kabsch)".to_string(),
-        reason,
-    };
+pub fn kabsch_rotation(model: &[Vector3<f64>], measured: &[Vector3<f64>]) -> Result<Rotation3<f64>> {
+    let fail = |reason: String| Error::Estimation { what: "rigid fit (Kabsch)".to_string(), reason };
     if model.len() != measured.len() {
         return Err(Error::SizeMismatch {
             what: "rigid fit (Kabsch): measured points".to_string(),
@@ -31,26 +25,17 @@ pub fn kabsch_rotation(
         });
     }
     if model.len() < 3 {
-        return Err(fail(format!(
-            "{} point pairs, at least 3 are needed",
-            model.len()
-        )));
+        return Err(fail(format!("{} point pairs, at least 3 are needed", model.len())));
     }
     let model_mean = centroid(model);
     let measured_mean = centroid(measured);
-    let cross_covariance: Matrix3<f64> = model
-        .iter()
-        .zip(measured)
-        .map(|(m, p)| (p - measured_mean) * (m - model_mean).transpose())
-        .sum();
+    let cross_covariance: Matrix3<f64> =
+        model.iter().zip(measured).map(|(m, p)| (p - measured_mean) * (m - model_mean).transpose()).sum();
     if !cross_covariance.iter().all(|x| x.is_finite()) {
         return Err(fail("the points are not finite".to_string()));
     }
     let svd = cross_covariance.svd(true, true);
-    let (u, v_t) = (
-        svd.u.expect("SVD was asked for U"),
-        svd.v_t.expect("SVD was asked for V"),
-    );
+    let (u, v_t) = (svd.u.expect("SVD was asked for U"), svd.v_t.expect("SVD was asked for V"));
     let mut s = svd.singular_values;
     let mut order = [0, 1, 2];
     order.sort_by(|&a, &b| s[b].total_cmp(&s[a]));
@@ -72,16 +57,10 @@ pub fn kabsch_rotation(
 ///
 /// The marker's corners are centred on its frame origin (as `Marker::square` builds them), so
 /// the centre of the measured points is the least-squares position of that origin.
-pub fn marker_pose_from_points(
-    marker: &Marker,
-    points_base: &[Vector3<f64>; 4],
-) -> Result<Isometry3<f64>> {
+pub fn marker_pose_from_points(marker: &Marker, points_base: &[Vector3<f64>; 4]) -> Result<Isometry3<f64>> {
     let rotation = kabsch_rotation(&marker.corners, points_base)?;
     let centre = centroid(points_base);
-    Ok(Isometry3::from_parts(
-        Translation3::from(centre),
-        UnitQuaternion::from_rotation_matrix(&rotation),
-    ))
+    Ok(Isometry3::from_parts(Translation3::from(centre), UnitQuaternion::from_rotation_matrix(&rotation)))
 }
 
 /// The marker pose in the base frame from a stereo observation: triangulate each corner, then
@@ -161,9 +140,6 @@ mod tests {
         let same = [Vector3::new(1.0, 1.0, 1.0); 4];
         assert!(marker_pose_from_points(&marker, &same).is_err());
         assert!(kabsch_rotation(&marker.corners[..2], &line[..2]).is_err());
-        assert!(matches!(
-            kabsch_rotation(&marker.corners, &line[..3]),
-            Err(Error::SizeMismatch { .. })
-        ));
+        assert!(matches!(kabsch_rotation(&marker.corners, &line[..3]), Err(Error::SizeMismatch { .. })));
     }
 }

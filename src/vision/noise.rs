@@ -30,10 +30,7 @@ impl Rng {
         for word in &mut state {
             *word = splitmix64(&mut sm);
         }
-        Rng {
-            state,
-            spare_gaussian: None,
-        }
+        Rng { state, spare_gaussian: None }
     }
 
     /// The next 64 random bits (xoshiro256**).
@@ -87,11 +84,7 @@ pub struct PixelNoise {
 impl PixelNoise {
     /// Noise of `sigma_px` pixels, optionally quantised, drawn from the sequence of `seed`.
     pub fn new(sigma_px: f64, round_to_pixel: bool, seed: u64) -> PixelNoise {
-        PixelNoise {
-            sigma_px,
-            round_to_pixel,
-            rng: Rng::seeded(seed),
-        }
+        PixelNoise { sigma_px, round_to_pixel, rng: Rng::seeded(seed) }
     }
 
     /// No noise and no rounding: `perturb` returns its input unchanged.
@@ -130,10 +123,7 @@ fn splitmix64(state: &mut u64) -> u64 {
 /// x = m·2^e with m in [√½, √2); ln m = 2·atanh(s), s = (m − 1)/(m + 1), |s| < 0.172, whose
 /// odd series reaches double precision in 13 terms.
 fn ln_portable(x: f64) -> f64 {
-    debug_assert!(
-        x.is_normal() && x > 0.0,
-        "ln_portable needs a positive normal number"
-    );
+    debug_assert!(x.is_normal() && x > 0.0, "ln_portable needs a positive normal number");
     let bits = x.to_bits();
     let mut e = ((bits >> 52) & 0x7ff) as i64 - 1023;
     let mut m = f64::from_bits((bits & 0x000f_ffff_ffff_ffff) | 0x3ff0_0000_0000_0000);
@@ -179,20 +169,11 @@ mod tests {
         let mut sm = 0u64;
         assert_eq!(splitmix64(&mut sm), 0xE220_A839_7B1D_CDAF);
         let mut rng = Rng::seeded(0);
-        for expected in [
-            0x99EC_5F36_CB75_F2B4,
-            0xBF6E_1F78_4956_452A,
-            0x1A5F_849D_4933_E6E0,
-        ] {
+        for expected in [0x99EC_5F36_CB75_F2B4, 0xBF6E_1F78_4956_452A, 0x1A5F_849D_4933_E6E0] {
             assert_eq!(rng.next_u64(), expected);
         }
         let mut rng = Rng::seeded(1234);
-        for expected in [
-            0.3915523971265856,
-            0.7594519339475665,
-            -0.23144399375486077,
-            -1.4037922500548898,
-        ] {
+        for expected in [0.3915523971265856, 0.7594519339475665, -0.23144399375486077, -1.4037922500548898] {
             let g = rng.gaussian();
             assert!((g - expected).abs() < 1e-15, "{g} vs {expected}");
         }
@@ -231,10 +212,7 @@ mod tests {
             assert_eq!(noise.perturb(&p), p);
         }
         let mut seeded = PixelNoise::new(0.0, false, 99);
-        assert_eq!(
-            seeded.perturb(&Vector2::new(1.5, 2.5)),
-            Vector2::new(1.5, 2.5)
-        );
+        assert_eq!(seeded.perturb(&Vector2::new(1.5, 2.5)), Vector2::new(1.5, 2.5));
     }
 
     #[test]

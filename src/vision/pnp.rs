@@ -6,8 +6,7 @@
 //! IPPE describes); `solve_pnp_all` refines from both and returns every distinct minimum.
 
 use nalgebra::{
-    Isometry3, Matrix3, Matrix6, Rotation3, SMatrix, Translation3, UnitQuaternion, Vector2,
-    Vector3, Vector6,
+    Isometry3, Matrix3, Matrix6, Rotation3, SMatrix, Translation3, UnitQuaternion, Vector2, Vector3, Vector6,
 };
 
 use super::camera::{Camera, MIN_DEPTH};
@@ -73,24 +72,14 @@ pub fn solve_pnp_all(
 ) -> Result<Vec<PnpSolution>> {
     let mut observed = [Vector2::zeros(); 4];
     for (i, (slot, pixel)) in observed.iter_mut().zip(pixels).enumerate() {
-        *slot = pixel.ok_or_else(|| Error::NotVisible {
-            what: "PnP".to_string(),
-            corner: i + 1,
-        })?;
+        *slot = pixel.ok_or_else(|| Error::NotVisible { what: "PnP".to_string(), corner: i + 1 })?;
     }
     check_not_collinear(&observed)?;
 
-    let problem = Problem {
-        camera,
-        model: &marker.corners,
-        observed: &observed,
-    };
+    let problem = Problem { camera, model: &marker.corners, observed: &observed };
     let initial = homography_pose(camera, marker, &observed)?;
     let first = problem.refine(&initial);
-    let starts: Vec<Isometry3<f64>> = mirrored(&initial)
-        .into_iter()
-        .chain(mirrored(&first))
-        .collect();
+    let starts: Vec<Isometry3<f64>> = mirrored(&initial).into_iter().chain(mirrored(&first)).collect();
     let mut solutions: Vec<PnpSolution> = Vec::new();
     push_distinct(&mut solutions, &problem, first);
     for start in &starts {
@@ -139,10 +128,7 @@ fn check_not_collinear(pixels: &[Vector2<f64>; 4]) -> Result<()> {
         if twice_area <= MIN_TRIANGLE_ASPECT * longest * longest {
             return Err(Error::Estimation {
                 what: "PnP".to_string(),
-                reason: format!(
-                    "three corner pixels (all but corner {}) are collinear",
-                    skip + 1
-                ),
+                reason: format!("three corner pixels (all but corner {}) are collinear", skip + 1),
             });
         }
     }
@@ -186,15 +172,9 @@ fn homography(plane: &[Vector2<f64>; 4], image: &[Vector2<f64>; 4]) -> Option<Ma
 
 /// The pose from the homography: H ∝ [r1 r2 t], with the marker in front of the camera and the
 /// rotation projected onto SO(3).
-fn homography_pose(
-    camera: &Camera,
-    marker: &Marker,
-    observed: &[Vector2<f64>; 4],
-) -> Result<Isometry3<f64>> {
-    let fail = |reason: &str| Error::Estimation {
-        what: "PnP homography".to_string(),
-        reason: reason.to_string(),
-    };
+fn homography_pose(camera: &Camera, marker: &Marker, observed: &[Vector2<f64>; 4]) -> Result<Isometry3<f64>> {
+    let fail =
+        |reason: &str| Error::Estimation { what: "PnP homography".to_string(), reason: reason.to_string() };
     let plane = marker.corners.map(|c| c.xy());
     let image = observed.map(|p| camera.normalise(&p));
     let h = homography(&plane, &image).ok_or_else(|| fail("the DLT system is degenerate"))?;
@@ -209,10 +189,7 @@ fn homography_pose(
     let (r1, r2) = (h1 * scale, h2 * scale);
     let approx = Matrix3::from_columns(&[r1, r2, r1.cross(&r2)]);
     let rotation = nearest_rotation(&approx).ok_or_else(|| fail("the rotation is degenerate"))?;
-    Ok(Isometry3::from_parts(
-        Translation3::from(h3 * scale),
-        UnitQuaternion::from_rotation_matrix(&rotation),
-    ))
+    Ok(Isometry3::from_parts(Translation3::from(h3 * scale), UnitQuaternion::from_rotation_matrix(&rotation)))
 }
 
 /// The rotation closest to `m` in the Frobenius norm (U·diag(1, 1, det)·Vᵀ).
@@ -225,9 +202,7 @@ fn nearest_rotation(m: &Matrix3<f64>) -> Option<Rotation3<f64>> {
     s.fill(1.0);
     s[smallest] = d;
     let r = u * Matrix3::from_diagonal(&s) * v_t;
-    r.iter()
-        .all(|x| x.is_finite())
-        .then(|| Rotation3::from_matrix_unchecked(r))
+    r.iter().all(|x| x.is_finite()).then(|| Rotation3::from_matrix_unchecked(r))
 }
 
 /// The other pose of the planar ambiguity: the marker normal reflected about the viewing ray
@@ -237,10 +212,7 @@ fn mirrored(cam_from_marker: &Isometry3<f64>) -> Option<Isometry3<f64>> {
     let normal = cam_from_marker.rotation * Vector3::z();
     let reflected = 2.0 * normal.dot(&ray) * ray - normal;
     let turn = UnitQuaternion::rotation_between(&normal, &reflected)?;
-    Some(Isometry3::from_parts(
-        cam_from_marker.translation,
-        turn * cam_from_marker.rotation,
-    ))
+    Some(Isometry3::from_parts(cam_from_marker.translation, turn * cam_from_marker.rotation))
 }
 
 /// The reprojection problem of one camera and four correspondences.
@@ -262,12 +234,8 @@ impl Problem<'_> {
             let r = self.camera.pixel_of_camera_point(&p_cam) - self.observed[i];
             residual.fixed_rows_mut::<2>(2 * i).copy_from(&r);
             let d_pixel = self.camera.point_jacobian_cam(&p_cam);
-            jacobian
-                .fixed_view_mut::<2, 3>(2 * i, 0)
-                .copy_from(&d_pixel);
-            jacobian
-                .fixed_view_mut::<2, 3>(2 * i, 3)
-                .copy_from(&(-d_pixel * rotated.cross_matrix()));
+            jacobian.fixed_view_mut::<2, 3>(2 * i, 0).copy_from(&d_pixel);
+            jacobian.fixed_view_mut::<2, 3>(2 * i, 3).copy_from(&(-d_pixel * rotated.cross_matrix()));
         }
         (residual, jacobian)
     }
@@ -333,11 +301,7 @@ impl Problem<'_> {
             max_px = max_px.max(err);
         }
         let rms_px = (sum_sq / 4.0).sqrt();
-        rms_px.is_finite().then_some(PnpSolution {
-            cam_from_marker: *pose,
-            rms_px,
-            max_px,
-        })
+        rms_px.is_finite().then_some(PnpSolution { cam_from_marker: *pose, rms_px, max_px })
     }
 }
 
@@ -346,10 +310,7 @@ fn apply_step(pose: &Isometry3<f64>, step: &Vector6<f64>) -> Isometry3<f64> {
     let turn = UnitQuaternion::from_scaled_axis(step.fixed_rows::<3>(3).into_owned());
     let mut rotation = turn * pose.rotation;
     rotation.renormalize();
-    Isometry3::from_parts(
-        Translation3::from(pose.translation.vector + step.fixed_rows::<3>(0)),
-        rotation,
-    )
+    Isometry3::from_parts(Translation3::from(pose.translation.vector + step.fixed_rows::<3>(0)), rotation)
 }
 
 #[cfg(test)]
@@ -365,19 +326,12 @@ mod tests {
 
     /// The marker at `distance` on the ray through normalised (x, y), facing the camera,
     /// then tilted by `tilt` about the axis at angle `azimuth` in its own plane and rolled.
-    fn marker_pose(
-        x: f64,
-        y: f64,
-        distance: f64,
-        tilt: f64,
-        azimuth: f64,
-        roll: f64,
-    ) -> Isometry3<f64> {
+    fn marker_pose(x: f64, y: f64, distance: f64, tilt: f64, azimuth: f64, roll: f64) -> Isometry3<f64> {
         let centre = Vector3::new(x, y, 1.0).normalize() * distance;
         // Facing: marker z towards the camera, marker y up in the image (camera −y).
-        let facing = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(
-            Matrix3::new(1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0),
-        ));
+        let facing = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(Matrix3::new(
+            1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0,
+        )));
         let axis = nalgebra::Unit::new_normalize(Vector3::new(azimuth.cos(), azimuth.sin(), 0.0));
         let rotation = facing
             * UnitQuaternion::from_axis_angle(&axis, tilt)
@@ -396,10 +350,7 @@ mod tests {
     }
 
     fn pose_error(a: &Isometry3<f64>, b: &Isometry3<f64>) -> (f64, f64) {
-        (
-            (a.translation.vector - b.translation.vector).norm(),
-            a.rotation.angle_to(&b.rotation),
-        )
+        ((a.translation.vector - b.translation.vector).norm(), a.rotation.angle_to(&b.rotation))
     }
 
     proptest! {
@@ -461,11 +412,7 @@ mod tests {
                 assert!(found, "tilt {tilt_deg}°, azimuth {azimuth}: {all:?}");
                 // The mirror pose (normal reflected about the viewing ray) is a minimum too.
                 assert_eq!(all.len(), 2, "tilt {tilt_deg}°, azimuth {azimuth}: {all:?}");
-                let off = all[1]
-                    .cam_from_marker
-                    .rotation
-                    .angle_to(&truth.rotation)
-                    .to_degrees();
+                let off = all[1].cam_from_marker.rotation.angle_to(&truth.rotation).to_degrees();
                 assert!(off > 100.0, "second pose only {off}° away");
                 assert!(all[0].rms_px < 1e-6);
                 for pair in all.windows(2) {
@@ -493,17 +440,10 @@ mod tests {
         assert!(other.faces_camera());
         // And it is a genuine minimum: the gradient Jᵀr of the cost vanishes there.
         let observed = pixels.map(|p| p.unwrap());
-        let problem = Problem {
-            camera: &camera,
-            model: &marker.corners,
-            observed: &observed,
-        };
+        let problem = Problem { camera: &camera, model: &marker.corners, observed: &observed };
         let (r, j) = problem.linearise(&other.cam_from_marker);
         let gradient = j.transpose() * r;
-        assert!(
-            gradient.amax() < 1e-8 * j.amax() * r.amax(),
-            "gradient {gradient:?}"
-        );
+        assert!(gradient.amax() < 1e-8 * j.amax() * r.amax(), "gradient {gradient:?}");
     }
 
     #[test]
@@ -518,18 +458,14 @@ mod tests {
         ];
         assert!(solve_pnp(&camera, &marker, &pixels).is_ok());
         pixels[1] = None;
-        assert!(matches!(
-            solve_pnp(&camera, &marker, &pixels),
-            Err(Error::NotVisible { corner: 2, .. })
-        ));
+        assert!(matches!(solve_pnp(&camera, &marker, &pixels), Err(Error::NotVisible { corner: 2, .. })));
         // Corners 1, 2, 3 on a line.
         pixels[1] = Some(Vector2::new(150.0, 150.0));
         pixels[2] = Some(Vector2::new(200.0, 200.0));
         let err = solve_pnp_all(&camera, &marker, &pixels).unwrap_err();
         assert!(err.to_string().contains("collinear"), "{err}");
         // All four on a line (an edge-on marker).
-        let line =
-            [0.0, 1.0, 2.0, 3.0].map(|s| Some(Vector2::new(100.0 + 20.0 * s, 200.0 + 5.0 * s)));
+        let line = [0.0, 1.0, 2.0, 3.0].map(|s| Some(Vector2::new(100.0 + 20.0 * s, 200.0 + 5.0 * s)));
         assert!(solve_pnp(&camera, &marker, &line).is_err());
     }
 
@@ -539,11 +475,7 @@ mod tests {
         let marker = Marker::square(0.1);
         let pose = marker_pose(0.1, -0.05, 1.0, 0.8, 0.3, 0.5);
         let observed = [Vector2::new(300.0, 200.0); 4];
-        let problem = Problem {
-            camera: &camera,
-            model: &marker.corners,
-            observed: &observed,
-        };
+        let problem = Problem { camera: &camera, model: &marker.corners, observed: &observed };
         let (_, jacobian) = problem.linearise(&pose);
         let h = 1e-6;
         for k in 0..6 {

@@ -52,8 +52,7 @@ impl Marker {
 
     /// The four corners in the base frame when the marker is at `base_from_marker`.
     pub fn corners_in_base(&self, base_from_marker: &Isometry3<f64>) -> [Vector3<f64>; 4] {
-        self.corners
-            .map(|c| (base_from_marker * Point3::from(c)).coords)
+        self.corners.map(|c| (base_from_marker * Point3::from(c)).coords)
     }
 }
 
@@ -166,17 +165,11 @@ pub(crate) mod tests {
     fn front_facing_marker_appears_clockwise_in_the_image() {
         // Image v grows downwards, so clockwise on screen has positive signed area in (u, v).
         let rig = test_rig();
-        let obs = observe(
-            &rig,
-            &Marker::square(0.1),
-            &facing_rig(Vector3::zeros(), 0.3),
-            &mut PixelNoise::none(),
-        );
+        let obs =
+            observe(&rig, &Marker::square(0.1), &facing_rig(Vector3::zeros(), 0.3), &mut PixelNoise::none());
         for side in [obs.left, obs.right] {
             let px = side.map(|p| p.expect("all corners in view"));
-            let area: f64 = (0..4)
-                .map(|i| px[i].x * px[(i + 1) % 4].y - px[(i + 1) % 4].x * px[i].y)
-                .sum();
+            let area: f64 = (0..4).map(|i| px[i].x * px[(i + 1) % 4].y - px[(i + 1) % 4].x * px[i].y).sum();
             assert!(area > 1000.0, "area {area}");
         }
     }
@@ -204,11 +197,7 @@ pub(crate) mod tests {
         let mut a = PixelNoise::new(0.5, false, 11);
         let mut b = PixelNoise::new(0.5, false, 11);
         let obs_lost = observe(&rig, &marker, &lost, &mut a);
-        assert!(obs_lost
-            .left
-            .iter()
-            .chain(&obs_lost.right)
-            .all(Option::is_none));
+        assert!(obs_lost.left.iter().chain(&obs_lost.right).all(Option::is_none));
         let _ = observe(&rig, &marker, &seen, &mut b);
         assert_eq!(a.rng, b.rng);
         // Behind the cameras.
@@ -224,12 +213,7 @@ pub(crate) mod tests {
         let pose = facing_rig(Vector3::zeros(), 0.0);
         let exact = observe(&rig, &marker, &pose, &mut PixelNoise::none());
         let noisy = observe(&rig, &marker, &pose, &mut PixelNoise::new(0.5, true, 1));
-        for (e, n) in exact
-            .left
-            .iter()
-            .chain(&exact.right)
-            .zip(noisy.left.iter().chain(&noisy.right))
-        {
+        for (e, n) in exact.left.iter().chain(&exact.right).zip(noisy.left.iter().chain(&noisy.right)) {
             let (e, n) = (e.unwrap(), n.unwrap());
             assert!((e - n).norm() < 4.0 && n == n.map(f64::round));
         }

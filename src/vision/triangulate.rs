@@ -43,10 +43,7 @@ pub fn triangulate_in_left(
 
 /// The four marker corners triangulated in the base frame; every corner must be seen by both
 /// cameras.
-pub fn triangulate_corners(
-    rig: &StereoRig,
-    observation: &StereoObservation,
-) -> Result<[Vector3<f64>; 4]> {
+pub fn triangulate_corners(rig: &StereoRig, observation: &StereoObservation) -> Result<[Vector3<f64>; 4]> {
     let mut points = [Vector3::zeros(); 4];
     for (i, point) in points.iter_mut().enumerate() {
         let seen = |side: &[Option<Vector2<f64>>; 4], camera: &str| {
@@ -55,10 +52,7 @@ pub fn triangulate_corners(
                 corner: i + 1,
             })
         };
-        let (l, r) = (
-            seen(&observation.left, "left")?,
-            seen(&observation.right, "right")?,
-        );
+        let (l, r) = (seen(&observation.left, "left")?, seen(&observation.right, "right")?);
         let what = format!("triangulation of corner {}", i + 1);
         *point = triangulate_named(&what, &rig.left, &rig.right, &l, &r)?;
     }
@@ -72,10 +66,7 @@ fn triangulate_named(
     left_px: &Vector2<f64>,
     right_px: &Vector2<f64>,
 ) -> Result<Vector3<f64>> {
-    let fail = |reason: String| Error::Estimation {
-        what: what.to_string(),
-        reason,
-    };
+    let fail = |reason: String| Error::Estimation { what: what.to_string(), reason };
     let ray_left = viewing_ray(left, left_px).ok_or_else(|| singular(what, "left"))?;
     let ray_right = viewing_ray(right, right_px).ok_or_else(|| singular(what, "right"))?;
     let parallax = ray_left.angle(&ray_right);
@@ -95,19 +86,14 @@ fn triangulate_named(
     for (camera, name) in [(left, "left"), (right, "right")] {
         let depth = camera.to_camera(&point).z;
         if depth <= MIN_DEPTH {
-            return Err(fail(format!(
-                "the point is behind the {name} camera (depth {depth:.3e} m)"
-            )));
+            return Err(fail(format!("the point is behind the {name} camera (depth {depth:.3e} m)")));
         }
     }
     Ok(point)
 }
 
 fn singular(what: &str, camera: &str) -> Error {
-    Error::Singular {
-        what: format!("{what}: {camera} camera rotation"),
-        detail: String::new(),
-    }
+    Error::Singular { what: format!("{what}: {camera} camera rotation"), detail: String::new() }
 }
 
 /// Direction, in base axes, of the ray through `pixel` (None if R is singular).
@@ -199,10 +185,7 @@ mod tests {
     use proptest::prelude::*;
 
     fn exact_pixels(rig: &StereoRig, p: &Vector3<f64>) -> (Vector2<f64>, Vector2<f64>) {
-        (
-            rig.left.project_unchecked(p).unwrap().0,
-            rig.right.project_unchecked(p).unwrap().0,
-        )
+        (rig.left.project_unchecked(p).unwrap().0, rig.right.project_unchecked(p).unwrap().0)
     }
 
     /// A rig moved rigidly by `base_from_rig` (the cameras keep their relative pose).
@@ -249,19 +232,10 @@ mod tests {
         let n = 500;
         let mut sum_sq = 0.0;
         for _ in 0..n {
-            let p = Vector3::new(
-                sampler.uniform() - 0.5,
-                sampler.uniform() - 0.5,
-                sampler.uniform() - 0.5,
-            ) * 0.4;
+            let p =
+                Vector3::new(sampler.uniform() - 0.5, sampler.uniform() - 0.5, sampler.uniform() - 0.5) * 0.4;
             let (l, r) = exact_pixels(&rig, &p);
-            let found = triangulate(
-                &rig.left,
-                &rig.right,
-                &noise.perturb(&l),
-                &noise.perturb(&r),
-            )
-            .unwrap();
+            let found = triangulate(&rig.left, &rig.right, &noise.perturb(&l), &noise.perturb(&r)).unwrap();
             sum_sq += (found - p).norm_squared();
         }
         // First order: σ_z ≈ z²·σ_disparity/(f·b) = 1.5²·0.71/(800·0.5) ≈ 4 mm at this range.
@@ -313,8 +287,7 @@ mod tests {
         let behind = Vector3::new(3.0, 0.05, 0.3);
         let pix = |cam: &Camera| cam.pixel_of_camera_point(&cam.to_camera(&behind));
         assert!(rig.left.to_camera(&behind).z < 0.0 && rig.right.to_camera(&behind).z < 0.0);
-        let err =
-            triangulate(&rig.left, &rig.right, &pix(&rig.left), &pix(&rig.right)).unwrap_err();
+        let err = triangulate(&rig.left, &rig.right, &pix(&rig.left), &pix(&rig.right)).unwrap_err();
         assert!(err.to_string().contains("behind"), "{err}");
     }
 
