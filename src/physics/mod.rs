@@ -1,1 +1,13 @@
 //! The rapier plant: the simulated TX90 under joint-torque control.
+//!
+//! [`Plant`] is built from the project's [`RobotModel`](crate::robot::RobotModel), takes a joint
+//! torque command each step and exposes only q, q̇ and the applied torque.
+
+mod config;
+mod friction;
+mod plant;
+mod probe;
+
+pub use config::PlantConfig;
+pub use plant::{Plant, StepReport, LIMIT_BAND_RAD};
+pub use probe::acceleration_under;

@@ -1,0 +1,42 @@
+//! The plant's settings: time step, solver effort and which real-robot effects are on.
+
+/// Settings of the simulated plant. Plain `Copy` data; every field documents its default.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlantConfig {
+    /// Physics time step (s) (default: `0.001`).
+    pub dt: f64,
+    /// rapier's `num_solver_iterations` (default: `4`).
+    ///
+    /// For a multibody these are substeps: each one re-assembles and re-factorises the joint-space
+    /// mass matrix and takes a semi-implicit Euler step of `dt / solver_iterations`, so the cost
+    /// grows about linearly with it. `1` costs about a third as much per step (≈ 20 µs against
+    /// ≈ 65 µs here) and gives the same one-step accelerations to 1e-3 (see
+    /// `tests/plant_matches_model.rs`), but integrates the whole `dt` in one Euler step: a 2 s
+    /// free swing loses 0.6 % of its peak kinetic energy instead of 0.15 %, and a joint hitting
+    /// its limit at 2.6 rad/s overshoots it by ≈ 2 mrad instead of ≈ 2e-7 rad.
+    pub solver_iterations: usize,
+    /// Joint friction on or off (default: `true`).
+    pub friction: bool,
+    /// Multiplies every joint's viscous and Coulomb coefficient from the URDF (default: `1.0`).
+    pub friction_scale: f64,
+    /// Velocity scale ε (rad/s) of the smoothed Coulomb friction F_c·tanh(q̇/ε) (default: `0.01`).
+    pub coulomb_smoothing_rad_s: f64,
+    /// Clip the commanded torque at each joint's ±`max_torque` (default: `true`).
+    pub torque_saturation: bool,
+    /// Enforce the joints' position limits with rapier limit constraints (default: `true`).
+    pub joint_limits: bool,
+}
+
+impl Default for PlantConfig {
+    fn default() -> Self {
+        Self {
+            dt: 0.001,
+            solver_iterations: 4,
+            friction: true,
+            friction_scale: 1.0,
+            coulomb_smoothing_rad_s: 0.01,
+            torque_saturation: true,
+            joint_limits: true,
+        }
+    }
+}

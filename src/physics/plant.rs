@@ -1,0 +1,524 @@
+//! The simulated TX90: a rapier reduced-coordinates multibody driven by joint torques.
+//!
+//! Built by hand from the project's [`RobotModel`], so the plant and the controller's model
+//! share every frame, axis and inertial. rapier has no generalized-force API (0.36.1): joint
+//! i's torque τᵢ is applied as the pure-torque pair +τᵢ·aᵢ on link i and −τᵢ·aᵢ on its parent
+//! (aᵢ the joint axis in world coordinates). The pair cancels in every upstream joint and gives
+//! exactly τᵢ on joint i.
+
+// Per-joint arrays (bodies, axes, ids, limits) are walked together by joint index.
+#![allow(clippy::needless_range_loop)]
+
+use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
+use rapier3d_f64::dynamics::{
+    GenericJointBuilder, JointAxesMask, JointAxis, MassProperties, Multibody, RigidBodyBuilder,
+    RigidBodyHandle,
+};
+use rapier3d_f64::math::{Pose, Rotation, Vector};
+use rapier3d_f64::pipeline::PhysicsWorld;
+
+use super::config::PlantConfig;
+use super::friction::JointFriction;
+use crate::error::{Error, Result};
+use crate::robot::{Inertial, JointVector, RobotModel, DOF};
+
+/// A joint counts as "at its limit" within this distance of it (rad). rapier's limit is a
+/// constraint that engages once the joint is past the limit, so a joint driven into its stop
+/// settles a hair beyond it.
+pub const LIMIT_BAND_RAD: f64 = 1e-3;
+
+/// Index of a revolute joint's angle in rapier's per-joint spatial coordinates: the angular
+/// X coordinate, since a rapier revolute joint turns about its local frames' X axis.
+const ANG_X: usize = 3;
+
+/// What happened to each joint during one step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct StepReport {
+    /// The command exceeded the joint's torque limit and was clipped.
+    pub saturated: [bool; DOF],
+    /// At the end of the step the joint is within [`LIMIT_BAND_RAD`] of, or past, a position
+    /// limit (always `false` when limits are disabled).
+    pub at_limit: [bool; DOF],
+}
+
+impl StepReport {
+    /// Whether any joint saturated.
+    pub fn any_saturated(&self) -> bool {
+        self.saturated.iter().any(|&s| s)
+    }
+
+    /// Whether any joint is at a limit.
+    pub fn any_at_limit(&self) -> bool {
+        self.at_limit.iter().any(|&s| s)
+    }
+}
+
+/// The simulated robot. One world per plant; `Send`, so one plant per parallel job.
+///
+/// What it exposes is what a real robot controller measures: q, q̇, and the torque actually
+/// applied. rapier's state stays private.
+pub struct Plant {
+    world: PhysicsWorld,
+    /// Rigid bodies of the six moving links, base to tip.
+    links: [RigidBodyHandle; DOF],
+    /// Each link's id inside the multibody.
+    link_ids: [usize; DOF],
+    /// Each joint's index in the multibody's generalized vectors.
+    dofs: [usize; DOF],
+    /// Joint axes in their child link frames.
+    axes_in_link: [Vector; DOF],
+    lower: JointVector,
+    upper: JointVector,
+    max_torque: JointVector,
+    friction: [JointFriction; DOF],
+    config: PlantConfig,
+    applied: JointVector,
+}
+
+impl Plant {
+    /// Build the plant from the robot model: a fixed base, six dynamic links with the model's
+    /// mass, centre of mass and full inertia tensor, six revolute multibody joints with the
+    /// model's frames, axes and (if enabled) position limits; no colliders, no sleeping, no
+    /// rapier default joint damping. The arm starts at q = 0, at rest.
+    pub fn new(model: &RobotModel, config: &PlantConfig) -> Result<Plant> {
+        check_config(config)?;
+        if model.joints.len() != DOF {
+            return Err(Error::SizeMismatch {
+                what: "robot model joints".into(),
+                input: model.joints.len(),
+                required: DOF,
+            });
+        }
+
+        let mut world = PhysicsWorld::new();
+        world.gravity = vec_to_rapier(&model.gravity);
+        world.integration_parameters.dt = config.dt;
+        world.integration_parameters.num_solver_iterations = config.solver_iterations;
+        // No colliders: CCD has nothing to do.
+        world.integration_parameters.max_ccd_substeps = 0;
+
+        let base = world.insert_body(RigidBodyBuilder::fixed().can_sleep(false));
+        let mut parent = base;
+        let mut base_from_link = nalgebra::Isometry3::identity();
+        let mut links = [base; DOF];
+        let mut axes_in_link = [Vector::X; DOF];
+        let mut friction = [JointFriction::NONE; DOF];
+        for (k, joint) in model.joints.iter().enumerate() {
+            base_from_link *= joint.parent_from_joint;
+            let body = RigidBodyBuilder::dynamic()
+                .pose(iso_to_rapier(&base_from_link))
+                .additional_mass_properties(mass_properties(&joint.name, &joint.inertial)?)
+                .can_sleep(false);
+            let child = world.insert_body(body);
+
+            // rapier's revolute joint turns about the X axis of its two local frames. Frame 1 sits
+            // at the joint frame in the parent, frame 2 at the child's origin; both carry a rotation
+            // taking X onto the joint axis, so body_to_parent = parent_from_joint · Rot(axis, q).
+            let x_to_axis = pose_from_rotation(&rotation_x_to(&joint.axis));
+            let mut data = GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
+                .local_frame1(iso_to_rapier(&joint.parent_from_joint) * x_to_axis)
+                .local_frame2(x_to_axis)
+                .contacts_enabled(false);
+            if config.joint_limits {
+                data = data.limits(JointAxis::AngX, [joint.lower, joint.upper]);
+            }
+            world.multibody_joints.insert(parent, child, data.build(), true).ok_or_else(|| {
+                Error::Physics {
+                    what: format!("joint {}", joint.name),
+                    reason: "rapier refused the multibody joint".into(),
+                }
+            })?;
+
+            links[k] = child;
+            axes_in_link[k] = vec_to_rapier(&joint.axis);
+            if config.friction {
+                friction[k] = JointFriction {
+                    viscous: config.friction_scale * joint.viscous,
+                    coulomb: config.friction_scale * joint.coulomb,
+                    smoothing: config.coulomb_smoothing_rad_s,
+                };
+            }
+            parent = child;
+        }
+
+        let mut plant = Plant {
+            world,
+            links,
+            link_ids: [0; DOF],
+            dofs: [0; DOF],
+            axes_in_link,
+            lower: JointVector::from_iterator(model.joints.iter().map(|j| j.lower)),
+            upper: JointVector::from_iterator(model.joints.iter().map(|j| j.upper)),
+            max_torque: model.max_torques(),
+            friction,
+            config: *config,
+            applied: JointVector::zeros(),
+        };
+
+        // Until forward kinematics runs, rapier counts the fixed root as a free joint (6 extra
+        // DoFs); the ids below are only final afterwards.
+        let PhysicsWorld { bodies, colliders, multibody_joints, .. } = &mut plant.world;
+        // rapier folds the additional mass properties in at the first step only; do it now so
+        // the links' mass properties (and rapier's CoM offsets below) are right from the start.
+        for &link in &links {
+            bodies
+                .get_mut(link)
+                .expect("link body just inserted")
+                .recompute_mass_properties_from_colliders(colliders);
+        }
+        let mb_index = multibody_joints
+            .rigid_body_link(links[0])
+            .ok_or_else(|| Error::Physics {
+                what: "multibody".into(),
+                reason: "link 1 is not in a multibody".into(),
+            })?
+            .multibody;
+        let mb = multibody_joints.get_multibody_mut(mb_index).ok_or_else(|| Error::Physics {
+            what: "multibody".into(),
+            reason: "multibody not found".into(),
+        })?;
+        mb.forward_kinematics(bodies, true);
+        if mb.ndofs() != DOF {
+            return Err(Error::Physics {
+                what: "multibody".into(),
+                reason: format!("has {} degrees of freedom after assembly, expected {DOF}", mb.ndofs()),
+            });
+        }
+        // rapier gives every angular DoF a damping of 0.1 N·m·s/rad by default; the plant's
+        // friction is its own.
+        mb.damping_mut().fill(0.0);
+        mb.update_rigid_bodies(bodies, true);
+        for k in 0..DOF {
+            let id = multibody_joints
+                .rigid_body_link(links[k])
+                .ok_or_else(|| Error::Physics {
+                    what: format!("link {}", k + 1),
+                    reason: "not in the multibody".into(),
+                })?
+                .id;
+            plant.link_ids[k] = id;
+        }
+        let mb = plant.multibody();
+        let dofs =
+            plant.link_ids.map(|id| mb.link(id).expect("link id read from the multibody").assembly_id());
+        plant.dofs = dofs;
+        Ok(plant)
+    }
+
+    /// The settings the plant was built with.
+    pub fn config(&self) -> &PlantConfig {
+        &self.config
+    }
+
+    /// Joint positions (rad), read from the multibody's generalized coordinates.
+    pub fn q(&self) -> JointVector {
+        let mb = self.multibody();
+        JointVector::from_fn(|k, _| {
+            mb.link(self.link_ids[k]).expect("link id read from the multibody").joint().coords()[ANG_X]
+        })
+    }
+
+    /// Joint velocities (rad/s), read from the multibody's generalized velocities.
+    pub fn qd(&self) -> JointVector {
+        let v = self.multibody().generalized_velocity();
+        JointVector::from_fn(|k, _| v[self.dofs[k]])
+    }
+
+    /// The generalized torque (N·m) the last step applied to each joint: the command after
+    /// saturation, minus friction (evaluated, as the step did, linearly implicitly at the
+    /// end-of-step velocity). Zero before the first step.
+    pub fn applied_torque(&self) -> JointVector {
+        self.applied
+    }
+
+    /// Place the arm at joint positions `q` (within the limits) with joint velocities `qd`.
+    pub fn set_state(&mut self, q: &JointVector, qd: &JointVector) -> Result<()> {
+        for k in 0..DOF {
+            if !q[k].is_finite() || q[k] < self.lower[k] || q[k] > self.upper[k] {
+                return Err(Error::JointLimit {
+                    what: "plant state q".into(),
+                    joint: k + 1,
+                    value: q[k],
+                    lower: self.lower[k],
+                    upper: self.upper[k],
+                });
+            }
+            if !qd[k].is_finite() {
+                return Err(Error::Numerical {
+                    what: "plant state q̇".into(),
+                    reason: format!("joint {} velocity is {}", k + 1, qd[k]),
+                });
+            }
+        }
+        let q_now = self.q();
+        let mut displacement = [0.0; DOF];
+        for k in 0..DOF {
+            displacement[self.dofs[k]] = q[k] - q_now[k];
+        }
+        let dofs = self.dofs;
+        let mb_index = self.multibody_index();
+        let PhysicsWorld { bodies, multibody_joints, .. } = &mut self.world;
+        let mb = multibody_joints.get_multibody_mut(mb_index).expect("the plant's multibody exists");
+        mb.apply_displacements(&displacement);
+        let mut v = mb.generalized_velocity_mut();
+        for k in 0..DOF {
+            v[dofs[k]] = qd[k];
+        }
+        mb.forward_kinematics(bodies, false);
+        mb.update_rigid_bodies(bodies, true);
+        self.applied = JointVector::zeros();
+        Ok(())
+    }
+
+    /// Advance one `dt` under the commanded joint torques (N·m): clip at ±`max_torque` (if
+    /// enabled), subtract friction (if enabled), apply, integrate. Reports which joints
+    /// saturated and which are at a position limit.
+    pub fn step(&mut self, tau_command: &JointVector) -> StepReport {
+        assert!(
+            tau_command.iter().all(|t| t.is_finite()),
+            "torque command must be finite, got {:?}",
+            tau_command.as_slice()
+        );
+        let mut report = StepReport::default();
+        let qd0 = self.qd();
+        let mut tau_sat = *tau_command;
+        let mut explicit = JointVector::zeros();
+        let mut damping = JointVector::zeros();
+        for k in 0..DOF {
+            if self.config.torque_saturation && tau_sat[k].abs() > self.max_torque[k] {
+                tau_sat[k] = tau_sat[k].clamp(-self.max_torque[k], self.max_torque[k]);
+                report.saturated[k] = true;
+            }
+            (explicit[k], damping[k]) = self.friction[k].linearised(qd0[k]);
+        }
+        let tau = tau_sat - explicit;
+
+        let dofs = self.dofs;
+        let mb_index = self.multibody_index();
+        let PhysicsWorld { bodies, multibody_joints, .. } = &mut self.world;
+        let mb = multibody_joints.get_multibody_mut(mb_index).expect("the plant's multibody exists");
+        {
+            let d = mb.damping_mut();
+            for k in 0..DOF {
+                d[dofs[k]] = damping[k];
+            }
+        }
+        let mut axes = [Vector::ZERO; DOF];
+        for k in 0..DOF {
+            let rot =
+                mb.link(self.link_ids[k]).expect("link id read from the multibody").local_to_world().rotation;
+            axes[k] = rot * self.axes_in_link[k];
+        }
+        for k in 0..DOF {
+            let mut torque = tau[k] * axes[k];
+            if k + 1 < DOF {
+                torque -= tau[k + 1] * axes[k + 1];
+            }
+            // The fixed base would take −τ₁·a₁; a fixed body ignores it, so it is skipped.
+            let rb = bodies.get_mut(self.links[k]).expect("the plant's link bodies exist");
+            // User torques persist across steps: replace, do not accumulate.
+            rb.reset_torques(false);
+            rb.add_torque(torque, false);
+        }
+
+        self.world.step();
+
+        let q1 = self.q();
+        let qd1 = self.qd();
+        for k in 0..DOF {
+            self.applied[k] = tau_sat[k] - (explicit[k] + damping[k] * qd1[k]);
+            report.at_limit[k] = self.config.joint_limits
+                && (q1[k] <= self.lower[k] + LIMIT_BAND_RAD || q1[k] >= self.upper[k] - LIMIT_BAND_RAD);
+        }
+        report
+    }
+
+    fn multibody_index(&self) -> rapier3d_f64::dynamics::MultibodyIndex {
+        self.world
+            .multibody_joints
+            .rigid_body_link(self.links[0])
+            .expect("link 1 is in the multibody")
+            .multibody
+    }
+
+    fn multibody(&self) -> &Multibody {
+        self.world
+            .multibody_joints
+            .get_multibody(self.multibody_index())
+            .expect("the plant's multibody exists")
+    }
+}
+
+fn check_config(config: &PlantConfig) -> Result<()> {
+    let bad = |field: &str, reason: String| {
+        Err(Error::Config { what: "plant config".into(), field: field.into(), reason })
+    };
+    if !(config.dt.is_finite() && config.dt > 0.0) {
+        return bad("dt", format!("must be a positive time step (s), got {}", config.dt));
+    }
+    if config.solver_iterations == 0 {
+        return bad("solver_iterations", "must be at least 1".into());
+    }
+    if !(config.friction_scale.is_finite() && config.friction_scale >= 0.0) {
+        return bad(
+            "friction_scale",
+            format!("must be finite and non-negative, got {}", config.friction_scale),
+        );
+    }
+    if !(config.coulomb_smoothing_rad_s.is_finite() && config.coulomb_smoothing_rad_s > 0.0) {
+        return bad(
+            "coulomb_smoothing_rad_s",
+            format!("must be a positive velocity (rad/s), got {}", config.coulomb_smoothing_rad_s),
+        );
+    }
+    Ok(())
+}
+
+/// rapier mass properties of a link: mass, centre of mass and the inertia tensor about it,
+/// diagonalised here (nalgebra's symmetric eigensolver, f64) into principal moments and a
+/// right-handed principal frame.
+fn mass_properties(name: &str, inertial: &Inertial) -> Result<MassProperties> {
+    let eigen = inertial.inertia.symmetric_eigen();
+    let mut axes: Matrix3<f64> = eigen.eigenvectors;
+    if axes.determinant() < 0.0 {
+        axes.column_mut(2).neg_mut();
+    }
+    let moments = eigen.eigenvalues;
+    if !(inertial.mass.is_finite() && inertial.mass > 0.0)
+        || moments.iter().any(|m| !(m.is_finite() && *m > 0.0))
+    {
+        return Err(Error::Physics {
+            what: format!("link of joint {name}"),
+            reason: format!(
+                "rapier needs a positive mass and principal moments, got mass {} and moments {:?}",
+                inertial.mass,
+                moments.as_slice()
+            ),
+        });
+    }
+    let frame = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(axes));
+    Ok(MassProperties::with_principal_inertia_frame(
+        vec_to_rapier(&inertial.com),
+        inertial.mass,
+        Vector::new(moments[0], moments[1], moments[2]),
+        quat_to_rapier(&frame),
+    ))
+}
+
+/// The rotation taking the X axis onto `axis` (a half turn about Z when `axis` is −X).
+fn rotation_x_to(axis: &nalgebra::Unit<Vector3<f64>>) -> UnitQuaternion<f64> {
+    UnitQuaternion::rotation_between(&Vector3::x(), axis)
+        .unwrap_or_else(|| UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI))
+}
+
+fn vec_to_rapier(v: &Vector3<f64>) -> Vector {
+    Vector::new(v.x, v.y, v.z)
+}
+
+fn quat_to_rapier(q: &UnitQuaternion<f64>) -> Rotation {
+    Rotation::from_xyzw(q.i, q.j, q.k, q.w)
+}
+
+fn pose_from_rotation(q: &UnitQuaternion<f64>) -> Pose {
+    Pose::from_rotation(quat_to_rapier(q))
+}
+
+fn iso_to_rapier(iso: &nalgebra::Isometry3<f64>) -> Pose {
+    Pose::from_parts(vec_to_rapier(&iso.translation.vector), quat_to_rapier(&iso.rotation))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::kinematics::link_poses;
+
+    fn model() -> RobotModel {
+        RobotModel::from_urdf_file(std::path::Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/urdf/tx90.urdf"
+        )))
+        .expect("the project URDF loads")
+    }
+
+    fn to_na(v: Vector) -> Vector3<f64> {
+        Vector3::new(v.x, v.y, v.z)
+    }
+
+    #[test]
+    fn rapier_bodies_sit_where_the_model_puts_the_links() {
+        let model = model();
+        let mut plant = Plant::new(&model, &PlantConfig::default()).unwrap();
+        let q = JointVector::from([0.3, -0.5, 1.2, 0.4, -0.7, 0.2]);
+        plant.set_state(&q, &JointVector::zeros()).unwrap();
+        assert!((plant.q() - q).amax() < 1e-12);
+        let poses = link_poses(&model, &q);
+        for k in 0..DOF {
+            let rb = &plant.world.bodies[plant.links[k]];
+            let pose = rb.position();
+            let expected = &poses[k];
+            assert!(
+                (to_na(pose.translation) - expected.translation.vector).norm() < 1e-12,
+                "link {k} origin"
+            );
+            let rot = UnitQuaternion::new_normalize(nalgebra::Quaternion::new(
+                pose.rotation.w,
+                pose.rotation.x,
+                pose.rotation.y,
+                pose.rotation.z,
+            ));
+            assert!(rot.angle_to(&expected.rotation) < 1e-12, "link {k} orientation");
+            let com = expected * nalgebra::Point3::from(model.joints[k].inertial.com);
+            assert!((to_na(rb.center_of_mass()) - com.coords).norm() < 1e-12, "link {k} centre of mass");
+        }
+    }
+
+    #[test]
+    fn rapier_mass_properties_are_the_models() {
+        let model = model();
+        let plant = Plant::new(&model, &PlantConfig::default()).unwrap();
+        for k in 0..DOF {
+            let mprops = &plant.world.bodies[plant.links[k]].mass_properties().local_mprops;
+            let inertial = &model.joints[k].inertial;
+            assert!(
+                (mprops.mass() - inertial.mass).abs() < 1e-12 * inertial.mass,
+                "{} vs {}",
+                mprops.mass(),
+                inertial.mass
+            );
+            assert!((to_na(mprops.local_com) - inertial.com).norm() < 1e-15);
+            let i = mprops.reconstruct_inertia_matrix();
+            let i = Matrix3::from_fn(|r, c| i.col(c)[r]);
+            assert!(
+                (i - inertial.inertia).norm() < 1e-12 * inertial.inertia.norm(),
+                "link {k}: {i} vs {}",
+                inertial.inertia
+            );
+        }
+    }
+
+    #[test]
+    fn generalized_vectors_are_six_joints_without_default_damping() {
+        let model = model();
+        let plant = Plant::new(&model, &PlantConfig::default()).unwrap();
+        let mb = plant.multibody();
+        assert_eq!(mb.ndofs(), DOF);
+        assert_eq!(plant.dofs, [0, 1, 2, 3, 4, 5]);
+        assert!(mb.damping().iter().all(|&d| d == 0.0));
+    }
+
+    #[test]
+    fn joint_axes_in_world_match_the_model_jacobian() {
+        let model = model();
+        let mut plant = Plant::new(&model, &PlantConfig::default()).unwrap();
+        let q = JointVector::from([-1.0, 0.6, -0.4, 1.5, 1.0, -2.0]);
+        plant.set_state(&q, &JointVector::zeros()).unwrap();
+        let poses = link_poses(&model, &q);
+        let mb = plant.multibody();
+        for k in 0..DOF {
+            let link = mb.link(plant.link_ids[k]).unwrap();
+            let axis = link.local_to_world().rotation * plant.axes_in_link[k];
+            let expected = poses[k].rotation * model.joints[k].axis.into_inner();
+            assert!((to_na(axis) - expected).norm() < 1e-12, "joint {k}");
+        }
+    }
+}

@@ -1,0 +1,27 @@
+//! One-step probe of the plant's dynamics, for comparing it with the project's model.
+
+use super::config::PlantConfig;
+use super::plant::Plant;
+use crate::error::Result;
+use crate::robot::{JointVector, RobotModel};
+
+/// The plant's joint acceleration at (q, q̇) under τ: (q̇₁ − q̇₀)/dt over one step, with friction
+/// and torque saturation off (the other settings from `config`). What the CLI prints as
+/// `qdd_physics` next to the model's M⁻¹(τ − C·q̇ − g).
+///
+/// rapier's step is semi-implicit Euler over `solver_iterations` substeps, so this is the mean
+/// acceleration over the step, O(dt) away from the instantaneous one.
+pub fn acceleration_under(
+    model: &RobotModel,
+    config: &PlantConfig,
+    q: &JointVector,
+    qd: &JointVector,
+    tau: &JointVector,
+) -> Result<JointVector> {
+    let probe = PlantConfig { friction: false, torque_saturation: false, ..*config };
+    let mut plant = Plant::new(model, &probe)?;
+    plant.set_state(q, qd)?;
+    let qd0 = plant.qd();
+    plant.step(tau);
+    Ok((plant.qd() - qd0) / probe.dt)
+}
