@@ -112,24 +112,6 @@ pub enum Error {
         /// Why it is rejected.
         reason: String,
     },
-    /// A settings struct has a field with an invalid value.
-    #[error("{what}: {field}: {reason}")]
-    Config {
-        /// Which settings.
-        what: String,
-        /// The field at fault.
-        field: String,
-        /// Why it is rejected.
-        reason: String,
-    },
-    /// The physics engine could not be set up as required.
-    #[error("physics: {what}: {reason}")]
-    Physics {
-        /// The part of the plant involved (link, joint, multibody).
-        what: String,
-        /// What went wrong.
-        reason: String,
-    },
 }
 
 fn location(file: &std::path::Path, line: Option<usize>) -> String {

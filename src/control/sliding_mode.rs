@@ -2,12 +2,14 @@
 //! split in its two halves: the task-space reference ẋ_r built from the feature error, and
 //! the joint torque law that tracks q̇_r = J_s⁺ ẋ_r.
 //!
-//!     S    = Δẋ + αΔx
-//!     S_d  = S(t0)·exp(−κ(t − t0))
-//!     S_δ  = S − S_d
-//!     ẋ_r  = ẋ_d − αΔx + S_d − γ ∫ tanh(β_s S_δ) dt
-//!     S_q  = q̇ − q̇_r
-//!     τ    = −K_d S_q + Y_r θ̂ ,   θ̂̇ = −Γ Y_rᵀ S_q
+//! ```text
+//! S    = Δẋ + αΔx
+//! S_d  = S(t0)·exp(−κ(t − t0))
+//! S_δ  = S − S_d
+//! ẋ_r  = ẋ_d − αΔx + S_d − γ ∫ tanh(β_s S_δ) dt
+//! S_q  = q̇ − q̇_r
+//! τ    = −K_d S_q + Y_r θ̂ ,   θ̂̇ = −Γ Y_rᵀ S_q
+//! ```
 //!
 //! with Y_r θ = M(q) q̈_r + C(q, q̇) q̇_r + g(q). Features of mixed units (px, rad) are
 //! divided by a per-component unit inside tanh and multiplied back outside, so γ and β_s

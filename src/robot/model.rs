@@ -275,7 +275,7 @@ fn build(robot: &urdf_rs::Robot, urdf_err: &dyn Fn(&str, String) -> Error) -> Re
                     return Err(urdf_err(&format!("joint {}", joint.name), "axis has zero length".into()));
                 }
                 let lim = &joint.limit;
-                if !(lim.lower < lim.upper) {
+                if lim.lower.partial_cmp(&lim.upper) != Some(std::cmp::Ordering::Less) {
                     return Err(urdf_err(
                         &format!("joint {}", joint.name),
                         format!("limit lower {} must be below upper {}", lim.lower, lim.upper),

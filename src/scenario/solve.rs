@@ -2,7 +2,7 @@
 //! each endpoint (planar PnP in the true left camera), its joint configuration (IK in the
 //! scenario's branch), and its reprojection in both cameras.
 
-use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion, Vector2, Vector3};
+use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion, Vector2};
 
 use super::load::Scenario;
 use super::spec::{CameraErrorSpec, CameraModelVariant, CameraSpec, Quad, RigSpec, SetpointChangeKind};
@@ -127,15 +127,21 @@ pub fn border_margin(cam: &Camera, px: &[Option<Vector2<f64>>; 4]) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
+/// What solving an endpoint needs.
+struct World<'a> {
+    scenario: &'a Scenario,
+    rig: &'a StereoRig,
+    marker: &'a Marker,
+    model: &'a RobotModel,
+}
+
 fn endpoint_from_pose(
-    scenario: &Scenario,
-    solved_rig: &StereoRig,
-    marker: &Marker,
-    model: &RobotModel,
+    w: &World,
     name: &str,
     field: &str,
     base_from_marker: Isometry3<f64>,
 ) -> Result<Endpoint> {
+    let (scenario, solved_rig, marker, model) = (w.scenario, w.rig, w.marker, w.model);
     let frame = model.frame("marker").ok_or_else(|| Error::Urdf {
         path: scenario.urdf_path.clone(),
         element: "link marker".into(),
@@ -172,15 +178,13 @@ fn endpoint_from_pose(
 /// (by residual, then by nearness in rotation to `prefer_near`) that is reachable and seen
 /// by both cameras.
 fn endpoint_from_pixels(
-    scenario: &Scenario,
-    rig: &StereoRig,
-    marker: &Marker,
-    model: &RobotModel,
+    w: &World,
     name: &str,
     field: &str,
     table: &Quad,
     prefer_near: Option<&UnitQuaternion<f64>>,
 ) -> Result<Endpoint> {
+    let (scenario, rig, marker) = (w.scenario, w.rig, w.marker);
     let pixels = table.map(|p| Some(Vector2::new(p[0], p[1])));
     let solutions = solve_pnp_all(&rig.left, marker, &pixels)
         .map_err(|e| scenario.error(field, format!("{name}: {e}")))?;
@@ -199,7 +203,7 @@ fn endpoint_from_pixels(
     }
     let mut last_err = None;
     for (k, (sol, pose)) in candidates.iter().enumerate() {
-        match endpoint_from_pose(scenario, rig, marker, model, name, field, *pose) {
+        match endpoint_from_pose(w, name, field, *pose) {
             Ok(mut ep) => {
                 ep.table_px = Some(*table);
                 ep.max_reprojection_error_px = ep
@@ -230,21 +234,10 @@ pub fn solve(scenario: &Scenario) -> Result<Solved> {
     let rig = rig_from_spec(&scenario.spec.rig);
     let marker = Marker::square(scenario.spec.marker.side_m);
     let t = &scenario.spec.table_px;
-    let initial = endpoint_from_pixels(
-        scenario,
-        &rig,
-        &marker,
-        &model,
-        "initial",
-        "table_px.initial",
-        &t.initial,
-        None,
-    )?;
+    let w = World { scenario, rig: &rig, marker: &marker, model: &model };
+    let initial = endpoint_from_pixels(&w, "initial", "table_px.initial", &t.initial, None)?;
     let desired = endpoint_from_pixels(
-        scenario,
-        &rig,
-        &marker,
-        &model,
+        &w,
         "desired",
         "table_px.desired",
         &t.desired,
@@ -258,23 +251,10 @@ pub fn solve(scenario: &Scenario) -> Result<Solved> {
                     endpoints[1].base_from_marker.translation,
                     endpoints[0].base_from_marker.rotation,
                 );
-                let ep = endpoint_from_pose(
-                    scenario,
-                    &rig,
-                    &marker,
-                    &model,
-                    "intermediate",
-                    "setpoint_change",
-                    pose,
-                )?;
+                let ep = endpoint_from_pose(&w, "intermediate", "setpoint_change", pose)?;
                 endpoints.push(ep);
             }
         }
     }
     Ok(Solved { rig, marker, model, endpoints })
-}
-
-/// A unit vector helper for look-at specs.
-pub fn direction(from: &[f64; 3], to: &[f64; 3]) -> Vector3<f64> {
-    (Vector3::from(*to) - Vector3::from(*from)).normalize()
 }
