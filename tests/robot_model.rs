@@ -185,3 +185,31 @@ fn lagrangian_torque(m: &RobotModel, q: &JointVector, qd: &JointVector, qdd: &Jo
     }
     tau
 }
+
+#[test]
+fn link_inertials_are_read_from_the_urdf() {
+    let m = model();
+    let l4 = &m.joints[3].inertial;
+    assert!((l4.mass - 9.455712).abs() < 1e-9);
+    assert!((l4.com - Vector3::new(-0.002488, -0.000012, 0.296156)).norm() < 1e-12, "{:?}", l4.com);
+    // link_6 carries the marker plate (0.1 kg at z = 0.05) merged in.
+    let l6 = &m.joints[5].inertial;
+    assert!((l6.mass - 0.164522).abs() < 1e-9);
+    let z = (0.064522 * -0.006293 + 0.1 * 0.05) / 0.164522;
+    assert!((l6.com.z - z).abs() < 1e-9, "{:?}", l6.com);
+}
+
+#[test]
+fn gravity_on_the_elbow_with_the_forearm_horizontal() {
+    // q3 = +90°: the forearm points along +x from the elbow at x = 0.05; holding it takes
+    // τ3 = −g Σ m·x (lever arms along x of links 3–6 about the elbow axis).
+    let m = model();
+    let q = JointVector::new(0.0, 0.0, std::f64::consts::FRAC_PI_2, 0.0, 0.0, 0.0);
+    let lever_mass = 15.623298 * 0.003572
+        + 9.455712 * 0.296156
+        + 1.184549 * (0.425 + 0.022823)
+        + 0.064522 * (0.525 - 0.006293)
+        + 0.1 * 0.575;
+    let g = gravity_torque(&m, &q);
+    assert!((g[2] + 9.81 * lever_mass).abs() < 1e-6, "g3 = {} vs {}", g[2], -9.81 * lever_mass);
+}

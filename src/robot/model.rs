@@ -31,7 +31,7 @@ impl Inertial {
         let r = frame_from_body.rotation.to_rotation_matrix();
         Self {
             mass: self.mass,
-            com: frame_from_body * nalgebra::Point3::from(self.com).coords,
+            com: (frame_from_body * nalgebra::Point3::from(self.com)).coords,
             inertia: r.matrix() * self.inertia * r.matrix().transpose(),
         }
     }
