@@ -213,3 +213,12 @@ fn gravity_on_the_elbow_with_the_forearm_horizontal() {
     let g = gravity_torque(&m, &q);
     assert!((g[2] + 9.81 * lever_mass).abs() < 1e-6, "g3 = {} vs {}", g[2], -9.81 * lever_mass);
 }
+
+#[test]
+fn a_massless_wrist_is_an_error_not_a_nan() {
+    let mut m = model();
+    m.joints[5].inertial = vs6d_sim::robot::Inertial::zero();
+    let q = JointVector::new(0.1, 0.2, 0.3, 0.4, 0.5, 0.6);
+    let err = forward_dynamics(&m, &q, &JointVector::zeros(), &JointVector::zeros()).unwrap_err();
+    assert!(err.to_string().contains("mass matrix"), "{err}");
+}
