@@ -16,8 +16,10 @@
   which cites the Staubli instruction manual (joint 1 effort 318 N.m is the floor-mounted value).
 
   FRICTION (<dynamics>). Not published. Small viscous (damping, N.m.s/rad) and Coulomb
-  (friction, N.m) values chosen by this project, about 1 % of each joint's torque limit for
-  Coulomb; the plant reads them and a scenario may scale or switch them off.
+  (friction, N.m) values chosen by this project: about 1 % of the torque limit for Coulomb on
+  joints 1-3; on the wrist (4-6) sized to the links' own inertia instead, since no motor rotor
+  inertia (armature) is modelled and the wrist links alone are very light (M66 ~ 2e-4 kg.m2).
+  The plant reads them and a scenario may scale or switch them off.
 
   INERTIALS. No identified TX90 dynamic parameters are published. Source: the ROS-Industrial
   xacro above, whose values were computed from CAD meshes at water density (53.296533 kg in
@@ -133,7 +135,7 @@
     <child link="link_4"/>
     <axis xyz="0 0 1"/>
     <limit lower="-4.71238898" upper="4.71238898" effort="34.0" velocity="9.42477796"/>
-    <dynamics damping="0.2" friction="0.3"/>
+    <dynamics damping="0.02" friction="0.05"/>
   </joint>
   <joint name="joint_5" type="revolute">
     <origin xyz="0 0 0.425" rpy="0 0 0"/>
@@ -141,7 +143,7 @@
     <child link="link_5"/>
     <axis xyz="0 1 0"/>
     <limit lower="-2.00712864" upper="2.44346095" effort="29.0" velocity="8.29031395"/>
-    <dynamics damping="0.2" friction="0.3"/>
+    <dynamics damping="0.005" friction="0.01"/>
   </joint>
   <joint name="joint_6" type="revolute">
     <origin xyz="0 0 0.1" rpy="0 0 0"/>
@@ -149,7 +151,7 @@
     <child link="link_6"/>
     <axis xyz="0 0 1"/>
     <limit lower="-4.71238898" upper="4.71238898" effort="11.0" velocity="13.26450231"/>
-    <dynamics damping="0.05" friction="0.1"/>
+    <dynamics damping="0.0005" friction="0.001"/>
   </joint>
   <joint name="flange_joint" type="fixed">
     <origin xyz="0 0 0" rpy="0 0 0"/>

@@ -18,7 +18,7 @@
 use nalgebra::{DVector, SVector};
 use serde::{Deserialize, Serialize};
 
-use crate::robot::dynamics::gravity_torque;
+use crate::robot::dynamics::{gravity_torque, mass_matrix};
 use crate::robot::regressor::{regressor, N_PARAMS};
 use crate::robot::{JointVector, RobotModel};
 
@@ -46,8 +46,13 @@ pub struct ControllerSpec {
     pub gamma_per_s2: f64,
     /// β_s: sharpness of tanh, per (feature unit per s).
     pub beta_s: f64,
-    /// K_d: joint damping gains (N·m·s/rad).
-    pub kd: [f64; 6],
+    /// K_d: fixed joint damping gains (N·m·s/rad). When absent, K_d = bandwidth · diag M(q),
+    /// refreshed at every law update, so every joint tracks q̇_r at the same bandwidth
+    /// whatever its inertia (the TX90's wrist links are 10⁴ times lighter than its arm).
+    pub kd: Option<[f64; 6]>,
+    /// Velocity-tracking bandwidth used when `kd` is absent (1/s); keep it well below
+    /// 1/control period.
+    pub bandwidth_per_s: f64,
     /// Γ: adaptation gain (scalar times identity; 0 disables adaptation).
     pub adaptation_gain: f64,
     /// Damping of the pseudo-inverse J_s⁺ (relative to the largest singular value).
@@ -64,7 +69,8 @@ impl Default for ControllerSpec {
             kappa_per_s: 2.0,
             gamma_per_s2: 0.02,
             beta_s: 1.0,
-            kd: [400.0, 400.0, 200.0, 40.0, 30.0, 10.0],
+            kd: None,
+            bandwidth_per_s: 300.0,
             adaptation_gain: 0.05,
             pinv_damping: 1e-3,
             max_speed_fraction: 0.5,
@@ -93,9 +99,10 @@ impl ControllerSpec {
         pos("controller.kappa_per_s", self.kappa_per_s)?;
         nonneg("controller.gamma_per_s2", self.gamma_per_s2)?;
         pos("controller.beta_s", self.beta_s)?;
-        for (i, k) in self.kd.iter().enumerate() {
+        for (i, k) in self.kd.iter().flatten().enumerate() {
             pos(&format!("controller.kd.{i}"), *k)?;
         }
+        pos("controller.bandwidth_per_s", self.bandwidth_per_s)?;
         nonneg("controller.adaptation_gain", self.adaptation_gain)?;
         nonneg("controller.pinv_damping", self.pinv_damping)?;
         if !(self.max_speed_fraction > 0.0 && self.max_speed_fraction <= 1.0) {
@@ -170,6 +177,7 @@ impl SlidingReference {
 pub struct JointController {
     spec: ControllerSpec,
     theta_hat: SVector<f64, N_PARAMS>,
+    kd: JointVector,
 }
 
 /// One evaluation of the joint controller, for recording.
@@ -184,7 +192,21 @@ pub struct TorqueOutput {
 impl JointController {
     /// A controller whose initial parameter estimate θ̂ is that of `model`.
     pub fn new(spec: &ControllerSpec, model: &RobotModel) -> Self {
-        Self { spec: spec.clone(), theta_hat: SVector::from_iterator(model.parameters().iter().copied()) }
+        let kd = spec.kd.map(JointVector::from).unwrap_or_else(|| JointVector::repeat(spec.bandwidth_per_s));
+        Self { spec: spec.clone(), theta_hat: SVector::from_iterator(model.parameters().iter().copied()), kd }
+    }
+
+    /// Refresh the configuration-dependent gains K_d = bandwidth · diag M(q) (no-op with fixed
+    /// gains). A positive diagonal K_d(q) keeps V̇ = −S_qᵀ K_d S_q ≤ 0.
+    pub fn update_gains(&mut self, model: &RobotModel, q: &JointVector) {
+        if self.spec.kd.is_none() {
+            self.kd = mass_matrix(model, q).diagonal() * self.spec.bandwidth_per_s;
+        }
+    }
+
+    /// The damping gains in force.
+    pub fn kd(&self) -> &JointVector {
+        &self.kd
     }
 
     /// The current parameter estimate θ̂.
@@ -203,8 +225,7 @@ impl JointController {
         dt: f64,
     ) -> TorqueOutput {
         let s_q = qd - qd_r;
-        let kd = JointVector::from(self.spec.kd);
-        let damping = -kd.component_mul(&s_q);
+        let damping = -self.kd.component_mul(&s_q);
         let tau = match self.spec.mode {
             ControllerMode::PdGravity => damping + gravity_torque(model, q),
             ControllerMode::AdaptiveSlidingMode => {

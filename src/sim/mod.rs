@@ -1,8 +1,9 @@
 //! The simulation core: one run as a plain function returning a [`Trajectory`], and the
 //! metrics computed from it.
 
+pub mod metrics;
 pub mod run;
 pub mod trajectory;
 
-pub use run::{simulate, RunSpec};
+pub use run::{simulate, simulate_with, RunSpec};
 pub use trajectory::{Event, EventKind, Goal, Sample, Status, Trajectory};

@@ -12,7 +12,7 @@ use crate::control::{ControllerSpec, JointController, SlidingReference};
 use crate::error::{Error, Result};
 use crate::laws::joint_path::{joint_reference, limit_speed, visual_jacobian};
 use crate::laws::registry::{build, LawSettings};
-use crate::laws::LawContext;
+use crate::laws::{Law, LawContext};
 use crate::physics::{Plant, PlantConfig};
 use crate::robot::kinematics::{frame_jacobian, frame_pose, link_poses};
 use crate::robot::{JointVector, RobotModel};
@@ -81,8 +81,15 @@ fn flatten(obs: &StereoObservation) -> Vec<Option<f64>> {
     obs.left.iter().chain(obs.right.iter()).flat_map(|p| [p.map(|p| p.x), p.map(|p| p.y)]).collect()
 }
 
-/// Run one simulation.
+/// Run one simulation with the law the spec names.
 pub fn simulate(run: &RunSpec) -> Result<Trajectory> {
+    let law = build(&run.law, &run.law_settings)
+        .ok_or_else(|| Error::Numerical { what: "law".into(), reason: format!("unknown law {:?}", run.law) })?;
+    simulate_with(run, law)
+}
+
+/// Run one simulation with a given law object (a law outside the registry, or a modified one).
+pub fn simulate_with(run: &RunSpec, mut law: Box<dyn Law>) -> Result<Trajectory> {
     let dt = run.timing.physics_dt_s;
     let mut plant_cfg = run.plant;
     plant_cfg.dt = dt;
@@ -96,10 +103,6 @@ pub fn simulate(run: &RunSpec) -> Result<Trajectory> {
     let true_marker_frame =
         run.plant_model.frame("marker").cloned().expect("the plant model has a marker frame");
     let ctx = LawContext { rig: &run.model_rig, marker: &run.marker };
-    let mut law = build(&run.law, &run.law_settings).ok_or_else(|| Error::Numerical {
-        what: "law".into(),
-        reason: format!("unknown law {:?}", run.law),
-    })?;
     let goal_obs = |g: &Goal| StereoObservation { left: g.left_px.map(Some), right: g.right_px.map(Some) };
     let mut goal_index = 0;
     law.set_goal(&ctx, &goal_obs(&run.goals[0]))?;
@@ -199,6 +202,7 @@ pub fn simulate(run: &RunSpec) -> Result<Trajectory> {
                 filter.predict(est_dt);
             }
             let current = filtered_observation(&filter.values(), &stale, run.stale_frames);
+            controller.update_gains(model, &q);
             let poses = link_poses(model, &q);
             let j_q = frame_jacobian(model, &poses, &marker_frame);
             let step = law.evaluate(&ctx, &current).and_then(|ev| {

@@ -1,0 +1,188 @@
+//! What a run's trajectory says: status, convergence time, final errors, path shape.
+
+use nalgebra::{Vector2, Vector3};
+use serde::Serialize;
+
+use super::trajectory::{Status, Trajectory};
+
+/// Thresholds that decide a run's status.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ConvergenceSpec {
+    /// Converged when the max pixel error over both images stays below this (px).
+    pub tolerance_px: f64,
+    /// A local minimum: the joints are still (‖q̇‖ below this, rad/s) over the last
+    /// `settle_s` while the error stays above tolerance.
+    pub still_rad_s: f64,
+    /// Window over which stillness is judged (s).
+    pub settle_s: f64,
+}
+
+impl Default for ConvergenceSpec {
+    fn default() -> Self {
+        Self { tolerance_px: 1.0, still_rad_s: 2e-3, settle_s: 2.0 }
+    }
+}
+
+/// The §11 metrics of one run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Metrics {
+    /// Status.
+    pub status: Status,
+    /// Why, in words.
+    pub reason: String,
+    /// First time after which the pixel error stays below tolerance (s).
+    pub convergence_time_s: Option<f64>,
+    /// Max |e| over both images at the end (px).
+    pub final_error_px: f64,
+    /// Marker position error at the end (mm).
+    pub final_position_error_mm: f64,
+    /// Marker orientation error at the end (deg).
+    pub final_orientation_error_deg: f64,
+    /// Length of the marker centre's path (m).
+    pub path_length_m: f64,
+    /// Distance from start to the final goal (m).
+    pub straight_line_m: f64,
+    /// Largest distance of the path from the start–goal segment (mm).
+    pub max_line_deviation_mm: f64,
+    /// Smallest distance of any corner to any image border over the run (px; negative = left).
+    pub min_border_margin_px: f64,
+    /// Peak |q̇| per joint (rad/s).
+    pub peak_joint_speed_rad_s: [f64; 6],
+    /// Peak |τ| per joint (N·m).
+    pub peak_torque_nm: [f64; 6],
+    /// Samples at which some torque was saturated or a joint at a limit.
+    pub limit_hits: usize,
+    /// With a setpoint change: largest displacement of the marker centre after the change
+    /// from where it was at the change (mm).
+    pub position_disturbance_mm: Option<f64>,
+    /// Largest deviation of each corner's left-image path from its straight start–goal
+    /// segment (px), the IBVS "straight image lines" measure.
+    pub max_image_line_deviation_px: f64,
+}
+
+fn segment_distance(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
+    let ab = b - a;
+    let t = if ab.norm_squared() > 0.0 { ((p - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0) } else { 0.0 };
+    (p - (a + ab * t)).norm()
+}
+
+fn segment_distance2(p: &Vector2<f64>, a: &Vector2<f64>, b: &Vector2<f64>) -> f64 {
+    let (p3, a3, b3) = (Vector3::new(p.x, p.y, 0.0), Vector3::new(a.x, a.y, 0.0), Vector3::new(b.x, b.y, 0.0));
+    segment_distance(&p3, &a3, &b3)
+}
+
+/// Max pixel error of a sample against a goal, both images; ∞ if a corner is not seen.
+pub fn pixel_error(traj: &Trajectory, sample: usize, goal: usize) -> f64 {
+    let s = &traj.samples[sample];
+    let g = &traj.goals[goal];
+    let mut worst: f64 = 0.0;
+    for (cur, des) in [(&s.left_px, &g.left_px), (&s.right_px, &g.right_px)] {
+        for (c, d) in cur.iter().zip(des) {
+            match c {
+                Some(c) => worst = worst.max((c.x - d.x).abs()).max((c.y - d.y).abs()),
+                None => return f64::INFINITY,
+            }
+        }
+    }
+    worst
+}
+
+fn last_t(traj: &Trajectory) -> f64 {
+    traj.samples.last().map_or(0.0, |s| s.t)
+}
+
+/// Compute the metrics of a trajectory.
+pub fn evaluate(traj: &Trajectory, spec: &ConvergenceSpec, width: f64, height: f64) -> Metrics {
+    let n = traj.samples.len();
+    let last_goal = traj.goals.len() - 1;
+    let goal = &traj.goals[last_goal];
+    let last = traj.samples.last().expect("a run records at least one sample");
+    let err: Vec<f64> = (0..n).map(|i| pixel_error(traj, i, traj.samples[i].goal)).collect();
+    let final_error_px = pixel_error(traj, n - 1, last_goal);
+    let settled_from = (0..n).rev().take_while(|&i| err[i] < spec.tolerance_px && traj.samples[i].goal == last_goal).last();
+    // "Staying there": the error must stay below tolerance for settle_s at the end.
+    let convergence_time_s =
+        settled_from.map(|i| traj.samples[i].t).filter(|t0| last_t(traj) - t0 >= spec.settle_s || traj.samples[0].t == *t0);
+    let p_end = last.base_from_marker.translation.vector;
+    let final_position_error_mm = (p_end - goal.base_from_marker.translation.vector).norm() * 1e3;
+    let final_orientation_error_deg = last.base_from_marker.rotation.angle_to(&goal.base_from_marker.rotation).to_degrees();
+    let start = traj.samples[0].base_from_marker.translation.vector;
+    let target = goal.base_from_marker.translation.vector;
+    let mut path_length_m = 0.0;
+    let mut max_dev: f64 = 0.0;
+    let mut margin = f64::INFINITY;
+    let mut peak_qd = [0.0f64; 6];
+    let mut peak_tau = [0.0f64; 6];
+    let mut img_dev: f64 = 0.0;
+    let first_goal_targets = &traj.goals[0].left_px;
+    for (i, s) in traj.samples.iter().enumerate() {
+        let p = s.base_from_marker.translation.vector;
+        if i > 0 {
+            path_length_m += (p - traj.samples[i - 1].base_from_marker.translation.vector).norm();
+        }
+        if s.goal == 0 {
+            let seg_end = traj.goals[0].base_from_marker.translation.vector;
+            max_dev = max_dev.max(segment_distance(&p, &start, &seg_end));
+            for (k, c) in s.left_px.iter().enumerate() {
+                if let (Some(c), Some(a)) = (c, traj.samples[0].left_px[k]) {
+                    img_dev = img_dev.max(segment_distance2(c, &a, &first_goal_targets[k]));
+                }
+            }
+        }
+        for px in s.left_px.iter().chain(s.right_px.iter()) {
+            margin = margin.min(match px {
+                Some(p) => p.x.min(p.y).min(width - p.x).min(height - p.y),
+                None => -1.0,
+            });
+        }
+        for j in 0..6 {
+            peak_qd[j] = peak_qd[j].max(s.qd[j].abs());
+            peak_tau[j] = peak_tau[j].max(s.tau[j].abs());
+        }
+    }
+    let limit_hits = traj.events.iter().filter(|e| matches!(e.kind, super::EventKind::Saturation | super::EventKind::LimitHit)).count();
+    let position_disturbance_mm = (traj.goals.len() > 1).then(|| {
+        let change = traj.samples.iter().position(|s| s.goal == last_goal).unwrap_or(n - 1);
+        let at = traj.samples[change].base_from_marker.translation.vector;
+        traj.samples[change..]
+            .iter()
+            .map(|s| (s.base_from_marker.translation.vector - at).norm())
+            .fold(0.0, f64::max)
+            * 1e3
+    });
+    let window_start = last.t - spec.settle_s;
+    let still = traj.samples.iter().filter(|s| s.t >= window_start).all(|s| s.qd.norm() < spec.still_rad_s);
+    let (status, reason) = if let Some(why) = &traj.diverged {
+        (Status::Diverged, why.clone())
+    } else if convergence_time_s.is_some() {
+        (Status::Converged, format!("pixel error below {} px from t = {:.2} s", spec.tolerance_px, convergence_time_s.unwrap_or(0.0)))
+    } else if still && final_error_px.is_finite() {
+        (
+            Status::LocalMinimum,
+            format!(
+                "joints still (‖q̇‖ < {} rad/s over the last {} s) with {:.2} px error left",
+                spec.still_rad_s, spec.settle_s, final_error_px
+            ),
+        )
+    } else {
+        (Status::NotConverged, format!("time ran out with {final_error_px:.2} px error"))
+    };
+    Metrics {
+        status,
+        reason,
+        convergence_time_s,
+        final_error_px,
+        final_position_error_mm,
+        final_orientation_error_deg,
+        path_length_m,
+        straight_line_m: (target - start).norm(),
+        max_line_deviation_mm: max_dev * 1e3,
+        min_border_margin_px: margin,
+        peak_joint_speed_rad_s: peak_qd,
+        peak_torque_nm: peak_tau,
+        limit_hits,
+        position_disturbance_mm,
+        max_image_line_deviation_px: img_dev,
+    }
+}

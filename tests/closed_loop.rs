@@ -1,0 +1,108 @@
+//! Every law closes the loop on the rapier plant from a moderate offset, and fails with the
+//! eye-to-hand sign reversed.
+
+mod common;
+
+use nalgebra::DVector;
+use vs6d_sim::control::feature_filter::FeatureFilterSpec;
+use vs6d_sim::control::ControllerSpec;
+use vs6d_sim::error::Result;
+use vs6d_sim::laws::registry::{build, LawSettings};
+use vs6d_sim::laws::virtual_cameras::VirtualCameras;
+use vs6d_sim::laws::{Law, LawContext, LawEval};
+use vs6d_sim::physics::PlantConfig;
+use vs6d_sim::robot::JointVector;
+use vs6d_sim::scenario::spec::{NoiseSpec, TimingSpec};
+use vs6d_sim::sim::metrics::{evaluate, ConvergenceSpec};
+use vs6d_sim::sim::{simulate, simulate_with, Goal, RunSpec, Status};
+use vs6d_sim::vision::{observe, Marker, PixelNoise, StereoObservation};
+
+fn run_spec(law: &str, duration_s: f64) -> RunSpec {
+    let model = common::model();
+    let rig = common::facing_rig(&model);
+    let marker = Marker::square(0.1);
+    let goal_pose = common::marker_pose(&model, &common::q_ref());
+    let obs = observe(&rig, &marker, &goal_pose, &mut PixelNoise::none());
+    let goal = Goal {
+        from_t: 0.0,
+        name: "desired".into(),
+        base_from_marker: goal_pose,
+        left_px: obs.left.map(|p| p.unwrap()),
+        right_px: obs.right.map(|p| p.unwrap()),
+    };
+    RunSpec {
+        law: law.into(),
+        variant: "nominal".into(),
+        law_settings: LawSettings { virtual_cameras: VirtualCameras { lambda_m: 4.0, ..Default::default() }, ..Default::default() },
+        plant_model: model.clone(),
+        controller_model: model,
+        plant: PlantConfig::default(),
+        true_rig: rig,
+        model_rig: rig,
+        marker,
+        q0: common::q_ref() + JointVector::new(0.12, -0.08, 0.1, -0.15, 0.12, 0.2),
+        goals: vec![goal],
+        timing: TimingSpec::default(),
+        noise: NoiseSpec::default(),
+        filter: FeatureFilterSpec::default(),
+        controller: ControllerSpec::default(),
+        duration_s,
+        record_dt_s: 0.02,
+        saturation_limit_s: 0.5,
+        stale_frames: 3,
+    }
+}
+
+/// A law with its image Jacobian's sign reversed (the eye-in-hand sign in an eye-to-hand rig).
+struct Flipped(Box<dyn Law>);
+
+impl Law for Flipped {
+    fn name(&self) -> &'static str {
+        self.0.name()
+    }
+    fn dim(&self) -> usize {
+        self.0.dim()
+    }
+    fn set_goal(&mut self, ctx: &LawContext, desired: &StereoObservation) -> Result<()> {
+        self.0.set_goal(ctx, desired)
+    }
+    fn evaluate(&self, ctx: &LawContext, current: &StereoObservation) -> Result<LawEval> {
+        let mut ev = self.0.evaluate(ctx, current)?;
+        ev.j_img = -ev.j_img;
+        Ok(ev)
+    }
+    fn units(&self) -> DVector<f64> {
+        self.0.units()
+    }
+}
+
+fn converges(law: &str) {
+    let spec = run_spec(law, 15.0);
+    let traj = simulate(&spec).expect("runs");
+    let m = evaluate(&traj, &ConvergenceSpec::default(), 640.0, 480.0);
+    assert_eq!(m.status, Status::Converged, "{law}: {m:?}");
+    assert!(m.final_position_error_mm < 1.0 && m.final_orientation_error_deg < 0.5, "{law}: {m:?}");
+    let flipped = simulate_with(&spec, Box::new(Flipped(build(law, &spec.law_settings).unwrap()))).expect("runs");
+    let f = evaluate(&flipped, &ConvergenceSpec::default(), 640.0, 480.0);
+    assert_ne!(f.status, Status::Converged, "{law} with the sign reversed must not converge: {f:?}");
+}
+
+#[test]
+fn sixdvs_converges_and_fails_flipped() {
+    converges("6dvs");
+}
+
+#[test]
+fn ibvs_converges_and_fails_flipped() {
+    converges("ibvs");
+}
+
+#[test]
+fn pbvs_converges_and_fails_flipped() {
+    converges("pbvs");
+}
+
+#[test]
+fn dvs25_converges_and_fails_flipped() {
+    converges("2.5dvs");
+}
