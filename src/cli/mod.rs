@@ -2,7 +2,9 @@
 
 pub mod args;
 pub mod bench;
+pub mod check;
 pub mod robot;
+pub mod run;
 
 use clap::{Parser, Subcommand};
 
@@ -27,6 +29,12 @@ pub enum Command {
     /// the marker Jacobian, the mass matrix, gravity and bias torques, and the joint
     /// acceleration from the model and from one rapier step.
     Robot(robot::RobotArgs),
+    /// Validate a scenario and solve its Table I pixels into marker poses and joint
+    /// configurations, without simulating.
+    Check(check::CheckArgs),
+    /// Run every law (and variant) of a scenario in parallel; write summary.json and print
+    /// a table of results and of the paper's claims.
+    Run(run::RunArgs),
     /// Measure the cost of the pieces of the simulation (µs per call) and print it.
     Bench(bench::BenchArgs),
 }
@@ -36,5 +44,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Robot(a) => robot::run(&a),
         Command::Bench(a) => bench::run(&a),
+        Command::Check(a) => check::run(&a),
+        Command::Run(a) => run::run(&a),
     }
 }

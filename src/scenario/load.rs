@@ -170,6 +170,13 @@ pub fn load(path: &Path) -> Result<Scenario> {
         noise: file.noise.or(inc_spec.noise).unwrap_or_default(),
         camera_error: file.camera_error.or(inc_spec.camera_error),
         setpoint_change: file.setpoint_change.or(inc_spec.setpoint_change),
+        controller: file.controller.or(inc_spec.controller).unwrap_or_default(),
+        law_settings: file.law_settings.or(inc_spec.law_settings).unwrap_or_default(),
+        law_variants: file.law_variants.or(inc_spec.law_variants).unwrap_or_default(),
+        filter: file.filter.or(inc_spec.filter).unwrap_or_default(),
+        convergence: file.convergence.or(inc_spec.convergence).unwrap_or_default(),
+        plant: file.plant.or(inc_spec.plant).unwrap_or_default(),
+        claims: file.claims.or(inc_spec.claims).unwrap_or_default(),
     };
     let scenario = Scenario { source, include, spec, urdf_path };
     validate(&scenario)?;

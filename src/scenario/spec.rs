@@ -4,7 +4,13 @@ use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
+use crate::control::feature_filter::FeatureFilterSpec;
+use crate::control::ControllerSpec;
+use crate::laws::dvs25::ReferencePoint;
+use crate::laws::ibvs::Interaction;
+use crate::laws::registry::LawSettings;
 use crate::robot::ik::IkBranch;
+use crate::sim::metrics::ConvergenceSpec;
 
 /// Four (u, v) pixel positions, points 1–4 of Table I.
 pub type Quad = [[f64; 2]; 4];
@@ -39,6 +45,20 @@ pub struct ScenarioFileSpec {
     pub camera_error: Option<CameraErrorSpec>,
     /// A later change of the setpoint (Test 4).
     pub setpoint_change: Option<SetpointChangeSpec>,
+    /// Controller gains (defaults filled in by the program).
+    pub controller: Option<ControllerSpec>,
+    /// Per-law settings.
+    pub law_settings: Option<LawSettings>,
+    /// Extra runs sweeping a law setting.
+    pub law_variants: Option<LawVariantsSpec>,
+    /// The feature Kalman filter.
+    pub filter: Option<FeatureFilterSpec>,
+    /// What counts as converged.
+    pub convergence: Option<ConvergenceSpec>,
+    /// The physics plant.
+    pub plant: Option<PlantSpec>,
+    /// The paper's findings, as measurable claims.
+    pub claims: Option<Vec<ClaimSpec>>,
 }
 
 /// A scenario with the include merged and the defaults filled in.
@@ -68,6 +88,88 @@ pub struct ScenarioSpec {
     pub camera_error: Option<CameraErrorSpec>,
     /// Setpoint change, if any.
     pub setpoint_change: Option<SetpointChangeSpec>,
+    /// Controller gains.
+    pub controller: ControllerSpec,
+    /// Per-law settings.
+    pub law_settings: LawSettings,
+    /// Law-setting sweeps.
+    pub law_variants: LawVariantsSpec,
+    /// Feature filter.
+    pub filter: FeatureFilterSpec,
+    /// Convergence thresholds.
+    pub convergence: ConvergenceSpec,
+    /// Plant settings.
+    pub plant: PlantSpec,
+    /// Claims to evaluate.
+    pub claims: Vec<ClaimSpec>,
+}
+
+/// Extra runs of one law with another setting (each becomes its own run and file).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LawVariantsSpec {
+    /// IBVS interaction matrices to run besides `law_settings.ibvs_interaction`.
+    pub ibvs_interaction: Vec<Interaction>,
+    /// 2.5DVS reference points to run besides `law_settings.dvs25_reference`.
+    pub dvs25_reference: Vec<ReferencePoint>,
+}
+
+/// The physics plant's settings a scenario may change.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlantSpec {
+    /// Solver iterations (substeps) per step.
+    pub solver_iterations: usize,
+    /// Viscous + Coulomb joint friction on.
+    pub friction: bool,
+    /// Scale of the URDF's friction values.
+    pub friction_scale: f64,
+    /// Torque saturation at the effort limits.
+    pub torque_saturation: bool,
+    /// Torque saturation longer than this ends a run as diverged (s).
+    pub saturation_limit_s: f64,
+}
+
+impl Default for PlantSpec {
+    fn default() -> Self {
+        Self { solver_iterations: 4, friction: true, friction_scale: 1.0, torque_saturation: true, saturation_limit_s: 1.0 }
+    }
+}
+
+/// One of the paper's findings as a measurable criterion on a run's metrics.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ClaimSpec {
+    /// The finding, in words.
+    pub text: String,
+    /// The law it is about (`all` for every law).
+    pub law: String,
+    /// The run variant (default: every variant of that law).
+    pub variant: Option<String>,
+    /// A metric of the summary (`status`, `final_error_px`, `max_line_deviation_mm`, …).
+    pub metric: String,
+    /// Holds if the metric equals this text (for `status`).
+    pub equals: Option<String>,
+    /// Holds if the metric is not this text.
+    pub not_equals: Option<String>,
+    /// Holds if the metric is below this.
+    pub below: Option<f64>,
+    /// Holds if the metric is above this.
+    pub above: Option<f64>,
+    /// Holds if the metric exceeds `factor` × the same metric of another run.
+    pub above_factor_of: Option<RelativeSpec>,
+}
+
+/// Another run to compare against.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RelativeSpec {
+    /// Its law.
+    pub law: String,
+    /// Its variant.
+    pub variant: String,
+    /// The factor.
+    pub factor: f64,
 }
 
 /// The robot description and the IK branch every endpoint is solved in.
@@ -160,6 +262,8 @@ pub struct TimingSpec {
     pub camera_dt_s: f64,
     /// Delay between a frame's exposure and its availability.
     pub latency_s: f64,
+    /// Sample period of the recorded trajectory.
+    pub record_dt_s: f64,
 }
 
 impl Default for TimingSpec {
@@ -170,6 +274,7 @@ impl Default for TimingSpec {
             estimate_dt_s: 0.004,
             camera_dt_s: 0.030,
             latency_s: 0.0,
+            record_dt_s: 0.01,
         }
     }
 }

@@ -5,6 +5,21 @@ use super::load::{Scenario, ALL_LAWS};
 use super::spec::{CameraSpec, Quad};
 use crate::error::Result;
 
+/// Metrics a claim may test (the §11 run fields and two ratios).
+pub const CLAIM_METRICS: [&str; 11] = [
+    "status",
+    "convergence_time_s",
+    "final_error_px",
+    "final_position_error_mm",
+    "final_orientation_error_deg",
+    "path_length_m",
+    "max_line_deviation_mm",
+    "line_deviation_ratio",
+    "max_image_line_deviation_px",
+    "min_border_margin_px",
+    "position_disturbance_mm",
+];
+
 /// Validate every field of a loaded scenario.
 pub fn validate(s: &Scenario) -> Result<()> {
     let spec = &s.spec;
@@ -72,6 +87,41 @@ pub fn validate(s: &Scenario) -> Result<()> {
             if e.variants[..i].contains(v) {
                 return Err(s.error(&format!("camera_error.variants.{i}"), format!("{v:?} is listed twice")));
             }
+        }
+    }
+    if let Err((field, reason)) = spec.controller.check() {
+        return Err(s.error(&field, reason));
+    }
+    let vc = &spec.law_settings.virtual_cameras;
+    positive(s, "law_settings.virtual_cameras.f_beta_px", vc.f_beta_px)?;
+    positive(s, "law_settings.virtual_cameras.lambda_m", vc.lambda_m)?;
+    positive(s, "filter.measurement_sigma_px", spec.filter.measurement_sigma_px)?;
+    positive(s, "filter.acceleration_psd", spec.filter.acceleration_psd)?;
+    positive(s, "convergence.tolerance_px", spec.convergence.tolerance_px)?;
+    positive(s, "convergence.still_rad_s", spec.convergence.still_rad_s)?;
+    positive(s, "convergence.settle_s", spec.convergence.settle_s)?;
+    positive(s, "timing.record_dt_s", t.record_dt_s)?;
+    if spec.plant.solver_iterations == 0 || spec.plant.solver_iterations > 64 {
+        return Err(s.error("plant.solver_iterations", "must be between 1 and 64"));
+    }
+    if !(spec.plant.friction_scale.is_finite() && spec.plant.friction_scale >= 0.0) {
+        return Err(s.error("plant.friction_scale", "must be zero or positive"));
+    }
+    positive(s, "plant.saturation_limit_s", spec.plant.saturation_limit_s)?;
+    for (i, c) in spec.claims.iter().enumerate() {
+        let field = format!("claims.{i}");
+        if c.law != "all" && !ALL_LAWS.contains(&c.law.as_str()) {
+            return Err(s.error(&field, format!("claim {:?}: unknown law {:?}", c.text, c.law)));
+        }
+        if !CLAIM_METRICS.contains(&c.metric.as_str()) {
+            return Err(s.error(
+                &field,
+                format!("claim {:?}: unknown metric {:?}; known: {}", c.text, c.metric, CLAIM_METRICS.join(", ")),
+            ));
+        }
+        let criteria = [c.equals.is_some(), c.not_equals.is_some(), c.below.is_some(), c.above.is_some(), c.above_factor_of.is_some()];
+        if criteria.iter().filter(|x| **x).count() != 1 {
+            return Err(s.error(&field, format!("claim {:?}: give exactly one of equals, not_equals, below, above, above_factor_of", c.text)));
         }
     }
     if let Some(c) = &spec.setpoint_change {

@@ -88,6 +88,29 @@ pub fn pixel_error(traj: &Trajectory, sample: usize, goal: usize) -> f64 {
     worst
 }
 
+impl Metrics {
+    /// The metrics of a run that could not be simulated at all (set-up failed).
+    pub fn failed(reason: String) -> Self {
+        Self {
+            status: Status::Diverged,
+            reason,
+            convergence_time_s: None,
+            final_error_px: f64::NAN,
+            final_position_error_mm: f64::NAN,
+            final_orientation_error_deg: f64::NAN,
+            path_length_m: f64::NAN,
+            straight_line_m: f64::NAN,
+            max_line_deviation_mm: f64::NAN,
+            min_border_margin_px: f64::NAN,
+            peak_joint_speed_rad_s: [f64::NAN; 6],
+            peak_torque_nm: [f64::NAN; 6],
+            limit_hits: 0,
+            position_disturbance_mm: None,
+            max_image_line_deviation_px: f64::NAN,
+        }
+    }
+}
+
 fn last_t(traj: &Trajectory) -> f64 {
     traj.samples.last().map_or(0.0, |s| s.t)
 }

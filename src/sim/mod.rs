@@ -1,7 +1,9 @@
 //! The simulation core: one run as a plain function returning a [`Trajectory`], and the
 //! metrics computed from it.
 
+pub mod claims;
 pub mod metrics;
+pub mod plan;
 pub mod run;
 pub mod trajectory;
 

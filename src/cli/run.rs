@@ -1,0 +1,140 @@
+//! `vs6d-sim run`: every law × variant of a scenario, in parallel, with a summary.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{bail, Context};
+use clap::Args;
+use rayon::prelude::*;
+use serde_json::json;
+use vs6d_sim::scenario::load;
+use vs6d_sim::scenario::solve::solve;
+use vs6d_sim::sim::claims::{evaluate_claim, ClaimResult, RunResult};
+use vs6d_sim::sim::metrics::{evaluate, Metrics};
+use vs6d_sim::sim::plan::{plan, run_stem};
+use vs6d_sim::sim::simulate;
+
+/// Arguments of `vs6d-sim run`.
+#[derive(Debug, Args)]
+#[command(after_help = "Examples:\n  vs6d-sim run scenarios/test3_local_minima.toml\n  \
+                        vs6d-sim run scenarios/test1_large_motion.toml --laws 6dvs,ibvs -j 2 --out /tmp/t1")]
+pub struct RunArgs {
+    /// The scenario file.
+    pub scenario: PathBuf,
+    /// Output directory (default: results/<scenario file stem>).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Laws to run, comma-separated (default: the scenario's list): 6dvs, ibvs, pbvs, 2.5dvs.
+    #[arg(long, value_delimiter = ',')]
+    pub laws: Option<Vec<String>>,
+    /// Worker threads (default: all cores). Results are identical whatever the number.
+    #[arg(short = 'j', long)]
+    pub jobs: Option<usize>,
+}
+
+/// Make sure `dir` is a writable directory before any simulation starts.
+pub fn prepare_output_dir(dir: &Path) -> anyhow::Result<()> {
+    if dir.exists() && !dir.is_dir() {
+        bail!("{}: exists and is not a directory", dir.display());
+    }
+    std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create the output directory", dir.display()))?;
+    let probe = dir.join(".vs6d-write-test");
+    std::fs::write(&probe, b"").with_context(|| format!("{}: the output directory is not writable", dir.display()))?;
+    std::fs::remove_file(&probe).ok();
+    Ok(())
+}
+
+/// Write `bytes` to `path` through `path.partial` and a rename, so no half-written file
+/// ever has the final name.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+    let mut partial = path.as_os_str().to_owned();
+    partial.push(".partial");
+    let partial = PathBuf::from(partial);
+    let result = std::fs::write(&partial, bytes).and_then(|_| std::fs::rename(&partial, path));
+    if result.is_err() {
+        std::fs::remove_file(&partial).ok();
+    }
+    result.with_context(|| format!("{}: cannot write", path.display()))
+}
+
+fn fmt_opt(x: Option<f64>) -> String {
+    x.map_or("—".into(), |v| format!("{v:.2}"))
+}
+
+/// Run the subcommand.
+pub fn run(args: &RunArgs) -> anyhow::Result<()> {
+    let mut scenario = load(&args.scenario)?;
+    if let Some(laws) = &args.laws {
+        for l in laws {
+            if !vs6d_sim::laws::registry::NAMES.contains(&l.as_str()) {
+                bail!("--laws: unknown law {l:?}; known: {}", vs6d_sim::laws::registry::NAMES.join(", "));
+            }
+        }
+        if laws.is_empty() {
+            bail!("--laws: the list is empty");
+        }
+        scenario.spec.laws = laws.clone();
+    }
+    let stem = args.scenario.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let out = args.out.clone().unwrap_or_else(|| PathBuf::from("results").join(&stem));
+    prepare_output_dir(&out)?;
+    let solved = solve(&scenario)?;
+    let runs = plan(&scenario, &solved)?;
+    let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if jobs == 0 {
+        bail!("-j: needs at least one worker thread");
+    }
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build()?;
+    let quiet = !std::io::stderr().is_terminal();
+    eprintln!("{}: {} runs of {:.0} s on {jobs} threads → {}", scenario.spec.name, runs.len(), scenario.spec.duration_s, out.display());
+    let started = Instant::now();
+    let cam = &solved.rig.left;
+    let (width, height) = (cam.width.min(solved.rig.right.width) as f64, cam.height.min(solved.rig.right.height) as f64);
+    let results: Vec<RunResult> = pool.install(|| {
+        runs.par_iter()
+            .map(|r| {
+                let t0 = Instant::now();
+                let metrics = match simulate(r) {
+                    Ok(traj) => evaluate(&traj, &scenario.spec.convergence, width, height),
+                    Err(e) => Metrics::failed(format!("could not start: {e}")),
+                };
+                let name = run_stem(&r.law, &r.variant);
+                if quiet {
+                    eprintln!("  {name}: {} ({:.1} s)", metrics.status.as_str(), t0.elapsed().as_secs_f64());
+                } else {
+                    eprintln!("  \u{2713} {name}: {} ({:.1} s)", metrics.status.as_str(), t0.elapsed().as_secs_f64());
+                }
+                RunResult { law: r.law.clone(), variant: r.variant.clone(), metrics }
+            })
+            .collect()
+    });
+    let claims: Vec<ClaimResult> = scenario.spec.claims.iter().map(|c| evaluate_claim(c, &results)).collect();
+    let summary = json!({ "scenario": scenario.spec.name, "runs": results, "claims": claims });
+    write_atomically(&out.join("summary.json"), serde_json::to_string_pretty(&summary)?.as_bytes())?;
+    println!("{} — {} runs in {:.1} s wall", scenario.spec.name, results.len(), started.elapsed().as_secs_f64());
+    println!(
+        "{:<22} {:<14} {:>8} {:>9} {:>9} {:>9} {:>9} {:>10} {:>9}",
+        "run", "status", "t_conv s", "err px", "pos mm", "rot deg", "path m", "line dev mm", "disturb mm"
+    );
+    for r in &results {
+        let m = &r.metrics;
+        println!(
+            "{:<22} {:<14} {:>8} {:>9.2} {:>9.2} {:>9.2} {:>9.3} {:>10.1} {:>9}",
+            run_stem(&r.law, &r.variant),
+            m.status.as_str(),
+            fmt_opt(m.convergence_time_s),
+            m.final_error_px,
+            m.final_position_error_mm,
+            m.final_orientation_error_deg,
+            m.path_length_m,
+            m.max_line_deviation_mm,
+            fmt_opt(m.position_disturbance_mm),
+        );
+    }
+    for c in &claims {
+        println!("[{}] {} — {}", if c.reproduced { "reproduced" } else { "NOT reproduced" }, c.text, c.evidence);
+    }
+    println!("summary: {}", out.join("summary.json").display());
+    Ok(())
+}
