@@ -23,6 +23,14 @@ pub fn camera_from_spec(spec: &CameraSpec) -> Camera {
     Camera::from_pose(spec.fx_px, spec.fy_px, spec.cx_px, spec.cy_px, spec.width_px, spec.height_px, &pose)
 }
 
+/// The marker described by a spec: a square whose corner pattern is turned about the normal.
+pub fn marker_from_spec(spec: &super::spec::MarkerSpec) -> Marker {
+    let mut m = Marker::square(spec.side_m);
+    let turn = Rotation3::from_axis_angle(&nalgebra::Vector3::z_axis(), spec.corner_layout_deg.to_radians());
+    m.corners = m.corners.map(|c| turn * c);
+    m
+}
+
 /// The true stereo rig.
 pub fn rig_from_spec(spec: &RigSpec) -> StereoRig {
     StereoRig { left: camera_from_spec(&spec.left), right: camera_from_spec(&spec.right) }
@@ -232,7 +240,7 @@ pub fn solve(scenario: &Scenario) -> Result<Solved> {
     let model = RobotModel::from_urdf_file(&scenario.urdf_path)
         .map_err(|e| scenario.error("robot.urdf", e.to_string()))?;
     let rig = rig_from_spec(&scenario.spec.rig);
-    let marker = Marker::square(scenario.spec.marker.side_m);
+    let marker = marker_from_spec(&scenario.spec.marker);
     let t = &scenario.spec.table_px;
     let w = World { scenario, rig: &rig, marker: &marker, model: &model };
     let initial = endpoint_from_pixels(&w, "initial", "table_px.initial", &t.initial, None)?;

@@ -189,6 +189,11 @@ pub struct RobotSpec {
 pub struct MarkerSpec {
     /// Side length (m).
     pub side_m: f64,
+    /// Rotation of the printed corner pattern about the plate normal, relative to the marker
+    /// frame (which is parallel to the flange), in degrees. Corner k sits at
+    /// Rz(corner_layout_deg)·c_k with c = (−a,+a), (+a,+a), (+a,−a), (−a,−a).
+    #[serde(default)]
+    pub corner_layout_deg: f64,
 }
 
 /// One pinhole camera: intrinsics and its pose in the base frame.
