@@ -141,6 +141,8 @@ struct World<'a> {
     rig: &'a StereoRig,
     marker: &'a Marker,
     model: &'a RobotModel,
+    /// IK picks the 2π copies of joints 4 and 6 nearest this configuration.
+    reference: JointVector,
 }
 
 fn endpoint_from_pose(
@@ -156,7 +158,7 @@ fn endpoint_from_pose(
         reason: "missing: the marker frame is required".into(),
     })?;
     let q =
-        solve_branch(model, frame, &base_from_marker, scenario.spec.robot.ik_branch, &JointVector::zeros())
+        solve_branch(model, frame, &base_from_marker, scenario.spec.robot.ik_branch, &w.reference)
             .map_err(|e| scenario.error(field, format!("{name} endpoint: {e}")))?;
     let obs = observe(solved_rig, marker, &base_from_marker, &mut PixelNoise::none());
     for (side, cam, px) in [("left", &solved_rig.left, &obs.left), ("right", &solved_rig.right, &obs.right)] {
@@ -242,8 +244,10 @@ pub fn solve(scenario: &Scenario) -> Result<Solved> {
     let rig = rig_from_spec(&scenario.spec.rig);
     let marker = marker_from_spec(&scenario.spec.marker);
     let t = &scenario.spec.table_px;
-    let w = World { scenario, rig: &rig, marker: &marker, model: &model };
+    let w = World { scenario, rig: &rig, marker: &marker, model: &model, reference: JointVector::zeros() };
     let initial = endpoint_from_pixels(&w, "initial", "table_px.initial", &t.initial, None)?;
+    // Later endpoints stay near the start in joints 4 and 6.
+    let w = World { reference: initial.q, ..w };
     let desired = endpoint_from_pixels(
         &w,
         "desired",
