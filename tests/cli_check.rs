@@ -52,7 +52,10 @@ fn a_right_camera_that_cannot_see_the_marker_names_the_endpoint_and_camera() {
     let dir = tempfile::tempdir().unwrap();
     let common = std::fs::read_to_string("scenarios/common.toml")
         .unwrap()
-        .replace("urdf = \"../urdf/tx90.urdf\"", &format!("urdf = {:?}", std::fs::canonicalize("urdf/tx90.urdf").unwrap()))
+        .replace(
+            "urdf = \"../urdf/tx90.urdf\"",
+            &format!("urdf = {:?}", std::fs::canonicalize("urdf/tx90.urdf").unwrap()),
+        )
         .replace("look_at_m = [0.2406, -0.5919, 1.0792]", "look_at_m = [-1.0, -2.5, 1.2]");
     std::fs::write(dir.path().join("common.toml"), common).unwrap();
     let scenario = std::fs::read_to_string(SCENARIOS[0]).unwrap();
@@ -61,7 +64,10 @@ fn a_right_camera_that_cannot_see_the_marker_names_the_endpoint_and_camera() {
     let out = check(path.to_str().unwrap());
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("initial endpoint") && err.contains("right camera") && err.contains("table_px.initial"), "{err}");
+    assert!(
+        err.contains("initial endpoint") && err.contains("right camera") && err.contains("table_px.initial"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -70,7 +76,10 @@ fn an_unreachable_endpoint_is_an_error_not_a_nearest_solution() {
     // Move the rig 3 m away: the same pixels now need a marker far out of the arm's reach.
     let common = std::fs::read_to_string("scenarios/common.toml")
         .unwrap()
-        .replace("urdf = \"../urdf/tx90.urdf\"", &format!("urdf = {:?}", std::fs::canonicalize("urdf/tx90.urdf").unwrap()))
+        .replace(
+            "urdf = \"../urdf/tx90.urdf\"",
+            &format!("urdf = {:?}", std::fs::canonicalize("urdf/tx90.urdf").unwrap()),
+        )
         .replace("position_m = [-0.52, -1.22, 1.20]", "position_m = [-3.52, -4.22, 1.20]")
         .replace("look_at_m = [0.1988, -0.5355, 1.0781]", "look_at_m = [-2.8012, -3.5355, 1.0781]");
     std::fs::write(dir.path().join("common.toml"), common).unwrap();

@@ -23,6 +23,33 @@ pub struct BenchArgs {
     /// Print JSON instead of text.
     #[arg(long)]
     pub json: bool,
+    /// Skip the whole-run and whole-batch timings (seconds to a minute).
+    #[arg(long)]
+    pub quick: bool,
+}
+
+const BATCH: [&str; 4] = [
+    "scenarios/test1_large_motion.toml",
+    "scenarios/test2_calibration_error.toml",
+    "scenarios/test3_local_minima.toml",
+    "scenarios/test4_decoupling.toml",
+];
+
+/// Wall time of every run of the four paper scenarios on `threads` threads.
+fn batch_wall_s(threads: usize) -> anyhow::Result<f64> {
+    use rayon::prelude::*;
+    let mut all = Vec::new();
+    for path in BATCH {
+        let scenario = vs6d_sim::scenario::load(std::path::Path::new(path))?;
+        let solved = vs6d_sim::scenario::solve::solve(&scenario)?;
+        all.extend(vs6d_sim::sim::plan::plan(&scenario, &solved)?);
+    }
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+    let start = Instant::now();
+    let done: Vec<bool> =
+        pool.install(|| all.par_iter().map(|r| vs6d_sim::sim::simulate(r).is_ok()).collect());
+    anyhow::ensure!(done.iter().all(|ok| *ok), "a batch run failed to start");
+    Ok(start.elapsed().as_secs_f64())
 }
 
 /// Median over `repeats` of the mean µs per call of `f` over `calls` calls.
@@ -65,11 +92,81 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         }))
     };
     let physics_step_us = physics(PlantConfig::default().solver_iterations)?;
+    // One torque-control step: gains, regressor, feed-forward and adaptation.
+    let spec = vs6d_sim::control::ControllerSpec::default();
+    let mut controller = vs6d_sim::control::JointController::new(&spec, &model);
+    let control_step_us = median_us(args.repeats, 5_000, |i| {
+        if i % 4 == 0 {
+            controller.update_gains(&model, &q);
+        }
+        black_box(controller.torque(&model, black_box(&q), &qd, &qd, &qdd, 0.001));
+    });
+    // One camera frame: project 4 corners in 2 cameras, triangulate, fit the pose.
+    let scenario = vs6d_sim::scenario::load(std::path::Path::new(BATCH[0]))?;
+    let solved = vs6d_sim::scenario::solve::solve(&scenario)?;
+    let pose = solved.endpoint("initial").expect("initial").base_from_marker;
+    let mut noise = vs6d_sim::vision::PixelNoise::new(0.3, false, 7);
+    let camera_frame_us = median_us(args.repeats, 5_000, |_| {
+        let obs = vs6d_sim::vision::observe(&solved.rig, &solved.marker, black_box(&pose), &mut noise);
+        black_box(vs6d_sim::vision::marker_pose_from_stereo(&solved.rig, &solved.marker, &obs).ok());
+    });
+    // One law update: features, J_img, J_s and q̇_r, per law.
+    let runs = vs6d_sim::sim::plan::plan(&scenario, &solved)?;
+    let mut law_update_us = serde_json::Map::new();
+    let mut realtime_factor = serde_json::Map::new();
+    for run in &runs {
+        let mut law = vs6d_sim::laws::registry::build(&run.law, &run.law_settings).expect("registered");
+        let ctx = vs6d_sim::laws::LawContext { rig: &run.model_rig, marker: &run.marker };
+        let goal = &run.goals[0];
+        law.set_goal(
+            &ctx,
+            &vs6d_sim::vision::StereoObservation {
+                left: goal.left_px.map(Some),
+                right: goal.right_px.map(Some),
+            },
+        )?;
+        let start_obs = vs6d_sim::vision::observe(
+            &run.true_rig,
+            &run.marker,
+            &pose,
+            &mut vs6d_sim::vision::PixelNoise::none(),
+        );
+        let frame = run.controller_model.frame("marker").expect("marker").clone();
+        let xdot = nalgebra::DVector::from_element(law.dim(), 1.0);
+        let us = median_us(args.repeats, 2_000, |_| {
+            let ev = law.evaluate(&ctx, black_box(&start_obs)).expect("law evaluates at the start");
+            let poses = vs6d_sim::robot::kinematics::link_poses(&run.controller_model, &run.q0);
+            let j = vs6d_sim::robot::kinematics::frame_jacobian(&run.controller_model, &poses, &frame);
+            let j_s = vs6d_sim::laws::joint_path::visual_jacobian(&ev.j_img, &j);
+            black_box(
+                vs6d_sim::laws::joint_path::joint_reference(
+                    &j_s,
+                    &xdot,
+                    if law.dim() == 6 { 0.0 } else { 1e-3 },
+                )
+                .ok(),
+            );
+        });
+        law_update_us.insert(run.law.clone(), us.into());
+        if !args.quick {
+            let start = Instant::now();
+            vs6d_sim::sim::simulate(run)?;
+            realtime_factor.insert(run.law.clone(), (run.duration_s / start.elapsed().as_secs_f64()).into());
+        }
+    }
+    let (batch_j1, batch_j2) =
+        if args.quick { (None, None) } else { (Some(batch_wall_s(1)?), Some(batch_wall_s(2)?)) };
     let physics_step_us_1_iteration = physics(1)?;
     let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     if args.json {
         let out = json!({
             "physics_step_us": physics_step_us,
+            "control_step_us": control_step_us,
+            "camera_frame_us": camera_frame_us,
+            "law_update_us": law_update_us,
+            "realtime_factor": realtime_factor,
+            "batch_wall_s_j1": batch_j1,
+            "batch_wall_s_j2": batch_j2,
             "physics_step_us_1_iteration": physics_step_us_1_iteration,
             "rnea_us": rnea_us,
             "mass_matrix_us": mass_matrix_us,
@@ -84,6 +181,20 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         println!("RNEA inverse dynamics                {rnea_us:9.2} µs");
         println!("mass matrix M(q)                     {mass_matrix_us:9.2} µs");
         println!("regressor Y (6×60)                   {regressor_us:9.2} µs");
+        println!("torque-control step                  {control_step_us:9.2} µs");
+        println!("camera frame (2×4 px, stereo pose)   {camera_frame_us:9.2} µs");
+        for (law, us) in &law_update_us {
+            println!("law update {law:<8}                  {:9.2} µs", us.as_f64().unwrap_or(f64::NAN));
+        }
+        for (law, rt) in &realtime_factor {
+            println!(
+                "real-time factor {law:<8} (Test 1)    {:9.1} × (simulated s per wall s, 1 thread)",
+                rt.as_f64().unwrap_or(f64::NAN)
+            );
+        }
+        if let (Some(j1), Some(j2)) = (batch_j1, batch_j2) {
+            println!("paper batch (4 scenarios, 22 runs)   {j1:9.2} s at -j 1, {j2:.2} s at -j 2 (speed-up {:.2}×)", j1 / j2);
+        }
     }
     Ok(())
 }

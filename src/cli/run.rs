@@ -38,9 +38,11 @@ pub fn prepare_output_dir(dir: &Path) -> anyhow::Result<()> {
     if dir.exists() && !dir.is_dir() {
         bail!("{}: exists and is not a directory", dir.display());
     }
-    std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create the output directory", dir.display()))?;
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("{}: cannot create the output directory", dir.display()))?;
     let probe = dir.join(".vs6d-write-test");
-    std::fs::write(&probe, b"").with_context(|| format!("{}: the output directory is not writable", dir.display()))?;
+    std::fs::write(&probe, b"")
+        .with_context(|| format!("{}: the output directory is not writable", dir.display()))?;
     std::fs::remove_file(&probe).ok();
     Ok(())
 }
@@ -87,10 +89,17 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     }
     let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build()?;
     let quiet = !std::io::stderr().is_terminal();
-    eprintln!("{}: {} runs of {:.0} s on {jobs} threads → {}", scenario.spec.name, runs.len(), scenario.spec.duration_s, out.display());
+    eprintln!(
+        "{}: {} runs of {:.0} s on {jobs} threads → {}",
+        scenario.spec.name,
+        runs.len(),
+        scenario.spec.duration_s,
+        out.display()
+    );
     let started = Instant::now();
     let cam = &solved.rig.left;
-    let (width, height) = (cam.width.min(solved.rig.right.width) as f64, cam.height.min(solved.rig.right.height) as f64);
+    let (width, height) =
+        (cam.width.min(solved.rig.right.width) as f64, cam.height.min(solved.rig.right.height) as f64);
     let results: Vec<RunResult> = pool.install(|| {
         runs.par_iter()
             .map(|r| {
@@ -103,7 +112,11 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
                 if quiet {
                     eprintln!("  {name}: {} ({:.1} s)", metrics.status.as_str(), t0.elapsed().as_secs_f64());
                 } else {
-                    eprintln!("  \u{2713} {name}: {} ({:.1} s)", metrics.status.as_str(), t0.elapsed().as_secs_f64());
+                    eprintln!(
+                        "  \u{2713} {name}: {} ({:.1} s)",
+                        metrics.status.as_str(),
+                        t0.elapsed().as_secs_f64()
+                    );
                 }
                 RunResult { law: r.law.clone(), variant: r.variant.clone(), metrics }
             })
@@ -112,7 +125,12 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     let claims: Vec<ClaimResult> = scenario.spec.claims.iter().map(|c| evaluate_claim(c, &results)).collect();
     let summary = json!({ "scenario": scenario.spec.name, "runs": results, "claims": claims });
     write_atomically(&out.join("summary.json"), serde_json::to_string_pretty(&summary)?.as_bytes())?;
-    println!("{} — {} runs in {:.1} s wall", scenario.spec.name, results.len(), started.elapsed().as_secs_f64());
+    println!(
+        "{} — {} runs in {:.1} s wall",
+        scenario.spec.name,
+        results.len(),
+        started.elapsed().as_secs_f64()
+    );
     println!(
         "{:<22} {:<14} {:>8} {:>9} {:>9} {:>9} {:>9} {:>10} {:>9}",
         "run", "status", "t_conv s", "err px", "pos mm", "rot deg", "path m", "line dev mm", "disturb mm"
@@ -133,7 +151,12 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         );
     }
     for c in &claims {
-        println!("[{}] {} — {}", if c.reproduced { "reproduced" } else { "NOT reproduced" }, c.text, c.evidence);
+        println!(
+            "[{}] {} — {}",
+            if c.reproduced { "reproduced" } else { "NOT reproduced" },
+            c.text,
+            c.evidence
+        );
     }
     println!("summary: {}", out.join("summary.json").display());
     Ok(())

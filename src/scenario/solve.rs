@@ -157,9 +157,8 @@ fn endpoint_from_pose(
         element: "link marker".into(),
         reason: "missing: the marker frame is required".into(),
     })?;
-    let q =
-        solve_branch(model, frame, &base_from_marker, scenario.spec.robot.ik_branch, &w.reference)
-            .map_err(|e| scenario.error(field, format!("{name} endpoint: {e}")))?;
+    let q = solve_branch(model, frame, &base_from_marker, scenario.spec.robot.ik_branch, &w.reference)
+        .map_err(|e| scenario.error(field, format!("{name} endpoint: {e}")))?;
     let obs = observe(solved_rig, marker, &base_from_marker, &mut PixelNoise::none());
     for (side, cam, px) in [("left", &solved_rig.left, &obs.left), ("right", &solved_rig.right, &obs.right)] {
         if let Some(i) = px.iter().position(Option::is_none) {
