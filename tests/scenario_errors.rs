@@ -161,3 +161,12 @@ fn missing_table_is_named() {
     let msg = error_of(&SCENARIO.replace("include = \"common.toml\"\n", ""));
     assert!(msg.contains("case.toml") && msg.contains("robot") && msg.contains("missing"), "{msg}");
 }
+
+#[test]
+fn desired_pose_choice_is_a_known_word() {
+    let msg = error_of(&SCENARIO.replace(
+        "desired = [[422, 379], [406, 307], [471, 290], [486, 360]]",
+        "desired = [[422, 379], [406, 307], [471, 290], [486, 360]]\ndesired_pose = \"second\"",
+    ));
+    assert_names(&msg, "case.toml", 8, "table_px.desired_pose", "unknown variant");
+}

@@ -5,7 +5,7 @@
 use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion, Vector2};
 
 use super::load::Scenario;
-use super::spec::{CameraErrorSpec, CameraModelVariant, CameraSpec, Quad, RigSpec, SetpointChangeKind};
+use super::spec::{CameraErrorSpec, CameraModelVariant, CameraSpec, DesiredPoseChoice, Quad, RigSpec, SetpointChangeKind};
 use crate::error::{Error, Result};
 use crate::robot::ik::solve_branch;
 use crate::robot::{JointVector, RobotModel};
@@ -209,6 +209,9 @@ fn endpoint_from_pixels(
         .collect();
     if let Some(near) = prefer_near {
         candidates.sort_by(|a, b| a.1.rotation.angle_to(near).total_cmp(&b.1.rotation.angle_to(near)));
+        if scenario.spec.table_px.desired_pose == DesiredPoseChoice::Alternative {
+            candidates.reverse();
+        }
     }
     let mut last_err = None;
     for (k, (sol, pose)) in candidates.iter().enumerate() {
@@ -226,7 +229,11 @@ fn endpoint_from_pixels(
                     candidates.len(),
                     k + 1,
                     sol.max_px,
-                    if prefer_near.is_some() { ", ordered by rotation nearest the initial pose" } else { ", ordered by residual" }
+                    match (prefer_near.is_some(), scenario.spec.table_px.desired_pose) {
+                        (false, _) => ", ordered by residual",
+                        (true, DesiredPoseChoice::NearestToInitial) => ", ordered by rotation nearest the initial pose",
+                        (true, DesiredPoseChoice::Alternative) => ", ordered by rotation farthest from the initial pose",
+                    }
                 );
                 return Ok(ep);
             }

@@ -257,6 +257,22 @@ pub struct TablePxSpec {
     pub initial: Quad,
     /// Desired configuration, points 1–4.
     pub desired: Quad,
+    /// Which of the PnP poses that fit the desired pixels equally well (within 0.5 px of the
+    /// best) becomes the goal: the one nearest the initial pose in rotation (default), or the
+    /// farthest (the other branch of the planar-PnP ambiguity).
+    #[serde(default)]
+    pub desired_pose: DesiredPoseChoice,
+}
+
+/// How to resolve the planar-PnP ambiguity of the desired pixels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DesiredPoseChoice {
+    /// Nearest the initial pose in rotation.
+    #[default]
+    NearestToInitial,
+    /// Farthest from the initial pose in rotation (the other fit).
+    Alternative,
 }
 
 /// Periods of the multi-rate loop (s).
