@@ -132,7 +132,13 @@ pub fn load(path: &Path) -> Result<Scenario> {
     let (include, inc_spec) = match &file.include {
         Some(rel) => {
             let inc_path = path.parent().unwrap_or(Path::new(".")).join(rel);
-            let inc = read(&inc_path).map_err(|e| source.error("include", e.to_string()))?;
+            let inc = read(&inc_path).map_err(|e| {
+                let why = match &e {
+                    Error::Io { source, .. } => source.to_string(),
+                    other => other.to_string(),
+                };
+                source.error("include", format!("{}: cannot read: {why}", inc_path.display()))
+            })?;
             let spec = parse(&inc)?;
             if spec.include.is_some() {
                 return Err(inc.error("include", "an included file cannot include another"));
