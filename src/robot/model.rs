@@ -128,7 +128,7 @@ impl RobotModel {
     /// Read and check a URDF file.
     pub fn from_urdf_file(path: &Path) -> Result<Self> {
         let text =
-            std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
+            std::fs::read_to_string(path).map_err(|cause| Error::Io { path: path.to_path_buf(), cause })?;
         Self::from_urdf_str(&text, path)
     }
 

@@ -80,7 +80,7 @@ fn line_at(text: &str, offset: usize) -> usize {
 
 fn read(path: &Path) -> Result<Source> {
     let text =
-        std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
+        std::fs::read_to_string(path).map_err(|cause| Error::Io { path: path.to_path_buf(), cause })?;
     Ok(Source { path: path.to_path_buf(), text })
 }
 
@@ -134,7 +134,7 @@ pub fn load(path: &Path) -> Result<Scenario> {
             let inc_path = path.parent().unwrap_or(Path::new(".")).join(rel);
             let inc = read(&inc_path).map_err(|e| {
                 let why = match &e {
-                    Error::Io { source, .. } => source.to_string(),
+                    Error::Io { cause, .. } => cause.to_string(),
                     other => other.to_string(),
                 };
                 source.error("include", format!("{}: cannot read: {why}", inc_path.display()))

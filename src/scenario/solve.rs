@@ -5,7 +5,9 @@
 use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion, Vector2};
 
 use super::load::Scenario;
-use super::spec::{CameraErrorSpec, CameraModelVariant, CameraSpec, DesiredPoseChoice, Quad, RigSpec, SetpointChangeKind};
+use super::spec::{
+    CameraErrorSpec, CameraModelVariant, CameraSpec, DesiredPoseChoice, Quad, RigSpec, SetpointChangeKind,
+};
 use crate::error::{Error, Result};
 use crate::robot::ik::solve_branch;
 use crate::robot::{JointVector, RobotModel};
