@@ -13,7 +13,7 @@ use vs6d_sim::scenario::solve::solve;
 use vs6d_sim::sim::claims::{evaluate_claim, ClaimResult, RunResult};
 use vs6d_sim::sim::metrics::{evaluate, Metrics};
 use vs6d_sim::sim::plan::{plan, run_stem};
-use vs6d_sim::sim::simulate;
+use vs6d_sim::sim::simulate_observed;
 
 /// Arguments of `vs6d-sim run`.
 #[derive(Debug, Args)]
@@ -100,23 +100,42 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     let cam = &solved.rig.left;
     let (width, height) =
         (cam.width.min(solved.rig.right.width) as f64, cam.height.min(solved.rig.right.height) as f64);
+    let bars = indicatif::MultiProgress::new();
+    let style = indicatif::ProgressStyle::with_template("  {prefix:<22} [{bar:30}] {pos:>4}/{len} s  {msg}")
+        .expect("valid template")
+        .progress_chars("=> ");
     let results: Vec<RunResult> = pool.install(|| {
         runs.par_iter()
             .map(|r| {
                 let t0 = Instant::now();
-                let metrics = match simulate(r) {
+                let name = run_stem(&r.law, &r.variant);
+                let bar = (!quiet).then(|| {
+                    let b = bars.add(indicatif::ProgressBar::new(r.duration_s.round() as u64));
+                    b.set_style(style.clone());
+                    b.set_prefix(name.clone());
+                    b
+                });
+                let tick = |t: f64| {
+                    if let Some(b) = &bar {
+                        b.set_position(t as u64);
+                    }
+                };
+                let outcome = simulate_observed(r, &tick);
+                let metrics = match outcome {
                     Ok(traj) => evaluate(&traj, &scenario.spec.convergence, width, height),
                     Err(e) => Metrics::failed(format!("could not start: {e}")),
                 };
-                let name = run_stem(&r.law, &r.variant);
-                if quiet {
-                    eprintln!("  {name}: {} ({:.1} s)", metrics.status.as_str(), t0.elapsed().as_secs_f64());
-                } else {
-                    eprintln!(
-                        "  \u{2713} {name}: {} ({:.1} s)",
+                match &bar {
+                    Some(b) => b.finish_with_message(format!(
+                        "{} ({:.1} s)",
                         metrics.status.as_str(),
                         t0.elapsed().as_secs_f64()
-                    );
+                    )),
+                    None => eprintln!(
+                        "  {name}: {} ({:.1} s)",
+                        metrics.status.as_str(),
+                        t0.elapsed().as_secs_f64()
+                    ),
                 }
                 RunResult { law: r.law.clone(), variant: r.variant.clone(), metrics }
             })

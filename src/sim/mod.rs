@@ -7,5 +7,5 @@ pub mod plan;
 pub mod run;
 pub mod trajectory;
 
-pub use run::{simulate, simulate_with, RunSpec};
+pub use run::{simulate, simulate_observed, simulate_with, RunSpec};
 pub use trajectory::{Event, EventKind, Goal, Sample, Status, Trajectory};

@@ -83,15 +83,29 @@ fn flatten(obs: &StereoObservation) -> Vec<Option<f64>> {
 
 /// Run one simulation with the law the spec names.
 pub fn simulate(run: &RunSpec) -> Result<Trajectory> {
+    simulate_observed(run, &|_| {})
+}
+
+/// Like [`simulate`], calling `progress(t)` with the simulated time about every 0.5 s
+/// (for a progress display; the callback must not influence the run).
+pub fn simulate_observed(run: &RunSpec, progress: &(dyn Fn(f64) + Sync)) -> Result<Trajectory> {
     let law = build(&run.law, &run.law_settings).ok_or_else(|| Error::Numerical {
         what: "law".into(),
         reason: format!("unknown law {:?}", run.law),
     })?;
-    simulate_with(run, law)
+    simulate_inner(run, law, progress)
 }
 
 /// Run one simulation with a given law object (a law outside the registry, or a modified one).
-pub fn simulate_with(run: &RunSpec, mut law: Box<dyn Law>) -> Result<Trajectory> {
+pub fn simulate_with(run: &RunSpec, law: Box<dyn Law>) -> Result<Trajectory> {
+    simulate_inner(run, law, &|_| {})
+}
+
+fn simulate_inner(
+    run: &RunSpec,
+    mut law: Box<dyn Law>,
+    progress: &(dyn Fn(f64) + Sync),
+) -> Result<Trajectory> {
     let dt = run.timing.physics_dt_s;
     let mut plant_cfg = run.plant;
     plant_cfg.dt = dt;
@@ -156,8 +170,12 @@ pub fn simulate_with(run: &RunSpec, mut law: Box<dyn Law>) -> Result<Trajectory>
     let max_speeds = model.max_speeds();
     let pinv_damping = if n == 6 { 0.0 } else { run.controller.pinv_damping };
 
+    let n_progress = steps(0.5, dt);
     for k in 0..=total {
         let t = k as f64 * dt;
+        if k % n_progress == 0 {
+            progress(t);
+        }
         let q = plant.q();
         let qd = plant.qd();
         if q.iter().chain(qd.iter()).any(|x| !x.is_finite()) {
