@@ -47,44 +47,56 @@ fn every_table_i_endpoint_is_reproduced_within_a_pixel_and_seen_by_both_cameras(
     }
 }
 
+/// The shared rig with `edit` applied, written beside a copy of the Test 1 scenario.
+fn edited_scenario(edit: impl Fn(&mut toml::Table)) -> (tempfile::TempDir, std::path::PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let mut common: toml::Table = std::fs::read_to_string("scenarios/common.toml").unwrap().parse().unwrap();
+    let urdf = std::fs::canonicalize("urdf/tx90.urdf").unwrap().display().to_string();
+    common["robot"].as_table_mut().unwrap().insert("urdf".into(), urdf.into());
+    edit(&mut common);
+    std::fs::write(dir.path().join("common.toml"), toml::to_string(&common).unwrap()).unwrap();
+    let path = dir.path().join("t1.toml");
+    std::fs::write(&path, std::fs::read_to_string(SCENARIOS[0]).unwrap()).unwrap();
+    (dir, path)
+}
+
+fn camera<'a>(t: &'a mut toml::Table, side: &str) -> &'a mut toml::Table {
+    t["rig"].as_table_mut().unwrap()[side].as_table_mut().unwrap()
+}
+
+fn vec3(t: &toml::Table, key: &str) -> [f64; 3] {
+    let a = t[key].as_array().unwrap();
+    [0, 1, 2].map(|i| a[i].as_float().unwrap())
+}
+
 #[test]
 fn a_right_camera_that_cannot_see_the_marker_names_the_endpoint_and_camera() {
-    let dir = tempfile::tempdir().unwrap();
-    let common = std::fs::read_to_string("scenarios/common.toml")
-        .unwrap()
-        .replace(
-            "urdf = \"../urdf/tx90.urdf\"",
-            &format!("urdf = {:?}", std::fs::canonicalize("urdf/tx90.urdf").unwrap()),
-        )
-        .replace("look_at_m = [0.2406, -0.5919, 1.0792]", "look_at_m = [-1.0, -2.5, 1.2]");
-    std::fs::write(dir.path().join("common.toml"), common).unwrap();
-    let scenario = std::fs::read_to_string(SCENARIOS[0]).unwrap();
-    let path = dir.path().join("t1.toml");
-    std::fs::write(&path, scenario).unwrap();
+    // Turn the right camera to look away (behind itself).
+    let (_dir, path) = edited_scenario(|t| {
+        let cam = camera(t, "right");
+        let (p, l) = (vec3(cam, "position_m"), vec3(cam, "look_at_m"));
+        let away: Vec<toml::Value> = (0..3).map(|i| (2.0 * p[i] - l[i]).into()).collect();
+        cam.insert("look_at_m".into(), away.into());
+    });
     let out = check(path.to_str().unwrap());
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        err.contains("initial endpoint") && err.contains("right camera") && err.contains("table_px.initial"),
-        "{err}"
-    );
+    assert!(err.contains("initial endpoint") && err.contains("right camera") && err.contains("table_px.initial"), "{err}");
 }
 
 #[test]
 fn an_unreachable_endpoint_is_an_error_not_a_nearest_solution() {
-    let dir = tempfile::tempdir().unwrap();
-    // Move the rig 3 m away: the same pixels now need a marker far out of the arm's reach.
-    let common = std::fs::read_to_string("scenarios/common.toml")
-        .unwrap()
-        .replace(
-            "urdf = \"../urdf/tx90.urdf\"",
-            &format!("urdf = {:?}", std::fs::canonicalize("urdf/tx90.urdf").unwrap()),
-        )
-        .replace("position_m = [-0.52, -1.22, 1.20]", "position_m = [-3.52, -4.22, 1.20]")
-        .replace("look_at_m = [0.1988, -0.5355, 1.0781]", "look_at_m = [-2.8012, -3.5355, 1.0781]");
-    std::fs::write(dir.path().join("common.toml"), common).unwrap();
-    let path = dir.path().join("t1.toml");
-    std::fs::write(&path, std::fs::read_to_string(SCENARIOS[0]).unwrap()).unwrap();
+    // Move the whole rig 3 m away: the same pixels now need a marker far out of reach.
+    let (_dir, path) = edited_scenario(|t| {
+        for side in ["left", "right"] {
+            let cam = camera(t, side);
+            for key in ["position_m", "look_at_m"] {
+                let v = vec3(cam, key);
+                let moved: Vec<toml::Value> = vec![(v[0] - 3.0).into(), (v[1] - 3.0).into(), v[2].into()];
+                cam.insert(key.into(), moved.into());
+            }
+        }
+    });
     let out = check(path.to_str().unwrap());
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);

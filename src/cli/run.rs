@@ -31,6 +31,9 @@ pub struct RunArgs {
     /// Worker threads (default: all cores). Results are identical whatever the number.
     #[arg(short = 'j', long)]
     pub jobs: Option<usize>,
+    /// Override the scenario's simulated time (s), e.g. for a quick look.
+    #[arg(long)]
+    pub duration: Option<f64>,
 }
 
 /// Make sure `dir` is a writable directory before any simulation starts.
@@ -77,6 +80,13 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
             bail!("--laws: the list is empty");
         }
         scenario.spec.laws = laws.clone();
+    }
+    if let Some(d) = args.duration {
+        let end = scenario.spec.setpoint_change.as_ref().map_or(0.0, |c| c.at_s);
+        if !(d.is_finite() && d > 0.0 && d > end) {
+            bail!("--duration: {d} s must be positive (and after the setpoint change at {end} s, if any)");
+        }
+        scenario.spec.duration_s = d;
     }
     let stem = args.scenario.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     let out = args.out.clone().unwrap_or_else(|| PathBuf::from("results").join(&stem));
@@ -167,6 +177,24 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
             m.path_length_m,
             m.max_line_deviation_mm,
             fmt_opt(m.position_disturbance_mm),
+        );
+    }
+    println!(
+        "{:<22} {:>10} {:>10} {:>14} {:>14} {:>6}  reason",
+        "run", "line m", "border px", "peak q̇ rad/s", "peak τ N·m", "hits"
+    );
+    for r in &results {
+        let m = &r.metrics;
+        let peak = |v: &[f64; 6]| v.iter().copied().fold(f64::NAN, f64::max);
+        println!(
+            "{:<22} {:>10.3} {:>10.1} {:>14.3} {:>14.1} {:>6}  {}",
+            run_stem(&r.law, &r.variant),
+            m.straight_line_m,
+            m.min_border_margin_px,
+            peak(&m.peak_joint_speed_rad_s),
+            peak(&m.peak_torque_nm),
+            m.limit_hits,
+            m.reason
         );
     }
     for c in &claims {

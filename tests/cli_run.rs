@@ -1,0 +1,85 @@
+//! `vs6d-sim run` at the process boundary: the summary's fields, claims, and bad output paths.
+
+use std::process::Command;
+
+use serde_json::Value;
+
+fn vs6d(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_vs6d-sim")).args(args).output().expect("runs")
+}
+
+#[test]
+fn a_short_run_writes_every_summary_field_and_every_claim() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("t1");
+    let o = vs6d(&[
+        "run",
+        "scenarios/test1_large_motion.toml",
+        "--duration",
+        "1.5",
+        "--laws",
+        "6dvs,ibvs",
+        "-j",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(v["scenario"], "test1_large_motion");
+    let runs = v["runs"].as_array().unwrap();
+    assert_eq!(runs.iter().map(|r| r["law"].as_str().unwrap()).collect::<Vec<_>>(), ["6dvs", "ibvs"]);
+    for r in runs {
+        for key in [
+            "law",
+            "variant",
+            "status",
+            "reason",
+            "convergence_time_s",
+            "final_error_px",
+            "final_position_error_mm",
+            "final_orientation_error_deg",
+            "path_length_m",
+            "straight_line_m",
+            "max_line_deviation_mm",
+            "min_border_margin_px",
+            "peak_joint_speed_rad_s",
+            "peak_torque_nm",
+            "limit_hits",
+        ] {
+            assert!(r.get(key).is_some(), "missing {key} in {r}");
+        }
+        // 1.5 s is far too short to converge from Table I's start.
+        assert_eq!(r["status"], "not_converged", "{r}");
+    }
+    let claims = v["claims"].as_array().unwrap();
+    assert_eq!(claims.len(), 4);
+    for c in claims {
+        assert!(c["text"].is_string() && c["reproduced"].is_boolean() && c["evidence"].is_string());
+    }
+    let table = String::from_utf8_lossy(&o.stdout);
+    assert!(table.contains("6dvs") && table.contains("not_converged") && table.contains("NOT reproduced"), "{table}");
+    assert!(!out.join("summary.json.partial").exists());
+}
+
+#[test]
+fn an_output_path_that_is_a_file_fails_before_simulating() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("occupied");
+    std::fs::write(&file, "x").unwrap();
+    let o = vs6d(&["run", "scenarios/test1_large_motion.toml", "--out", file.to_str().unwrap()]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("not a directory"), "{err}");
+    assert!(!err.contains("runs of"), "no simulation started: {err}");
+}
+
+#[test]
+fn unknown_laws_and_bad_durations_name_the_flag() {
+    let o = vs6d(&["run", "scenarios/test1_large_motion.toml", "--laws", "6dvs,foo"]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--laws: unknown law \"foo\""));
+    let o = vs6d(&["run", "scenarios/test4_decoupling.toml", "--duration", "10"]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--duration"));
+}
