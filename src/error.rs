@@ -112,6 +112,14 @@ pub enum Error {
         /// Why it is rejected.
         reason: String,
     },
+    /// A figure could not be drawn or written.
+    #[error("{what}: cannot draw: {reason}")]
+    Plot {
+        /// The figure file or panel.
+        what: String,
+        /// What went wrong.
+        reason: String,
+    },
 }
 
 fn location(file: &std::path::Path, line: Option<usize>) -> String {

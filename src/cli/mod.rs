@@ -3,6 +3,7 @@
 pub mod args;
 pub mod bench;
 pub mod check;
+pub mod plot;
 pub mod robot;
 pub mod run;
 
@@ -35,6 +36,8 @@ pub enum Command {
     /// Run every law (and variant) of a scenario in parallel; write summary.json and print
     /// a table of results and of the paper's claims.
     Run(run::RunArgs),
+    /// Draw the paper figure of a scenario (Fig. 3–6) as one PNG per panel.
+    Plot(plot::PlotArgs),
     /// Measure the cost of the pieces of the simulation (µs per call) and print it.
     Bench(bench::BenchArgs),
 }
@@ -46,5 +49,6 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Bench(a) => bench::run(&a),
         Command::Check(a) => check::run(&a),
         Command::Run(a) => run::run(&a),
+        Command::Plot(a) => plot::run(&a),
     }
 }

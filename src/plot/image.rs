@@ -1,0 +1,152 @@
+//! The left image plane: the paths of image points over a run, with start and desired
+//! points marked. The v axis points down, as in the image.
+
+use std::path::Path;
+
+use plotters::prelude::*;
+
+use super::style::{emptiest_corner, write_png, FONT, IMAGE_PANEL_PX, LABEL_PX, TITLE_PX};
+use crate::error::Result;
+
+/// The path of one image point over a run, split where the point is not seen.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PixelPath {
+    /// Legend name (`None`: not in the legend).
+    pub label: Option<String>,
+    /// Colour.
+    pub colour: RGBColor,
+    /// Dashed instead of solid.
+    pub dashed: bool,
+    /// Continuous stretches of (u, v) (px).
+    pub segments: Vec<Vec<(f64, f64)>>,
+}
+
+impl PixelPath {
+    /// A path from per-sample pixels, broken where a pixel is `None`.
+    pub fn from_pixels(
+        label: Option<String>,
+        colour: RGBColor,
+        px: impl IntoIterator<Item = Option<(f64, f64)>>,
+    ) -> Self {
+        let mut segments = vec![Vec::new()];
+        for p in px {
+            match p {
+                Some(p) => segments.last_mut().expect("never empty").push(p),
+                None if !segments.last().expect("never empty").is_empty() => segments.push(Vec::new()),
+                None => {}
+            }
+        }
+        segments.retain(|s| !s.is_empty());
+        PixelPath { label, colour, dashed: false, segments }
+    }
+}
+
+/// How a point is marked.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MarkShape {
+    /// Hollow circle: where a path starts.
+    Start,
+    /// Cross: a desired point.
+    Desired,
+    /// Hollow triangle: an earlier desired point (before a setpoint change).
+    EarlierDesired,
+}
+
+/// A marked point with an optional text beside it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PixelMark {
+    /// (u, v) (px).
+    pub at: (f64, f64),
+    /// Shape.
+    pub shape: MarkShape,
+    /// Colour.
+    pub colour: RGBColor,
+    /// Text beside the mark (e.g. the corner number).
+    pub text: Option<String>,
+}
+
+/// Draw the element of a mark at `p` (backend coordinates), for the chart and the legend.
+pub fn mark_element<DB: DrawingBackend>(shape: MarkShape, p: (i32, i32), colour: RGBColor) -> DynElement<'static, DB, (i32, i32)> {
+    let style = colour.stroke_width(2);
+    match shape {
+        MarkShape::Start => Circle::new(p, 6, style).into_dyn(),
+        MarkShape::Desired => Cross::new(p, 6, style).into_dyn(),
+        MarkShape::EarlierDesired => TriangleMarker::new(p, 7, style).into_dyn(),
+    }
+}
+
+/// Draw an image panel of `size_px` = [width, height] into `file`: `paths` drawn in
+/// order, then `marks`; `legend_marks` adds legend entries for mark shapes.
+pub fn draw_image_panel(
+    file: &Path,
+    title: &str,
+    size_px: [f64; 2],
+    paths: &[PixelPath],
+    marks: &[PixelMark],
+    legend_marks: &[(MarkShape, String)],
+) -> Result<()> {
+    write_png(file, IMAGE_PANEL_PX, |root| {
+        let root = root.titled(title, (FONT, TITLE_PX))?;
+        let (w, h) = (size_px[0], size_px[1]);
+        // The reversed v range puts v = 0 at the top, as in the image.
+        let mut chart = ChartBuilder::on(&root)
+            .margin(12)
+            .x_label_area_size(44)
+            .y_label_area_size(62)
+            .build_cartesian_2d(0.0..w, h..0.0)?;
+        chart
+            .configure_mesh()
+            .x_desc("u (px)")
+            .y_desc("v (px)")
+            .label_style((FONT, LABEL_PX - 2))
+            .axis_desc_style((FONT, LABEL_PX))
+            .light_line_style(RGBColor(238, 238, 238))
+            .bold_line_style(RGBColor(215, 215, 215))
+            .draw()?;
+        for path in paths {
+            let style = path.colour.stroke_width(2);
+            let mut first = true;
+            for seg in &path.segments {
+                let anno = if path.dashed {
+                    chart.draw_series(DashedLineSeries::new(seg.iter().copied(), 8, 5, style))?
+                } else {
+                    chart.draw_series(LineSeries::new(seg.iter().copied(), style))?
+                };
+                if let (true, Some(label)) = (first, &path.label) {
+                    let colour = path.colour;
+                    anno.label(label.as_str())
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], colour.stroke_width(2)));
+                    first = false;
+                }
+            }
+        }
+        for m in marks {
+            let (shape, colour) = (m.shape, m.colour);
+            chart.draw_series(std::iter::once(EmptyElement::at(m.at) + mark_element(shape, (0, 0), colour)))?;
+            if let Some(text) = &m.text {
+                chart.draw_series(std::iter::once(
+                    EmptyElement::at(m.at) + Text::new(text.clone(), (8, -18), (FONT, LABEL_PX - 2).into_font().color(&colour)),
+                ))?;
+            }
+        }
+        for (shape, label) in legend_marks {
+            let shape = *shape;
+            chart
+                .draw_series(std::iter::empty::<Circle<(f64, f64), u32>>())?
+                .label(label.as_str())
+                .legend(move |(x, y)| EmptyElement::at((x + 11, y)) + mark_element(shape, (0, 0), BLACK));
+        }
+        let points = paths
+            .iter()
+            .flat_map(|p| p.segments.iter().flatten().copied())
+            .chain(marks.iter().map(|m| m.at));
+        chart
+            .configure_series_labels()
+            .position(emptiest_corner(points, (0.0, w), (0.0, h)))
+            .label_font((FONT, LABEL_PX - 2))
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(160, 160, 160))
+            .draw()?;
+        Ok(())
+    })
+}

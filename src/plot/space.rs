@@ -1,0 +1,120 @@
+//! 3D Cartesian trajectories of the marker centre in the base frame X_b, with start and
+//! goal marked. plotters' 3D y axis is vertical, so it carries the base z.
+
+use std::path::Path;
+
+use nalgebra::Vector3;
+use plotters::prelude::*;
+
+use super::image::{mark_element, MarkShape};
+use super::style::{padded_range, write_png, FONT, LABEL_PX, SPACE_PANEL_PX, TITLE_PX};
+use crate::error::Result;
+
+/// The path of the marker centre over one run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpacePath {
+    /// Legend name.
+    pub label: String,
+    /// Colour.
+    pub colour: RGBColor,
+    /// Dashed instead of solid.
+    pub dashed: bool,
+    /// Positions in the base frame (m).
+    pub points: Vec<Vector3<f64>>,
+}
+
+/// A marked point in the base frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpaceMark {
+    /// Position, base frame (m).
+    pub at: Vector3<f64>,
+    /// Shape.
+    pub shape: MarkShape,
+    /// Colour.
+    pub colour: RGBColor,
+}
+
+/// Base-frame (x, y, z) → plotters' (x, vertical, depth).
+fn to_chart(p: &Vector3<f64>) -> (f64, f64, f64) {
+    (p.x, p.z, p.y)
+}
+
+/// Draw the 3D panel into `file`: `paths` then `marks`; `legend_marks` adds legend
+/// entries for the mark shapes. All three axes get the same scale, so straight lines and
+/// distances look as they are.
+pub fn draw_space_panel(
+    file: &Path,
+    title: &str,
+    paths: &[SpacePath],
+    marks: &[SpaceMark],
+    legend_marks: &[(MarkShape, String)],
+) -> Result<()> {
+    let all = || paths.iter().flat_map(|p| p.points.iter()).chain(marks.iter().map(|m| &m.at));
+    let ranges: Vec<(f64, f64)> = (0..3).map(|k| padded_range(all().map(|p| p[k]), 0.05)).collect();
+    // One scale for all axes: every range gets the largest span.
+    let span = ranges.iter().map(|r| r.1 - r.0).fold(0.0, f64::max);
+    let cube: Vec<(f64, f64)> =
+        ranges.iter().map(|r| (0.5 * (r.0 + r.1) - 0.5 * span, 0.5 * (r.0 + r.1) + 0.5 * span)).collect();
+    write_png(file, SPACE_PANEL_PX, |root| {
+        let root = root.titled(title, (FONT, TITLE_PX))?;
+        let (x, y, z) = (cube[0], cube[1], cube[2]);
+        let mut chart = ChartBuilder::on(&root).margin(20).build_cartesian_3d(x.0..x.1, z.0..z.1, y.0..y.1)?;
+        chart.with_projection(|mut pb| {
+            pb.yaw = 0.6;
+            pb.pitch = 0.35;
+            pb.scale = 0.78;
+            pb.into_matrix()
+        });
+        chart
+            .configure_axes()
+            .label_style((FONT, LABEL_PX - 4))
+            .light_grid_style(RGBColor(235, 235, 235))
+            .bold_grid_style(RGBColor(200, 200, 200))
+            .max_light_lines(2)
+            .x_formatter(&|v| format!("{v:.2}"))
+            .y_formatter(&|v| format!("{v:.2}"))
+            .z_formatter(&|v| format!("{v:.2}"))
+            .draw()?;
+        // Axis names at the far end of each axis (plotters draws no 3D axis titles).
+        let label = (FONT, LABEL_PX).into_font();
+        let names = [
+            ("x_b (m)", (x.1, z.0, y.0)),
+            ("z_b (m)", (x.0, z.1, y.0)),
+            ("y_b (m)", (x.0, z.0, y.1)),
+        ];
+        for (name, at) in names {
+            chart.draw_series(std::iter::once(Text::new(name, at, label.clone())))?;
+        }
+        for path in paths {
+            let style = path.colour.stroke_width(2);
+            let pts = path.points.iter().map(to_chart);
+            let anno = if path.dashed {
+                chart.draw_series(DashedLineSeries::new(pts, 8, 5, style))?
+            } else {
+                chart.draw_series(LineSeries::new(pts, style))?
+            };
+            let colour = path.colour;
+            anno.label(path.label.as_str())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], colour.stroke_width(2)));
+        }
+        for m in marks {
+            let (shape, colour) = (m.shape, m.colour);
+            chart.draw_series(std::iter::once(EmptyElement::at(to_chart(&m.at)) + mark_element(shape, (0, 0), colour)))?;
+        }
+        for (shape, label) in legend_marks {
+            let shape = *shape;
+            chart
+                .draw_series(std::iter::empty::<Circle<(f64, f64, f64), u32>>())?
+                .label(label.as_str())
+                .legend(move |(x, y)| EmptyElement::at((x + 11, y)) + mark_element(shape, (0, 0), BLACK));
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .label_font((FONT, LABEL_PX - 2))
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(160, 160, 160))
+            .draw()?;
+        Ok(())
+    })
+}

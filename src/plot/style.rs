@@ -1,0 +1,232 @@
+//! What every figure shares: the bundled font, colours per law, variant and corner, sizes,
+//! and how each law's error vector e is laid out.
+
+use std::path::Path;
+use std::sync::Once;
+
+use plotters::chart::SeriesLabelPosition;
+use plotters::prelude::{BitMapBackend, DrawingArea, IntoDrawingArea};
+use plotters::coord::Shift;
+use plotters::style::{FontStyle, RGBColor, WHITE};
+
+use crate::error::Error;
+
+/// The font family every text element uses (the bundled DejaVu Sans).
+pub const FONT: &str = "sans-serif";
+
+/// Size of a one-chart panel (px).
+pub const PANEL_PX: (u32, u32) = (900, 640);
+/// Size of a two-chart (stacked) panel (px).
+pub const STACKED_PX: (u32, u32) = (900, 860);
+/// Size of an image-plane panel (px), so the 640 × 480 image keeps its aspect.
+pub const IMAGE_PANEL_PX: (u32, u32) = (820, 680);
+/// Size of a 3D panel (px).
+pub const SPACE_PANEL_PX: (u32, u32) = (900, 800);
+
+/// Title font size (px).
+pub const TITLE_PX: u32 = 22;
+/// Axis-label and legend font size (px).
+pub const LABEL_PX: u32 = 17;
+
+static FONT_ONCE: Once = Once::new();
+
+/// Register the bundled DejaVu Sans as [`FONT`] (once per process), so no system font
+/// or font library is needed.
+pub fn register_font() {
+    FONT_ONCE.call_once(|| {
+        // The bytes are a known-good TTF compiled into the binary; failure is a build defect.
+        plotters::style::register_font(
+            FONT,
+            FontStyle::Normal,
+            include_bytes!("../../assets/fonts/DejaVuSans.ttf"),
+        )
+        .unwrap_or_else(|_| panic!("the bundled DejaVuSans.ttf is not a valid font"));
+    });
+}
+
+/// The colour of a law, the same in every figure.
+pub fn law_colour(law: &str) -> RGBColor {
+    match law {
+        "6dvs" => RGBColor(214, 39, 40),
+        "ibvs" => RGBColor(31, 119, 180),
+        "pbvs" => RGBColor(44, 160, 44),
+        "2.5dvs" => RGBColor(148, 103, 189),
+        _ => RGBColor(90, 90, 90),
+    }
+}
+
+/// The colour of a camera-model variant (Fig. 4, where each panel is one law).
+pub fn variant_colour(variant: &str) -> RGBColor {
+    match variant {
+        "nominal" => RGBColor(20, 20, 20),
+        "literal" => RGBColor(214, 39, 40),
+        "consistent" => RGBColor(31, 119, 180),
+        _ => RGBColor(255, 127, 14),
+    }
+}
+
+/// Colour of corner `i` (0-based) of the marker in image panels.
+pub fn corner_colour(i: usize) -> RGBColor {
+    [RGBColor(214, 39, 40), RGBColor(31, 119, 180), RGBColor(44, 160, 44), RGBColor(255, 127, 14)][i % 4]
+}
+
+/// Colour of the k-th component of a vector quantity (x, y, z or α, β, γ …).
+pub fn component_colour(k: usize) -> RGBColor {
+    [
+        RGBColor(214, 39, 40),
+        RGBColor(44, 160, 44),
+        RGBColor(31, 119, 180),
+        RGBColor(255, 127, 14),
+        RGBColor(148, 103, 189),
+        RGBColor(140, 86, 75),
+        RGBColor(227, 119, 194),
+        RGBColor(127, 127, 127),
+    ][k % 8]
+}
+
+/// The display name of a law, as the paper writes it.
+pub fn law_label(law: &str) -> &str {
+    match law {
+        "6dvs" => "6DVS",
+        "ibvs" => "IBVS",
+        "pbvs" => "PBVS",
+        "2.5dvs" => "2.5DVS",
+        other => other,
+    }
+}
+
+/// Law and variant for a legend or title: `6DVS`, `PBVS (literal)`.
+pub fn run_label(law: &str, variant: &str) -> String {
+    if variant == "nominal" {
+        law_label(law).to_string()
+    } else {
+        format!("{} ({variant})", law_label(law))
+    }
+}
+
+/// One block of components of a law's error e that share a unit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FeatureBlock {
+    /// Axis label with unit, e.g. `X_s error (px)`.
+    pub axis: String,
+    /// Indices into e.
+    pub indices: Vec<usize>,
+    /// Legend name of each component.
+    pub names: Vec<String>,
+    /// Factor from e's unit to the plotted unit (e.g. rad → deg).
+    pub scale: f64,
+}
+
+fn block(axis: &str, start: usize, names: &[&str], scale: f64) -> FeatureBlock {
+    FeatureBlock {
+        axis: axis.to_string(),
+        indices: (start..start + names.len()).collect(),
+        names: names.iter().map(|s| s.to_string()).collect(),
+        scale,
+    }
+}
+
+/// How the error e of a law is laid out, in blocks of one unit each (left camera only for
+/// IBVS). `n` is the length of e; an unknown layout is one unitless block.
+pub fn feature_layout(law: &str, n: usize) -> Vec<FeatureBlock> {
+    let deg = 180.0 / std::f64::consts::PI;
+    match (law, n) {
+        ("6dvs", 6) => vec![
+            block("X_s error (px)", 0, &["u_v1", "u_v2", "v_v2"], 1.0),
+            block("θ error (deg)", 3, &["α", "β", "γ"], deg),
+        ],
+        ("ibvs", 16) => {
+            vec![block("left-image error s − s_d (px)", 0, &["u1", "v1", "u2", "v2", "u3", "v3", "u4", "v4"], 1.0)]
+        }
+        ("pbvs", 6) => vec![
+            block("X_b error (mm)", 0, &["x", "y", "z"], 1000.0),
+            block("θu error (deg)", 3, &["θu_x", "θu_y", "θu_z"], deg),
+        ],
+        ("2.5dvs", 6) => vec![
+            block("image error (px)", 0, &["u", "v"], 1.0),
+            block("ln z error (−)", 2, &["ln z"], 1.0),
+            block("θ error (deg)", 3, &["α", "β", "γ"], deg),
+        ],
+        _ => {
+            let names: Vec<String> = (1..=n).map(|k| format!("e{k}")).collect();
+            vec![FeatureBlock { axis: "e (law units)".into(), indices: (0..n).collect(), names, scale: 1.0 }]
+        }
+    }
+}
+
+/// A plotting failure on `file` as the library's error.
+pub fn plot_error(file: &Path, reason: impl std::fmt::Display) -> Error {
+    Error::Plot { what: file.display().to_string(), reason: reason.to_string() }
+}
+
+/// What a drawing closure returns: plotters' errors boxed, turned into [`Error::Plot`] by
+/// [`write_png`].
+pub type DrawResult = std::result::Result<(), Box<dyn std::error::Error>>;
+
+/// Create `file` as a PNG of `size` px on a white background, let `draw` fill it, and
+/// write it out.
+pub fn write_png(
+    file: &Path,
+    size: (u32, u32),
+    draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, Shift>) -> DrawResult,
+) -> crate::error::Result<()> {
+    register_font();
+    let root = BitMapBackend::new(file, size).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| plot_error(file, e))?;
+    draw(&root).map_err(|e| plot_error(file, e))?;
+    root.present().map_err(|e| plot_error(file, e))?;
+    Ok(())
+}
+
+/// The range of `values` with 5 % padding on each side; a degenerate or empty range is
+/// widened to at least `min_span`.
+pub fn padded_range(values: impl IntoIterator<Item = f64>, min_span: f64) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values.into_iter().filter(|v| v.is_finite()) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !lo.is_finite() {
+        return (-0.5 * min_span, 0.5 * min_span);
+    }
+    if hi - lo < min_span {
+        let mid = 0.5 * (lo + hi);
+        lo = mid - 0.5 * min_span;
+        hi = mid + 0.5 * min_span;
+    }
+    let pad = 0.05 * (hi - lo);
+    (lo - pad, hi + pad)
+}
+
+/// The corner of a chart where the legend covers the fewest data points. `x` and `y`
+/// give the value at the left and right, top and bottom of the plotting area.
+pub fn emptiest_corner(
+    points: impl IntoIterator<Item = (f64, f64)>,
+    x: (f64, f64),
+    y_top_bottom: (f64, f64),
+) -> SeriesLabelPosition {
+    // Counts for upper-left, upper-right, lower-left, lower-right boxes of 40 % × 45 %.
+    let mut count = [0usize; 4];
+    for (px, py) in points {
+        let fx = (px - x.0) / (x.1 - x.0);
+        let fy = (py - y_top_bottom.0) / (y_top_bottom.1 - y_top_bottom.0);
+        let (left, right, top, bottom) = (fx < 0.4, fx > 0.6, fy < 0.45, fy > 0.55);
+        for (k, inside) in [left && top, right && top, left && bottom, right && bottom].into_iter().enumerate() {
+            count[k] += inside as usize;
+        }
+    }
+    let order = [
+        SeriesLabelPosition::UpperRight,
+        SeriesLabelPosition::UpperLeft,
+        SeriesLabelPosition::LowerRight,
+        SeriesLabelPosition::LowerLeft,
+    ];
+    let index = |p: &SeriesLabelPosition| match p {
+        SeriesLabelPosition::UpperLeft => 0,
+        SeriesLabelPosition::UpperRight => 1,
+        SeriesLabelPosition::LowerLeft => 2,
+        _ => 3,
+    };
+    // Ties go to the first in `order`: upper right is where a reader looks first.
+    order.into_iter().min_by_key(|p| count[index(p)]).expect("four candidates")
+}
