@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use anyhow::{bail, Context};
 use clap::Args;
 use rayon::prelude::*;
-use vs6d_sim::plot::{draw_all, PlotRun};
+use vs6d_sim::plot::{draw_all, wants, PlotRun};
 use vs6d_sim::scenario::load;
 use vs6d_sim::scenario::solve::solve;
 use vs6d_sim::sim::plan::plan;
@@ -46,7 +46,9 @@ pub fn run(args: &PlotArgs) -> anyhow::Result<()> {
     prepare_output_dir(&out)?;
     let scenario = load(scenario_path)?;
     let solved = solve(&scenario)?;
-    let specs = plan(&scenario, &solved)?;
+    let name = &scenario.spec.name;
+    let specs: Vec<_> =
+        plan(&scenario, &solved)?.into_iter().filter(|s| wants(name, &s.law, &s.variant)).collect();
     let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     if jobs == 0 {
         bail!("-j: needs at least one worker thread");

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::style::{emptiest_corner, write_png, FONT, IMAGE_PANEL_PX, LABEL_PX, TITLE_PX};
+use super::style::{legend_line, emptiest_corner, write_png, FONT, IMAGE_PANEL_PX, LABEL_PX, TITLE_PX};
 use crate::error::Result;
 
 /// The path of one image point over a run, split where the point is not seen.
@@ -91,11 +91,15 @@ pub fn draw_image_panel(
         // The reversed v range puts v = 0 at the top, as in the image.
         let mut chart = ChartBuilder::on(&root)
             .margin(12)
+            .margin_right(28)
             .x_label_area_size(44)
             .y_label_area_size(62)
             .build_cartesian_2d(0.0..w, h..0.0)?;
         chart
             .configure_mesh()
+            .x_label_formatter(&|v| format!("{v:.0}"))
+            .y_label_formatter(&|v| format!("{v:.0}"))
+            .max_light_lines(2)
             .x_desc("u (px)")
             .y_desc("v (px)")
             .label_style((FONT, LABEL_PX - 2))
@@ -113,9 +117,9 @@ pub fn draw_image_panel(
                     chart.draw_series(LineSeries::new(seg.iter().copied(), style))?
                 };
                 if let (true, Some(label)) = (first, &path.label) {
-                    let colour = path.colour;
+                    let (colour, dashed) = (path.colour, path.dashed);
                     anno.label(label.as_str())
-                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], colour.stroke_width(2)));
+                        .legend(move |p| legend_line(p, colour, dashed));
                     first = false;
                 }
             }

@@ -53,6 +53,18 @@ pub fn figure_of(scenario_name: &str) -> Option<u32> {
     }
 }
 
+/// Whether the figure of `scenario_name` draws the run `law`/`variant`, so a caller can
+/// skip simulating (or reading) the others. Unknown scenarios want every run.
+pub fn wants(scenario_name: &str, law: &str, variant: &str) -> bool {
+    match figure_of(scenario_name) {
+        Some(3) => fig3::LAWS.contains(&law) && variant == "nominal",
+        Some(4) => fig4::LAWS.contains(&law),
+        Some(5) => fig5::LAWS.contains(&law) && variant == "nominal",
+        Some(6) => fig6::LAWS.contains(&law) && variant == "nominal",
+        _ => true,
+    }
+}
+
 /// Draw the figure of `scenario_name` (see [`figure_of`]) from its runs into `out_dir`
 /// (created if missing); returns the files written.
 pub fn draw_all(scenario_name: &str, runs: &[PlotRun], out_dir: &Path) -> Result<Vec<PathBuf>> {

@@ -5,8 +5,8 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::style::{
-    emptiest_corner, padded_range, write_png, DrawResult, FONT, LABEL_PX, PANEL_PX, STACKED_PX, TITLE_PX,
+use super::style::{legend_line, 
+    emptiest_corner, padded_range, tick_format, write_png, DrawResult, FONT, LABEL_PX, PANEL_PX, STACKED_PX, TITLE_PX,
 };
 use crate::error::Result;
 
@@ -85,11 +85,16 @@ where
     let t = if t.1 > t.0 { t } else { (t.0, t.0 + 1.0) };
     let mut chart = ChartBuilder::on(area)
         .margin(12)
+        .margin_right(28)
         .x_label_area_size(44)
         .y_label_area_size(78)
         .build_cartesian_2d(t.0..t.1, lo..hi)?;
+    let (fx, fy) = (tick_format(t), tick_format((lo, hi)));
     chart
         .configure_mesh()
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
+        .max_light_lines(4)
         .x_desc("t (s)")
         .y_desc(c.y_axis.as_str())
         .label_style((FONT, LABEL_PX - 2))
@@ -116,9 +121,9 @@ where
                 chart.draw_series(LineSeries::new(seg.iter().copied(), style))?
             };
             if first {
-                let colour = curve.colour;
+                let (colour, dashed) = (curve.colour, curve.dashed);
                 anno.label(curve.label.as_str())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], colour.stroke_width(2)));
+                    .legend(move |p| legend_line(p, colour, dashed));
                 first = false;
             }
         }

@@ -7,7 +7,7 @@ use nalgebra::Vector3;
 use plotters::prelude::*;
 
 use super::image::{mark_element, MarkShape};
-use super::style::{padded_range, write_png, FONT, LABEL_PX, SPACE_PANEL_PX, TITLE_PX};
+use super::style::{legend_line, padded_range, tick_format, write_png, FONT, LABEL_PX, SPACE_PANEL_PX, TITLE_PX};
 use crate::error::Result;
 
 /// The path of the marker centre over one run.
@@ -40,8 +40,7 @@ fn to_chart(p: &Vector3<f64>) -> (f64, f64, f64) {
 }
 
 /// Draw the 3D panel into `file`: `paths` then `marks`; `legend_marks` adds legend
-/// entries for the mark shapes. All three axes get the same scale, so straight lines and
-/// distances look as they are.
+/// entries for the mark shapes.
 pub fn draw_space_panel(
     file: &Path,
     title: &str,
@@ -51,13 +50,20 @@ pub fn draw_space_panel(
 ) -> Result<()> {
     let all = || paths.iter().flat_map(|p| p.points.iter()).chain(marks.iter().map(|m| &m.at));
     let ranges: Vec<(f64, f64)> = (0..3).map(|k| padded_range(all().map(|p| p[k]), 0.05)).collect();
-    // One scale for all axes: every range gets the largest span.
-    let span = ranges.iter().map(|r| r.1 - r.0).fold(0.0, f64::max);
-    let cube: Vec<(f64, f64)> =
-        ranges.iter().map(|r| (0.5 * (r.0 + r.1) - 0.5 * span, 0.5 * (r.0 + r.1) + 0.5 * span)).collect();
+    // No axis shorter than 40 % of the longest, so a nearly flat path is not blown up
+    // into false curvature (straight lines stay straight under any axis scaling).
+    let longest = ranges.iter().map(|r| r.1 - r.0).fold(0.0, f64::max);
+    let cube: Vec<(f64, f64)> = ranges
+        .iter()
+        .map(|r| {
+            let half = 0.5 * (r.1 - r.0).max(0.4 * longest);
+            (0.5 * (r.0 + r.1) - half, 0.5 * (r.0 + r.1) + half)
+        })
+        .collect();
     write_png(file, SPACE_PANEL_PX, |root| {
         let root = root.titled(title, (FONT, TITLE_PX))?;
         let (x, y, z) = (cube[0], cube[1], cube[2]);
+        let (fx, fy, fz) = (tick_format(x), tick_format(y), tick_format(z));
         let mut chart = ChartBuilder::on(&root).margin(20).build_cartesian_3d(x.0..x.1, z.0..z.1, y.0..y.1)?;
         chart.with_projection(|mut pb| {
             pb.yaw = 0.6;
@@ -71,31 +77,49 @@ pub fn draw_space_panel(
             .light_grid_style(RGBColor(235, 235, 235))
             .bold_grid_style(RGBColor(200, 200, 200))
             .max_light_lines(2)
-            .x_formatter(&|v| format!("{v:.2}"))
-            .y_formatter(&|v| format!("{v:.2}"))
-            .z_formatter(&|v| format!("{v:.2}"))
+            .x_formatter(&fx)
+            .y_formatter(&fz)
+            .z_formatter(&fy)
             .draw()?;
-        // Axis names at the far end of each axis (plotters draws no 3D axis titles).
+        // plotters draws no 3D axis titles: put each name beside the middle of the edge
+        // that carries its ticks (for this yaw: x front-left, y front-right, z left).
         let label = (FONT, LABEL_PX).into_font();
+        let mid = |r: (f64, f64)| 0.5 * (r.0 + r.1);
         let names = [
-            ("x_b (m)", (x.1, z.0, y.0)),
-            ("z_b (m)", (x.0, z.1, y.0)),
-            ("y_b (m)", (x.0, z.0, y.1)),
+            ("x_b (m)", (mid(x), z.0, y.1), (-110, 28)),
+            ("y_b (m)", (x.1, z.0, mid(y)), (50, 28)),
+            ("z_b (m)", (x.0, z.1, y.1), (-30, -34)),
         ];
-        for (name, at) in names {
-            chart.draw_series(std::iter::once(Text::new(name, at, label.clone())))?;
+        for (name, at, offset) in names {
+            chart.draw_series(std::iter::once(EmptyElement::at(at) + Text::new(name, offset, label.clone())))?;
         }
+        // Shadows on the floor and drop lines from the marks give the depth a reader
+        // cannot see in a projection.
         for path in paths {
+            let floor = path.points.iter().map(|p| (p.x, z.0, p.y));
+            chart.draw_series(LineSeries::new(floor, path.colour.mix(0.3).stroke_width(1)))?;
+        }
+        for m in marks {
+            let drop = vec![to_chart(&m.at), (m.at.x, z.0, m.at.y)];
+            chart.draw_series(DashedLineSeries::new(drop, 4, 4, m.colour.mix(0.5).stroke_width(1)))?;
+        }
+        // Drawn last to first so the first run (the paper's own law) lies on top; the
+        // legend still lists the runs in order.
+        for path in paths.iter().rev() {
             let style = path.colour.stroke_width(2);
             let pts = path.points.iter().map(to_chart);
-            let anno = if path.dashed {
-                chart.draw_series(DashedLineSeries::new(pts, 8, 5, style))?
+            if path.dashed {
+                chart.draw_series(DashedLineSeries::new(pts, 8, 5, style))?;
             } else {
-                chart.draw_series(LineSeries::new(pts, style))?
-            };
-            let colour = path.colour;
-            anno.label(path.label.as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], colour.stroke_width(2)));
+                chart.draw_series(LineSeries::new(pts, style))?;
+            }
+        }
+        for path in paths {
+            let (colour, dashed) = (path.colour, path.dashed);
+            chart
+                .draw_series(std::iter::empty::<Circle<(f64, f64, f64), u32>>())?
+                .label(path.label.as_str())
+                .legend(move |p| legend_line(p, colour, dashed));
         }
         for m in marks {
             let (shape, colour) = (m.shape, m.colour);

@@ -5,7 +5,11 @@ use std::path::Path;
 use std::sync::Once;
 
 use plotters::chart::SeriesLabelPosition;
+use plotters::element::{Drawable, PointCollection};
+use plotters::prelude::DrawingBackend;
+use plotters_backend::DrawingErrorKind;
 use plotters::prelude::{BitMapBackend, DrawingArea, IntoDrawingArea};
+use plotters::style::Color;
 use plotters::coord::Shift;
 use plotters::style::{FontStyle, RGBColor, WHITE};
 
@@ -229,4 +233,62 @@ pub fn emptiest_corner(
     };
     // Ties go to the first in `order`: upper right is where a reader looks first.
     order.into_iter().min_by_key(|p| count[index(p)]).expect("four candidates")
+}
+
+/// A tick-label format for values spanning `range`: as many decimals as a tenth of the
+/// span needs, so labels read `10`, `0.5`, `0.05` rather than `10.0`, `0.50`.
+pub fn tick_format(range: (f64, f64)) -> impl Fn(&f64) -> String {
+    let step = ((range.1 - range.0).abs() / 10.0).max(1e-12);
+    let decimals = (-step.log10().floor()).max(0.0) as usize;
+    move |v: &f64| {
+        let text = format!("{v:.decimals$}");
+        // "-0" and "-0.00" read as a sign error.
+        if text.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+            text.trim_start_matches('-').to_string()
+        } else {
+            text
+        }
+    }
+}
+
+/// A legend's line sample: 22 px long from its point, solid or dashed like the curve
+/// it names.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LegendLine {
+    /// Left end (backend px).
+    pub at: (i32, i32),
+    /// Colour.
+    pub colour: RGBColor,
+    /// Dashed instead of solid.
+    pub dashed: bool,
+}
+
+/// The legend sample of a curve at `at`.
+pub fn legend_line(at: (i32, i32), colour: RGBColor, dashed: bool) -> LegendLine {
+    LegendLine { at, colour, dashed }
+}
+
+impl<'b> PointCollection<'b, (i32, i32)> for &'b LegendLine {
+    type Point = &'b (i32, i32);
+    type IntoIter = std::iter::Once<&'b (i32, i32)>;
+    fn point_iter(self) -> Self::IntoIter {
+        std::iter::once(&self.at)
+    }
+}
+
+impl<DB: DrawingBackend> Drawable<DB> for LegendLine {
+    fn draw<I: Iterator<Item = (i32, i32)>>(
+        &self,
+        mut pos: I,
+        backend: &mut DB,
+        _parent_dim: (u32, u32),
+    ) -> std::result::Result<(), DrawingErrorKind<DB::ErrorType>> {
+        let Some((x, y)) = pos.next() else { return Ok(()) };
+        let style = self.colour.stroke_width(2);
+        let pieces: &[(i32, i32)] = if self.dashed { &[(0, 8), (14, 22)] } else { &[(0, 22)] };
+        for &(a, b) in pieces {
+            backend.draw_line((x + a, y), (x + b, y), &style)?;
+        }
+        Ok(())
+    }
 }
