@@ -2,13 +2,14 @@
 CARGO ?= cargo
 BIN   := target/release/vs6d-sim
 
-.PHONY: help build run test bench lint fmt clean
+.PHONY: help build run test bench lint fmt clean figures
 
 help:
 	@echo "make run     - build (release) and run the main job"
 	@echo "make test    - the full test suite (what CI runs)"
 	@echo "make bench   - print the cost of each piece of the simulation"
 	@echo "make lint    - cargo fmt --check and clippy -D warnings"
+	@echo "make figures - the four paper tests as Figs. 3-6, results/figures/fig3_*.png ... fig6_*.png"
 
 build:
 	$(CARGO) build --release
@@ -21,6 +22,13 @@ test:
 
 bench: build
 	$(BIN) bench
+
+SCENARIOS := test1_large_motion test2_calibration_error test3_local_minima test4_decoupling
+
+figures: build
+	@for s in $(SCENARIOS); do \
+		$(BIN) plot results/$$s --scenario scenarios/$$s.toml --out results/figures || exit 1; \
+	done
 
 lint:
 	$(CARGO) fmt --all -- --check

@@ -24,7 +24,8 @@ fn short_runs(file: &str) -> (String, Vec<PlotRun>) {
         .into_iter()
         .filter(|s| wants(&name, &s.law, &s.variant))
         .collect();
-    let runs = specs.par_iter().map(|s| PlotRun::from_trajectory(&simulate(s).expect("the run starts"))).collect();
+    let runs =
+        specs.par_iter().map(|s| PlotRun::from_trajectory(&simulate(s).expect("the run starts"))).collect();
     (name, runs)
 }
 

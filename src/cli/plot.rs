@@ -18,8 +18,10 @@ use super::run::prepare_output_dir;
 
 /// Arguments of `vs6d-sim plot`.
 #[derive(Debug, Args)]
-#[command(after_help = "Examples:\n  vs6d-sim plot results/test3_local_minima --scenario scenarios/test3_local_minima.toml\n  \
-                        vs6d-sim plot --scenario scenarios/test1_large_motion.toml --out results/figures")]
+#[command(
+    after_help = "Examples:\n  vs6d-sim plot results/test3_local_minima --scenario scenarios/test3_local_minima.toml\n  \
+                        vs6d-sim plot --scenario scenarios/test1_large_motion.toml --out results/figures"
+)]
 pub struct PlotArgs {
     /// Results directory of a `run` (default output: RESULTS_DIR/figures).
     pub results_dir: Option<PathBuf>,
@@ -56,15 +58,12 @@ pub fn run(args: &PlotArgs) -> anyhow::Result<()> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build()?;
     eprintln!("{}: simulating {} runs for the figure", scenario.spec.name, specs.len());
     let runs: Vec<PlotRun> = pool.install(|| {
-        specs
-            .par_iter()
-            .map(|s| simulate(s).map(|t| PlotRun::from_trajectory(&t)))
-            .collect::<Result<_, _>>()
+        specs.par_iter().map(|s| simulate(s).map(|t| PlotRun::from_trajectory(&t))).collect::<Result<_, _>>()
     })?;
     let size = [solved.rig.left.width as f64, solved.rig.left.height as f64];
     let runs: Vec<PlotRun> = runs.into_iter().map(|r| PlotRun { image_size_px: size, ..r }).collect();
-    let files =
-        draw_all(&scenario.spec.name, &runs, &out).with_context(|| format!("{}: figures", scenario.spec.name))?;
+    let files = draw_all(&scenario.spec.name, &runs, &out)
+        .with_context(|| format!("{}: figures", scenario.spec.name))?;
     for f in &files {
         println!("{}", f.display());
     }

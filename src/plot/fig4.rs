@@ -16,8 +16,8 @@ pub const LAWS: [&str; 3] = ["6dvs", "ibvs", "pbvs"];
 fn variant_label(variant: &str) -> String {
     match variant {
         "nominal" => "nominal camera model".into(),
-        "literal" => "f̂ = 1.1 f, T̂ = 1.1 T (literal)".into(),
-        "consistent" => "f̂ = 1.1 f, T̂ = 1.1 T (consistent)".into(),
+        "literal" => "camera model f, T × 1.1 (literal)".into(),
+        "consistent" => "camera model f, T × 1.1 (consistent)".into(),
         other => other.into(),
     }
 }
@@ -33,9 +33,14 @@ pub fn draw_fig4(runs: &[PlotRun], out_dir: &Path) -> Result<Vec<PathBuf>> {
             continue;
         }
         let name = law_label(law);
-        let overlay: Vec<_> = of_law.iter().map(|r| (*r, variant_colour(&r.variant), variant_label(&r.variant))).collect();
+        let overlay: Vec<_> =
+            of_law.iter().map(|r| (*r, variant_colour(&r.variant), variant_label(&r.variant))).collect();
         let file = out_dir.join(format!("fig4_1_image_{law}.png"));
-        image_overlay(&file, &format!("Fig. 4({row}1) Test 2: {name} image trajectories, left camera"), &overlay)?;
+        image_overlay(
+            &file,
+            &format!("Fig. 4({row}1) Test 2: {name} image trajectories, left camera"),
+            &overlay,
+        )?;
         files.push(file);
         let space: Vec<_> = of_law
             .iter()

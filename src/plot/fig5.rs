@@ -21,7 +21,11 @@ pub fn draw_fig5(runs: &[PlotRun], out_dir: &Path) -> Result<Vec<PathBuf>> {
         let row = if run.law == "6dvs" { "a" } else { "b" };
         let (law, name) = (label_of(run), run.law.as_str());
         let file = out_dir.join(format!("fig5_1_image_{name}.png"));
-        image_corners(&file, &format!("Fig. 5({row}1) Test 3: {law} image trajectories s, left camera"), run)?;
+        image_corners(
+            &file,
+            &format!("Fig. 5({row}1) Test 3: {law} image trajectories s, left camera"),
+            run,
+        )?;
         files.push(file);
         let file = out_dir.join(format!("fig5_2_feature_errors_{name}.png"));
         feature_errors(&file, &format!("Fig. 5({row}2) Test 3: {law} feature errors e"), run)?;

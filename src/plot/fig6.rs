@@ -31,7 +31,7 @@ pub fn draw_fig6(runs: &[PlotRun], out_dir: &Path) -> Result<Vec<PathBuf>> {
         cartesian_3d(&file, &format!("Fig. 6({row}3) Test 4: {law} marker-centre trajectory X_b"), &path)?;
         files.push(file);
         let file = out_dir.join(format!("fig6_4_image_reference_{name}.png"));
-        let title = format!("Fig. 6({row}4) Test 4: {law} reference points (point 1, marker centre), left");
+        let title = format!("Fig. 6({row}4) Test 4: {law} image path of point 1 and marker centre");
         image_reference_points(&file, &title, run)?;
         files.push(file);
     }

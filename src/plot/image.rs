@@ -5,7 +5,7 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::style::{legend_line, emptiest_corner, write_png, FONT, IMAGE_PANEL_PX, LABEL_PX, TITLE_PX};
+use super::style::{emptiest_corner, legend_line, write_png, FONT, IMAGE_PANEL_PX, LABEL_PX, TITLE_PX};
 use crate::error::Result;
 
 /// The path of one image point over a run, split where the point is not seen.
@@ -66,7 +66,11 @@ pub struct PixelMark {
 }
 
 /// Draw the element of a mark at `p` (backend coordinates), for the chart and the legend.
-pub fn mark_element<DB: DrawingBackend>(shape: MarkShape, p: (i32, i32), colour: RGBColor) -> DynElement<'static, DB, (i32, i32)> {
+pub fn mark_element<DB: DrawingBackend>(
+    shape: MarkShape,
+    p: (i32, i32),
+    colour: RGBColor,
+) -> DynElement<'static, DB, (i32, i32)> {
     let style = colour.stroke_width(2);
     match shape {
         MarkShape::Start => Circle::new(p, 6, style).into_dyn(),
@@ -118,18 +122,19 @@ pub fn draw_image_panel(
                 };
                 if let (true, Some(label)) = (first, &path.label) {
                     let (colour, dashed) = (path.colour, path.dashed);
-                    anno.label(label.as_str())
-                        .legend(move |p| legend_line(p, colour, dashed));
+                    anno.label(label.as_str()).legend(move |p| legend_line(p, colour, dashed));
                     first = false;
                 }
             }
         }
         for m in marks {
             let (shape, colour) = (m.shape, m.colour);
-            chart.draw_series(std::iter::once(EmptyElement::at(m.at) + mark_element(shape, (0, 0), colour)))?;
+            chart
+                .draw_series(std::iter::once(EmptyElement::at(m.at) + mark_element(shape, (0, 0), colour)))?;
             if let Some(text) = &m.text {
                 chart.draw_series(std::iter::once(
-                    EmptyElement::at(m.at) + Text::new(text.clone(), (8, -18), (FONT, LABEL_PX - 2).into_font().color(&colour)),
+                    EmptyElement::at(m.at)
+                        + Text::new(text.clone(), (8, -18), (FONT, LABEL_PX - 2).into_font().color(&colour)),
                 ))?;
             }
         }
@@ -140,10 +145,8 @@ pub fn draw_image_panel(
                 .label(label.as_str())
                 .legend(move |(x, y)| EmptyElement::at((x + 11, y)) + mark_element(shape, (0, 0), BLACK));
         }
-        let points = paths
-            .iter()
-            .flat_map(|p| p.segments.iter().flatten().copied())
-            .chain(marks.iter().map(|m| m.at));
+        let points =
+            paths.iter().flat_map(|p| p.segments.iter().flatten().copied()).chain(marks.iter().map(|m| m.at));
         chart
             .configure_series_labels()
             .position(emptiest_corner(points, (0.0, w), (0.0, h)))

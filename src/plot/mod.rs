@@ -31,11 +31,17 @@ fn nominal_runs<'a>(runs: &'a [PlotRun], laws: &[&str]) -> Vec<&'a PlotRun> {
 /// An error unless some run is there to draw (and each has samples and a goal).
 fn require(figure: &str, runs: &[&PlotRun]) -> Result<()> {
     if runs.is_empty() {
-        return Err(Error::Plot { what: figure.into(), reason: "none of the figure's laws is among the runs".into() });
+        return Err(Error::Plot {
+            what: figure.into(),
+            reason: "none of the figure's laws is among the runs".into(),
+        });
     }
     for r in runs {
         if r.t.is_empty() || r.goals.is_empty() {
-            return Err(Error::Plot { what: format!("{figure}: {}", r.stem()), reason: "the run has no samples or no goal".into() });
+            return Err(Error::Plot {
+                what: format!("{figure}: {}", r.stem()),
+                reason: "the run has no samples or no goal".into(),
+            });
         }
     }
     Ok(())

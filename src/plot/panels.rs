@@ -69,7 +69,12 @@ pub fn image_corners(file: &Path, title: &str, run: &PlotRun) -> Result<()> {
         let px = run.left_px.iter().map(|p| p[c].map(tuple));
         paths.push(PixelPath::from_pixels(Some(format!("point {}", c + 1)), corner_colour(c), px));
         if let Some(p) = run.left_px.iter().find_map(|p| p[c]) {
-            marks.push(PixelMark { at: tuple(p), shape: MarkShape::Start, colour: corner_colour(c), text: None });
+            marks.push(PixelMark {
+                at: tuple(p),
+                shape: MarkShape::Start,
+                colour: corner_colour(c),
+                text: None,
+            });
         }
     }
     marks.extend(desired_marks(run, corner_colour, true));
@@ -92,7 +97,12 @@ pub fn image_overlay(file: &Path, title: &str, runs: &[(&PlotRun, RGBColor, Stri
     if let Some((first, _, _)) = runs.first() {
         for c in 0..4 {
             if let Some(p) = first.left_px.iter().find_map(|p| p[c]) {
-                marks.push(PixelMark { at: tuple(p), shape: MarkShape::Start, colour: RGBColor(0, 0, 0), text: None });
+                marks.push(PixelMark {
+                    at: tuple(p),
+                    shape: MarkShape::Start,
+                    colour: RGBColor(0, 0, 0),
+                    text: None,
+                });
             }
         }
         marks.extend(desired_marks(first, |_| RGBColor(0, 0, 0), true));
@@ -106,7 +116,11 @@ pub fn image_overlay(file: &Path, title: &str, runs: &[(&PlotRun, RGBColor, Stri
 /// centre (intersection of the image diagonals), start and desired points marked.
 pub fn image_reference_points(file: &Path, title: &str, run: &PlotRun) -> Result<()> {
     let centre_colour = RGBColor(20, 20, 20);
-    let c1 = PixelPath::from_pixels(Some("point 1".into()), corner_colour(0), run.left_px.iter().map(|p| p[0].map(tuple)));
+    let c1 = PixelPath::from_pixels(
+        Some("point 1".into()),
+        corner_colour(0),
+        run.left_px.iter().map(|p| p[0].map(tuple)),
+    );
     let centre = PixelPath::from_pixels(
         Some("marker centre (diagonals)".into()),
         centre_colour,
@@ -209,8 +223,14 @@ pub fn velocities(file: &Path, title: &str, run: &PlotRun) -> Result<()> {
     };
     let marks = switch_times(run);
     let charts = [
-        TimeChart { y_axis: "v (mm/s)".into(), curves: make(["v_x", "v_y", "v_z"], 0, 1000.0), marks_s: marks.clone() },
-        TimeChart { y_axis: "ω (deg/s)".into(), curves: make(["ω_x", "ω_y", "ω_z"], 3, DEG), marks_s: marks },
+        TimeChart {
+            y_axis: "v (mm/s)".into(),
+            curves: make(["v_x", "v_y", "v_z"], 0, 1000.0),
+            marks_s: marks.clone(),
+        },
+        TimeChart {
+            y_axis: "ω (deg/s)".into(), curves: make(["ω_x", "ω_y", "ω_z"], 3, DEG), marks_s: marks
+        },
     ];
     draw_time_panel(file, title, t_range(&[run]), &charts)
 }
@@ -218,7 +238,8 @@ pub fn velocities(file: &Path, title: &str, run: &PlotRun) -> Result<()> {
 /// The desired pose (setpoint) of one run vs time: position (m) and ZYX Euler angles
 /// (deg), stepping where the goal changes.
 pub fn desired_pose(file: &Path, title: &str, run: &PlotRun) -> Result<()> {
-    let goal_values = |f: &dyn Fn(usize) -> f64| run.t.iter().map(|&t| Some(f(run.goal_index_at(t)))).collect::<Vec<_>>();
+    let goal_values =
+        |f: &dyn Fn(usize) -> f64| run.t.iter().map(|&t| Some(f(run.goal_index_at(t)))).collect::<Vec<_>>();
     let pos = ["x_d", "y_d", "z_d"]
         .iter()
         .enumerate()

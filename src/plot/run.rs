@@ -15,7 +15,8 @@ pub struct PlotGoal {
     pub name: String,
     /// Desired marker-centre position, base frame (m).
     pub position_m: Vector3<f64>,
-    /// Desired ZYX Euler angles [α, β, γ] of the marker, base frame (rad).
+    /// Desired ZYX Euler angles [α, β, γ] of the marker, base frame (rad), each goal's
+    /// within π of the previous goal's.
     pub euler_rad: Vector3<f64>,
     /// Desired pixels of corners 1–4, left camera.
     pub left_px: [Vector2<f64>; 4],
@@ -66,7 +67,7 @@ fn unwrap_angles(angles: &mut [Vector3<f64>]) {
 impl PlotRun {
     /// The figure data of a simulated run (image size 640 × 480 px, the paper's cameras).
     pub fn from_trajectory(traj: &Trajectory) -> Self {
-        let goals = traj
+        let mut goals: Vec<PlotGoal> = traj
             .goals
             .iter()
             .map(|g| PlotGoal {
@@ -77,6 +78,12 @@ impl PlotRun {
                 left_px: g.left_px,
             })
             .collect();
+        // A setpoint change shows as the rotation it asks for, not a 2π jump.
+        let mut goal_angles: Vec<Vector3<f64>> = goals.iter().map(|g| g.euler_rad).collect();
+        unwrap_angles(&mut goal_angles);
+        for (g, a) in goals.iter_mut().zip(goal_angles) {
+            g.euler_rad = a;
+        }
         let s = &traj.samples;
         let mut euler_rad: Vec<Vector3<f64>> = s.iter().map(|x| euler_of(&x.base_from_marker)).collect();
         unwrap_angles(&mut euler_rad);
@@ -156,7 +163,8 @@ mod tests {
 
     #[test]
     fn diagonals_of_a_square_meet_at_its_centre() {
-        let q = [Vector2::new(0.0, 0.0), Vector2::new(2.0, 0.0), Vector2::new(2.0, 2.0), Vector2::new(0.0, 2.0)];
+        let q =
+            [Vector2::new(0.0, 0.0), Vector2::new(2.0, 0.0), Vector2::new(2.0, 2.0), Vector2::new(0.0, 2.0)];
         let c = diagonal_intersection(&q).expect("a square's diagonals cross");
         assert!((c - Vector2::new(1.0, 1.0)).norm() < 1e-12);
     }

@@ -5,8 +5,9 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::style::{legend_line, 
-    emptiest_corner, padded_range, tick_format, write_png, DrawResult, FONT, LABEL_PX, PANEL_PX, STACKED_PX, TITLE_PX,
+use super::style::{
+    emptiest_corner, legend_line, padded_range, tick_format, write_png, DrawResult, FONT, LABEL_PX, PANEL_PX,
+    STACKED_PX, TITLE_PX,
 };
 use crate::error::Result;
 
@@ -65,7 +66,8 @@ pub struct TimeChart {
 /// Draw `charts` stacked top to bottom into `file`, under `title`, sharing a time axis
 /// that spans `t_range` (s).
 pub fn draw_time_panel(file: &Path, title: &str, t_range: (f64, f64), charts: &[TimeChart]) -> Result<()> {
-    let size = if charts.len() > 1 { (STACKED_PX.0, STACKED_PX.1 * charts.len() as u32 / 2) } else { PANEL_PX };
+    let size =
+        if charts.len() > 1 { (STACKED_PX.0, STACKED_PX.1 * charts.len() as u32 / 2) } else { PANEL_PX };
     write_png(file, size, |root| {
         let root = root.titled(title, (FONT, TITLE_PX))?;
         let areas = root.split_evenly((charts.len().max(1), 1));
@@ -76,7 +78,11 @@ pub fn draw_time_panel(file: &Path, title: &str, t_range: (f64, f64), charts: &[
     })
 }
 
-fn draw_time_chart<DB: DrawingBackend>(area: &DrawingArea<DB, plotters::coord::Shift>, t: (f64, f64), c: &TimeChart) -> DrawResult
+fn draw_time_chart<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    t: (f64, f64),
+    c: &TimeChart,
+) -> DrawResult
 where
     DB::ErrorType: 'static,
 {
@@ -122,8 +128,7 @@ where
             };
             if first {
                 let (colour, dashed) = (curve.colour, curve.dashed);
-                anno.label(curve.label.as_str())
-                    .legend(move |p| legend_line(p, colour, dashed));
+                anno.label(curve.label.as_str()).legend(move |p| legend_line(p, colour, dashed));
                 first = false;
             }
         }

@@ -7,7 +7,9 @@ use nalgebra::Vector3;
 use plotters::prelude::*;
 
 use super::image::{mark_element, MarkShape};
-use super::style::{legend_line, padded_range, tick_format, write_png, FONT, LABEL_PX, SPACE_PANEL_PX, TITLE_PX};
+use super::style::{
+    legend_line, padded_range, tick_format, write_png, FONT, LABEL_PX, SPACE_PANEL_PX, TITLE_PX,
+};
 use crate::error::Result;
 
 /// The path of the marker centre over one run.
@@ -64,7 +66,8 @@ pub fn draw_space_panel(
         let root = root.titled(title, (FONT, TITLE_PX))?;
         let (x, y, z) = (cube[0], cube[1], cube[2]);
         let (fx, fy, fz) = (tick_format(x), tick_format(y), tick_format(z));
-        let mut chart = ChartBuilder::on(&root).margin(20).build_cartesian_3d(x.0..x.1, z.0..z.1, y.0..y.1)?;
+        let mut chart =
+            ChartBuilder::on(&root).margin(20).build_cartesian_3d(x.0..x.1, z.0..z.1, y.0..y.1)?;
         chart.with_projection(|mut pb| {
             pb.yaw = 0.6;
             pb.pitch = 0.35;
@@ -91,7 +94,9 @@ pub fn draw_space_panel(
             ("z_b (m)", (x.0, z.1, y.1), (-30, -34)),
         ];
         for (name, at, offset) in names {
-            chart.draw_series(std::iter::once(EmptyElement::at(at) + Text::new(name, offset, label.clone())))?;
+            chart.draw_series(std::iter::once(
+                EmptyElement::at(at) + Text::new(name, offset, label.clone()),
+            ))?;
         }
         // Shadows on the floor and drop lines from the marks give the depth a reader
         // cannot see in a projection.
@@ -123,7 +128,9 @@ pub fn draw_space_panel(
         }
         for m in marks {
             let (shape, colour) = (m.shape, m.colour);
-            chart.draw_series(std::iter::once(EmptyElement::at(to_chart(&m.at)) + mark_element(shape, (0, 0), colour)))?;
+            chart.draw_series(std::iter::once(
+                EmptyElement::at(to_chart(&m.at)) + mark_element(shape, (0, 0), colour),
+            ))?;
         }
         for (shape, label) in legend_marks {
             let shape = *shape;

@@ -5,13 +5,13 @@ use std::path::Path;
 use std::sync::Once;
 
 use plotters::chart::SeriesLabelPosition;
+use plotters::coord::Shift;
 use plotters::element::{Drawable, PointCollection};
 use plotters::prelude::DrawingBackend;
-use plotters_backend::DrawingErrorKind;
 use plotters::prelude::{BitMapBackend, DrawingArea, IntoDrawingArea};
 use plotters::style::Color;
-use plotters::coord::Shift;
 use plotters::style::{FontStyle, RGBColor, WHITE};
+use plotters_backend::DrawingErrorKind;
 
 use crate::error::Error;
 
@@ -23,7 +23,7 @@ pub const PANEL_PX: (u32, u32) = (900, 640);
 /// Size of a two-chart (stacked) panel (px).
 pub const STACKED_PX: (u32, u32) = (900, 860);
 /// Size of an image-plane panel (px), so the 640 × 480 image keeps its aspect.
-pub const IMAGE_PANEL_PX: (u32, u32) = (820, 680);
+pub const IMAGE_PANEL_PX: (u32, u32) = (860, 700);
 /// Size of a 3D panel (px).
 pub const SPACE_PANEL_PX: (u32, u32) = (900, 800);
 
@@ -140,7 +140,12 @@ pub fn feature_layout(law: &str, n: usize) -> Vec<FeatureBlock> {
             block("θ error (deg)", 3, &["α", "β", "γ"], deg),
         ],
         ("ibvs", 16) => {
-            vec![block("left-image error s − s_d (px)", 0, &["u1", "v1", "u2", "v2", "u3", "v3", "u4", "v4"], 1.0)]
+            vec![block(
+                "left-image error s − s_d (px)",
+                0,
+                &["u1", "v1", "u2", "v2", "u3", "v3", "u4", "v4"],
+                1.0,
+            )]
         }
         ("pbvs", 6) => vec![
             block("X_b error (mm)", 0, &["x", "y", "z"], 1000.0),
@@ -215,7 +220,9 @@ pub fn emptiest_corner(
         let fx = (px - x.0) / (x.1 - x.0);
         let fy = (py - y_top_bottom.0) / (y_top_bottom.1 - y_top_bottom.0);
         let (left, right, top, bottom) = (fx < 0.4, fx > 0.6, fy < 0.45, fy > 0.55);
-        for (k, inside) in [left && top, right && top, left && bottom, right && bottom].into_iter().enumerate() {
+        for (k, inside) in
+            [left && top, right && top, left && bottom, right && bottom].into_iter().enumerate()
+        {
             count[k] += inside as usize;
         }
     }

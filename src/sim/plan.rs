@@ -86,7 +86,7 @@ pub fn plan(scenario: &Scenario, solved: &Solved) -> Result<Vec<RunSpec>> {
                     plant,
                     true_rig: solved.rig,
                     model_rig: model_rig(&solved.rig, spec.camera_error.as_ref(), cam.unwrap_or(CameraModelVariant::Nominal)),
-                    marker: solved.marker.clone(),
+                    marker: solved.marker,
                     q0: initial.q,
                     goals: goals.clone(),
                     timing: spec.timing.clone(),
