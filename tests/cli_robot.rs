@@ -28,7 +28,10 @@ fn vector(v: &Value, key: &str) -> Vec<f64> {
 fn flange_at_zero_and_at_q3_ninety() {
     let v = json(&["robot", "--q", "0,0,0,0,0,0", "--json"]);
     let t = translation(&v, "base_from_flange");
-    assert!((t[0] - 0.05).abs() < 1e-12 && (t[1] - 0.05).abs() < 1e-12 && (t[2] - 1.428).abs() < 1e-12, "{t:?}");
+    assert!(
+        (t[0] - 0.05).abs() < 1e-12 && (t[1] - 0.05).abs() < 1e-12 && (t[2] - 1.428).abs() < 1e-12,
+        "{t:?}"
+    );
     for r in 0..3 {
         for c in 0..3 {
             let expected = if r == c { 1.0 } else { 0.0 };
@@ -38,7 +41,10 @@ fn flange_at_zero_and_at_q3_ninety() {
     let q3 = format!("0,0,{},0,0,0", std::f64::consts::FRAC_PI_2);
     let v = json(&["robot", "--q", &q3, "--json"]);
     let t = translation(&v, "base_from_flange");
-    assert!((t[0] - 0.575).abs() < 1e-12 && (t[1] - 0.05).abs() < 1e-12 && (t[2] - 0.903).abs() < 1e-12, "{t:?}");
+    assert!(
+        (t[0] - 0.575).abs() < 1e-12 && (t[1] - 0.05).abs() < 1e-12 && (t[2] - 0.903).abs() < 1e-12,
+        "{t:?}"
+    );
     for key in ["q", "base_from_marker", "jacobian_marker", "mass_matrix", "gravity_torque", "bias_torque"] {
         assert!(!v[key].is_null(), "missing {key}");
     }
@@ -88,10 +94,9 @@ fn missing_and_malformed_urdf_name_the_file_and_element() {
     assert!(e.contains("no/such.urdf") && e.contains("cannot read"), "{e}");
     let dir = tempfile::tempdir().unwrap();
     let bad = dir.path().join("bad.urdf");
-    let text = std::fs::read_to_string("urdf/tx90.urdf").unwrap().replace(
-        "<joint name=\"joint_3\" type=\"revolute\">",
-        "<joint name=\"joint_3\" type=\"prismatic\">",
-    );
+    let text = std::fs::read_to_string("urdf/tx90.urdf")
+        .unwrap()
+        .replace("<joint name=\"joint_3\" type=\"revolute\">", "<joint name=\"joint_3\" type=\"prismatic\">");
     std::fs::write(&bad, text).unwrap();
     let e = error_of(&["robot", "--urdf", bad.to_str().unwrap()]);
     assert!(e.contains("bad.urdf") && e.contains("joint joint_3") && e.contains("Prismatic"), "{e}");

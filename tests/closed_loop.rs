@@ -33,7 +33,10 @@ fn run_spec(law: &str, duration_s: f64) -> RunSpec {
     RunSpec {
         law: law.into(),
         variant: "nominal".into(),
-        law_settings: LawSettings { virtual_cameras: VirtualCameras { lambda_m: 4.0, ..Default::default() }, ..Default::default() },
+        law_settings: LawSettings {
+            virtual_cameras: VirtualCameras { lambda_m: 4.0, ..Default::default() },
+            ..Default::default()
+        },
         plant_model: model.clone(),
         controller_model: model,
         plant: PlantConfig::default(),
@@ -82,7 +85,8 @@ fn converges(law: &str) {
     let m = evaluate(&traj, &ConvergenceSpec::default(), 640.0, 480.0);
     assert_eq!(m.status, Status::Converged, "{law}: {m:?}");
     assert!(m.final_position_error_mm < 1.0 && m.final_orientation_error_deg < 0.5, "{law}: {m:?}");
-    let flipped = simulate_with(&spec, Box::new(Flipped(build(law, &spec.law_settings).unwrap()))).expect("runs");
+    let flipped =
+        simulate_with(&spec, Box::new(Flipped(build(law, &spec.law_settings).unwrap()))).expect("runs");
     let f = evaluate(&flipped, &ConvergenceSpec::default(), 640.0, 480.0);
     assert_ne!(f.status, Status::Converged, "{law} with the sign reversed must not converge: {f:?}");
 }

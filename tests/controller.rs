@@ -66,8 +66,18 @@ fn tracking_error_is_small_with_the_true_model() {
 
 #[test]
 fn adaptation_reduces_the_error_of_a_wrong_model() {
-    let without = track(&wrong_model(), &ControllerSpec { adaptation_gain: 0.0, ..ControllerSpec::default() }, 12.0, 3.0);
-    let with = track(&wrong_model(), &ControllerSpec { adaptation_gain: 2.0, ..ControllerSpec::default() }, 12.0, 3.0);
+    let without = track(
+        &wrong_model(),
+        &ControllerSpec { adaptation_gain: 0.0, ..ControllerSpec::default() },
+        12.0,
+        3.0,
+    );
+    let with = track(
+        &wrong_model(),
+        &ControllerSpec { adaptation_gain: 2.0, ..ControllerSpec::default() },
+        12.0,
+        3.0,
+    );
     assert!(with < 0.7 * without, "with adaptation {with}, without {without}");
 }
 

@@ -5,8 +5,8 @@ use std::path::PathBuf;
 use clap::Args;
 use serde_json::json;
 use vs6d_sim::laws::euler::zyx_angles;
-use vs6d_sim::scenario::solve::solve;
 use vs6d_sim::scenario::load;
+use vs6d_sim::scenario::solve::solve;
 use vs6d_sim::sim::plan::{plan, run_stem};
 
 use super::args::{pose_rows, vec6};
@@ -68,8 +68,14 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<()> {
         let th = zyx_angles(&e.base_from_marker.rotation.to_rotation_matrix()).map(f64::to_degrees);
         let p = e.base_from_marker.translation.vector;
         println!("  {}:", e.name);
-        println!("    q (deg)            {}", e.q.iter().map(|x| format!("{:8.2}", x.to_degrees())).collect::<Vec<_>>().join(" "));
-        println!("    marker (m)         {:.4} {:.4} {:.4}   θ (deg) {:.1} {:.1} {:.1}", p.x, p.y, p.z, th.x, th.y, th.z);
+        println!(
+            "    q (deg)            {}",
+            e.q.iter().map(|x| format!("{:8.2}", x.to_degrees())).collect::<Vec<_>>().join(" ")
+        );
+        println!(
+            "    marker (m)         {:.4} {:.4} {:.4}   θ (deg) {:.1} {:.1} {:.1}",
+            p.x, p.y, p.z, th.x, th.y, th.z
+        );
         if e.table_px.is_some() {
             println!("    Table I reproduced within {:.3} px; {}", e.max_reprojection_error_px, e.pnp_choice);
         }

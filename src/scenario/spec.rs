@@ -132,7 +132,13 @@ pub struct PlantSpec {
 
 impl Default for PlantSpec {
     fn default() -> Self {
-        Self { solver_iterations: 4, friction: true, friction_scale: 1.0, torque_saturation: true, saturation_limit_s: 1.0 }
+        Self {
+            solver_iterations: 4,
+            friction: true,
+            friction_scale: 1.0,
+            torque_saturation: true,
+            saturation_limit_s: 1.0,
+        }
     }
 }
 

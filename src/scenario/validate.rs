@@ -116,12 +116,29 @@ pub fn validate(s: &Scenario) -> Result<()> {
         if !CLAIM_METRICS.contains(&c.metric.as_str()) {
             return Err(s.error(
                 &field,
-                format!("claim {:?}: unknown metric {:?}; known: {}", c.text, c.metric, CLAIM_METRICS.join(", ")),
+                format!(
+                    "claim {:?}: unknown metric {:?}; known: {}",
+                    c.text,
+                    c.metric,
+                    CLAIM_METRICS.join(", ")
+                ),
             ));
         }
-        let criteria = [c.equals.is_some(), c.not_equals.is_some(), c.below.is_some(), c.above.is_some(), c.above_factor_of.is_some()];
+        let criteria = [
+            c.equals.is_some(),
+            c.not_equals.is_some(),
+            c.below.is_some(),
+            c.above.is_some(),
+            c.above_factor_of.is_some(),
+        ];
         if criteria.iter().filter(|x| **x).count() != 1 {
-            return Err(s.error(&field, format!("claim {:?}: give exactly one of equals, not_equals, below, above, above_factor_of", c.text)));
+            return Err(s.error(
+                &field,
+                format!(
+                    "claim {:?}: give exactly one of equals, not_equals, below, above, above_factor_of",
+                    c.text
+                ),
+            ));
         }
     }
     if let Some(c) = &spec.setpoint_change {

@@ -78,25 +78,40 @@ pub fn evaluate_claim(claim: &ClaimSpec, runs: &[RunResult]) -> ClaimResult {
             (Value::Number(Some(x)), ClaimSpec { below: Some(b), .. }) => (x < b, format!("< {b}")),
             (Value::Number(Some(x)), ClaimSpec { above: Some(a), .. }) => (x > a, format!("> {a}")),
             (Value::Number(Some(x)), ClaimSpec { above_factor_of: Some(rel), .. }) => {
-                let other = runs
-                    .iter()
-                    .find(|o| o.law == rel.law && o.variant == rel.variant)
-                    .and_then(|o| match metric(&o.metrics, &claim.metric) {
-                        Value::Number(n) => n,
-                        Value::Text(_) => None,
+                let other =
+                    runs.iter().find(|o| o.law == rel.law && o.variant == rel.variant).and_then(|o| {
+                        match metric(&o.metrics, &claim.metric) {
+                            Value::Number(n) => n,
+                            Value::Text(_) => None,
+                        }
                     });
                 match other {
-                    Some(o) => (*x > rel.factor * o, format!("> {} × {}/{} = {:.3}", rel.factor, rel.law, rel.variant, rel.factor * o)),
+                    Some(o) => (
+                        *x > rel.factor * o,
+                        format!("> {} × {}/{} = {:.3}", rel.factor, rel.law, rel.variant, rel.factor * o),
+                    ),
                     None => (false, format!("{}/{} has no value to compare", rel.law, rel.variant)),
                 }
             }
             _ => (false, "not measurable".into()),
         };
         ok &= holds;
-        parts.push(format!("{}/{}: {} = {} ({criterion}{})", r.law, r.variant, claim.metric, show(&v), if holds { "" } else { ", fails" }));
+        parts.push(format!(
+            "{}/{}: {} = {} ({criterion}{})",
+            r.law,
+            r.variant,
+            claim.metric,
+            show(&v),
+            if holds { "" } else { ", fails" }
+        ));
     }
     if chosen.is_empty() {
         parts.push(format!("no run of law {:?} was made", claim.law));
     }
-    ClaimResult { text: claim.text.clone(), law: claim.law.clone(), reproduced: ok, evidence: parts.join("; ") }
+    ClaimResult {
+        text: claim.text.clone(),
+        law: claim.law.clone(),
+        reproduced: ok,
+        evidence: parts.join("; "),
+    }
 }

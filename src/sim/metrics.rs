@@ -63,12 +63,14 @@ pub struct Metrics {
 
 fn segment_distance(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
     let ab = b - a;
-    let t = if ab.norm_squared() > 0.0 { ((p - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0) } else { 0.0 };
+    let t =
+        if ab.norm_squared() > 0.0 { ((p - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0) } else { 0.0 };
     (p - (a + ab * t)).norm()
 }
 
 fn segment_distance2(p: &Vector2<f64>, a: &Vector2<f64>, b: &Vector2<f64>) -> f64 {
-    let (p3, a3, b3) = (Vector3::new(p.x, p.y, 0.0), Vector3::new(a.x, a.y, 0.0), Vector3::new(b.x, b.y, 0.0));
+    let (p3, a3, b3) =
+        (Vector3::new(p.x, p.y, 0.0), Vector3::new(a.x, a.y, 0.0), Vector3::new(b.x, b.y, 0.0));
     segment_distance(&p3, &a3, &b3)
 }
 
@@ -123,13 +125,16 @@ pub fn evaluate(traj: &Trajectory, spec: &ConvergenceSpec, width: f64, height: f
     let last = traj.samples.last().expect("a run records at least one sample");
     let err: Vec<f64> = (0..n).map(|i| pixel_error(traj, i, traj.samples[i].goal)).collect();
     let final_error_px = pixel_error(traj, n - 1, last_goal);
-    let settled_from = (0..n).rev().take_while(|&i| err[i] < spec.tolerance_px && traj.samples[i].goal == last_goal).last();
+    let settled_from =
+        (0..n).rev().take_while(|&i| err[i] < spec.tolerance_px && traj.samples[i].goal == last_goal).last();
     // "Staying there": the error must stay below tolerance for settle_s at the end.
-    let convergence_time_s =
-        settled_from.map(|i| traj.samples[i].t).filter(|t0| last_t(traj) - t0 >= spec.settle_s || traj.samples[0].t == *t0);
+    let convergence_time_s = settled_from
+        .map(|i| traj.samples[i].t)
+        .filter(|t0| last_t(traj) - t0 >= spec.settle_s || traj.samples[0].t == *t0);
     let p_end = last.base_from_marker.translation.vector;
     let final_position_error_mm = (p_end - goal.base_from_marker.translation.vector).norm() * 1e3;
-    let final_orientation_error_deg = last.base_from_marker.rotation.angle_to(&goal.base_from_marker.rotation).to_degrees();
+    let final_orientation_error_deg =
+        last.base_from_marker.rotation.angle_to(&goal.base_from_marker.rotation).to_degrees();
     let start = traj.samples[0].base_from_marker.translation.vector;
     let target = goal.base_from_marker.translation.vector;
     let mut path_length_m = 0.0;
@@ -164,7 +169,11 @@ pub fn evaluate(traj: &Trajectory, spec: &ConvergenceSpec, width: f64, height: f
             peak_tau[j] = peak_tau[j].max(s.tau[j].abs());
         }
     }
-    let limit_hits = traj.events.iter().filter(|e| matches!(e.kind, super::EventKind::Saturation | super::EventKind::LimitHit)).count();
+    let limit_hits = traj
+        .events
+        .iter()
+        .filter(|e| matches!(e.kind, super::EventKind::Saturation | super::EventKind::LimitHit))
+        .count();
     let position_disturbance_mm = (traj.goals.len() > 1).then(|| {
         let change = traj.samples.iter().position(|s| s.goal == last_goal).unwrap_or(n - 1);
         let at = traj.samples[change].base_from_marker.translation.vector;
@@ -179,7 +188,14 @@ pub fn evaluate(traj: &Trajectory, spec: &ConvergenceSpec, width: f64, height: f
     let (status, reason) = if let Some(why) = &traj.diverged {
         (Status::Diverged, why.clone())
     } else if convergence_time_s.is_some() {
-        (Status::Converged, format!("pixel error below {} px from t = {:.2} s", spec.tolerance_px, convergence_time_s.unwrap_or(0.0)))
+        (
+            Status::Converged,
+            format!(
+                "pixel error below {} px from t = {:.2} s",
+                spec.tolerance_px,
+                convergence_time_s.unwrap_or(0.0)
+            ),
+        )
     } else if still && final_error_px.is_finite() {
         (
             Status::LocalMinimum,

@@ -83,8 +83,10 @@ fn flatten(obs: &StereoObservation) -> Vec<Option<f64>> {
 
 /// Run one simulation with the law the spec names.
 pub fn simulate(run: &RunSpec) -> Result<Trajectory> {
-    let law = build(&run.law, &run.law_settings)
-        .ok_or_else(|| Error::Numerical { what: "law".into(), reason: format!("unknown law {:?}", run.law) })?;
+    let law = build(&run.law, &run.law_settings).ok_or_else(|| Error::Numerical {
+        what: "law".into(),
+        reason: format!("unknown law {:?}", run.law),
+    })?;
     simulate_with(run, law)
 }
 
