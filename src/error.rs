@@ -112,6 +112,24 @@ pub enum Error {
         /// Why it is rejected.
         reason: String,
     },
+    /// A run recording (MCAP) could not be written or read back.
+    #[error("{}: {reason}", path.display())]
+    Record {
+        /// The recording file.
+        path: PathBuf,
+        /// What went wrong.
+        reason: String,
+    },
+    /// A golden trajectory file is malformed.
+    #[error("{}: {reason}", location(path, *line))]
+    Golden {
+        /// The golden file.
+        path: PathBuf,
+        /// 1-based line at fault, when known.
+        line: Option<usize>,
+        /// Why it is rejected.
+        reason: String,
+    },
 }
 
 fn location(file: &std::path::Path, line: Option<usize>) -> String {

@@ -8,6 +8,7 @@ pub mod control;
 pub mod error;
 pub mod laws;
 pub mod physics;
+pub mod record;
 pub mod robot;
 pub mod scenario;
 pub mod sim;

@@ -3,6 +3,7 @@
 pub mod args;
 pub mod bench;
 pub mod check;
+pub mod golden;
 pub mod robot;
 pub mod run;
 
@@ -32,9 +33,12 @@ pub enum Command {
     /// Validate a scenario and solve its Table I pixels into marker poses and joint
     /// configurations, without simulating.
     Check(check::CheckArgs),
-    /// Run every law (and variant) of a scenario in parallel; write summary.json and print
-    /// a table of results and of the paper's claims.
+    /// Run every law (and variant) of a scenario in parallel; write one MCAP recording per
+    /// run and summary.json, and print a table of results and of the paper's claims.
     Run(run::RunArgs),
+    /// Compare every run of the paper's scenarios with its golden trajectory (tests/golden),
+    /// or rewrite the changed ones with --bless.
+    Golden(golden::GoldenArgs),
     /// Measure the cost of the pieces of the simulation (µs per call) and print it.
     Bench(bench::BenchArgs),
 }
@@ -46,5 +50,6 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Bench(a) => bench::run(&a),
         Command::Check(a) => check::run(&a),
         Command::Run(a) => run::run(&a),
+        Command::Golden(a) => golden::run(&a),
     }
 }

@@ -8,6 +8,7 @@ use anyhow::{bail, Context};
 use clap::Args;
 use rayon::prelude::*;
 use serde_json::json;
+use vs6d_sim::record::{write_run, RunRecordInput};
 use vs6d_sim::scenario::load;
 use vs6d_sim::scenario::solve::solve;
 use vs6d_sim::sim::claims::{evaluate_claim, ClaimResult, RunResult};
@@ -31,6 +32,24 @@ pub struct RunArgs {
     /// Worker threads (default: all cores). Results are identical whatever the number.
     #[arg(short = 'j', long)]
     pub jobs: Option<usize>,
+    /// Do not write the per-run MCAP recordings (only summary.json).
+    #[arg(long)]
+    pub no_mcap: bool,
+}
+
+/// The source revision for the recordings' metadata: `git rev-parse HEAD`, or `unknown`
+/// outside a git checkout.
+pub fn git_revision() -> String {
+    std::process::Command::new("git")
+        .args(["rev-parse", "HEAD"])
+        .stderr(std::process::Stdio::null())
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .and_then(|o| String::from_utf8(o.stdout).ok())
+        .map(|s| s.trim().to_string())
+        .filter(|s| !s.is_empty())
+        .unwrap_or_else(|| "unknown".to_string())
 }
 
 /// Make sure `dir` is a writable directory before any simulation starts.
@@ -38,9 +57,11 @@ pub fn prepare_output_dir(dir: &Path) -> anyhow::Result<()> {
     if dir.exists() && !dir.is_dir() {
         bail!("{}: exists and is not a directory", dir.display());
     }
-    std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create the output directory", dir.display()))?;
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("{}: cannot create the output directory", dir.display()))?;
     let probe = dir.join(".vs6d-write-test");
-    std::fs::write(&probe, b"").with_context(|| format!("{}: the output directory is not writable", dir.display()))?;
+    std::fs::write(&probe, b"")
+        .with_context(|| format!("{}: the output directory is not writable", dir.display()))?;
     std::fs::remove_file(&probe).ok();
     Ok(())
 }
@@ -87,32 +108,71 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     }
     let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build()?;
     let quiet = !std::io::stderr().is_terminal();
-    eprintln!("{}: {} runs of {:.0} s on {jobs} threads → {}", scenario.spec.name, runs.len(), scenario.spec.duration_s, out.display());
+    eprintln!(
+        "{}: {} runs of {:.0} s on {jobs} threads → {}",
+        scenario.spec.name,
+        runs.len(),
+        scenario.spec.duration_s,
+        out.display()
+    );
     let started = Instant::now();
     let cam = &solved.rig.left;
-    let (width, height) = (cam.width.min(solved.rig.right.width) as f64, cam.height.min(solved.rig.right.height) as f64);
+    let (width, height) =
+        (cam.width.min(solved.rig.right.width) as f64, cam.height.min(solved.rig.right.height) as f64);
+    let urdf_text = if args.no_mcap {
+        String::new()
+    } else {
+        std::fs::read_to_string(&scenario.urdf_path)
+            .with_context(|| format!("{}: cannot read the URDF", scenario.urdf_path.display()))?
+    };
+    let revision = git_revision();
     let results: Vec<RunResult> = pool.install(|| {
         runs.par_iter()
-            .map(|r| {
+            .map(|r| -> anyhow::Result<RunResult> {
                 let t0 = Instant::now();
+                let name = run_stem(&r.law, &r.variant);
                 let metrics = match simulate(r) {
-                    Ok(traj) => evaluate(&traj, &scenario.spec.convergence, width, height),
+                    Ok(traj) => {
+                        if !args.no_mcap {
+                            let input = RunRecordInput {
+                                trajectory: &traj,
+                                robot: &r.plant_model,
+                                rig: &r.true_rig,
+                                marker: &r.marker,
+                                scenario_name: &scenario.spec.name,
+                                scenario_toml: &scenario.source.text,
+                                include_toml: scenario.include.as_ref().map(|i| i.text.as_str()),
+                                urdf_text: &urdf_text,
+                                git_revision: &revision,
+                            };
+                            write_run(&out.join(format!("{name}.mcap")), &input)?;
+                        }
+                        evaluate(&traj, &scenario.spec.convergence, width, height)
+                    }
                     Err(e) => Metrics::failed(format!("could not start: {e}")),
                 };
-                let name = run_stem(&r.law, &r.variant);
                 if quiet {
                     eprintln!("  {name}: {} ({:.1} s)", metrics.status.as_str(), t0.elapsed().as_secs_f64());
                 } else {
-                    eprintln!("  \u{2713} {name}: {} ({:.1} s)", metrics.status.as_str(), t0.elapsed().as_secs_f64());
+                    eprintln!(
+                        "  \u{2713} {name}: {} ({:.1} s)",
+                        metrics.status.as_str(),
+                        t0.elapsed().as_secs_f64()
+                    );
                 }
-                RunResult { law: r.law.clone(), variant: r.variant.clone(), metrics }
+                Ok(RunResult { law: r.law.clone(), variant: r.variant.clone(), metrics })
             })
-            .collect()
-    });
+            .collect::<anyhow::Result<Vec<_>>>()
+    })?;
     let claims: Vec<ClaimResult> = scenario.spec.claims.iter().map(|c| evaluate_claim(c, &results)).collect();
     let summary = json!({ "scenario": scenario.spec.name, "runs": results, "claims": claims });
     write_atomically(&out.join("summary.json"), serde_json::to_string_pretty(&summary)?.as_bytes())?;
-    println!("{} — {} runs in {:.1} s wall", scenario.spec.name, results.len(), started.elapsed().as_secs_f64());
+    println!(
+        "{} — {} runs in {:.1} s wall",
+        scenario.spec.name,
+        results.len(),
+        started.elapsed().as_secs_f64()
+    );
     println!(
         "{:<22} {:<14} {:>8} {:>9} {:>9} {:>9} {:>9} {:>10} {:>9}",
         "run", "status", "t_conv s", "err px", "pos mm", "rot deg", "path m", "line dev mm", "disturb mm"
@@ -133,7 +193,12 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         );
     }
     for c in &claims {
-        println!("[{}] {} — {}", if c.reproduced { "reproduced" } else { "NOT reproduced" }, c.text, c.evidence);
+        println!(
+            "[{}] {} — {}",
+            if c.reproduced { "reproduced" } else { "NOT reproduced" },
+            c.text,
+            c.evidence
+        );
     }
     println!("summary: {}", out.join("summary.json").display());
     Ok(())

@@ -58,14 +58,20 @@ pub fn plan(scenario: &Scenario, solved: &Solved) -> Result<Vec<RunSpec>> {
         if law == "ibvs" {
             for i in &spec.law_variants.ibvs_interaction {
                 if *i != spec.law_settings.ibvs_interaction {
-                    settings.push((Some(setting_name(i)), LawSettings { ibvs_interaction: *i, ..spec.law_settings.clone() }));
+                    settings.push((
+                        Some(setting_name(i)),
+                        LawSettings { ibvs_interaction: *i, ..spec.law_settings.clone() },
+                    ));
                 }
             }
         }
         if law == "2.5dvs" {
             for r in &spec.law_variants.dvs25_reference {
                 if *r != spec.law_settings.dvs25_reference {
-                    settings.push((Some(setting_name(r)), LawSettings { dvs25_reference: *r, ..spec.law_settings.clone() }));
+                    settings.push((
+                        Some(setting_name(r)),
+                        LawSettings { dvs25_reference: *r, ..spec.law_settings.clone() },
+                    ));
                 }
             }
         }
@@ -85,8 +91,12 @@ pub fn plan(scenario: &Scenario, solved: &Solved) -> Result<Vec<RunSpec>> {
                     controller_model: solved.model.clone(),
                     plant,
                     true_rig: solved.rig,
-                    model_rig: model_rig(&solved.rig, spec.camera_error.as_ref(), cam.unwrap_or(CameraModelVariant::Nominal)),
-                    marker: solved.marker.clone(),
+                    model_rig: model_rig(
+                        &solved.rig,
+                        spec.camera_error.as_ref(),
+                        cam.unwrap_or(CameraModelVariant::Nominal),
+                    ),
+                    marker: solved.marker,
                     q0: initial.q,
                     goals: goals.clone(),
                     timing: spec.timing.clone(),

@@ -1,0 +1,228 @@
+//! Writing one run to an MCAP file: JSON messages on the channels of
+//! [`CHANNELS`](super::schemas::CHANNELS), a `vs6d-sim` metadata record and the URDF as
+//! an attachment.
+//!
+//! Log and publish times are the simulated time in nanoseconds and nothing reads a clock,
+//! so the same trajectory gives byte-identical files.
+
+use std::borrow::Cow;
+use std::collections::BTreeMap;
+use std::io::Cursor;
+use std::path::{Path, PathBuf};
+
+use mcap::records::{MessageHeader, Metadata};
+use mcap::{Attachment, Compression, WriteOptions, Writer};
+use serde::Serialize;
+
+use super::foxglove::{
+    annotations, calibration, camera_transforms, robot_transforms, scene, FrameTransforms, Time,
+    LEFT_CAMERA_FRAME, RIGHT_CAMERA_FRAME,
+};
+use super::messages::{self, event_kind_name, EventMsg};
+use super::schemas::{self, schema_document, ChannelDef, CHANNELS};
+use crate::error::{Error, Result};
+use crate::robot::RobotModel;
+use crate::sim::Trajectory;
+use crate::vision::{Marker, StereoRig};
+
+/// Name of the metadata record that describes the run.
+pub const METADATA_NAME: &str = "vs6d-sim";
+/// Period (s) of the display channels: robot frames in `/tf` and the image annotations.
+pub const DISPLAY_PERIOD_S: f64 = 0.02;
+/// Period (s) at which the unchanging things (camera frames and calibrations, the scene)
+/// are repeated, so a viewer that seeks shows them within this time.
+pub const STATIC_PERIOD_S: f64 = 1.0;
+
+/// What a recording is made from, all borrowed.
+#[derive(Debug, Clone, Copy)]
+pub struct RunRecordInput<'a> {
+    /// The run.
+    pub trajectory: &'a Trajectory,
+    /// The robot the plant simulated (for the link frames).
+    pub robot: &'a RobotModel,
+    /// The true rig that made the images.
+    pub rig: &'a StereoRig,
+    /// The marker.
+    pub marker: &'a Marker,
+    /// Scenario name.
+    pub scenario_name: &'a str,
+    /// The scenario file's text.
+    pub scenario_toml: &'a str,
+    /// The text of the file it includes, if any.
+    pub include_toml: Option<&'a str>,
+    /// The URDF's text (attached as `robot.urdf`).
+    pub urdf_text: &'a str,
+    /// The source revision the program was built from (`git rev-parse HEAD`, or `unknown`).
+    pub git_revision: &'a str,
+}
+
+const MEMORY: &str = "<in memory>";
+
+fn record_error(path: &Path, reason: impl std::fmt::Display) -> Error {
+    Error::Record { path: path.to_path_buf(), reason: reason.to_string() }
+}
+
+/// Simulated seconds → nanoseconds.
+pub fn nanoseconds(t: f64) -> u64 {
+    (t * 1e9).round().max(0.0) as u64
+}
+
+struct Recorder {
+    writer: Writer<Cursor<Vec<u8>>>,
+    ids: Vec<u16>,
+    sequence: Vec<u32>,
+}
+
+impl Recorder {
+    fn put<T: Serialize>(&mut self, channel: ChannelDef, ns: u64, message: &T) -> Result<()> {
+        let i = CHANNELS.iter().position(|c| *c == channel).expect("every channel is in CHANNELS");
+        let data = serde_json::to_vec(message).map_err(|e| record_error(Path::new(MEMORY), e))?;
+        let header = MessageHeader {
+            channel_id: self.ids[i],
+            sequence: self.sequence[i],
+            log_time: ns,
+            publish_time: ns,
+        };
+        self.sequence[i] += 1;
+        self.writer.write_to_known_channel(&header, &data).map_err(|e| record_error(Path::new(MEMORY), e))
+    }
+}
+
+fn metadata(input: &RunRecordInput) -> BTreeMap<String, String> {
+    let traj = input.trajectory;
+    let mut m = BTreeMap::new();
+    m.insert("scenario".to_string(), input.scenario_name.to_string());
+    m.insert("scenario_toml".to_string(), input.scenario_toml.to_string());
+    if let Some(inc) = input.include_toml {
+        m.insert("include_toml".to_string(), inc.to_string());
+    }
+    m.insert("law".to_string(), traj.law.clone());
+    m.insert("variant".to_string(), traj.variant.clone());
+    m.insert("crate_version".to_string(), env!("CARGO_PKG_VERSION").to_string());
+    m.insert("git_revision".to_string(), input.git_revision.to_string());
+    m.insert("diverged".to_string(), traj.diverged.clone().unwrap_or_default());
+    m
+}
+
+/// The MCAP bytes of one run.
+pub fn encode_run(input: &RunRecordInput) -> Result<Vec<u8>> {
+    let err = |e: mcap::McapError| record_error(Path::new(MEMORY), e);
+    // Runs are already spread over threads; one compressor thread each avoids oversubscribing.
+    let options = WriteOptions::new().compression(Some(Compression::Zstd)).compression_threads(0);
+    let mut writer = options.create(Cursor::new(Vec::new())).map_err(err)?;
+    writer
+        .write_metadata(&Metadata { name: METADATA_NAME.to_string(), metadata: metadata(input) })
+        .map_err(err)?;
+    writer
+        .attach(&Attachment {
+            log_time: 0,
+            create_time: 0,
+            name: "robot.urdf".to_string(),
+            media_type: "application/xml".to_string(),
+            data: Cow::Borrowed(input.urdf_text.as_bytes()),
+        })
+        .map_err(err)?;
+    let mut schema_ids: BTreeMap<&str, u16> = BTreeMap::new();
+    let mut ids = Vec::with_capacity(CHANNELS.len());
+    for c in CHANNELS {
+        let id = match schema_ids.get(c.schema) {
+            Some(id) => *id,
+            None => {
+                let doc = schema_document(c.schema).expect("every channel's schema is defined");
+                let bytes = serde_json::to_vec(&doc).map_err(|e| record_error(Path::new(MEMORY), e))?;
+                let id = writer.add_schema(c.schema, "jsonschema", &bytes).map_err(err)?;
+                schema_ids.insert(c.schema, id);
+                id
+            }
+        };
+        ids.push(writer.add_channel(id, c.topic, "json", &BTreeMap::new()).map_err(err)?);
+    }
+    let mut rec = Recorder { writer, sequence: vec![0; ids.len()], ids };
+    write_messages(&mut rec, input)?;
+    let Recorder { mut writer, .. } = rec;
+    writer.finish().map_err(err)?;
+    Ok(writer.into_inner().into_inner())
+}
+
+fn write_messages(rec: &mut Recorder, input: &RunRecordInput) -> Result<()> {
+    let traj = input.trajectory;
+    let samples = &traj.samples;
+    let record_dt = if samples.len() > 1 { samples[1].t - samples[0].t } else { DISPLAY_PERIOD_S };
+    let stride = |period: f64| ((period / record_dt).round() as usize).max(1);
+    let (display, fixed) = (stride(DISPLAY_PERIOD_S), stride(STATIC_PERIOD_S));
+    let mut events = traj.events.iter().peekable();
+    let mut next_goal = 0;
+    for (i, s) in samples.iter().enumerate() {
+        let ns = nanoseconds(s.t);
+        let stamp = Time::from_ns(ns);
+        while next_goal < traj.goals.len() && traj.goals[next_goal].from_t <= s.t + 1e-12 {
+            let g = &traj.goals[next_goal];
+            rec.put(schemas::GOAL, nanoseconds(g.from_t), &messages::goal(next_goal, g))?;
+            next_goal += 1;
+        }
+        while let Some(e) = events.next_if(|e| e.t <= s.t) {
+            let msg =
+                EventMsg { t: e.t, kind: event_kind_name(e.kind).to_string(), detail: e.detail.clone() };
+            rec.put(schemas::EVENTS, nanoseconds(e.t), &msg)?;
+        }
+        rec.put(schemas::JOINT_STATE, ns, &messages::joint_state(s))?;
+        rec.put(schemas::MARKER_POSE, ns, &messages::marker_pose(s))?;
+        rec.put(schemas::LEFT_FEATURES, ns, &messages::features(s.t, &s.left_px))?;
+        rec.put(schemas::RIGHT_FEATURES, ns, &messages::features(s.t, &s.right_px))?;
+        rec.put(schemas::LAW_ERROR, ns, &messages::law_error(s))?;
+        rec.put(schemas::LAW_OUTPUT, ns, &messages::law_output(s))?;
+        rec.put(schemas::CONTROLLER, ns, &messages::controller(s))?;
+        if i % fixed == 0 {
+            rec.put(schemas::LEFT_CALIBRATION, ns, &calibration(stamp, &input.rig.left, LEFT_CAMERA_FRAME))?;
+            rec.put(
+                schemas::RIGHT_CALIBRATION,
+                ns,
+                &calibration(stamp, &input.rig.right, RIGHT_CAMERA_FRAME),
+            )?;
+            rec.put(schemas::SCENE, ns, &scene(stamp, input.rig, input.marker))?;
+        }
+        if i % display == 0 || i % fixed == 0 {
+            let mut transforms = robot_transforms(stamp, input.robot, &s.q);
+            if i % fixed == 0 {
+                transforms.extend(camera_transforms(stamp, input.rig));
+            }
+            rec.put(schemas::TF, ns, &FrameTransforms { transforms })?;
+            if let Some(goal) = traj.goals.get(s.goal) {
+                rec.put(schemas::LEFT_ANNOTATIONS, ns, &annotations(stamp, &s.left_px, &goal.left_px))?;
+                rec.put(schemas::RIGHT_ANNOTATIONS, ns, &annotations(stamp, &s.right_px, &goal.right_px))?;
+            }
+        }
+    }
+    let end = samples.last().map_or(0.0, |s| s.t);
+    for e in events {
+        let msg = EventMsg { t: e.t, kind: event_kind_name(e.kind).to_string(), detail: e.detail.clone() };
+        rec.put(schemas::EVENTS, nanoseconds(e.t), &msg)?;
+    }
+    // A closing status event, so every recording says how (and that) the run ended.
+    let t = traj.events.last().map_or(end, |e| e.t.max(end));
+    let detail = match &traj.diverged {
+        Some(reason) => format!("diverged: {reason}"),
+        None => format!("ran to t = {end:.3} s"),
+    };
+    rec.put(schemas::EVENTS, nanoseconds(t), &EventMsg { t, kind: "status".to_string(), detail })?;
+    Ok(())
+}
+
+/// Write one run to `path` (through `path.partial` and a rename, so a file with the final
+/// name is always complete; the partial file is removed on any error). Returns the size
+/// of the file in bytes.
+pub fn write_run(path: &Path, input: &RunRecordInput) -> Result<u64> {
+    let bytes = encode_run(input).map_err(|e| match e {
+        Error::Record { reason, .. } => record_error(path, reason),
+        other => other,
+    })?;
+    let mut partial = path.as_os_str().to_owned();
+    partial.push(".partial");
+    let partial = PathBuf::from(partial);
+    let result = std::fs::write(&partial, &bytes).and_then(|_| std::fs::rename(&partial, path));
+    if let Err(e) = result {
+        std::fs::remove_file(&partial).ok();
+        return Err(record_error(path, format!("cannot write: {e}")));
+    }
+    Ok(bytes.len() as u64)
+}
