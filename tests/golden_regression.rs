@@ -1,0 +1,57 @@
+//! Every run of the four paper scenarios still follows its golden trajectory
+//! (tests/golden, written by `vs6d-sim golden --bless`).
+//!
+//! To stay within the suite's time budget the runs are cut to their first
+//! `PREFIX_S` seconds and compared with the start of the golden files; the simulation is
+//! causal (the duration only says when the loop stops), so a shortened run is exactly the
+//! start of the full one. `vs6d-sim golden` compares the full runs.
+
+use std::path::Path;
+
+use rayon::prelude::*;
+use vs6d_sim::record::golden::{compare_golden, golden_path, golden_table, parse_golden, Extent};
+use vs6d_sim::record::Tolerances;
+use vs6d_sim::scenario::load;
+use vs6d_sim::scenario::solve::solve;
+use vs6d_sim::sim::plan::{plan, run_stem};
+use vs6d_sim::sim::simulate;
+
+const PREFIX_S: f64 = 8.0;
+const SCENARIOS: [&str; 4] = [
+    "scenarios/test1_large_motion.toml",
+    "scenarios/test2_calibration_error.toml",
+    "scenarios/test3_local_minima.toml",
+    "scenarios/test4_decoupling.toml",
+];
+
+#[test]
+fn runs_follow_their_golden_trajectories() {
+    let mut jobs = Vec::new();
+    for file in SCENARIOS {
+        let mut scenario = load(Path::new(file)).expect("the scenario loads");
+        scenario.spec.duration_s = scenario.spec.duration_s.min(PREFIX_S);
+        let solved = solve(&scenario).expect("the scenario solves");
+        for r in plan(&scenario, &solved).expect("the scenario plans") {
+            let path = golden_path(Path::new("tests/golden"), Path::new(file), &run_stem(&r.law, &r.variant));
+            jobs.push((scenario.spec.name.clone(), path, r));
+        }
+    }
+    assert_eq!(jobs.len(), 22, "every law and variant of the four tests");
+    let failures: Vec<String> = jobs
+        .par_iter()
+        .filter_map(|(name, path, r)| {
+            let text = std::fs::read_to_string(path)
+                .unwrap_or_else(|e| panic!("{}: {e} (run `vs6d-sim golden --bless`)", path.display()));
+            let expected = parse_golden(&text, path).expect("the golden file parses");
+            let got = golden_table(&simulate(r).expect("the run starts"), name);
+            assert!(
+                got.rows.len() > 100 || got.rows.len() == expected.rows.len(),
+                "{}: too short",
+                path.display()
+            );
+            compare_golden(&expected, &got, &Tolerances::default(), Extent::Prefix)
+                .map(|d| format!("{}: {d}", path.display()))
+        })
+        .collect();
+    assert!(failures.is_empty(), "runs left their golden trajectories:\n{}", failures.join("\n"));
+}
