@@ -9,6 +9,7 @@ pub mod error;
 pub mod laws;
 pub mod physics;
 pub mod plot;
+pub mod record;
 pub mod robot;
 pub mod scenario;
 pub mod sim;

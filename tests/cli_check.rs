@@ -81,7 +81,10 @@ fn a_right_camera_that_cannot_see_the_marker_names_the_endpoint_and_camera() {
     let out = check(path.to_str().unwrap());
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("initial endpoint") && err.contains("right camera") && err.contains("table_px.initial"), "{err}");
+    assert!(
+        err.contains("initial endpoint") && err.contains("right camera") && err.contains("table_px.initial"),
+        "{err}"
+    );
 }
 
 #[test]

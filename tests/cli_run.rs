@@ -58,7 +58,10 @@ fn a_short_run_writes_every_summary_field_and_every_claim() {
         assert!(c["text"].is_string() && c["reproduced"].is_boolean() && c["evidence"].is_string());
     }
     let table = String::from_utf8_lossy(&o.stdout);
-    assert!(table.contains("6dvs") && table.contains("not_converged") && table.contains("NOT reproduced"), "{table}");
+    assert!(
+        table.contains("6dvs") && table.contains("not_converged") && table.contains("NOT reproduced"),
+        "{table}"
+    );
     assert!(!out.join("summary.json.partial").exists());
 }
 

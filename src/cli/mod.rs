@@ -3,6 +3,7 @@
 pub mod args;
 pub mod bench;
 pub mod check;
+pub mod golden;
 pub mod plot;
 pub mod robot;
 pub mod run;
@@ -33,11 +34,14 @@ pub enum Command {
     /// Validate a scenario and solve its Table I pixels into marker poses and joint
     /// configurations, without simulating.
     Check(check::CheckArgs),
-    /// Run every law (and variant) of a scenario in parallel; write summary.json and print
-    /// a table of results and of the paper's claims.
+    /// Run every law (and variant) of a scenario in parallel; write one MCAP recording per
+    /// run and summary.json, and print a table of results and of the paper's claims.
     Run(run::RunArgs),
     /// Draw the paper figure of a scenario (Fig. 3–6) as one PNG per panel.
     Plot(plot::PlotArgs),
+    /// Compare every run of the paper's scenarios with its golden trajectory (tests/golden),
+    /// or rewrite the changed ones with --bless.
+    Golden(golden::GoldenArgs),
     /// Measure the cost of the pieces of the simulation (µs per call) and print it.
     Bench(bench::BenchArgs),
 }
@@ -50,5 +54,6 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Check(a) => check::run(&a),
         Command::Run(a) => run::run(&a),
         Command::Plot(a) => plot::run(&a),
+        Command::Golden(a) => golden::run(&a),
     }
 }

@@ -8,6 +8,7 @@ use anyhow::{bail, Context};
 use clap::Args;
 use rayon::prelude::*;
 use serde_json::json;
+use vs6d_sim::record::{write_run, RunRecordInput};
 use vs6d_sim::scenario::load;
 use vs6d_sim::scenario::solve::solve;
 use vs6d_sim::sim::claims::{evaluate_claim, ClaimResult, RunResult};
@@ -34,6 +35,24 @@ pub struct RunArgs {
     /// Override the scenario's simulated time (s), e.g. for a quick look.
     #[arg(long)]
     pub duration: Option<f64>,
+    /// Do not write the per-run MCAP recordings (only summary.json).
+    #[arg(long)]
+    pub no_mcap: bool,
+}
+
+/// The source revision for the recordings' metadata: `git rev-parse HEAD`, or `unknown`
+/// outside a git checkout.
+pub fn git_revision() -> String {
+    std::process::Command::new("git")
+        .args(["rev-parse", "HEAD"])
+        .stderr(std::process::Stdio::null())
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .and_then(|o| String::from_utf8(o.stdout).ok())
+        .map(|s| s.trim().to_string())
+        .filter(|s| !s.is_empty())
+        .unwrap_or_else(|| "unknown".to_string())
 }
 
 /// Make sure `dir` is a writable directory before any simulation starts.
@@ -110,13 +129,20 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     let cam = &solved.rig.left;
     let (width, height) =
         (cam.width.min(solved.rig.right.width) as f64, cam.height.min(solved.rig.right.height) as f64);
+    let urdf_text = if args.no_mcap {
+        String::new()
+    } else {
+        std::fs::read_to_string(&scenario.urdf_path)
+            .with_context(|| format!("{}: cannot read the URDF", scenario.urdf_path.display()))?
+    };
+    let revision = git_revision();
     let bars = indicatif::MultiProgress::new();
     let style = indicatif::ProgressStyle::with_template("  {prefix:<22} [{bar:30}] {pos:>4}/{len} s  {msg}")
         .expect("valid template")
         .progress_chars("=> ");
     let results: Vec<RunResult> = pool.install(|| {
         runs.par_iter()
-            .map(|r| {
+            .map(|r| -> anyhow::Result<RunResult> {
                 let t0 = Instant::now();
                 let name = run_stem(&r.law, &r.variant);
                 let bar = (!quiet).then(|| {
@@ -132,7 +158,23 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
                 };
                 let outcome = simulate_observed(r, &tick);
                 let metrics = match outcome {
-                    Ok(traj) => evaluate(&traj, &scenario.spec.convergence, width, height),
+                    Ok(traj) => {
+                        if !args.no_mcap {
+                            let input = RunRecordInput {
+                                trajectory: &traj,
+                                robot: &r.plant_model,
+                                rig: &r.true_rig,
+                                marker: &r.marker,
+                                scenario_name: &scenario.spec.name,
+                                scenario_toml: &scenario.source.text,
+                                include_toml: scenario.include.as_ref().map(|i| i.text.as_str()),
+                                urdf_text: &urdf_text,
+                                git_revision: &revision,
+                            };
+                            write_run(&out.join(format!("{name}.mcap")), &input)?;
+                        }
+                        evaluate(&traj, &scenario.spec.convergence, width, height)
+                    }
                     Err(e) => Metrics::failed(format!("could not start: {e}")),
                 };
                 match &bar {
@@ -147,10 +189,10 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
                         t0.elapsed().as_secs_f64()
                     ),
                 }
-                RunResult { law: r.law.clone(), variant: r.variant.clone(), metrics }
+                Ok(RunResult { law: r.law.clone(), variant: r.variant.clone(), metrics })
             })
-            .collect()
-    });
+            .collect::<anyhow::Result<Vec<_>>>()
+    })?;
     let claims: Vec<ClaimResult> = scenario.spec.claims.iter().map(|c| evaluate_claim(c, &results)).collect();
     let summary = json!({ "scenario": scenario.spec.name, "runs": results, "claims": claims });
     write_atomically(&out.join("summary.json"), serde_json::to_string_pretty(&summary)?.as_bytes())?;

@@ -80,7 +80,7 @@ pub fn draw_all(scenario_name: &str, runs: &[PlotRun], out_dir: &Path) -> Result
                  test3_local_minima, test4_decoupling)"
             .into(),
     })?;
-    std::fs::create_dir_all(out_dir).map_err(|e| Error::Io { path: out_dir.to_path_buf(), source: e })?;
+    std::fs::create_dir_all(out_dir).map_err(|e| Error::Io { path: out_dir.to_path_buf(), cause: e })?;
     match figure {
         3 => draw_fig3(runs, out_dir),
         4 => draw_fig4(runs, out_dir),
