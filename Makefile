@@ -25,9 +25,11 @@ bench: build
 
 SCENARIOS := test1_large_motion test2_calibration_error test3_local_minima test4_decoupling
 
+# Runs a scenario only when its recordings are missing, then draws from the MCAP files.
 figures: build
 	@for s in $(SCENARIOS); do \
-		$(BIN) plot results/$$s --scenario scenarios/$$s.toml --out results/figures || exit 1; \
+		ls results/$$s/*.mcap >/dev/null 2>&1 || $(BIN) run scenarios/$$s.toml || exit 1; \
+		$(BIN) plot results/$$s --out results/figures || exit 1; \
 	done
 
 lint:

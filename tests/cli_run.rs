@@ -86,3 +86,38 @@ fn unknown_laws_and_bad_durations_name_the_flag() {
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("--duration"));
 }
+
+#[test]
+fn plot_draws_from_the_recordings_and_names_what_is_missing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("t3");
+    let o = vs6d(&[
+        "run",
+        "scenarios/test3_local_minima.toml",
+        "--duration",
+        "1",
+        "--laws",
+        "6dvs,ibvs",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.join("6dvs.mcap").exists() && out.join("ibvs.mcap").exists());
+    let figs = dir.path().join("figs");
+    let o = vs6d(&["plot", out.to_str().unwrap(), "--out", figs.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for panel in [
+        "fig5_1_image_6dvs.png",
+        "fig5_2_feature_errors_ibvs.png",
+        "fig5_3_velocity_6dvs.png",
+        "fig5_4_cartesian_3d_ibvs.png",
+    ] {
+        let bytes = std::fs::read(figs.join(panel)).unwrap_or_else(|_| panic!("{panel} missing"));
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    }
+    let empty = dir.path().join("empty");
+    std::fs::create_dir(&empty).unwrap();
+    let o = vs6d(&["plot", empty.to_str().unwrap()]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no .mcap recordings"));
+}

@@ -1,7 +1,7 @@
 //! `vs6d-sim plot`: the paper figure of a scenario as PNG panels.
 //!
-//! For now the runs come from simulating the scenario given with `--scenario`; reading
-//! the recorded MCAP files of RESULTS_DIR will replace that.
+//! The runs are read back from the MCAP recordings in RESULTS_DIR (so the figures show
+//! what was recorded); with `--scenario` they are simulated afresh instead.
 
 use std::path::PathBuf;
 
@@ -25,7 +25,7 @@ use super::run::prepare_output_dir;
 pub struct PlotArgs {
     /// Results directory of a `run` (default output: RESULTS_DIR/figures).
     pub results_dir: Option<PathBuf>,
-    /// Simulate this scenario to get the runs (until recorded runs can be read back).
+    /// Simulate this scenario instead of reading RESULTS_DIR's recordings.
     #[arg(long)]
     pub scenario: Option<PathBuf>,
     /// Output directory (default: RESULTS_DIR/figures, or results/figures).
@@ -38,13 +38,16 @@ pub struct PlotArgs {
 
 /// Run the subcommand.
 pub fn run(args: &PlotArgs) -> anyhow::Result<()> {
-    let Some(scenario_path) = &args.scenario else {
-        bail!("--scenario FILE is required for now: reading the recorded runs of RESULTS_DIR is not implemented yet");
-    };
     let out = args.out.clone().unwrap_or_else(|| match &args.results_dir {
         Some(dir) => dir.join("figures"),
         None => PathBuf::from("results").join("figures"),
     });
+    let Some(scenario_path) = &args.scenario else {
+        let Some(dir) = &args.results_dir else {
+            bail!("give a RESULTS_DIR written by `vs6d-sim run`, or --scenario FILE to simulate");
+        };
+        return plot_recorded(dir, &out);
+    };
     prepare_output_dir(&out)?;
     let scenario = load(scenario_path)?;
     let solved = solve(&scenario)?;
@@ -64,6 +67,44 @@ pub fn run(args: &PlotArgs) -> anyhow::Result<()> {
     let runs: Vec<PlotRun> = runs.into_iter().map(|r| PlotRun { image_size_px: size, ..r }).collect();
     let files = draw_all(&scenario.spec.name, &runs, &out)
         .with_context(|| format!("{}: figures", scenario.spec.name))?;
+    for f in &files {
+        println!("{}", f.display());
+    }
+    Ok(())
+}
+
+/// Draw the figure of a results directory from its MCAP recordings.
+fn plot_recorded(dir: &std::path::Path, out: &std::path::Path) -> anyhow::Result<()> {
+    if !dir.is_dir() {
+        bail!("{}: not a results directory (run `vs6d-sim run SCENARIO` first)", dir.display());
+    }
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .with_context(|| format!("{}: cannot list", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "mcap"))
+        .collect();
+    files.sort();
+    if files.is_empty() {
+        bail!(
+            "{}: no .mcap recordings (summary.json alone is not enough; rerun `vs6d-sim run` without --no-mcap)",
+            dir.display()
+        );
+    }
+    let recorded: Vec<_> = files
+        .par_iter()
+        .map(|f| vs6d_sim::record::read_run(f).map_err(anyhow::Error::from))
+        .collect::<anyhow::Result<_>>()?;
+    let scenario = recorded[0].scenario.clone();
+    let runs: Vec<PlotRun> = recorded
+        .iter()
+        .filter(|r| r.scenario == scenario && wants(&scenario, &r.law, &r.variant))
+        .map(PlotRun::from_recorded)
+        .collect();
+    if runs.is_empty() {
+        bail!("{}: none of the recordings is a run the figure of {scenario} draws", dir.display());
+    }
+    prepare_output_dir(out)?;
+    let files = draw_all(&scenario, &runs, out).with_context(|| format!("{scenario}: figures"))?;
     for f in &files {
         println!("{}", f.display());
     }

@@ -65,6 +65,45 @@ fn unwrap_angles(angles: &mut [Vector3<f64>]) {
 }
 
 impl PlotRun {
+    /// The figure data of a run read back from its MCAP recording, so figures show what
+    /// was recorded.
+    pub fn from_recorded(rec: &crate::record::RecordedRun) -> Self {
+        let quat = |o: &[f64; 4]| {
+            nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(o[3], o[0], o[1], o[2]))
+        };
+        let mut goals: Vec<PlotGoal> = rec
+            .goals
+            .iter()
+            .map(|g| PlotGoal {
+                from_t: g.from_t,
+                name: g.name.clone(),
+                position_m: Vector3::from(g.position),
+                euler_rad: zyx_angles(&quat(&g.orientation).to_rotation_matrix()),
+                left_px: g.left_px.map(|p| Vector2::new(p[0], p[1])),
+            })
+            .collect();
+        let mut goal_angles: Vec<Vector3<f64>> = goals.iter().map(|g| g.euler_rad).collect();
+        unwrap_angles(&mut goal_angles);
+        for (g, a) in goals.iter_mut().zip(goal_angles) {
+            g.euler_rad = a;
+        }
+        let mut euler_rad: Vec<Vector3<f64>> =
+            rec.marker_euler_zyx.iter().map(|e| Vector3::from(*e)).collect();
+        unwrap_angles(&mut euler_rad);
+        PlotRun {
+            law: rec.law.clone(),
+            variant: rec.variant.clone(),
+            image_size_px: [640.0, 480.0],
+            t: rec.t.clone(),
+            position_m: rec.marker_position.iter().map(|p| Vector3::from(*p)).collect(),
+            euler_rad,
+            left_px: rec.left_px.iter().map(|c| c.map(|p| p.map(|p| Vector2::new(p[0], p[1])))).collect(),
+            feature_error: rec.e.clone(),
+            twist: rec.twist.iter().map(|v| Vector6::from_column_slice(v)).collect(),
+            goals,
+        }
+    }
+
     /// The figure data of a simulated run (image size 640 × 480 px, the paper's cameras).
     pub fn from_trajectory(traj: &Trajectory) -> Self {
         let mut goals: Vec<PlotGoal> = traj

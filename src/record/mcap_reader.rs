@@ -19,6 +19,10 @@ pub struct RecordedGoal {
     pub from_t: f64,
     /// Endpoint name.
     pub name: String,
+    /// Goal marker position, base frame (m).
+    pub position: [f64; 3],
+    /// Goal marker orientation as a quaternion [x, y, z, w].
+    pub orientation: [f64; 4],
     /// Desired pixels, left camera (px).
     pub left_px: [[f64; 2]; 4],
     /// Desired pixels, right camera (px).
@@ -137,9 +141,12 @@ pub fn read_run_bytes(bytes: &[u8], path: &Path) -> Result<RecordedRun> {
             }
             t if t == schemas::GOAL.topic => {
                 let m: GoalMsg = decode(path, topic, data)?;
+                let (p, o) = (&m.pose.position, &m.pose.orientation);
                 run.goals.push(RecordedGoal {
                     from_t: m.t,
                     name: m.name,
+                    position: [p.x, p.y, p.z],
+                    orientation: [o.x, o.y, o.z, o.w],
                     left_px: m.left_px,
                     right_px: m.right_px,
                 });
