@@ -2,7 +2,7 @@
 CARGO ?= cargo
 BIN   := target/release/vs6d-sim
 
-.PHONY: help build run test bench lint fmt clean figures
+.PHONY: help build run test bench lint fmt figures golden all-scenarios
 
 help:
 	@echo "make run     - build (release) and run the main job"
@@ -10,12 +10,14 @@ help:
 	@echo "make bench   - print the cost of each piece of the simulation"
 	@echo "make lint    - cargo fmt --check and clippy -D warnings"
 	@echo "make figures - the four paper tests as Figs. 3-6, results/figures/fig3_*.png ... fig6_*.png"
+	@echo "make golden  - rewrite the golden trajectories in tests/golden on purpose (--bless)"
+	@echo "make all-scenarios - run the four paper tests into results/"
 
 build:
 	$(CARGO) build --release
 
 run: build
-	$(BIN) robot --q 0,0,1.5708,0,0,0
+	$(BIN) run scenarios/test1_large_motion.toml
 
 test:
 	$(CARGO) test --release
@@ -32,9 +34,15 @@ figures: build
 		$(BIN) plot results/$$s --out results/figures || exit 1; \
 	done
 
+golden: build
+	$(BIN) golden --bless
+
+all-scenarios: build
+	@for s in $(SCENARIOS); do $(BIN) run scenarios/$$s.toml || exit 1; done
+
 lint:
 	$(CARGO) fmt --all -- --check
-	$(CARGO) clippy --all-targets -- -D warnings
+	$(CARGO) clippy --all-targets --release -- -D warnings
 
 fmt:
 	$(CARGO) fmt --all
