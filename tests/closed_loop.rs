@@ -85,6 +85,14 @@ fn converges(law: &str) {
     let m = evaluate(&traj, &ConvergenceSpec::default(), 640.0, 480.0);
     assert_eq!(m.status, Status::Converged, "{law}: {m:?}");
     assert!(m.final_position_error_mm < 1.0 && m.final_orientation_error_deg < 0.5, "{law}: {m:?}");
+    // On the rapier plant the sliding surface S and the joint tracking error S_q decay too.
+    let s_max = traj.samples.iter().map(|x| x.s_norm).fold(0.0, f64::max);
+    let s_end = traj.samples.last().unwrap().s_norm;
+    assert!(s_end < 0.05 * s_max, "{law}: ‖S‖ {s_end} at the end, {s_max} at most");
+    let sq_max = traj.samples.iter().map(|x| x.s_q_norm).fold(0.0, f64::max);
+    let sq_end = traj.samples.last().unwrap().s_q_norm;
+    // Coulomb friction keeps a small residual (IBVS: 0.9 mrad/s against 7.7 mrad/s at most).
+    assert!(sq_end < 0.2 * sq_max, "{law}: ‖S_q‖ {sq_end} at the end, {sq_max} at most");
     let flipped =
         simulate_with(&spec, Box::new(Flipped(build(law, &spec.law_settings).unwrap()))).expect("runs");
     let f = evaluate(&flipped, &ConvergenceSpec::default(), 640.0, 480.0);

@@ -64,6 +64,15 @@ fn unwrap_angles(angles: &mut [Vector3<f64>]) {
     }
 }
 
+/// A setpoint change shows as the rotation it asks for, not a 2π jump.
+fn unwrap_goal_angles(goals: &mut [PlotGoal]) {
+    let mut angles: Vec<Vector3<f64>> = goals.iter().map(|g| g.euler_rad).collect();
+    unwrap_angles(&mut angles);
+    for (g, a) in goals.iter_mut().zip(angles) {
+        g.euler_rad = a;
+    }
+}
+
 impl PlotRun {
     /// The figure data of a run read back from its MCAP recording, so figures show what
     /// was recorded.
@@ -82,11 +91,7 @@ impl PlotRun {
                 left_px: g.left_px.map(|p| Vector2::new(p[0], p[1])),
             })
             .collect();
-        let mut goal_angles: Vec<Vector3<f64>> = goals.iter().map(|g| g.euler_rad).collect();
-        unwrap_angles(&mut goal_angles);
-        for (g, a) in goals.iter_mut().zip(goal_angles) {
-            g.euler_rad = a;
-        }
+        unwrap_goal_angles(&mut goals);
         let mut euler_rad: Vec<Vector3<f64>> =
             rec.marker_euler_zyx.iter().map(|e| Vector3::from(*e)).collect();
         unwrap_angles(&mut euler_rad);
@@ -117,12 +122,7 @@ impl PlotRun {
                 left_px: g.left_px,
             })
             .collect();
-        // A setpoint change shows as the rotation it asks for, not a 2π jump.
-        let mut goal_angles: Vec<Vector3<f64>> = goals.iter().map(|g| g.euler_rad).collect();
-        unwrap_angles(&mut goal_angles);
-        for (g, a) in goals.iter_mut().zip(goal_angles) {
-            g.euler_rad = a;
-        }
+        unwrap_goal_angles(&mut goals);
         let s = &traj.samples;
         let mut euler_rad: Vec<Vector3<f64>> = s.iter().map(|x| euler_of(&x.base_from_marker)).collect();
         unwrap_angles(&mut euler_rad);
