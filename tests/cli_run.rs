@@ -121,3 +121,16 @@ fn plot_draws_from_the_recordings_and_names_what_is_missing() {
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("no .mcap recordings"));
 }
+
+#[test]
+fn bench_quick_prints_the_cost_keys() {
+    let o = vs6d(&["bench", "--quick", "--json", "--repeats", "1"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    for key in ["physics_step_us", "control_step_us", "camera_frame_us", "rnea_us", "mass_matrix_us", "cores"] {
+        assert!(v[key].as_f64().is_some_and(|x| x > 0.0), "{key} in {v}");
+    }
+    for law in ["6dvs", "ibvs", "pbvs", "2.5dvs"] {
+        assert!(v["law_update_us"][law].as_f64().is_some(), "law_update_us.{law}");
+    }
+}

@@ -193,7 +193,10 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
             );
         }
         if let (Some(j1), Some(j2)) = (batch_j1, batch_j2) {
-            println!("paper batch (4 scenarios, 22 runs)   {j1:9.2} s at -j 1, {j2:.2} s at -j 2 (speed-up {:.2}×)", j1 / j2);
+            println!(
+                "paper batch (4 scenarios, 22 runs, MCAP on) {j1:9.2} s at -j 1, {j2:.2} s at -j 2 (speed-up {:.2}×)",
+                j1 / j2
+            );
         }
     }
     Ok(())
