@@ -127,7 +127,8 @@ fn bench_quick_prints_the_cost_keys() {
     let o = vs6d(&["bench", "--quick", "--json", "--repeats", "1"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: Value = serde_json::from_slice(&o.stdout).unwrap();
-    for key in ["physics_step_us", "control_step_us", "camera_frame_us", "rnea_us", "mass_matrix_us", "cores"] {
+    for key in ["physics_step_us", "control_step_us", "camera_frame_us", "rnea_us", "mass_matrix_us", "cores"]
+    {
         assert!(v[key].as_f64().is_some_and(|x| x > 0.0), "{key} in {v}");
     }
     for law in ["6dvs", "ibvs", "pbvs", "2.5dvs"] {
