@@ -12,9 +12,9 @@ use vs6d_sim::laws::virtual_cameras::VirtualCameras;
 use vs6d_sim::laws::{Law, LawContext, LawEval};
 use vs6d_sim::physics::PlantConfig;
 use vs6d_sim::robot::JointVector;
-use vs6d_sim::scenario::spec::{NoiseSpec, TimingSpec};
+use vs6d_sim::scenario::spec::{FaultSpec, NoiseSpec, TimingSpec};
 use vs6d_sim::sim::metrics::{evaluate, ConvergenceSpec};
-use vs6d_sim::sim::{simulate, simulate_with, Goal, RunSpec, Status};
+use vs6d_sim::sim::{simulate, simulate_with, EventKind, Goal, RunSpec, Status};
 use vs6d_sim::vision::{observe, Marker, PixelNoise, StereoObservation};
 
 fn run_spec(law: &str, duration_s: f64) -> RunSpec {
@@ -47,6 +47,7 @@ fn run_spec(law: &str, duration_s: f64) -> RunSpec {
         goals: vec![goal],
         timing: TimingSpec::default(),
         noise: NoiseSpec::default(),
+        faults: FaultSpec::default(),
         filter: FeatureFilterSpec::default(),
         controller: ControllerSpec::default(),
         duration_s,
@@ -117,4 +118,43 @@ fn pbvs_converges_and_fails_flipped() {
 #[test]
 fn dvs25_converges_and_fails_flipped() {
     converges("2.5dvs");
+}
+
+#[test]
+fn dropped_frames_are_recorded_and_the_loop_still_converges() {
+    let mut spec = run_spec("6dvs", 15.0);
+    spec.faults =
+        FaultSpec { frame_drop_probability: 0.3, drop_burst_frames: 2, occlusions_s: vec![], seed: 3 };
+    let traj = simulate(&spec).expect("runs");
+    let lost = traj.events.iter().filter(|e| e.kind == EventKind::FrameLost).count();
+    assert!(lost > 100, "{lost} frames lost");
+    let m = evaluate(&traj, &ConvergenceSpec::default(), 640.0, 480.0);
+    assert_eq!(m.status, Status::Converged, "{m:?}");
+}
+
+#[test]
+fn an_occlusion_holds_the_law_then_the_loop_recovers() {
+    for law in ["6dvs", "ibvs"] {
+        let mut spec = run_spec(law, 20.0);
+        spec.faults = FaultSpec { occlusions_s: vec![[2.0, 3.5]], ..FaultSpec::default() };
+        let traj = simulate(&spec).expect("runs");
+        assert!(traj.events.iter().any(|e| e.kind == EventKind::CornerVisibility), "{law}: corners lost");
+        assert!(traj.events.iter().any(|e| e.kind == EventKind::LawHold) || law == "ibvs", "{law}: hold");
+        assert!(traj.hold_s > 0.5 || law == "ibvs", "{law}: held {} s", traj.hold_s);
+        let m = evaluate(&traj, &ConvergenceSpec::default(), 640.0, 480.0);
+        assert_eq!(m.status, Status::Converged, "{law}: {m:?}");
+        // While occluded the arm is not driven anywhere wild.
+        assert!(m.peak_joint_speed_rad_s.iter().all(|v| *v < 1.0), "{law}: {m:?}");
+    }
+}
+
+#[test]
+fn a_marker_hidden_for_good_ends_unconverged_not_in_a_panic() {
+    let mut spec = run_spec("pbvs", 6.0);
+    spec.faults = FaultSpec { occlusions_s: vec![[1.0, 100.0]], ..FaultSpec::default() };
+    let traj = simulate(&spec).expect("runs");
+    let m = evaluate(&traj, &ConvergenceSpec::default(), 640.0, 480.0);
+    assert_ne!(m.status, Status::Converged, "{m:?}");
+    assert!(traj.hold_s > 4.0, "held {} s", traj.hold_s);
+    assert!(m.peak_joint_speed_rad_s.iter().all(|v| v.is_finite() && *v < 1.0));
 }

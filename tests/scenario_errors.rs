@@ -170,3 +170,11 @@ fn desired_pose_choice_is_a_known_word() {
     ));
     assert_names(&msg, "case.toml", 8, "table_px.desired_pose", "unknown variant");
 }
+
+#[test]
+fn fault_settings_out_of_range_name_the_field() {
+    let msg = error_of(&format!("{SCENARIO}\n[faults]\nframe_drop_probability = 1.5\n"));
+    assert_names(&msg, "case.toml", 13, "faults.frame_drop_probability", "[0, 1]");
+    let msg = error_of(&format!("{SCENARIO}\n[faults]\nocclusions_s = [[3.0, 2.0]]\n"));
+    assert_names(&msg, "case.toml", 13, "faults.occlusions_s.0", "interval");
+}

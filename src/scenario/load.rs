@@ -174,6 +174,7 @@ pub fn load(path: &Path) -> Result<Scenario> {
         table_px: file.table_px.or(inc_spec.table_px).ok_or_else(|| missing("table_px"))?,
         timing: file.timing.or(inc_spec.timing).unwrap_or_default(),
         noise: file.noise.or(inc_spec.noise).unwrap_or_default(),
+        faults: file.faults.or(inc_spec.faults).unwrap_or_default(),
         camera_error: file.camera_error.or(inc_spec.camera_error),
         setpoint_change: file.setpoint_change.or(inc_spec.setpoint_change),
         controller: file.controller.or(inc_spec.controller).unwrap_or_default(),

@@ -41,6 +41,8 @@ pub struct ScenarioFileSpec {
     pub timing: Option<TimingSpec>,
     /// Pixel noise.
     pub noise: Option<NoiseSpec>,
+    /// Camera faults: dropped frames, occlusions.
+    pub faults: Option<FaultSpec>,
     /// The controller-side camera model error (Test 2).
     pub camera_error: Option<CameraErrorSpec>,
     /// A later change of the setpoint (Test 4).
@@ -84,6 +86,8 @@ pub struct ScenarioSpec {
     pub timing: TimingSpec,
     /// Pixel noise.
     pub noise: NoiseSpec,
+    /// Camera faults.
+    pub faults: FaultSpec,
     /// Controller-side camera error, if any.
     pub camera_error: Option<CameraErrorSpec>,
     /// Setpoint change, if any.
@@ -304,6 +308,20 @@ impl Default for TimingSpec {
             record_dt_s: 0.01,
         }
     }
+}
+
+/// Camera faults injected into a run (all off by default).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FaultSpec {
+    /// Probability that a camera frame starts a burst of lost frames.
+    pub frame_drop_probability: f64,
+    /// Frames lost per burst (≥ 1).
+    pub drop_burst_frames: usize,
+    /// Intervals [from_s, to_s] during which the marker is hidden from both cameras.
+    pub occlusions_s: Vec<[f64; 2]>,
+    /// Seed of the drop generator.
+    pub seed: u64,
 }
 
 /// Pixel noise of the real cameras.

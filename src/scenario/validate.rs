@@ -75,6 +75,24 @@ pub fn validate(s: &Scenario) -> Result<()> {
             s.error("noise.sigma_px", format!("must be zero or positive, got {}", spec.noise.sigma_px))
         );
     }
+    let f = &spec.faults;
+    if !(f.frame_drop_probability.is_finite() && (0.0..=1.0).contains(&f.frame_drop_probability)) {
+        return Err(s.error(
+            "faults.frame_drop_probability",
+            format!("must lie in [0, 1], got {}", f.frame_drop_probability),
+        ));
+    }
+    if f.frame_drop_probability > 0.0 && f.drop_burst_frames == 0 {
+        return Err(s.error("faults.drop_burst_frames", "must be at least 1 when frames are dropped"));
+    }
+    for (i, [a, b]) in f.occlusions_s.iter().enumerate() {
+        if !(a.is_finite() && b.is_finite() && *a >= 0.0 && a < b) {
+            return Err(s.error(
+                &format!("faults.occlusions_s.{i}"),
+                format!("[{a}, {b}] must be an interval with 0 ≤ from < to"),
+            ));
+        }
+    }
     if let Some(e) = &spec.camera_error {
         positive(s, "camera_error.focal_scale", e.focal_scale)?;
         positive(s, "camera_error.extrinsic_scale", e.extrinsic_scale)?;

@@ -196,7 +196,7 @@ pub fn evaluate(traj: &Trajectory, spec: &ConvergenceSpec, width: f64, height: f
                 convergence_time_s.unwrap_or(0.0)
             ),
         )
-    } else if still && final_error_px.is_finite() {
+    } else if still && final_error_px.is_finite() && final_error_px >= spec.tolerance_px {
         (
             Status::LocalMinimum,
             format!(
@@ -205,7 +205,12 @@ pub fn evaluate(traj: &Trajectory, spec: &ConvergenceSpec, width: f64, height: f
             ),
         )
     } else {
-        (Status::NotConverged, format!("time ran out with {final_error_px:.2} px error"))
+        let settling = if final_error_px < spec.tolerance_px {
+            " (below tolerance, but for less than settle_s)"
+        } else {
+            ""
+        };
+        (Status::NotConverged, format!("time ran out with {final_error_px:.2} px error{settling}"))
     };
     Metrics {
         status,

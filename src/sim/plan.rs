@@ -101,6 +101,7 @@ pub fn plan(scenario: &Scenario, solved: &Solved) -> Result<Vec<RunSpec>> {
                     goals: goals.clone(),
                     timing: spec.timing.clone(),
                     noise: spec.noise.clone(),
+                    faults: spec.faults.clone(),
                     filter: spec.filter,
                     controller: spec.controller.clone(),
                     duration_s: spec.duration_s,

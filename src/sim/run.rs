@@ -16,8 +16,8 @@ use crate::laws::{Law, LawContext};
 use crate::physics::{Plant, PlantConfig};
 use crate::robot::kinematics::{frame_jacobian, frame_pose, link_poses};
 use crate::robot::{JointVector, RobotModel};
-use crate::scenario::spec::{NoiseSpec, TimingSpec};
-use crate::vision::{observe, Marker, PixelNoise, StereoObservation, StereoRig};
+use crate::scenario::spec::{FaultSpec, NoiseSpec, TimingSpec};
+use crate::vision::{observe, Marker, PixelNoise, Rng, StereoObservation, StereoRig};
 
 /// Everything one run needs, owned, so runs can go to threads independently.
 #[derive(Debug, Clone)]
@@ -48,6 +48,8 @@ pub struct RunSpec {
     pub timing: TimingSpec,
     /// Camera noise.
     pub noise: NoiseSpec,
+    /// Camera faults.
+    pub faults: FaultSpec,
     /// Feature filter.
     pub filter: FeatureFilterSpec,
     /// Controller gains.
@@ -149,6 +151,8 @@ fn simulate_inner(
         FeatureFilter::new(run.filter, &first_flat.iter().map(|v| v.expect("checked")).collect::<Vec<_>>());
     let mut stale = vec![0usize; 8];
     let mut frames: VecDeque<(usize, StereoObservation)> = VecDeque::new();
+    let mut drops = Rng::seeded(run.faults.seed);
+    let mut drop_left = 0usize;
 
     let mut reference = SlidingReference::new(n);
     let mut controller = JointController::new(&run.controller, model);
@@ -193,7 +197,27 @@ fn simulate_inner(
             });
         }
         if k % n_cam == 0 && k > 0 {
-            frames.push_back((k + latency, observe(&run.true_rig, &run.marker, &true_pose(&q), &mut noise)));
+            // The frame is exposed (and its noise drawn) whatever happens to it next, so a
+            // fault never shifts the noise sequence of the frames that do arrive.
+            let mut obs = observe(&run.true_rig, &run.marker, &true_pose(&q), &mut noise);
+            if drop_left == 0
+                && run.faults.frame_drop_probability > 0.0
+                && drops.uniform() < run.faults.frame_drop_probability
+            {
+                drop_left = run.faults.drop_burst_frames;
+            }
+            if drop_left > 0 {
+                drop_left -= 1;
+                for s in stale.iter_mut() {
+                    *s += 1;
+                }
+                traj.events.push(Event { t, kind: EventKind::FrameLost, detail: "camera frame lost".into() });
+            } else {
+                if run.faults.occlusions_s.iter().any(|[a, b]| t >= *a && t < *b) {
+                    obs = StereoObservation { left: [None; 4], right: [None; 4] };
+                }
+                frames.push_back((k + latency, obs));
+            }
         }
         while frames.front().is_some_and(|(at, _)| *at <= k) {
             let (_, obs) = frames.pop_front().expect("front exists");
