@@ -62,6 +62,14 @@ pub fn prepare_output_dir(dir: &Path) -> anyhow::Result<()> {
     }
     std::fs::create_dir_all(dir)
         .with_context(|| format!("{}: cannot create the output directory", dir.display()))?;
+    // Leftovers of an interrupted earlier run: never valid, always safe to remove.
+    if let Ok(entries) = std::fs::read_dir(dir) {
+        for e in entries.flatten() {
+            if e.path().extension().is_some_and(|x| x == "partial") {
+                std::fs::remove_file(e.path()).ok();
+            }
+        }
+    }
     let probe = dir.join(".vs6d-write-test");
     std::fs::write(&probe, b"")
         .with_context(|| format!("{}: the output directory is not writable", dir.display()))?;
