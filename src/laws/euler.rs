@@ -23,15 +23,7 @@ pub fn j_omega(theta: &Vector3<f64>) -> Option<Matrix3<f64>> {
     t_matrix(theta).try_inverse()
 }
 
-/// Angle difference wrapped to (−π, π].
-pub fn wrap_angle(a: f64) -> f64 {
-    let w = (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
-    if w <= -std::f64::consts::PI {
-        w + std::f64::consts::TAU
-    } else {
-        w
-    }
-}
+pub use crate::robot::wrap_angle;
 
 #[cfg(test)]
 mod tests {

@@ -8,7 +8,7 @@ use nalgebra::{Isometry3, Matrix3, Vector3};
 
 use super::kinematics::{frame_pose, link_poses};
 use super::model::{FixedFrame, RobotModel};
-use super::JointVector;
+use super::{wrap_angle, JointVector};
 use crate::error::{Error, Result};
 
 /// The TX90's geometric constants, read from (and checked against) the model.
@@ -150,7 +150,14 @@ pub fn solve_all(
                 for k4 in [-1.0, 0.0, 1.0] {
                     for k6 in [-1.0, 0.0, 1.0] {
                         let tau = std::f64::consts::TAU;
-                        let q = JointVector::new(wrap(q1), wrap(q2), q3, q4 + k4 * tau, q5, q6 + k6 * tau);
+                        let q = JointVector::new(
+                            wrap_angle(q1),
+                            wrap_angle(q2),
+                            q3,
+                            q4 + k4 * tau,
+                            q5,
+                            q6 + k6 * tau,
+                        );
                         if model.check_limits(&q, "IK").is_ok() {
                             out.push(IkSolution { q, branch });
                         }
@@ -216,16 +223,6 @@ impl Ord for IkBranch {
             other.elbow_up,
             other.wrist_positive,
         ))
-    }
-}
-
-fn wrap(a: f64) -> f64 {
-    let tau = std::f64::consts::TAU;
-    let w = (a + std::f64::consts::PI).rem_euclid(tau) - std::f64::consts::PI;
-    if w <= -std::f64::consts::PI {
-        w + tau
-    } else {
-        w
     }
 }
 
