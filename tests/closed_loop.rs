@@ -4,57 +4,16 @@
 mod common;
 
 use nalgebra::DVector;
-use vs6d_sim::control::feature_filter::FeatureFilterSpec;
-use vs6d_sim::control::ControllerSpec;
 use vs6d_sim::error::Result;
-use vs6d_sim::laws::registry::{build, LawSettings};
-use vs6d_sim::laws::virtual_cameras::VirtualCameras;
+use vs6d_sim::laws::registry::build;
 use vs6d_sim::laws::{Law, LawContext, LawEval};
-use vs6d_sim::physics::PlantConfig;
-use vs6d_sim::robot::JointVector;
-use vs6d_sim::scenario::spec::{FaultSpec, NoiseSpec, TimingSpec};
+use vs6d_sim::scenario::spec::FaultSpec;
 use vs6d_sim::sim::metrics::{evaluate, ConvergenceSpec};
-use vs6d_sim::sim::{simulate, simulate_with, EventKind, Goal, RunSpec, Status};
-use vs6d_sim::vision::{observe, Marker, PixelNoise, StereoObservation};
+use vs6d_sim::sim::{simulate, simulate_with, EventKind, RunSpec, Status};
+use vs6d_sim::vision::StereoObservation;
 
 fn run_spec(law: &str, duration_s: f64) -> RunSpec {
-    let model = common::model();
-    let rig = common::facing_rig(&model);
-    let marker = Marker::square(0.1);
-    let goal_pose = common::marker_pose(&model, &common::q_ref());
-    let obs = observe(&rig, &marker, &goal_pose, &mut PixelNoise::none());
-    let goal = Goal {
-        from_t: 0.0,
-        name: "desired".into(),
-        base_from_marker: goal_pose,
-        left_px: obs.left.map(|p| p.unwrap()),
-        right_px: obs.right.map(|p| p.unwrap()),
-    };
-    RunSpec {
-        law: law.into(),
-        variant: "nominal".into(),
-        law_settings: LawSettings {
-            virtual_cameras: VirtualCameras { lambda_m: 4.0, ..Default::default() },
-            ..Default::default()
-        },
-        plant_model: model.clone(),
-        controller_model: model,
-        plant: PlantConfig::default(),
-        true_rig: rig,
-        model_rig: rig,
-        marker,
-        q0: common::q_ref() + JointVector::new(0.12, -0.08, 0.1, -0.15, 0.12, 0.2),
-        goals: vec![goal],
-        timing: TimingSpec::default(),
-        noise: NoiseSpec::default(),
-        faults: FaultSpec::default(),
-        filter: FeatureFilterSpec::default(),
-        controller: ControllerSpec::default(),
-        duration_s,
-        record_dt_s: 0.02,
-        saturation_limit_s: 0.5,
-        stale_frames: 3,
-    }
+    common::run_spec(law, duration_s)
 }
 
 /// A law with its image Jacobian's sign reversed (the eye-in-hand sign in an eye-to-hand rig).
@@ -124,7 +83,7 @@ fn dvs25_converges_and_fails_flipped() {
 fn dropped_frames_are_recorded_and_the_loop_still_converges() {
     let mut spec = run_spec("6dvs", 15.0);
     spec.faults =
-        FaultSpec { frame_drop_probability: 0.3, drop_burst_frames: 2, occlusions_s: vec![], seed: 3 };
+        FaultSpec { frame_drop_probability: 0.3, drop_burst_frames: 2, occlusions_s: vec![], seed: 3, ..FaultSpec::default() };
     let traj = simulate(&spec).expect("runs");
     let lost = traj.events.iter().filter(|e| e.kind == EventKind::FrameLost).count();
     assert!(lost > 100, "{lost} frames lost");

@@ -182,6 +182,18 @@ impl RobotModel {
         Ok(())
     }
 
+    /// The same robot carrying a point mass of `mass_kg` at the origin of the fixed frame
+    /// `frame` (added to the link that frame is attached to). `None` if there is no such frame.
+    pub fn with_payload(&self, frame: &str, mass_kg: f64) -> Option<Self> {
+        let f = self.frame(frame)?;
+        let mut out = self.clone();
+        let payload =
+            Inertial { mass: mass_kg, com: f.link_from_frame.translation.vector, inertia: Matrix3::zeros() };
+        let link = &mut out.joints[f.link].inertial;
+        *link = link.combined(&payload);
+        Some(out)
+    }
+
     /// The standard inertial parameters of all six links, stacked (60 values).
     pub fn parameters(&self) -> nalgebra::DVector<f64> {
         nalgebra::DVector::from_iterator(10 * DOF, self.joints.iter().flat_map(|j| j.inertial.parameters()))

@@ -132,6 +132,9 @@ pub struct PlantSpec {
     pub torque_saturation: bool,
     /// Torque saturation longer than this ends a run as diverged (s).
     pub saturation_limit_s: f64,
+    /// A payload (kg) at the marker origin that the plant carries and the controller's model
+    /// does not know (0: none).
+    pub payload_kg: f64,
 }
 
 impl Default for PlantSpec {
@@ -142,6 +145,7 @@ impl Default for PlantSpec {
             friction_scale: 1.0,
             torque_saturation: true,
             saturation_limit_s: 1.0,
+            payload_kg: 0.0,
         }
     }
 }
@@ -310,8 +314,9 @@ impl Default for TimingSpec {
     }
 }
 
-/// Camera faults injected into a run (all off by default).
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+/// Camera faults injected into a run (all off by default), and how long a run may go
+/// without a usable law output before it is given up as diverged.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FaultSpec {
     /// Probability that a camera frame starts a burst of lost frames.
@@ -322,6 +327,15 @@ pub struct FaultSpec {
     pub occlusions_s: Vec<[f64; 2]>,
     /// Seed of the drop generator.
     pub seed: u64,
+    /// A law that gives no usable command (marker not seen, singular or non-finite matrix)
+    /// for longer than this, without a break, ends the run as diverged (s).
+    pub max_hold_s: f64,
+}
+
+impl Default for FaultSpec {
+    fn default() -> Self {
+        Self { frame_drop_probability: 0.0, drop_burst_frames: 0, occlusions_s: Vec::new(), seed: 0, max_hold_s: 5.0 }
+    }
 }
 
 /// Pixel noise of the real cameras.

@@ -93,6 +93,7 @@ pub fn validate(s: &Scenario) -> Result<()> {
             ));
         }
     }
+    positive(s, "faults.max_hold_s", f.max_hold_s)?;
     if let Some(e) = &spec.camera_error {
         positive(s, "camera_error.focal_scale", e.focal_scale)?;
         positive(s, "camera_error.extrinsic_scale", e.extrinsic_scale)?;
@@ -126,6 +127,9 @@ pub fn validate(s: &Scenario) -> Result<()> {
         return Err(s.error("plant.friction_scale", "must be zero or positive"));
     }
     positive(s, "plant.saturation_limit_s", spec.plant.saturation_limit_s)?;
+    if !(spec.plant.payload_kg.is_finite() && spec.plant.payload_kg >= 0.0) {
+        return Err(s.error("plant.payload_kg", format!("must be zero or positive, got {}", spec.plant.payload_kg)));
+    }
     for (i, c) in spec.claims.iter().enumerate() {
         let field = format!("claims.{i}");
         if c.law != "all" && !ALL_LAWS.contains(&c.law.as_str()) {

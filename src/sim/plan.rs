@@ -2,7 +2,7 @@
 
 use super::run::RunSpec;
 use super::trajectory::Goal;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::laws::registry::LawSettings;
 use crate::physics::PlantConfig;
 use crate::scenario::solve::{model_rig, Endpoint, Solved};
@@ -52,6 +52,14 @@ pub fn plan(scenario: &Scenario, solved: &Solved) -> Result<Vec<RunSpec>> {
         torque_saturation: spec.plant.torque_saturation,
         ..PlantConfig::default()
     };
+    let plant_model = if spec.plant.payload_kg > 0.0 {
+        solved.model.with_payload("marker", spec.plant.payload_kg).ok_or_else(|| Error::Numerical {
+            what: "plant.payload_kg".into(),
+            reason: "the robot has no marker frame to carry it".into(),
+        })?
+    } else {
+        solved.model.clone()
+    };
     let mut runs = Vec::new();
     for law in &spec.laws {
         let mut settings: Vec<(Option<String>, LawSettings)> = vec![(None, spec.law_settings.clone())];
@@ -87,7 +95,7 @@ pub fn plan(scenario: &Scenario, solved: &Solved) -> Result<Vec<RunSpec>> {
                     law: law.clone(),
                     variant,
                     law_settings: law_settings.clone(),
-                    plant_model: solved.model.clone(),
+                    plant_model: plant_model.clone(),
                     controller_model: solved.model.clone(),
                     plant,
                     true_rig: solved.rig,

@@ -170,6 +170,7 @@ fn simulate_inner(
         hold_s: 0.0,
     };
     let mut saturated_since: Option<usize> = None;
+    let mut hold_since: Option<f64> = None;
     let mut last_seen = [true; 8];
     let max_speeds = model.max_speeds();
     let pinv_damping = if n == 6 { 0.0 } else { run.controller.pinv_damping };
@@ -188,7 +189,13 @@ fn simulate_inner(
         }
         if goal_index + 1 < run.goals.len() && t + 1e-12 >= run.goals[goal_index + 1].from_t {
             goal_index += 1;
-            law.set_goal(&ctx, &goal_obs(&run.goals[goal_index]))?;
+            if let Err(e) = law.set_goal(&ctx, &goal_obs(&run.goals[goal_index])) {
+                traj.diverged = Some(format!(
+                    "the setpoint change at t = {t:.3} s to {} cannot be used: {e}",
+                    run.goals[goal_index].name
+                ));
+                break;
+            }
             reference.restart();
             traj.events.push(Event {
                 t,
@@ -252,6 +259,9 @@ fn simulate_inner(
             let step = law.evaluate(&ctx, &current).and_then(|ev| {
                 let j_s = visual_jacobian(&ev.j_img, &j_q);
                 let dx_dot = &j_s * DVector::from_column_slice(qd.as_slice());
+                // A non-finite law output must not reach the sliding reference: its integral
+                // would carry the NaN into every later step.
+                usable_law_output(&ev.s, &ev.e, &j_s, &dx_dot)?;
                 let r = reference.update(&run.controller, t, est_dt, &ev.e, &dx_dot, &units);
                 let qd_new = joint_reference(&j_s, &r.xdot_r, pinv_damping)?;
                 Ok((ev, r, qd_new))
@@ -262,20 +272,32 @@ fn simulate_inner(
                     qdd_r = (qd_new - qd_r) / est_dt;
                     qd_r = qd_new;
                     last = (ev.s, ev.e, r.xdot_r, r.s_norm, last.4);
+                    hold_since = None;
                 }
                 Err(e) => {
-                    if traj.hold_s == 0.0 || traj.events.last().map(|ev| ev.kind) != Some(EventKind::LawHold)
-                    {
+                    let since = *hold_since.get_or_insert_with(|| {
                         traj.events.push(Event { t, kind: EventKind::LawHold, detail: e.to_string() });
-                    }
+                        t
+                    });
                     traj.hold_s += est_dt;
                     qdd_r = -qd_r / est_dt;
                     qd_r = JointVector::zeros();
+                    if t - since > run.faults.max_hold_s {
+                        traj.diverged = Some(format!(
+                            "no usable law output for more than {} s (since t = {since:.3} s): {e}",
+                            run.faults.max_hold_s
+                        ));
+                        break;
+                    }
                 }
             }
         }
         if k % n_ctrl == 0 {
             let out = controller.torque(model, &q, &qd, &qd_r, &qdd_r, n_ctrl as f64 * dt);
+            if out.tau.iter().any(|x| !x.is_finite()) {
+                traj.diverged = Some(format!("non-finite torque command at t = {t:.3} s"));
+                break;
+            }
             tau_cmd = out.tau;
             last.4 = out.s_q_norm;
         }
@@ -340,6 +362,24 @@ fn simulate_inner(
         }
     }
     Ok(traj)
+}
+
+/// An error unless the law's features, error, J_s and Δẋ are all finite.
+fn usable_law_output(
+    s: &DVector<f64>,
+    e: &DVector<f64>,
+    j_s: &nalgebra::DMatrix<f64>,
+    dx_dot: &DVector<f64>,
+) -> Result<()> {
+    let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+    if finite(s.as_slice()) && finite(e.as_slice()) && finite(j_s.as_slice()) && finite(dx_dot.as_slice()) {
+        Ok(())
+    } else {
+        Err(Error::Numerical {
+            what: "law output".into(),
+            reason: "not finite (features, error or J_s)".into(),
+        })
+    }
 }
 
 fn joints(flags: &[bool; 6]) -> Vec<usize> {

@@ -4,9 +4,16 @@
 use std::path::Path;
 
 use nalgebra::{Isometry3, Vector3};
+use vs6d_sim::control::feature_filter::FeatureFilterSpec;
+use vs6d_sim::control::ControllerSpec;
+use vs6d_sim::laws::registry::LawSettings;
+use vs6d_sim::laws::virtual_cameras::VirtualCameras;
+use vs6d_sim::physics::PlantConfig;
 use vs6d_sim::robot::kinematics::{frame_pose, link_poses};
 use vs6d_sim::robot::{JointVector, RobotModel};
-use vs6d_sim::vision::{cam_from_base_looking_at, Camera, StereoRig};
+use vs6d_sim::scenario::spec::{FaultSpec, NoiseSpec, TimingSpec};
+use vs6d_sim::sim::{Goal, RunSpec};
+use vs6d_sim::vision::{cam_from_base_looking_at, observe, Camera, Marker, PixelNoise, StereoRig};
 
 /// The shipped TX90 model.
 pub fn model() -> RobotModel {
@@ -37,3 +44,45 @@ pub fn facing_rig(m: &RobotModel) -> StereoRig {
         right: Camera::from_pose(800.0, 800.0, 320.0, 240.0, 640, 480, &right_pose),
     }
 }
+
+/// A run of `law` on the facing rig from a moderate offset of `q_ref()` to it.
+pub fn run_spec(law: &str, duration_s: f64) -> RunSpec {
+    let model = model();
+    let rig = facing_rig(&model);
+    let marker = Marker::square(0.1);
+    let goal_pose = marker_pose(&model, &q_ref());
+    let obs = observe(&rig, &marker, &goal_pose, &mut PixelNoise::none());
+    let goal = Goal {
+        from_t: 0.0,
+        name: "desired".into(),
+        base_from_marker: goal_pose,
+        left_px: obs.left.map(|p| p.unwrap()),
+        right_px: obs.right.map(|p| p.unwrap()),
+    };
+    RunSpec {
+        law: law.into(),
+        variant: "nominal".into(),
+        law_settings: LawSettings {
+            virtual_cameras: VirtualCameras { lambda_m: 4.0, ..Default::default() },
+            ..Default::default()
+        },
+        plant_model: model.clone(),
+        controller_model: model,
+        plant: PlantConfig::default(),
+        true_rig: rig,
+        model_rig: rig,
+        marker,
+        q0: q_ref() + JointVector::new(0.12, -0.08, 0.1, -0.15, 0.12, 0.2),
+        goals: vec![goal],
+        timing: TimingSpec::default(),
+        noise: NoiseSpec::default(),
+        faults: FaultSpec::default(),
+        filter: FeatureFilterSpec::default(),
+        controller: ControllerSpec::default(),
+        duration_s,
+        record_dt_s: 0.02,
+        saturation_limit_s: 0.5,
+        stale_frames: 3,
+    }
+}
+
