@@ -82,8 +82,13 @@ fn dvs25_converges_and_fails_flipped() {
 #[test]
 fn dropped_frames_are_recorded_and_the_loop_still_converges() {
     let mut spec = run_spec("6dvs", 15.0);
-    spec.faults =
-        FaultSpec { frame_drop_probability: 0.3, drop_burst_frames: 2, occlusions_s: vec![], seed: 3, ..FaultSpec::default() };
+    spec.faults = FaultSpec {
+        frame_drop_probability: 0.3,
+        drop_burst_frames: 2,
+        occlusions_s: vec![],
+        seed: 3,
+        ..FaultSpec::default()
+    };
     let traj = simulate(&spec).expect("runs");
     let lost = traj.events.iter().filter(|e| e.kind == EventKind::FrameLost).count();
     assert!(lost > 100, "{lost} frames lost");

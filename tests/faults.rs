@@ -155,7 +155,8 @@ fn a_corner_driven_out_of_the_image_is_recorded_and_the_run_ends_diverged() {
     let mut spec = common::run_spec("6dvs", 12.0);
     spec.faults.max_hold_s = 1.0;
     spec.controller.max_speed_fraction = 0.05;
-    let traj = simulate_with(&spec, Faulty::new("6dvs", &spec, Fault::Bias(0, 300.0), 0.0, 1e9)).expect("runs");
+    let traj =
+        simulate_with(&spec, Faulty::new("6dvs", &spec, Fault::Bias(0, 300.0), 0.0, 1e9)).expect("runs");
     let left: Vec<&str> = traj
         .events
         .iter()
@@ -195,7 +196,10 @@ fn a_payload_beyond_the_torque_limits_ends_diverged_by_sustained_saturation() {
     }
     let events = recorded_events(&spec, &traj);
     assert!(events.iter().any(|(k, _)| k == "saturation"), "{events:?}");
-    assert!(events.last().is_some_and(|(k, d)| k == "status" && d.contains("torque saturated")), "{events:?}");
+    assert!(
+        events.last().is_some_and(|(k, d)| k == "status" && d.contains("torque saturated")),
+        "{events:?}"
+    );
 }
 
 #[test]
@@ -231,7 +235,6 @@ fn a_crossed_joint_limit_ends_diverged_with_the_joint_named() {
     let events = recorded_events(&spec, &traj);
     assert!(events.iter().any(|(k, _)| k == "limit_hit"), "{events:?}");
 }
-
 
 /// Test 1 with the 6DVS virtual cameras at λ = 0.3 m (far inside Remark 2's margin): 6DVS's
 /// distorted map drives the arm into a joint limit, PBVS does not use λ at all.
@@ -278,6 +281,10 @@ fn a_diverging_run_is_recorded_as_such_and_leaves_the_other_runs_of_the_batch_un
     let rec = vs6d_sim::record::read_run(&dir.path().join("both/6dvs.mcap")).expect("reads back");
     assert!(rec.events.iter().any(|(_, k, _)| k == "limit_hit"), "{:?}", rec.events);
     let (_, kind, detail) = rec.events.last().unwrap();
-    assert_eq!((kind.as_str(), detail.starts_with("diverged: joint position limit")), ("status", true), "{detail}");
+    assert_eq!(
+        (kind.as_str(), detail.starts_with("diverged: joint position limit")),
+        ("status", true),
+        "{detail}"
+    );
     assert!(rec.t.last().unwrap() < &3.0, "the recording stops where the run did");
 }

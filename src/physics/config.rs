@@ -5,15 +5,18 @@
 pub struct PlantConfig {
     /// Physics time step (s) (default: `0.001`).
     pub dt: f64,
-    /// rapier's `num_solver_iterations` (default: `4`).
+    /// rapier's `num_solver_iterations` (default: `1`; rapier's own default is 4).
     ///
     /// For a multibody these are substeps: each one re-assembles and re-factorises the joint-space
     /// mass matrix and takes a semi-implicit Euler step of `dt / solver_iterations`, so the cost
-    /// grows about linearly with it. `1` costs about a third as much per step (≈ 20 µs against
-    /// ≈ 65 µs here) and gives the same one-step accelerations to 1e-3 (see
+    /// grows about linearly with it. `1` costs about a third as much per step (≈ 15 µs against
+    /// ≈ 46 µs here) and gives the same one-step accelerations to 1e-3 (see
     /// `tests/plant_matches_model.rs`), but integrates the whole `dt` in one Euler step: a 2 s
-    /// free swing loses 0.6 % of its peak kinetic energy instead of 0.15 %, and a joint hitting
-    /// its limit at 2.6 rad/s overshoots it by ≈ 2 mrad instead of ≈ 2e-7 rad.
+    /// free swing loses 0.6 % of its peak kinetic energy instead of 0.2 %, and a joint hitting
+    /// its limit at 2.6 rad/s overshoots it by ≈ 2 mrad instead of ≈ 2e-7 rad. Under the
+    /// closed loop this does not show: all 22 runs of the paper batch give the same status and
+    /// metrics at 1 and 4 (convergence times within 0.01 s, paths within 0.03 mm), which
+    /// `tests/solver_iterations.rs` checks on one run.
     pub solver_iterations: usize,
     /// Joint friction on or off (default: `true`).
     pub friction: bool,
@@ -31,7 +34,7 @@ impl Default for PlantConfig {
     fn default() -> Self {
         Self {
             dt: 0.001,
-            solver_iterations: 4,
+            solver_iterations: 1,
             friction: true,
             friction_scale: 1.0,
             coulomb_smoothing_rad_s: 0.01,

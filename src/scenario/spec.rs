@@ -140,7 +140,7 @@ pub struct PlantSpec {
 impl Default for PlantSpec {
     fn default() -> Self {
         Self {
-            solver_iterations: 4,
+            solver_iterations: 1,
             friction: true,
             friction_scale: 1.0,
             torque_saturation: true,
@@ -334,7 +334,13 @@ pub struct FaultSpec {
 
 impl Default for FaultSpec {
     fn default() -> Self {
-        Self { frame_drop_probability: 0.0, drop_burst_frames: 0, occlusions_s: Vec::new(), seed: 0, max_hold_s: 5.0 }
+        Self {
+            frame_drop_probability: 0.0,
+            drop_burst_frames: 0,
+            occlusions_s: Vec::new(),
+            seed: 0,
+            max_hold_s: 5.0,
+        }
     }
 }
 

@@ -128,7 +128,9 @@ pub fn validate(s: &Scenario) -> Result<()> {
     }
     positive(s, "plant.saturation_limit_s", spec.plant.saturation_limit_s)?;
     if !(spec.plant.payload_kg.is_finite() && spec.plant.payload_kg >= 0.0) {
-        return Err(s.error("plant.payload_kg", format!("must be zero or positive, got {}", spec.plant.payload_kg)));
+        return Err(
+            s.error("plant.payload_kg", format!("must be zero or positive, got {}", spec.plant.payload_kg))
+        );
     }
     for (i, c) in spec.claims.iter().enumerate() {
         let field = format!("claims.{i}");

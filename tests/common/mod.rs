@@ -85,4 +85,3 @@ pub fn run_spec(law: &str, duration_s: f64) -> RunSpec {
         stale_frames: 3,
     }
 }
-

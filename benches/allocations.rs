@@ -1,0 +1,126 @@
+//! Heap allocations per piece of the loop, counted by a wrapping global allocator:
+//! `cargo bench --bench allocations`. Counts, not times: the same on any machine.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::hint::black_box;
+use std::path::Path;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use vs6d_sim::physics::Plant;
+use vs6d_sim::robot::JointVector;
+
+struct Counting;
+
+static ALLOCATIONS: AtomicU64 = AtomicU64::new(0);
+static BYTES: AtomicU64 = AtomicU64::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        BYTES.fetch_add(layout.size() as u64, Ordering::Relaxed);
+        // SAFETY: forwarded unchanged to the system allocator.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: `ptr` came from `System.alloc` with this layout.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        BYTES.fetch_add(new_size as u64, Ordering::Relaxed);
+        // SAFETY: as for `dealloc`, and `new_size` is what the caller asks for.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Allocations and bytes per call of `f`, over `calls` calls after one warm-up call.
+fn per_call(calls: u64, mut f: impl FnMut()) -> (f64, f64) {
+    f();
+    let (a0, b0) = (ALLOCATIONS.load(Ordering::Relaxed), BYTES.load(Ordering::Relaxed));
+    for _ in 0..calls {
+        f();
+    }
+    let (a1, b1) = (ALLOCATIONS.load(Ordering::Relaxed), BYTES.load(Ordering::Relaxed));
+    ((a1 - a0) as f64 / calls as f64, (b1 - b0) as f64 / calls as f64)
+}
+
+fn row(what: &str, (allocs, bytes): (f64, f64)) {
+    println!("{what:<40} {allocs:8.2} allocations {bytes:10.0} bytes");
+}
+
+fn main() -> anyhow::Result<()> {
+    let scenario = vs6d_sim::scenario::load(Path::new("scenarios/test1_large_motion.toml"))?;
+    let solved = vs6d_sim::scenario::solve::solve(&scenario)?;
+    let runs = vs6d_sim::sim::plan::plan(&scenario, &solved)?;
+    let run = &runs[0];
+    let model = &run.controller_model;
+    let q = run.q0;
+    let (qd, qdd) = (JointVector::repeat(0.1), JointVector::repeat(0.2));
+    println!("per call, after a warm-up call (Test 1's start state)");
+
+    let mut plant = Plant::new(&run.plant_model, &run.plant)?;
+    plant.set_state(&q, &JointVector::zeros())?;
+    let tau = vs6d_sim::robot::dynamics::gravity_torque(model, &q);
+    row(
+        "physics step (rapier)",
+        per_call(2_000, || {
+            black_box(plant.step(&tau));
+        }),
+    );
+
+    let mut controller = vs6d_sim::control::JointController::new(&run.controller, model);
+    row(
+        "torque-control step",
+        per_call(2_000, || {
+            black_box(controller.torque(model, &q, &qd, &qd, &qdd, 0.001));
+        }),
+    );
+    row("controller gains K_d(q) (every 4 ms)", per_call(2_000, || controller.update_gains(model, &q)));
+
+    let pose = run.goals[0].base_from_marker;
+    let mut noise = vs6d_sim::vision::PixelNoise::new(0.3, false, 7);
+    row(
+        "camera frame (project 2×4 corners)",
+        per_call(2_000, || {
+            black_box(vs6d_sim::vision::observe(&run.true_rig, &run.marker, &pose, &mut noise));
+        }),
+    );
+
+    for r in &runs {
+        let mut law = vs6d_sim::laws::registry::build(&r.law, &r.law_settings).expect("registered");
+        let ctx = vs6d_sim::laws::LawContext { rig: &r.model_rig, marker: &r.marker };
+        let goal = &r.goals[0];
+        let goal_obs = vs6d_sim::vision::StereoObservation {
+            left: goal.left_px.map(Some),
+            right: goal.right_px.map(Some),
+        };
+        law.set_goal(&ctx, &goal_obs)?;
+        let obs = vs6d_sim::vision::observe(
+            &r.true_rig,
+            &r.marker,
+            &solved.endpoint("initial").expect("initial").base_from_marker,
+            &mut vs6d_sim::vision::PixelNoise::none(),
+        );
+        row(
+            &format!("law evaluate {}", r.law),
+            per_call(500, || {
+                black_box(law.evaluate(&ctx, &obs).ok());
+            }),
+        );
+    }
+
+    // A whole run: allocations per simulated millisecond, and how much of that is the log.
+    for seconds in [2.0, 8.0] {
+        let mut short = run.clone();
+        short.duration_s = seconds;
+        let (allocs, bytes) = per_call(1, || {
+            black_box(vs6d_sim::sim::simulate(&short).ok());
+        });
+        let steps = seconds * 1000.0;
+        row(&format!("whole {seconds:.0} s run of 6dvs, per 1 ms step"), (allocs / steps, bytes / steps));
+    }
+    Ok(())
+}
