@@ -38,7 +38,7 @@ struct Faulty {
 }
 
 impl Faulty {
-    fn new(law: &str, run: &RunSpec, fault: Fault, from_s: f64, to_s: f64) -> Box<dyn Law> {
+    fn boxed(law: &str, run: &RunSpec, fault: Fault, from_s: f64, to_s: f64) -> Box<dyn Law> {
         let per_call = run.timing.estimate_dt_s;
         Box::new(Self {
             inner: build(law, &run.law_settings).expect("a registry law"),
@@ -115,7 +115,7 @@ fn recorded_events(run: &RunSpec, traj: &Trajectory) -> Vec<(String, String)> {
 fn a_transient_nan_or_singular_law_matrix_is_held_then_the_loop_reconverges() {
     let spec = common::run_spec("6dvs", 15.0);
     for fault in [Fault::NanJacobian, Fault::SingularJacobian] {
-        let traj = simulate_with(&spec, Faulty::new("6dvs", &spec, fault, 1.0, 1.6)).expect("runs");
+        let traj = simulate_with(&spec, Faulty::boxed("6dvs", &spec, fault, 1.0, 1.6)).expect("runs");
         let hold = holds(&traj);
         assert_eq!(hold.len(), 1, "one hold episode: {hold:?}");
         assert!(hold[0].contains("not finite") || hold[0].contains("singular"), "{hold:?}");
@@ -132,7 +132,8 @@ fn a_transient_nan_or_singular_law_matrix_is_held_then_the_loop_reconverges() {
 fn a_law_that_stays_non_finite_ends_diverged_and_the_recording_says_why() {
     let mut spec = common::run_spec("6dvs", 10.0);
     spec.faults.max_hold_s = 2.0;
-    let traj = simulate_with(&spec, Faulty::new("6dvs", &spec, Fault::NanJacobian, 1.0, 1e9)).expect("runs");
+    let traj =
+        simulate_with(&spec, Faulty::boxed("6dvs", &spec, Fault::NanJacobian, 1.0, 1e9)).expect("runs");
     let why = traj.diverged.clone().expect("diverged");
     assert!(why.contains("no usable law output for more than 2 s") && why.contains("not finite"), "{why}");
     let end = traj.samples.last().unwrap().t;
@@ -156,7 +157,7 @@ fn a_corner_driven_out_of_the_image_is_recorded_and_the_run_ends_diverged() {
     spec.faults.max_hold_s = 1.0;
     spec.controller.max_speed_fraction = 0.05;
     let traj =
-        simulate_with(&spec, Faulty::new("6dvs", &spec, Fault::Bias(0, 300.0), 0.0, 1e9)).expect("runs");
+        simulate_with(&spec, Faulty::boxed("6dvs", &spec, Fault::Bias(0, 300.0), 0.0, 1e9)).expect("runs");
     let left: Vec<&str> = traj
         .events
         .iter()
