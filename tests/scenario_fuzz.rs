@@ -137,8 +137,13 @@ fn check_one(dir: &Path, text: &str, solve_too: bool) -> Result<(), TestCaseErro
     Ok(())
 }
 
+/// The suite's case count, or `VS6D_FUZZ_CASES` for a longer campaign outside it.
+fn cases(suite: u32) -> u32 {
+    std::env::var("VS6D_FUZZ_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(suite)
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 10_000, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: cases(10_000), failure_persistence: None, ..ProptestConfig::default() })]
 
     #[test]
     fn mutated_scenarios_fail_cleanly(m1 in mutation(), m2 in mutation(), solve_too in prop::bool::weighted(0.02)) {
@@ -149,7 +154,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 2_000, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: cases(2_000), failure_persistence: None, ..ProptestConfig::default() })]
 
     #[test]
     fn random_text_fails_cleanly(text in "[a-z_\\[\\]=\"0-9., \\n{}#-]{0,200}") {
