@@ -8,9 +8,11 @@ use anyhow::{bail, Context};
 use clap::Args;
 use rayon::prelude::*;
 use serde_json::json;
+use vs6d_sim::laws::registry::NAMES;
 use vs6d_sim::record::{write_run, RunRecordInput};
 use vs6d_sim::scenario::load;
 use vs6d_sim::scenario::solve::solve;
+use vs6d_sim::scenario::validate::{validate, MAX_DURATION_S};
 use vs6d_sim::sim::claims::{evaluate_claim, ClaimResult, RunResult};
 use vs6d_sim::sim::metrics::{evaluate, Metrics};
 use vs6d_sim::sim::plan::{plan, run_stem};
@@ -33,7 +35,7 @@ pub struct RunArgs {
     #[arg(short = 'j', long)]
     pub jobs: Option<usize>,
     /// Override the scenario's simulated time (s), e.g. for a quick look.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub duration: Option<f64>,
     /// Do not write the per-run MCAP recordings (only summary.json).
     #[arg(long)]
@@ -94,36 +96,63 @@ fn fmt_opt(x: Option<f64>) -> String {
     x.map_or("—".into(), |v| format!("{v:.2}"))
 }
 
+/// The `--laws` list checked: no empty names, only known laws, none twice.
+pub fn laws_override(laws: &[String]) -> anyhow::Result<Vec<String>> {
+    let known = NAMES.join(", ");
+    if laws.iter().all(|l| l.trim().is_empty()) {
+        bail!("--laws: the list is empty; name at least one of {known}");
+    }
+    for (i, l) in laws.iter().enumerate() {
+        if l.trim().is_empty() {
+            bail!("--laws: entry {} is empty; known: {known}", i + 1);
+        }
+        if !NAMES.contains(&l.as_str()) {
+            bail!("--laws: unknown law {l:?}; known: {known}");
+        }
+        if laws[..i].contains(l) {
+            bail!("--laws: law {l:?} is listed twice; known: {known}");
+        }
+    }
+    Ok(laws.to_vec())
+}
+
+/// The `--duration` value checked: a positive finite time no longer than a run may last,
+/// after the setpoint change (at `change_at_s`) if there is one.
+pub fn duration_override(d: f64, change_at_s: Option<f64>) -> anyhow::Result<f64> {
+    if !(d.is_finite() && d > 0.0) {
+        bail!("--duration: must be a positive number of seconds, got {d}");
+    }
+    if d > MAX_DURATION_S {
+        bail!("--duration: {d} s is longer than the {MAX_DURATION_S} s a run may last");
+    }
+    if let Some(at) = change_at_s.filter(|at| d <= *at) {
+        bail!("--duration: {d} s ends before the setpoint change at {at} s");
+    }
+    Ok(d)
+}
+
 /// Run the subcommand.
 pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     let mut scenario = load(&args.scenario)?;
     if let Some(laws) = &args.laws {
-        for l in laws {
-            if !vs6d_sim::laws::registry::NAMES.contains(&l.as_str()) {
-                bail!("--laws: unknown law {l:?}; known: {}", vs6d_sim::laws::registry::NAMES.join(", "));
-            }
-        }
-        if laws.is_empty() {
-            bail!("--laws: the list is empty");
-        }
-        scenario.spec.laws = laws.clone();
+        scenario.spec.laws = laws_override(laws)?;
     }
     if let Some(d) = args.duration {
-        let end = scenario.spec.setpoint_change.as_ref().map_or(0.0, |c| c.at_s);
-        if !(d.is_finite() && d > 0.0 && d > end) {
-            bail!("--duration: {d} s must be positive (and after the setpoint change at {end} s, if any)");
-        }
-        scenario.spec.duration_s = d;
+        scenario.spec.duration_s =
+            duration_override(d, scenario.spec.setpoint_change.as_ref().map(|c| c.at_s))?;
+        // The periods were checked against the file's duration; check them against this one.
+        validate(&scenario).with_context(|| format!("--duration {d}"))?;
     }
-    let stem = args.scenario.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-    let out = args.out.clone().unwrap_or_else(|| PathBuf::from("results").join(&stem));
-    prepare_output_dir(&out)?;
+    // Everything that can reject the scenario runs before the output directory is touched.
     let solved = solve(&scenario)?;
     let runs = plan(&scenario, &solved)?;
+    let stem = args.scenario.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let out = args.out.clone().unwrap_or_else(|| PathBuf::from("results").join(&stem));
     let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     if jobs == 0 {
         bail!("-j: needs at least one worker thread");
     }
+    prepare_output_dir(&out)?;
     let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build()?;
     let quiet = !std::io::stderr().is_terminal();
     eprintln!(

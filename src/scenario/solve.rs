@@ -271,7 +271,19 @@ pub fn solve(scenario: &Scenario) -> Result<Solved> {
                     endpoints[1].base_from_marker.translation,
                     endpoints[0].base_from_marker.rotation,
                 );
-                let ep = endpoint_from_pose(&w, "intermediate", "setpoint_change", pose)?;
+                let ep =
+                    endpoint_from_pose(&w, "intermediate", "setpoint_change", pose).map_err(|e| match e {
+                        Error::Scenario { file, line, field, reason } => Error::Scenario {
+                            file,
+                            line,
+                            field,
+                            reason: format!(
+                            "{reason} (the goal before the change: the desired position with the initial \
+                             orientation)"
+                        ),
+                        },
+                        other => other,
+                    })?;
                 endpoints.push(ep);
             }
         }

@@ -20,10 +20,29 @@ pub const CLAIM_METRICS: [&str; 11] = [
     "position_disturbance_mm",
 ];
 
+/// The longest run a scenario may ask for (s): beyond it the step count and the recording
+/// stop being a simulation and become a memory or time bomb.
+pub const MAX_DURATION_S: f64 = 1e5;
+
+/// The most physics steps one run may take (about 20 min of computing at 10 µs a step).
+pub const MAX_PHYSICS_STEPS: f64 = 1e8;
+
+/// The most trajectory samples one run may record (about 1 GB in memory).
+pub const MAX_RECORDED_SAMPLES: f64 = 1e6;
+
+/// Relative tolerance within which a period counts as a whole multiple of the physics step.
+pub const MULTIPLE_TOLERANCE: f64 = 1e-9;
+
 /// Validate every field of a loaded scenario.
 pub fn validate(s: &Scenario) -> Result<()> {
     let spec = &s.spec;
     positive(s, "duration_s", spec.duration_s)?;
+    if spec.duration_s > MAX_DURATION_S {
+        return Err(s.error(
+            "duration_s",
+            format!("{} s is longer than the {MAX_DURATION_S} s a run may last", spec.duration_s),
+        ));
+    }
     if spec.laws.is_empty() {
         return Err(s.error("laws", "the list is empty; name at least one of 6dvs, ibvs, pbvs, 2.5dvs"));
     }
@@ -43,37 +62,23 @@ pub fn validate(s: &Scenario) -> Result<()> {
     camera(s, "rig.right", &spec.rig.right)?;
     quad(s, "table_px.initial", &spec.table_px.initial, &spec.rig.left)?;
     quad(s, "table_px.desired", &spec.table_px.desired, &spec.rig.left)?;
-    let t = &spec.timing;
-    for (name, v) in [
-        ("timing.physics_dt_s", t.physics_dt_s),
-        ("timing.control_dt_s", t.control_dt_s),
-        ("timing.estimate_dt_s", t.estimate_dt_s),
-        ("timing.camera_dt_s", t.camera_dt_s),
-    ] {
-        positive(s, name, v)?;
-        if v > spec.duration_s {
-            return Err(
-                s.error(name, format!("period {v} s is longer than duration_s = {} s", spec.duration_s))
-            );
-        }
-        let ratio = v / t.physics_dt_s;
-        if (ratio - ratio.round()).abs() > 1e-6 * ratio.max(1.0) {
-            return Err(s.error(
-                name,
-                format!(
-                    "period {v} s must be a whole multiple of timing.physics_dt_s = {} s",
-                    t.physics_dt_s
-                ),
-            ));
-        }
-    }
-    if !(t.latency_s.is_finite() && t.latency_s >= 0.0) {
-        return Err(s.error("timing.latency_s", format!("must be zero or positive, got {}", t.latency_s)));
-    }
+    timing(s)?;
     if !(spec.noise.sigma_px.is_finite() && spec.noise.sigma_px >= 0.0) {
         return Err(
             s.error("noise.sigma_px", format!("must be zero or positive, got {}", spec.noise.sigma_px))
         );
+    }
+    let (left, right) = (&spec.rig.left, &spec.rig.right);
+    let image_side = left.width_px.min(left.height_px).min(right.width_px).min(right.height_px) as f64;
+    if spec.noise.sigma_px >= image_side {
+        return Err(s.error(
+            "noise.sigma_px",
+            format!(
+                "{} px is not below the smaller image side ({image_side} px): every corner would \
+                 land anywhere, leaving nothing to servo on",
+                spec.noise.sigma_px
+            ),
+        ));
     }
     let f = &spec.faults;
     if !(f.frame_drop_probability.is_finite() && (0.0..=1.0).contains(&f.frame_drop_probability)) {
@@ -118,7 +123,6 @@ pub fn validate(s: &Scenario) -> Result<()> {
     positive(s, "convergence.tolerance_px", spec.convergence.tolerance_px)?;
     positive(s, "convergence.still_rad_s", spec.convergence.still_rad_s)?;
     positive(s, "convergence.settle_s", spec.convergence.settle_s)?;
-    positive(s, "timing.record_dt_s", t.record_dt_s)?;
     if spec.plant.solver_iterations == 0 || spec.plant.solver_iterations > 64 {
         return Err(s.error("plant.solver_iterations", "must be between 1 and 64"));
     }
@@ -166,6 +170,80 @@ pub fn validate(s: &Scenario) -> Result<()> {
                 format!("{} s must lie inside the run (0, duration_s = {} s)", c.at_s, spec.duration_s),
             ));
         }
+    }
+    Ok(())
+}
+
+/// The loop periods: each positive, no longer than the run, and a whole number of physics
+/// steps, because the loop counts steps and would otherwise silently round the period.
+fn timing(s: &Scenario) -> Result<()> {
+    let (t, duration) = (&s.spec.timing, s.spec.duration_s);
+    let dt = t.physics_dt_s;
+    for (name, v) in [
+        ("timing.physics_dt_s", dt),
+        ("timing.control_dt_s", t.control_dt_s),
+        ("timing.estimate_dt_s", t.estimate_dt_s),
+        ("timing.camera_dt_s", t.camera_dt_s),
+        ("timing.record_dt_s", t.record_dt_s),
+    ] {
+        positive(s, name, v)?;
+        if v > duration {
+            return Err(s.error(name, format!("period {v} s is longer than duration_s = {duration} s")));
+        }
+        if v < dt {
+            return Err(s.error(
+                name,
+                format!("period {v} s is shorter than the physics step timing.physics_dt_s = {dt} s"),
+            ));
+        }
+        whole_steps(s, name, v)?;
+    }
+    if !(t.latency_s.is_finite() && t.latency_s >= 0.0) {
+        return Err(s.error("timing.latency_s", format!("must be zero or positive, got {}", t.latency_s)));
+    }
+    if t.latency_s >= duration {
+        return Err(s.error(
+            "timing.latency_s",
+            format!("{} s is not shorter than duration_s = {duration} s: no frame would arrive", t.latency_s),
+        ));
+    }
+    whole_steps(s, "timing.latency_s", t.latency_s)?;
+    let steps = duration / dt;
+    if steps > MAX_PHYSICS_STEPS {
+        return Err(s.error(
+            "timing.physics_dt_s",
+            format!(
+                "duration_s = {duration} s in steps of {dt} s is {steps:.3e} physics steps, more than \
+                 the {MAX_PHYSICS_STEPS:.0e} a run may take"
+            ),
+        ));
+    }
+    let samples = duration / t.record_dt_s;
+    if samples > MAX_RECORDED_SAMPLES {
+        return Err(s.error(
+            "timing.record_dt_s",
+            format!(
+                "duration_s = {duration} s sampled every {} s is {samples:.3e} samples, more than the \
+                 {MAX_RECORDED_SAMPLES:.0e} a run may record",
+                t.record_dt_s
+            ),
+        ));
+    }
+    Ok(())
+}
+
+fn whole_steps(s: &Scenario, field: &str, v: f64) -> Result<()> {
+    let dt = s.spec.timing.physics_dt_s;
+    let ratio = v / dt;
+    if (ratio - ratio.round()).abs() > MULTIPLE_TOLERANCE * ratio.max(1.0) {
+        return Err(s.error(
+            field,
+            format!(
+                "{v} s is {ratio} physics steps; it must be a whole multiple of timing.physics_dt_s = {dt} s \
+                 (the loop would round it to {} s)",
+                ratio.round() * dt
+            ),
+        ));
     }
     Ok(())
 }
