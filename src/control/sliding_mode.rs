@@ -18,8 +18,8 @@
 use nalgebra::{DVector, SVector};
 use serde::{Deserialize, Serialize};
 
-use crate::robot::dynamics::{gravity_torque, mass_matrix};
-use crate::robot::regressor::{regressor, N_PARAMS};
+use crate::robot::dynamics::{gravity_torque, mass_matrix_diagonal};
+use crate::robot::regressor::{regressor_products, N_PARAMS};
 use crate::robot::{JointVector, RobotModel};
 
 /// Which joint torque law closes the inner loop.
@@ -200,7 +200,7 @@ impl JointController {
     /// gains). A positive diagonal K_d(q) keeps V̇ = −S_qᵀ K_d S_q ≤ 0.
     pub fn update_gains(&mut self, model: &RobotModel, q: &JointVector) {
         if self.spec.kd.is_none() {
-            self.kd = mass_matrix(model, q).diagonal() * self.spec.bandwidth_per_s;
+            self.kd = mass_matrix_diagonal(model, q) * self.spec.bandwidth_per_s;
         }
     }
 
@@ -229,12 +229,12 @@ impl JointController {
         let tau = match self.spec.mode {
             ControllerMode::PdGravity => damping + gravity_torque(model, q),
             ControllerMode::AdaptiveSlidingMode => {
-                let y = regressor(model, q, qd, qd_r, qdd_r);
-                let feedforward = y * self.theta_hat;
+                // Y_r θ̂ and Y_rᵀ S_q in O(n); the 6×60 Y_r itself is never needed.
+                let products = regressor_products(model, q, qd, qd_r, qdd_r, &self.theta_hat, &s_q);
                 if self.spec.adaptation_gain > 0.0 {
-                    self.theta_hat -= (y.transpose() * s_q) * (self.spec.adaptation_gain * dt);
+                    self.theta_hat -= products.yt_s * (self.spec.adaptation_gain * dt);
                 }
-                damping + feedforward
+                damping + products.y_theta
             }
         };
         TorqueOutput { tau, s_q_norm: s_q.norm() }

@@ -115,6 +115,24 @@ pub fn mass_matrix(model: &RobotModel, q: &JointVector) -> JointMatrix {
     (m + m.transpose()) * 0.5
 }
 
+/// The diagonal of M(q) in O(n): M_jj = s_jᵀ I^c_j s_j with the composite inertia I^c_j of
+/// links j..n about joint j (composite-rigid-body recursion), without the rest of M.
+pub fn mass_matrix_diagonal(model: &RobotModel, q: &JointVector) -> JointVector {
+    let mut diag = JointVector::zeros();
+    let mut composite: Option<SpatialInertia> = None;
+    for i in (0..DOF).rev() {
+        let own = SpatialInertia::from_parameters(&model.joints[i].inertial.parameters());
+        let c = match composite {
+            Some(outer) => own + outer.to_parent(&parent_from_link(model, i + 1, q[i + 1])),
+            None => own,
+        };
+        let s = model.joints[i].axis.into_inner();
+        diag[i] = s.dot(&(c.i_o * s));
+        composite = Some(c);
+    }
+    diag
+}
+
 /// The Coriolis/centrifugal matrix C(q, q̇) of the skew-consistent factorisation.
 pub fn coriolis_matrix(model: &RobotModel, q: &JointVector, qd: &JointVector) -> JointMatrix {
     let z = JointVector::zeros();
@@ -142,5 +160,34 @@ pub fn forward_dynamics(
         Ok(qdd)
     } else {
         Err(Error::Numerical { what: "forward dynamics".into(), reason: "non-finite acceleration".into() })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use super::*;
+    use crate::vision::Rng;
+
+    #[test]
+    fn mass_matrix_diagonal_is_the_diagonal_of_the_mass_matrix() {
+        let model =
+            RobotModel::from_urdf_file(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/tx90.urdf")))
+                .expect("the shipped URDF loads");
+        let mut rng = Rng::seeded(5);
+        for case in 0..20 {
+            let q = JointVector::from_fn(|_, _| 3.0 * (2.0 * rng.uniform() - 1.0));
+            let (got, expected) = (mass_matrix_diagonal(&model, &q), mass_matrix(&model, &q).diagonal());
+            for j in 0..DOF {
+                let err = (got[j] - expected[j]).abs() / expected[j].abs();
+                assert!(
+                    err < 1e-12,
+                    "case {case}, joint {j}: {} vs {} (relative {err:e})",
+                    got[j],
+                    expected[j]
+                );
+            }
+        }
     }
 }

@@ -45,6 +45,11 @@ impl Motion {
     pub fn cross_force(&self, f: &Force) -> Force {
         Force { f: self.w.cross(&f.f), n: self.v.cross(&f.f) + self.w.cross(&f.n) }
     }
+
+    /// The power pairing `self · f` = v·f + ω·n of a motion and a force in the same frame.
+    pub fn power(&self, f: &Force) -> f64 {
+        self.v.dot(&f.f) + self.w.dot(&f.n)
+    }
 }
 
 impl std::ops::Add for Motion {
@@ -81,6 +86,14 @@ pub struct SpatialInertia {
     pub i_o: Matrix3<f64>,
 }
 
+impl std::ops::Add for SpatialInertia {
+    type Output = SpatialInertia;
+    /// The inertia of two bodies rigidly joined (both about the same origin, same axes).
+    fn add(self, o: SpatialInertia) -> SpatialInertia {
+        SpatialInertia { mass: self.mass + o.mass, mc: self.mc + o.mc, i_o: self.i_o + o.i_o }
+    }
+}
+
 impl SpatialInertia {
     /// From the 10 standard parameters [m, m·c, Ixx, Ixy, Ixz, Iyy, Iyz, Izz].
     pub fn from_parameters(p: &[f64]) -> Self {
@@ -88,6 +101,20 @@ impl SpatialInertia {
             mass: p[0],
             mc: Vector3::new(p[1], p[2], p[3]),
             i_o: Matrix3::new(p[4], p[5], p[6], p[5], p[7], p[8], p[6], p[8], p[9]),
+        }
+    }
+
+    /// The same body's inertia about the parent frame's origin, in parent axes, where
+    /// `parent_from_child` places this (child) frame in the parent (parallel-axis theorem).
+    pub fn to_parent(&self, parent_from_child: &Isometry3<f64>) -> Self {
+        let r = parent_from_child.rotation.to_rotation_matrix();
+        let p = parent_from_child.translation.vector;
+        let h = r * self.mc;
+        let (px, hx) = (p.cross_matrix(), h.cross_matrix());
+        Self {
+            mass: self.mass,
+            mc: h + p * self.mass,
+            i_o: r * self.i_o * r.transpose() - px * px * self.mass - (px * hx + hx * px),
         }
     }
 
@@ -113,6 +140,92 @@ impl SpatialInertia {
             8 => Force { f: z, n: Vector3::new(0.0, w.z, w.y) },
             9 => Force { f: z, n: Vector3::new(0.0, 0.0, w.z) },
             _ => panic!("inertial parameter index {k} out of 0..10"),
+        }
+    }
+
+    /// K(m)ᵀ·u: the gradient with respect to the 10 parameters of the power u·(G·m), so
+    /// that entry k is `u.power(&parameter_column(m, k))`, without building the columns.
+    pub fn parameter_power_gradient(m: &Motion, u: &Motion) -> [f64; 10] {
+        // Columns 1..3 pair to e_k · (u_v × m_w + m_v × u_w); columns 4..9 are the
+        // symmetric products of the two angular parts.
+        let c = u.v.cross(&m.w) + m.v.cross(&u.w);
+        let (a, b) = (&m.w, &u.w);
+        [
+            u.v.dot(&m.v),
+            c.x,
+            c.y,
+            c.z,
+            b.x * a.x,
+            b.x * a.y + b.y * a.x,
+            b.x * a.z + b.z * a.x,
+            b.y * a.y,
+            b.y * a.z + b.z * a.y,
+            b.z * a.z,
+        ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vision::Rng;
+
+    fn motion(rng: &mut Rng) -> Motion {
+        let mut v = || Vector3::new(rng.gaussian(), rng.gaussian(), rng.gaussian());
+        Motion { v: v(), w: v() }
+    }
+
+    #[test]
+    fn parameter_power_gradient_pairs_u_with_each_parameter_column() {
+        let mut rng = Rng::seeded(11);
+        for _ in 0..50 {
+            let (m, u) = (motion(&mut rng), motion(&mut rng));
+            let grad = SpatialInertia::parameter_power_gradient(&m, &u);
+            for (k, g) in grad.iter().enumerate() {
+                let expected = u.power(&SpatialInertia::parameter_column(&m, k));
+                assert!((g - expected).abs() < 1e-12 * (1.0 + expected.abs()), "k = {k}: {g} vs {expected}");
+            }
+        }
+    }
+
+    #[test]
+    fn an_inertia_moved_to_the_parent_gives_the_same_momentum() {
+        // G_parent · (X m) must equal X* (G_child · m) for any motion m.
+        let mut rng = Rng::seeded(13);
+        for _ in 0..50 {
+            let axis = Vector3::new(rng.gaussian(), rng.gaussian(), rng.gaussian());
+            let x = Isometry3::new(Vector3::new(rng.gaussian(), rng.gaussian(), rng.gaussian()), axis);
+            let c = Vector3::new(rng.gaussian(), rng.gaussian(), rng.gaussian());
+            let g = SpatialInertia::from_parameters(&[
+                2.5,
+                2.5 * c.x,
+                2.5 * c.y,
+                2.5 * c.z,
+                3.0,
+                0.1,
+                -0.2,
+                2.0,
+                0.3,
+                4.0,
+            ]);
+            let m_child = motion(&mut rng);
+            // The same motion expressed in the parent: invert Motion::to_child.
+            let m_parent = m_child.to_child(&x.inverse());
+            let lhs = g.to_parent(&x).apply(&m_parent);
+            let rhs = g.apply(&m_child).to_parent(&x);
+            assert!((lhs.f - rhs.f).norm() + (lhs.n - rhs.n).norm() < 1e-10 * (1.0 + rhs.n.norm()));
+        }
+    }
+
+    #[test]
+    fn the_dual_cross_product_is_minus_the_adjoint_transpose() {
+        // u·(v ×* f) = −(v × u)·f, the identity the regressor's Yᵀ·s relies on.
+        let mut rng = Rng::seeded(12);
+        for _ in 0..50 {
+            let (u, v, g) = (motion(&mut rng), motion(&mut rng), motion(&mut rng));
+            let f = Force { f: g.v, n: g.w };
+            let (lhs, rhs) = (u.power(&v.cross_force(&f)), -v.cross(&u).power(&f));
+            assert!((lhs - rhs).abs() < 1e-12 * (1.0 + lhs.abs()), "{lhs} vs {rhs}");
         }
     }
 }
