@@ -1,4 +1,5 @@
-//! `vs6d-sim bench`: what each piece of the simulation costs, measured here and now.
+//! `vs6d-sim bench`: what each piece of the simulation costs, measured here and now, and
+//! whether memory grows with run length beyond what a run logs.
 
 use std::hint::black_box;
 use std::path::PathBuf;
@@ -10,6 +11,8 @@ use vs6d_sim::physics::{Plant, PlantConfig};
 use vs6d_sim::robot::dynamics::{inverse_dynamics, mass_matrix};
 use vs6d_sim::robot::regressor::regressor;
 use vs6d_sim::robot::{JointVector, RobotModel};
+
+use super::bench_memory::{measure_in_child, slope, MemoryReport};
 
 /// Arguments of `vs6d-sim bench`.
 #[derive(Debug, Args)]
@@ -23,7 +26,8 @@ pub struct BenchArgs {
     /// Print JSON instead of text.
     #[arg(long)]
     pub json: bool,
-    /// Skip the whole-run and whole-batch timings (seconds to a minute).
+    /// Skip the whole-run and whole-batch timings (seconds to a minute) and measure memory
+    /// on 2, 4 and 8 s runs instead of 10, 20 and 40 s.
     #[arg(long)]
     pub quick: bool,
 }
@@ -50,6 +54,40 @@ fn batch_wall_s(threads: usize) -> anyhow::Result<f64> {
         pool.install(|| all.par_iter().map(|r| vs6d_sim::sim::simulate(r).is_ok()).collect());
     anyhow::ensure!(done.iter().all(|ok| *ok), "a batch run failed to start");
     Ok(start.elapsed().as_secs_f64())
+}
+
+/// Simulated durations (s) of the memory runs, full and `--quick`.
+const MEMORY_DURATIONS_S: [f64; 3] = [10.0, 20.0, 40.0];
+const MEMORY_DURATIONS_QUICK_S: [f64; 3] = [2.0, 4.0, 8.0];
+/// The law of the memory runs (on Test 1).
+const MEMORY_LAW: &str = "6dvs";
+
+/// Peak RSS and logged bytes of one run per duration, each in its own process, and how
+/// each grows per simulated second.
+fn memory(durations: &[f64]) -> anyhow::Result<serde_json::Value> {
+    let runs: Vec<MemoryReport> = durations
+        .iter()
+        .map(|d| measure_in_child(std::path::Path::new(BATCH[0]), MEMORY_LAW, *d))
+        .collect::<anyhow::Result<_>>()?;
+    let per_s = |f: &dyn Fn(&MemoryReport) -> f64| {
+        slope(&runs.iter().map(|r| (r.duration_s, f(r))).collect::<Vec<_>>())
+    };
+    let mcap = per_s(&|r| r.mcap_bytes as f64);
+    let trajectory = per_s(&|r| r.trajectory_bytes as f64);
+    let rss = runs
+        .iter()
+        .all(|r| r.peak_rss_bytes.is_some())
+        .then(|| per_s(&|r| r.peak_rss_bytes.unwrap_or(0) as f64));
+    Ok(json!({
+        "scenario": BATCH[0],
+        "law": MEMORY_LAW,
+        "runs": runs,
+        "mcap_bytes_per_sim_s": mcap,
+        "trajectory_bytes_per_sim_s": trajectory,
+        "logged_bytes_per_sim_s": mcap + trajectory,
+        "peak_rss_growth_bytes_per_sim_s": rss,
+        "unlogged_growth_bytes_per_sim_s": rss.map(|g| g - (mcap + trajectory)),
+    }))
 }
 
 /// Median over `repeats` of the mean µs per call of `f` over `calls` calls.
@@ -157,6 +195,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     let (batch_j1, batch_j2) =
         if args.quick { (None, None) } else { (Some(batch_wall_s(1)?), Some(batch_wall_s(2)?)) };
     let physics_step_us_1_iteration = physics(1)?;
+    let memory = memory(if args.quick { &MEMORY_DURATIONS_QUICK_S } else { &MEMORY_DURATIONS_S })?;
     let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     if args.json {
         let out = json!({
@@ -172,6 +211,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
             "mass_matrix_us": mass_matrix_us,
             "regressor_us": regressor_us,
             "cores": cores,
+            "memory": memory,
         });
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else {
@@ -192,6 +232,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
                 rt.as_f64().unwrap_or(f64::NAN)
             );
         }
+        print_memory(&memory);
         if let (Some(j1), Some(j2)) = (batch_j1, batch_j2) {
             println!(
                 "paper batch (4 scenarios, 22 runs, MCAP on) {j1:9.2} s at -j 1, {j2:.2} s at -j 2 (speed-up {:.2}×)",
@@ -200,4 +241,31 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+/// The text form of [`memory`]'s figures.
+fn print_memory(memory: &serde_json::Value) {
+    let mib = |v: &serde_json::Value| {
+        v.as_f64().map_or("unavailable".to_string(), |b| format!("{:.1} MiB", b / 1048576.0))
+    };
+    let kib = |v: &serde_json::Value| {
+        v.as_f64().map_or("unavailable".to_string(), |b| format!("{:.1} KiB", b / 1024.0))
+    };
+    for r in memory["runs"].as_array().into_iter().flatten() {
+        println!(
+            "peak RSS, {} Test 1 run of {:>4} s        {:>12}  (trajectory {}, MCAP {})",
+            memory["law"].as_str().unwrap_or(""),
+            r["duration_s"],
+            mib(&r["peak_rss_bytes"]),
+            kib(&r["trajectory_bytes"]),
+            kib(&r["mcap_bytes"]),
+        );
+    }
+    println!(
+        "per simulated second: MCAP {}, trajectory {}, peak RSS growth {} (unlogged {})",
+        kib(&memory["mcap_bytes_per_sim_s"]),
+        kib(&memory["trajectory_bytes_per_sim_s"]),
+        kib(&memory["peak_rss_growth_bytes_per_sim_s"]),
+        kib(&memory["unlogged_growth_bytes_per_sim_s"]),
+    );
 }

@@ -2,6 +2,7 @@
 
 pub mod args;
 pub mod bench;
+pub mod bench_memory;
 pub mod check;
 pub mod golden;
 pub mod plot;
@@ -44,6 +45,10 @@ pub enum Command {
     Golden(golden::GoldenArgs),
     /// Measure the cost of the pieces of the simulation (µs per call) and print it.
     Bench(bench::BenchArgs),
+    /// One Test 1 run recorded to MCAP in memory; print its logged bytes and the peak RSS
+    /// (run by `bench` as a child process).
+    #[command(hide = true)]
+    BenchMemory(bench_memory::BenchMemoryArgs),
 }
 
 /// Dispatch a parsed command line.
@@ -51,6 +56,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Robot(a) => robot::run(&a),
         Command::Bench(a) => bench::run(&a),
+        Command::BenchMemory(a) => bench_memory::run(&a),
         Command::Check(a) => check::run(&a),
         Command::Run(a) => run::run(&a),
         Command::Plot(a) => plot::run(&a),
