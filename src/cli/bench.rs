@@ -9,7 +9,7 @@ use clap::Args;
 use serde_json::json;
 use vs6d_sim::physics::{Plant, PlantConfig};
 use vs6d_sim::robot::dynamics::{inverse_dynamics, mass_matrix};
-use vs6d_sim::robot::regressor::regressor;
+use vs6d_sim::robot::regressor::{regressor, regressor_products, ParameterVector};
 use vs6d_sim::robot::{JointVector, RobotModel};
 
 use super::bench_memory::{measure_in_child, slope, MemoryReport};
@@ -120,6 +120,10 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     let regressor_us = median_us(args.repeats, 5_000, |_| {
         black_box(regressor(&model, black_box(&q), &qd, &qd, &qdd));
     });
+    let theta = ParameterVector::from_iterator(model.parameters().iter().copied());
+    let regressor_products_us = median_us(args.repeats, 20_000, |_| {
+        black_box(regressor_products(&model, black_box(&q), &qd, &qd, &qdd, &theta, &qd));
+    });
     let physics = |iterations: usize| -> anyhow::Result<f64> {
         let config = PlantConfig { solver_iterations: iterations, ..PlantConfig::default() };
         let mut plant = Plant::new(&model, &config)?;
@@ -210,6 +214,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
             "rnea_us": rnea_us,
             "mass_matrix_us": mass_matrix_us,
             "regressor_us": regressor_us,
+            "regressor_products_us": regressor_products_us,
             "cores": cores,
             "memory": memory,
         });
@@ -221,6 +226,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         println!("RNEA inverse dynamics                {rnea_us:9.2} µs");
         println!("mass matrix M(q)                     {mass_matrix_us:9.2} µs");
         println!("regressor Y (6×60)                   {regressor_us:9.2} µs");
+        println!("Y·θ and Yᵀ·s without Y (O(n))        {regressor_products_us:9.2} µs");
         println!("torque-control step                  {control_step_us:9.2} µs");
         println!("camera frame (2×4 px, stereo pose)   {camera_frame_us:9.2} µs");
         for (law, us) in &law_update_us {
