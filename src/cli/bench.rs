@@ -23,6 +23,9 @@ pub struct BenchArgs {
     /// Repeats per figure; the median is reported.
     #[arg(long, default_value_t = 5)]
     pub repeats: usize,
+    /// Repeats of each whole run and of the whole batch (seconds each); the median is reported.
+    #[arg(long, default_value_t = 3)]
+    pub batch_repeats: usize,
     /// Print JSON instead of text.
     #[arg(long)]
     pub json: bool,
@@ -39,21 +42,56 @@ const BATCH: [&str; 4] = [
     "scenarios/test4_decoupling.toml",
 ];
 
-/// Wall time of every run of the four paper scenarios on `threads` threads.
-fn batch_wall_s(threads: usize) -> anyhow::Result<f64> {
-    use rayon::prelude::*;
+/// Every run of the four paper scenarios, with what its recording needs.
+struct BatchRun {
+    run: vs6d_sim::sim::RunSpec,
+    scenario: std::sync::Arc<vs6d_sim::scenario::Scenario>,
+}
+
+fn batch_runs() -> anyhow::Result<Vec<BatchRun>> {
     let mut all = Vec::new();
     for path in BATCH {
         let scenario = vs6d_sim::scenario::load(std::path::Path::new(path))?;
         let solved = vs6d_sim::scenario::solve::solve(&scenario)?;
-        all.extend(vs6d_sim::sim::plan::plan(&scenario, &solved)?);
+        let runs = vs6d_sim::sim::plan::plan(&scenario, &solved)?;
+        let scenario = std::sync::Arc::new(scenario);
+        all.extend(runs.into_iter().map(|run| BatchRun { run, scenario: scenario.clone() }));
     }
+    Ok(all)
+}
+
+/// Median over `repeats` of the wall time of every run of the four paper scenarios on
+/// `threads` threads, each simulated and encoded to MCAP in memory as `run` would write it.
+fn batch_wall_s(all: &[BatchRun], urdf_text: &str, threads: usize, repeats: usize) -> anyhow::Result<f64> {
+    use rayon::prelude::*;
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
-    let start = Instant::now();
-    let done: Vec<bool> =
-        pool.install(|| all.par_iter().map(|r| vs6d_sim::sim::simulate(r).is_ok()).collect());
-    anyhow::ensure!(done.iter().all(|ok| *ok), "a batch run failed to start");
-    Ok(start.elapsed().as_secs_f64())
+    let mut walls = Vec::new();
+    for _ in 0..repeats.max(1) {
+        let start = Instant::now();
+        let bytes: Vec<usize> = pool.install(|| {
+            all.par_iter()
+                .map(|b| -> anyhow::Result<usize> {
+                    let traj = vs6d_sim::sim::simulate(&b.run)?;
+                    let input = vs6d_sim::record::RunRecordInput {
+                        trajectory: &traj,
+                        robot: &b.run.plant_model,
+                        rig: &b.run.true_rig,
+                        marker: &b.run.marker,
+                        scenario_name: &b.scenario.spec.name,
+                        scenario_toml: &b.scenario.source.text,
+                        include_toml: b.scenario.include.as_ref().map(|i| i.text.as_str()),
+                        urdf_text,
+                        git_revision: "bench",
+                    };
+                    Ok(vs6d_sim::record::encode_run(&input)?.len())
+                })
+                .collect::<anyhow::Result<Vec<_>>>()
+        })?;
+        black_box(bytes);
+        walls.push(start.elapsed().as_secs_f64());
+    }
+    walls.sort_by(f64::total_cmp);
+    Ok(walls[walls.len() / 2])
 }
 
 /// Simulated durations (s) of the memory runs, full and `--quick`.
@@ -191,14 +229,27 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         });
         law_update_us.insert(run.law.clone(), us.into());
         if !args.quick {
-            let start = Instant::now();
-            vs6d_sim::sim::simulate(run)?;
-            realtime_factor.insert(run.law.clone(), (run.duration_s / start.elapsed().as_secs_f64()).into());
+            let mut walls = Vec::new();
+            for _ in 0..args.batch_repeats.max(1) {
+                let start = Instant::now();
+                black_box(vs6d_sim::sim::simulate(run)?);
+                walls.push(start.elapsed().as_secs_f64());
+            }
+            walls.sort_by(f64::total_cmp);
+            realtime_factor.insert(run.law.clone(), (run.duration_s / walls[walls.len() / 2]).into());
         }
     }
-    let (batch_j1, batch_j2) =
-        if args.quick { (None, None) } else { (Some(batch_wall_s(1)?), Some(batch_wall_s(2)?)) };
+    let (batch_j1, batch_j2, batch_runs_n) = if args.quick {
+        (None, None, 0)
+    } else {
+        let all = batch_runs()?;
+        let urdf_text = std::fs::read_to_string(&args.urdf)?;
+        let j1 = batch_wall_s(&all, &urdf_text, 1, args.batch_repeats)?;
+        let j2 = batch_wall_s(&all, &urdf_text, 2, args.batch_repeats)?;
+        (Some(j1), Some(j2), all.len())
+    };
     let physics_step_us_1_iteration = physics(1)?;
+    let physics_step_us_4_iterations = physics(4)?;
     let memory = memory(if args.quick { &MEMORY_DURATIONS_QUICK_S } else { &MEMORY_DURATIONS_S })?;
     let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     if args.json {
@@ -210,7 +261,11 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
             "realtime_factor": realtime_factor,
             "batch_wall_s_j1": batch_j1,
             "batch_wall_s_j2": batch_j2,
+            "batch_runs": batch_runs_n,
+            "batch_speedup": batch_j1.zip(batch_j2).map(|(a, b)| a / b),
+            "batch_repeats": args.batch_repeats,
             "physics_step_us_1_iteration": physics_step_us_1_iteration,
+            "physics_step_us_4_iterations": physics_step_us_4_iterations,
             "rnea_us": rnea_us,
             "mass_matrix_us": mass_matrix_us,
             "regressor_us": regressor_us,
@@ -221,8 +276,9 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else {
         println!("median of {} repeats, {cores} cores", args.repeats);
-        println!("physics step (1 ms, default solver)  {physics_step_us:9.2} µs");
-        println!("physics step (1 solver iteration)    {physics_step_us_1_iteration:9.2} µs");
+        let default_iterations = PlantConfig::default().solver_iterations;
+        println!("physics step ({default_iterations} iteration, default)   {physics_step_us:9.2} µs");
+        println!("physics step (4, rapier's default)    {physics_step_us_4_iterations:9.2} µs");
         println!("RNEA inverse dynamics                {rnea_us:9.2} µs");
         println!("mass matrix M(q)                     {mass_matrix_us:9.2} µs");
         println!("regressor Y (6×60)                   {regressor_us:9.2} µs");
@@ -233,15 +289,17 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
             println!("law update {law:<8}                  {:9.2} µs", us.as_f64().unwrap_or(f64::NAN));
         }
         for (law, rt) in &realtime_factor {
+            let rt = rt.as_f64().unwrap_or(f64::NAN);
             println!(
-                "real-time factor {law:<8} (Test 1)    {:9.1} × (simulated s per wall s, 1 thread)",
-                rt.as_f64().unwrap_or(f64::NAN)
+                "real-time factor {law:<8} (Test 1)    {rt:9.1} × (simulated s per wall s, 1 thread; a 60 s run takes {:.2} s)",
+                60.0 / rt
             );
         }
         print_memory(&memory);
         if let (Some(j1), Some(j2)) = (batch_j1, batch_j2) {
             println!(
-                "paper batch (4 scenarios, 22 runs, MCAP on) {j1:9.2} s at -j 1, {j2:.2} s at -j 2 (speed-up {:.2}×)",
+                "paper batch (4 scenarios, {batch_runs_n} runs, MCAP encoded in memory, median of {}) {j1:.2} s at -j 1, {j2:.2} s at -j 2 (speed-up {:.2}×)",
+                args.batch_repeats.max(1),
                 j1 / j2
             );
         }
