@@ -72,17 +72,13 @@ fn batch_wall_s(all: &[BatchRun], urdf_text: &str, threads: usize, repeats: usiz
             all.par_iter()
                 .map(|b| -> anyhow::Result<usize> {
                     let traj = vs6d_sim::sim::simulate(&b.run)?;
-                    let input = vs6d_sim::record::RunRecordInput {
-                        trajectory: &traj,
-                        robot: &b.run.plant_model,
-                        rig: &b.run.true_rig,
-                        marker: &b.run.marker,
-                        scenario_name: &b.scenario.spec.name,
-                        scenario_toml: &b.scenario.source.text,
-                        include_toml: b.scenario.include.as_ref().map(|i| i.text.as_str()),
+                    let input = vs6d_sim::record::RunRecordInput::for_run(
+                        &traj,
+                        &b.run,
+                        &b.scenario,
                         urdf_text,
-                        git_revision: "bench",
-                    };
+                        "bench",
+                    );
                     Ok(vs6d_sim::record::encode_run(&input)?.len())
                 })
                 .collect::<anyhow::Result<Vec<_>>>()

@@ -80,17 +80,7 @@ pub fn run(args: &BenchMemoryArgs) -> anyhow::Result<()> {
     let traj = simulate(run)?;
     let urdf_text = std::fs::read_to_string(&scenario.urdf_path)
         .with_context(|| format!("{}: cannot read the URDF", scenario.urdf_path.display()))?;
-    let mcap = encode_run(&RunRecordInput {
-        trajectory: &traj,
-        robot: &run.plant_model,
-        rig: &run.true_rig,
-        marker: &run.marker,
-        scenario_name: &scenario.spec.name,
-        scenario_toml: &scenario.source.text,
-        include_toml: scenario.include.as_ref().map(|i| i.text.as_str()),
-        urdf_text: &urdf_text,
-        git_revision: "bench-memory",
-    })?;
+    let mcap = encode_run(&RunRecordInput::for_run(&traj, run, &scenario, &urdf_text, "bench-memory"))?;
     // Read the peak while the trajectory and the recording are both still held.
     let report = MemoryReport {
         duration_s: args.duration,

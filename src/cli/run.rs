@@ -197,17 +197,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
                 let metrics = match outcome {
                     Ok(traj) => {
                         if !args.no_mcap {
-                            let input = RunRecordInput {
-                                trajectory: &traj,
-                                robot: &r.plant_model,
-                                rig: &r.true_rig,
-                                marker: &r.marker,
-                                scenario_name: &scenario.spec.name,
-                                scenario_toml: &scenario.source.text,
-                                include_toml: scenario.include.as_ref().map(|i| i.text.as_str()),
-                                urdf_text: &urdf_text,
-                                git_revision: &revision,
-                            };
+                            let input = RunRecordInput::for_run(&traj, r, &scenario, &urdf_text, &revision);
                             write_run(&out.join(format!("{name}.mcap")), &input)?;
                         }
                         evaluate(&traj, &scenario.spec.convergence, width, height)

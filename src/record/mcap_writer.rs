@@ -22,7 +22,8 @@ use super::messages::{self, event_kind_name, EventMsg};
 use super::schemas::{self, schema_document, ChannelDef, CHANNELS};
 use crate::error::{Error, Result};
 use crate::robot::RobotModel;
-use crate::sim::Trajectory;
+use crate::scenario::Scenario;
+use crate::sim::{RunSpec, Trajectory};
 use crate::vision::{Marker, StereoRig};
 
 /// Name of the metadata record that describes the run.
@@ -54,6 +55,29 @@ pub struct RunRecordInput<'a> {
     pub urdf_text: &'a str,
     /// The source revision the program was built from (`git rev-parse HEAD`, or `unknown`).
     pub git_revision: &'a str,
+}
+
+impl<'a> RunRecordInput<'a> {
+    /// The recording of `trajectory`, a run of `run` planned from `scenario`.
+    pub fn for_run(
+        trajectory: &'a Trajectory,
+        run: &'a RunSpec,
+        scenario: &'a Scenario,
+        urdf_text: &'a str,
+        git_revision: &'a str,
+    ) -> Self {
+        Self {
+            trajectory,
+            robot: &run.plant_model,
+            rig: &run.true_rig,
+            marker: &run.marker,
+            scenario_name: &scenario.spec.name,
+            scenario_toml: &scenario.source.text,
+            include_toml: scenario.include.as_ref().map(|i| i.text.as_str()),
+            urdf_text,
+            git_revision,
+        }
+    }
 }
 
 const MEMORY: &str = "<in memory>";
