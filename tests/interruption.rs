@@ -14,10 +14,9 @@ fn mcaps(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
     v
 }
 
-#[test]
-fn sigint_mid_batch_leaves_no_file_that_looks_complete() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("t2");
+/// Start the whole Test 2 batch at -j 1 into `out`, and SIGINT it once a recording appears.
+fn interrupt_after_first_recording(out: &std::path::Path) {
+    let spawned = std::time::SystemTime::now();
     let mut child = Command::new(env!("CARGO_BIN_EXE_vs6d-sim"))
         .args(["run", "scenarios/test2_calibration_error.toml", "-j", "1", "--out", out.to_str().unwrap()])
         .stdout(Stdio::null())
@@ -26,14 +25,23 @@ fn sigint_mid_batch_leaves_no_file_that_looks_complete() {
         .unwrap();
     // Wait for the first recording, then interrupt while later runs are still going.
     let start = Instant::now();
-    while mcaps(&out).is_empty() && start.elapsed() < Duration::from_secs(60) {
+    let fresh =
+        |p: &std::path::PathBuf| std::fs::metadata(p).and_then(|m| m.modified()).is_ok_and(|t| t >= spawned);
+    while !mcaps(out).iter().any(fresh) && start.elapsed() < Duration::from_secs(60) {
         std::thread::sleep(Duration::from_millis(50));
     }
-    assert!(!mcaps(&out).is_empty(), "no run finished within a minute");
+    assert!(mcaps(out).iter().any(fresh), "no run finished within a minute");
     let status = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
     assert!(status.success());
     let exit = child.wait().unwrap();
     assert!(!exit.success(), "interrupted before the batch ended");
+}
+
+#[test]
+fn sigint_mid_batch_leaves_no_file_that_looks_complete() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("t2");
+    interrupt_after_first_recording(&out);
     assert!(!out.join("summary.json").exists(), "no summary for an interrupted batch");
     let done = mcaps(&out);
     assert!(!done.is_empty() && done.len() < 9, "{done:?}");
@@ -62,4 +70,22 @@ fn sigint_mid_batch_leaves_no_file_that_looks_complete() {
         .collect();
     assert!(leftovers.is_empty(), "{leftovers:?}");
     assert!(out.join("summary.json").exists());
+    // Interrupting a batch over a complete earlier one leaves neither the earlier summary nor
+    // the earlier recording of a run that this batch had not finished yet.
+    let earlier = std::fs::metadata(out.join("pbvs.mcap")).unwrap().modified().unwrap();
+    interrupt_after_first_recording(&out);
+    assert!(!out.join("summary.json").exists(), "the earlier summary does not outlive the rerun");
+    let pbvs = out.join("pbvs.mcap");
+    assert!(
+        !pbvs.exists() || std::fs::metadata(&pbvs).unwrap().modified().unwrap() > earlier,
+        "the 1 s pbvs recording of the earlier batch is gone or rewritten"
+    );
+    for f in &mcaps(&out) {
+        let rec = vs6d_sim::record::read_run(f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+        assert!(
+            rec.t.last().unwrap() > &1.5,
+            "{}: a recording of the interrupted full-length batch",
+            f.display()
+        );
+    }
 }

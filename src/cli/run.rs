@@ -16,7 +16,7 @@ use vs6d_sim::scenario::validate::{validate, MAX_DURATION_S};
 use vs6d_sim::sim::claims::{evaluate_claim, ClaimResult, RunResult};
 use vs6d_sim::sim::metrics::{evaluate, Metrics};
 use vs6d_sim::sim::plan::{plan, run_stem};
-use vs6d_sim::sim::simulate_observed;
+use vs6d_sim::sim::{simulate_observed, RunSpec};
 
 /// Arguments of `vs6d-sim run`.
 #[derive(Debug, Args)]
@@ -76,6 +76,22 @@ pub fn prepare_output_dir(dir: &Path) -> anyhow::Result<()> {
     std::fs::write(&probe, b"")
         .with_context(|| format!("{}: the output directory is not writable", dir.display()))?;
     std::fs::remove_file(&probe).ok();
+    Ok(())
+}
+
+/// Remove the summary and the recordings this batch will write, left by an earlier batch in
+/// `dir`: an interrupted or failed run must not leave an older file in its place that looks
+/// like its result. Other files are left alone.
+pub fn clear_previous_outputs(dir: &Path, runs: &[RunSpec]) -> anyhow::Result<()> {
+    let names = runs.iter().map(|r| format!("{}.mcap", run_stem(&r.law, &r.variant)));
+    for name in std::iter::once("summary.json".to_string()).chain(names) {
+        let path = dir.join(name);
+        match std::fs::remove_file(&path) {
+            Ok(()) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => bail!("{}: cannot remove the earlier output: {e}", path.display()),
+        }
+    }
     Ok(())
 }
 
@@ -153,6 +169,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         bail!("-j: needs at least one worker thread");
     }
     prepare_output_dir(&out)?;
+    clear_previous_outputs(&out, &runs)?;
     let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build()?;
     let quiet = !std::io::stderr().is_terminal();
     eprintln!(
