@@ -1,4 +1,4 @@
-//! Interrupting a batch (SIGINT) leaves only complete, valid recordings under their final
+//! Interrupting a batch (SIGINT, SIGTERM, SIGKILL) leaves only complete, valid recordings under their final
 //! names; a rerun cleans the leftovers and overwrites.
 
 use std::process::{Command, Stdio};
@@ -14,8 +14,9 @@ fn mcaps(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
     v
 }
 
-/// Start the whole Test 2 batch at -j 1 into `out`, and SIGINT it once a recording appears.
-fn interrupt_after_first_recording(out: &std::path::Path) {
+/// Start the whole Test 2 batch at -j 1 into `out`, and send it `signal` once a recording
+/// appears.
+fn interrupt_after_first_recording(out: &std::path::Path, signal: &str) {
     let spawned = std::time::SystemTime::now();
     let mut child = Command::new(env!("CARGO_BIN_EXE_vs6d-sim"))
         .args(["run", "scenarios/test2_calibration_error.toml", "-j", "1", "--out", out.to_str().unwrap()])
@@ -31,7 +32,8 @@ fn interrupt_after_first_recording(out: &std::path::Path) {
         std::thread::sleep(Duration::from_millis(50));
     }
     assert!(mcaps(out).iter().any(fresh), "no run finished within a minute");
-    let status = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    let status =
+        Command::new("kill").args([&format!("-{signal}"), &child.id().to_string()]).status().unwrap();
     assert!(status.success());
     let exit = child.wait().unwrap();
     assert!(!exit.success(), "interrupted before the batch ended");
@@ -41,12 +43,15 @@ fn interrupt_after_first_recording(out: &std::path::Path) {
 fn sigint_mid_batch_leaves_no_file_that_looks_complete() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("t2");
-    interrupt_after_first_recording(&out);
-    assert!(!out.join("summary.json").exists(), "no summary for an interrupted batch");
-    let done = mcaps(&out);
-    assert!(!done.is_empty() && done.len() < 9, "{done:?}");
-    for f in &done {
-        vs6d_sim::record::read_run(f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+    // Ctrl-C, a plain kill, and one that cannot be caught.
+    for signal in ["INT", "TERM", "KILL"] {
+        interrupt_after_first_recording(&out, signal);
+        assert!(!out.join("summary.json").exists(), "SIG{signal}: no summary for an interrupted batch");
+        let done = mcaps(&out);
+        assert!(!done.is_empty() && done.len() < 9, "SIG{signal}: {done:?}");
+        for f in &done {
+            vs6d_sim::record::read_run(f).unwrap_or_else(|e| panic!("SIG{signal}: {}: {e}", f.display()));
+        }
     }
     // A rerun removes the leftovers and writes everything anew.
     let o = Command::new(env!("CARGO_BIN_EXE_vs6d-sim"))
@@ -73,7 +78,7 @@ fn sigint_mid_batch_leaves_no_file_that_looks_complete() {
     // Interrupting a batch over a complete earlier one leaves neither the earlier summary nor
     // the earlier recording of a run that this batch had not finished yet.
     let earlier = std::fs::metadata(out.join("pbvs.mcap")).unwrap().modified().unwrap();
-    interrupt_after_first_recording(&out);
+    interrupt_after_first_recording(&out, "INT");
     assert!(!out.join("summary.json").exists(), "the earlier summary does not outlive the rerun");
     let pbvs = out.join("pbvs.mcap");
     assert!(
