@@ -103,8 +103,8 @@ fn an_occlusion_holds_the_law_then_the_loop_recovers() {
         spec.faults = FaultSpec { occlusions_s: vec![[2.0, 3.5]], ..FaultSpec::default() };
         let traj = simulate(&spec).expect("runs");
         assert!(traj.events.iter().any(|e| e.kind == EventKind::CornerVisibility), "{law}: corners lost");
-        assert!(traj.events.iter().any(|e| e.kind == EventKind::LawHold) || law == "ibvs", "{law}: hold");
-        assert!(traj.hold_s > 0.5 || law == "ibvs", "{law}: held {} s", traj.hold_s);
+        assert!(traj.events.iter().any(|e| e.kind == EventKind::LawHold), "{law}: hold");
+        assert!(traj.hold_s > 0.5, "{law}: held {} s", traj.hold_s);
         let m = evaluate(&traj, &ConvergenceSpec::default(), 640.0, 480.0);
         assert_eq!(m.status, Status::Converged, "{law}: {m:?}");
         // While occluded the arm is not driven anywhere wild.

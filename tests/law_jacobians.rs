@@ -91,3 +91,23 @@ fn every_registered_law_builds() {
     }
     assert!(build("nope", &LawSettings::default()).is_none());
 }
+
+#[test]
+fn ibvs_needs_three_image_points_and_says_so() {
+    let m = common::model();
+    let rig = common::facing_rig(&m);
+    let marker = Marker::square(0.1);
+    let ctx = LawContext { rig: &rig, marker: &marker };
+    let settings = LawSettings { ibvs_interaction: Interaction::Desired, ..LawSettings::default() };
+    let mut law = build("ibvs", &settings).expect("registered");
+    let full = observe(&rig, &marker, &common::marker_pose(&m, &common::q_ref()), &mut PixelNoise::none());
+    law.set_goal(&ctx, &full).expect("goal");
+    let mut obs = full;
+    obs.right = [None; 4];
+    obs.left[3] = None;
+    let ev = law.evaluate(&ctx, &obs).expect("3 of 8 image points are enough");
+    assert_eq!(ev.unused_corners, vec![0, 1, 2, 3], "each corner is missing from one image at least");
+    obs.left[2] = None;
+    let err = law.evaluate(&ctx, &obs).expect_err("2 of 8 are not").to_string();
+    assert!(err.contains("only 2 of 8 image points visible"), "{err}");
+}

@@ -9,7 +9,7 @@ use nalgebra::{DMatrix, DVector, Matrix3x6, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::{Law, LawContext, LawEval};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::vision::{triangulate_corners, Camera, StereoObservation};
 
 /// Which interaction matrix IBVS inverts.
@@ -31,6 +31,9 @@ pub struct Ibvs {
     pub interaction: Interaction,
     goal: Option<(DVector<f64>, DMatrix<f64>)>,
 }
+
+/// Fewer image points than this (of the 8: 4 corners × 2 cameras) cannot fix 6 DOF.
+pub const MIN_IMAGE_POINTS: usize = 3;
 
 /// The 16 features of an observation, in the order left u1 v1 … u4 v4, right u1 v1 … v4.
 pub fn stacked_pixels(obs: &StereoObservation) -> (DVector<f64>, Vec<bool>) {
@@ -90,6 +93,15 @@ impl Law for Ibvs {
     fn evaluate(&self, ctx: &LawContext, current: &StereoObservation) -> Result<LawEval> {
         let (goal, l_star) = self.goal.as_ref().expect("set_goal before evaluate");
         let (s, seen) = stacked_pixels(current);
+        let visible = seen.iter().filter(|v| **v).count();
+        if visible < MIN_IMAGE_POINTS {
+            return Err(Error::Numerical {
+                what: "ibvs".into(),
+                reason: format!(
+                    "only {visible} of 8 image points visible; a 6-DOF command needs {MIN_IMAGE_POINTS}"
+                ),
+            });
+        }
         let mut e = &s - goal;
         let mut j_img = match self.interaction {
             Interaction::Desired => l_star.clone(),
