@@ -4,7 +4,7 @@
 //! general 3×4 matrices [R|t] and never assumes R orthonormal, so the controller-side
 //! camera models of Test 2 triangulate as the paper's controller would.
 
-use nalgebra::{Matrix3, Matrix4, RowVector4, Vector2, Vector3, Vector4};
+use nalgebra::{Matrix3, RowVector4, Vector2, Vector3};
 
 use super::camera::{Camera, MIN_DEPTH};
 use super::rig::{StereoObservation, StereoRig};
@@ -102,29 +102,32 @@ fn viewing_ray(camera: &Camera, pixel: &Vector2<f64>) -> Option<Vector3<f64>> {
     Some(r_inv * camera.normalise(pixel).push(1.0))
 }
 
-/// DLT on the two normalised projection matrices [R|t]: the homogeneous point minimising
-/// the algebraic error, de-homogenised (None if it is at infinity).
+/// DLT on the two normalised projection matrices [R|t], solved for the point with w = 1:
+/// the least-squares solution of the four unit-weighted algebraic rows (None if they do not
+/// fix a finite point). Gauss–Newton ([`refine`]) then takes it to the reprojection optimum,
+/// so this only has to be close; a 3×3 solve costs a fraction of the 4×4 SVD.
 fn linear_triangulation(
     left: &Camera,
     right: &Camera,
     left_px: &Vector2<f64>,
     right_px: &Vector2<f64>,
 ) -> Option<Vector3<f64>> {
-    let mut a = Matrix4::zeros();
-    for (k, (camera, pixel)) in [(left, left_px), (right, right_px)].into_iter().enumerate() {
+    let mut normal = Matrix3::zeros();
+    let mut rhs = Vector3::zeros();
+    for (camera, pixel) in [(left, left_px), (right, right_px)] {
         let x = camera.normalise(pixel);
         let rt = extrinsic_rows(camera);
         for (j, coord) in [x.x, x.y].into_iter().enumerate() {
             let row = coord * rt[2] - rt[j];
             // Unit rows keep the two cameras equally weighted whatever their scale.
-            a.set_row(2 * k + j, &(row / row.norm()));
+            let row = row / row.norm();
+            let b = Vector3::new(row[0], row[1], row[2]);
+            normal += b * b.transpose();
+            rhs -= b * row[3];
         }
     }
-    let svd = a.svd(false, true);
-    let v_t = svd.v_t.expect("SVD was asked for V");
-    let smallest = svd.singular_values.imin();
-    let h: Vector4<f64> = v_t.row(smallest).transpose();
-    (h.w.abs() > 1e-12 * h.xyz().norm()).then(|| h.xyz() / h.w)
+    let point = normal.cholesky()?.solve(&rhs);
+    point.iter().all(|x| x.is_finite()).then_some(point)
 }
 
 /// The three rows of [R|t].
