@@ -238,7 +238,8 @@ fn a_crossed_joint_limit_ends_diverged_with_the_joint_named() {
 }
 
 /// Test 1 with the 6DVS virtual cameras at λ = 0.3 m (far inside Remark 2's margin): 6DVS's
-/// distorted map drives the arm into a joint limit, PBVS does not use λ at all.
+/// distorted map whips the wrist past its rated speed (and, without that check, into a joint
+/// limit 0.5 s later); PBVS does not use λ at all.
 fn small_lambda_scenario(dir: &Path) -> std::path::PathBuf {
     let common = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/common.toml");
     let text = std::fs::read_to_string("scenarios/test1_large_motion.toml")
@@ -276,16 +277,12 @@ fn a_diverging_run_is_recorded_as_such_and_leaves_the_other_runs_of_the_batch_un
     assert_eq!(runs[0]["law"], "6dvs");
     assert_eq!(runs[0]["status"], "diverged", "{}", runs[0]);
     let why = runs[0]["reason"].as_str().unwrap();
-    assert!(why.contains("joint position limit reached"), "{why}");
+    assert!(why.contains("exceeds its maximum speed"), "{why}");
     assert_eq!(runs[1], alone["runs"][0], "PBVS is the same with or without a diverging neighbour");
     // The failed run's recording is complete, reads back, and ends with its status.
     let rec = vs6d_sim::record::read_run(&dir.path().join("both/6dvs.mcap")).expect("reads back");
-    assert!(rec.events.iter().any(|(_, k, _)| k == "limit_hit"), "{:?}", rec.events);
+    assert!(rec.events.iter().any(|(_, k, _)| k == "saturation"), "{:?}", rec.events);
     let (_, kind, detail) = rec.events.last().unwrap();
-    assert_eq!(
-        (kind.as_str(), detail.starts_with("diverged: joint position limit")),
-        ("status", true),
-        "{detail}"
-    );
+    assert_eq!((kind.as_str(), detail.as_str()), ("status", format!("diverged: {why}").as_str()));
     assert!(rec.t.last().unwrap() < &3.0, "the recording stops where the run did");
 }

@@ -173,6 +173,7 @@ fn simulate_inner(
     let mut hold_since: Option<f64> = None;
     let mut last_seen = [true; 8];
     let max_speeds = model.max_speeds();
+    let rated_speeds = run.plant_model.max_speeds();
     let pinv_damping = if n == 6 { 0.0 } else { run.controller.pinv_damping };
 
     let n_progress = steps(0.5, dt);
@@ -185,6 +186,16 @@ fn simulate_inner(
         let qd = plant.qd();
         if q.iter().chain(qd.iter()).any(|x| !x.is_finite()) {
             traj.diverged = Some(format!("non-finite joint state at t = {t:.3} s"));
+            break;
+        }
+        // A real drive trips above its rated speed; the plant does not limit speed itself.
+        if let Some(j) = (0..6).find(|&j| qd[j].abs() > rated_speeds[j]) {
+            traj.diverged = Some(format!(
+                "joint {} at {:.2} rad/s exceeds its maximum speed {:.2} rad/s at t = {t:.3} s",
+                j + 1,
+                qd[j].abs(),
+                rated_speeds[j]
+            ));
             break;
         }
         if goal_index + 1 < run.goals.len() && t + 1e-12 >= run.goals[goal_index + 1].from_t {
