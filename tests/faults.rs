@@ -114,8 +114,10 @@ fn recorded_events(run: &RunSpec, traj: &Trajectory) -> Vec<(String, String)> {
 #[test]
 fn a_transient_nan_or_singular_law_matrix_is_held_then_the_loop_reconverges() {
     let spec = common::run_spec("6dvs", 15.0);
+    let mut runs = Vec::new();
     for fault in [Fault::NanJacobian, Fault::SingularJacobian] {
         let traj = simulate_with(&spec, Faulty::boxed("6dvs", &spec, fault, 1.0, 1.6)).expect("runs");
+        runs.push(traj.clone());
         let hold = holds(&traj);
         assert_eq!(hold.len(), 1, "one hold episode: {hold:?}");
         assert!(hold[0].contains("not finite") || hold[0].contains("singular"), "{hold:?}");
@@ -125,6 +127,12 @@ fn a_transient_nan_or_singular_law_matrix_is_held_then_the_loop_reconverges() {
         assert_eq!(m.status, Status::Converged, "{m:?}");
         assert_bounded(&traj, 1.0);
         assert!(traj.samples.iter().all(|s| s.e.iter().chain(s.xdot_r.iter()).all(|x| x.is_finite())));
+    }
+    // Neither kind of hold touches the sliding reference, so the two runs are the same run.
+    let (nan, singular) = (&runs[0], &runs[1]);
+    assert_eq!(nan.samples.len(), singular.samples.len());
+    for (a, b) in nan.samples.iter().zip(&singular.samples) {
+        assert_eq!(a.q, b.q, "t = {}", a.t);
     }
 }
 
@@ -136,8 +144,13 @@ fn a_law_that_stays_non_finite_ends_diverged_and_the_recording_says_why() {
         simulate_with(&spec, Faulty::boxed("6dvs", &spec, Fault::NanJacobian, 1.0, 1e9)).expect("runs");
     let why = traj.diverged.clone().expect("diverged");
     assert!(why.contains("no usable law output for more than 2 s") && why.contains("not finite"), "{why}");
+    // The run stops at the first law update after more than 2 s of holding: 2.004 s.
+    let est_dt = spec.timing.estimate_dt_s;
+    let start = traj.events.iter().find(|e| e.kind == EventKind::LawHold).expect("a hold").t;
+    assert!((start - 1.0).abs() < 1e-9, "the hold starts with the fault, not at {start} s");
+    assert!(traj.hold_s > 2.0 && traj.hold_s < 2.0 + est_dt + 1e-9, "held {} s", traj.hold_s);
     let end = traj.samples.last().unwrap().t;
-    assert!(end > 2.9 && end < 3.1, "the run stops once the hold limit is passed, not at {end} s");
+    assert!(end <= start + 2.0 + est_dt + 1e-9 && end > start + 2.0 - spec.record_dt_s, "ended at {end} s");
     let m = metrics(&traj);
     assert_eq!(m.status, Status::Diverged, "{m:?}");
     assert_eq!(m.reason, why);

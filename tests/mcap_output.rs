@@ -301,4 +301,17 @@ fn no_mcap_flag_writes_only_the_summary() {
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
     assert_eq!(names, vec!["summary.json".to_string()]);
+    // A summary-only rerun over a batch with recordings keeps them.
+    let run = |extra: &[&str]| {
+        let mut args =
+            vec!["run", scenario.to_str().unwrap(), "--out", out.to_str().unwrap(), "--laws", "pbvs"];
+        args.extend_from_slice(extra);
+        let o = Command::new(env!("CARGO_BIN_EXE_vs6d-sim")).args(&args).output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    run(&[]);
+    let recorded = std::fs::read(out.join("pbvs.mcap")).expect("a recording");
+    run(&["--no-mcap"]);
+    assert_eq!(std::fs::read(out.join("pbvs.mcap")).expect("kept"), recorded);
+    assert!(out.join("summary.json").exists());
 }

@@ -24,7 +24,7 @@ fn one_and_four_solver_iterations_give_the_same_closed_loop_run() {
     let (ma, mb) = (evaluate(&a, spec, 640.0, 480.0), evaluate(&b, spec, 640.0, 480.0));
     assert_eq!((ma.status, mb.status), (Status::Converged, Status::Converged), "{ma:?} {mb:?}");
     let (ta, tb) = (ma.convergence_time_s.unwrap(), mb.convergence_time_s.unwrap());
-    assert!((ta - tb).abs() < 0.05, "convergence at {ta} s and {tb} s");
+    assert!((ta - tb).abs() < 0.01, "convergence at {ta} s and {tb} s");
     assert_eq!(a.samples.len(), b.samples.len());
     let worst_mm = a
         .samples
@@ -33,7 +33,7 @@ fn one_and_four_solver_iterations_give_the_same_closed_loop_run() {
         .map(|(x, y)| (x.base_from_marker.translation.vector - y.base_from_marker.translation.vector).norm())
         .fold(0.0, f64::max)
         * 1e3;
-    assert!(worst_mm < 0.5, "marker paths differ by up to {worst_mm} mm");
+    assert!(worst_mm < 0.1, "marker paths differ by up to {worst_mm} mm");
     // The two are different integrations, not the same code path.
     assert!(worst_mm > 1e-6, "{worst_mm} mm");
     println!("1 vs 4 solver iterations: paths within {worst_mm:.4} mm, convergence {ta:.3} / {tb:.3} s");

@@ -29,8 +29,9 @@ pub struct BenchArgs {
     /// Print JSON instead of text.
     #[arg(long)]
     pub json: bool,
-    /// Skip the whole-run and whole-batch timings (seconds to a minute) and measure memory
-    /// on 2, 4 and 8 s runs instead of 10, 20 and 40 s.
+    /// Skip the whole-run and whole-batch timings (most of the two minutes) and measure memory
+    /// on 2, 4 and 8 s runs instead of 10, 20 and 40 s (the start of a run logs more per
+    /// second, so the per-second figures read ≈ 8 % higher).
     #[arg(long)]
     pub quick: bool,
 }
@@ -226,13 +227,17 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         law_update_us.insert(run.law.clone(), us.into());
         if !args.quick {
             let mut walls = Vec::new();
+            let mut simulated_s = run.duration_s;
             for _ in 0..args.batch_repeats.max(1) {
                 let start = Instant::now();
-                black_box(vs6d_sim::sim::simulate(run)?);
+                let traj = vs6d_sim::sim::simulate(run)?;
                 walls.push(start.elapsed().as_secs_f64());
+                // A run that ends early (diverged) simulated only up to its last sample.
+                simulated_s = traj.samples.last().map_or(0.0, |s| s.t);
+                black_box(traj);
             }
             walls.sort_by(f64::total_cmp);
-            realtime_factor.insert(run.law.clone(), (run.duration_s / walls[walls.len() / 2]).into());
+            realtime_factor.insert(run.law.clone(), (simulated_s / walls[walls.len() / 2]).into());
         }
     }
     let (batch_j1, batch_j2, batch_runs_n) = if args.quick {
@@ -244,7 +249,8 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         let j2 = batch_wall_s(&all, &urdf_text, 2, args.batch_repeats)?;
         (Some(j1), Some(j2), all.len())
     };
-    let physics_step_us_1_iteration = physics(1)?;
+    let physics_step_us_1_iteration =
+        if PlantConfig::default().solver_iterations == 1 { physics_step_us } else { physics(1)? };
     let physics_step_us_4_iterations = physics(4)?;
     let memory = memory(if args.quick { &MEMORY_DURATIONS_QUICK_S } else { &MEMORY_DURATIONS_S })?;
     let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
@@ -287,7 +293,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         for (law, rt) in &realtime_factor {
             let rt = rt.as_f64().unwrap_or(f64::NAN);
             println!(
-                "real-time factor {law:<8} (Test 1)    {rt:9.1} × (simulated s per wall s, 1 thread; a 60 s run takes {:.2} s)",
+                "real-time factor {law:<8} (Test 1)    {rt:9.1} × (simulated s per wall s, 1 thread; a 60 s run ≈ {:.2} s)",
                 60.0 / rt
             );
         }

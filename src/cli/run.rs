@@ -37,7 +37,8 @@ pub struct RunArgs {
     /// Override the scenario's simulated time (s), e.g. for a quick look.
     #[arg(long, allow_hyphen_values = true)]
     pub duration: Option<f64>,
-    /// Do not write the per-run MCAP recordings (only summary.json).
+    /// Do not write the per-run MCAP recordings (only summary.json); recordings already in the
+    /// output directory are kept.
     #[arg(long)]
     pub no_mcap: bool,
 }
@@ -79,11 +80,11 @@ pub fn prepare_output_dir(dir: &Path) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Remove the summary and the recordings this batch will write, left by an earlier batch in
-/// `dir`: an interrupted or failed run must not leave an older file in its place that looks
-/// like its result. Other files are left alone.
-pub fn clear_previous_outputs(dir: &Path, runs: &[RunSpec]) -> anyhow::Result<()> {
-    let names = runs.iter().map(|r| format!("{}.mcap", run_stem(&r.law, &r.variant)));
+/// Remove the summary and the recordings this batch will write (none with `no_mcap`), left by
+/// an earlier batch in `dir`: an interrupted or failed run must not leave an older file in its
+/// place that looks like its result. Other files are left alone.
+pub fn clear_previous_outputs(dir: &Path, runs: &[RunSpec], no_mcap: bool) -> anyhow::Result<()> {
+    let names = runs.iter().filter(|_| !no_mcap).map(|r| format!("{}.mcap", run_stem(&r.law, &r.variant)));
     for name in std::iter::once("summary.json".to_string()).chain(names) {
         let path = dir.join(name);
         match std::fs::remove_file(&path) {
@@ -169,7 +170,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         bail!("-j: needs at least one worker thread");
     }
     prepare_output_dir(&out)?;
-    clear_previous_outputs(&out, &runs)?;
+    clear_previous_outputs(&out, &runs, args.no_mcap)?;
     let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build()?;
     let quiet = !std::io::stderr().is_terminal();
     eprintln!(

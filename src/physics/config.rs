@@ -15,8 +15,9 @@ pub struct PlantConfig {
     /// free swing loses 0.6 % of its peak kinetic energy instead of 0.2 %, and a joint hitting
     /// its limit at 2.6 rad/s overshoots it by ≈ 2 mrad instead of ≈ 2e-7 rad. Under the
     /// closed loop this does not show: all 22 runs of the paper batch give the same status and
-    /// metrics at 1 and 4 (convergence times within 0.01 s, paths within 0.03 mm), which
-    /// `tests/solver_iterations.rs` checks on one run.
+    /// metrics at 1 and 4 (convergence times within 0.01 s, line deviations within 0.03 mm),
+    /// and `tests/solver_iterations.rs` checks Test 1's 6DVS run point by point (marker paths
+    /// within 0.1 mm: 0.055 mm measured; convergence within 0.01 s).
     pub solver_iterations: usize,
     /// Joint friction on or off (default: `true`).
     pub friction: bool,

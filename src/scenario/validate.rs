@@ -24,7 +24,7 @@ pub const CLAIM_METRICS: [&str; 11] = [
 /// stop being a simulation and become a memory or time bomb.
 pub const MAX_DURATION_S: f64 = 1e5;
 
-/// The most physics steps one run may take (about 20 min of computing at 10 µs a step).
+/// The most physics steps one run may take (about 35 min of computing at ≈ 20 µs a loop step).
 pub const MAX_PHYSICS_STEPS: f64 = 1e8;
 
 /// The most trajectory samples one run may record (about 1 GB in memory).

@@ -170,7 +170,8 @@ fn simulate_inner(
         hold_s: 0.0,
     };
     let mut saturated_since: Option<usize> = None;
-    let mut hold_since: Option<f64> = None;
+    let mut hold_since: Option<usize> = None;
+    let max_hold_steps = (run.faults.max_hold_s / dt).round() as usize;
     let mut last_seen = [true; 8];
     let max_speeds = model.max_speeds();
     let rated_speeds = run.plant_model.max_speeds();
@@ -273,12 +274,15 @@ fn simulate_inner(
                 // A non-finite law output must not reach the sliding reference: its integral
                 // would carry the NaN into every later step.
                 usable_law_output(&ev.s, &ev.e, &j_s, &dx_dot)?;
-                let r = reference.update(&run.controller, t, est_dt, &ev.e, &dx_dot, &units);
+                // Nor may a held step (J_s singular) advance its integral: update a copy.
+                let mut next = reference.clone();
+                let r = next.update(&run.controller, t, est_dt, &ev.e, &dx_dot, &units);
                 let qd_new = joint_reference(&j_s, &r.xdot_r, pinv_damping)?;
-                Ok((ev, r, qd_new))
+                Ok((ev, r, qd_new, next))
             });
             match step {
-                Ok((ev, r, qd_new)) => {
+                Ok((ev, r, qd_new, next)) => {
+                    reference = next;
                     let qd_new = limit_speed(&qd_new, &max_speeds, run.controller.max_speed_fraction);
                     qdd_r = (qd_new - qd_r) / est_dt;
                     qd_r = qd_new;
@@ -288,18 +292,19 @@ fn simulate_inner(
                 Err(e) => {
                     let since = *hold_since.get_or_insert_with(|| {
                         traj.events.push(Event { t, kind: EventKind::LawHold, detail: e.to_string() });
-                        t
+                        k
                     });
-                    traj.hold_s += est_dt;
                     qdd_r = -qd_r / est_dt;
                     qd_r = JointVector::zeros();
-                    if t - since > run.faults.max_hold_s {
+                    if k - since > max_hold_steps {
                         traj.diverged = Some(format!(
-                            "no usable law output for more than {} s (since t = {since:.3} s): {e}",
-                            run.faults.max_hold_s
+                            "no usable law output for more than {} s (since t = {:.3} s): {e}",
+                            run.faults.max_hold_s,
+                            since as f64 * dt
                         ));
                         break;
                     }
+                    traj.hold_s += est_dt;
                 }
             }
         }
