@@ -236,6 +236,7 @@ fn a_zero_negative_or_absurd_duration_in_the_file_is_an_error() {
         ("nan", "must be a positive number"),
         ("inf", "must be a positive number"),
         ("1e12", "longer than the 100000 s a run may last"),
+        ("12.3456", "would round it to 12.346 s"),
     ] {
         assert_error(
             &base.replace("duration_s = 40.0", &format!("duration_s = {value}")),

@@ -224,6 +224,7 @@ fn timing(s: &Scenario) -> Result<()> {
             ),
         ));
     }
+    whole_steps(s, "duration_s", duration)?;
     let samples = duration / t.record_dt_s;
     if samples > MAX_RECORDED_SAMPLES {
         return Err(s.error(
