@@ -12,7 +12,7 @@ use vs6d_sim::laws::registry::NAMES;
 use vs6d_sim::record::{write_run, RunRecordInput};
 use vs6d_sim::scenario::load;
 use vs6d_sim::scenario::solve::solve;
-use vs6d_sim::scenario::validate::{validate, MAX_DURATION_S};
+use vs6d_sim::scenario::validate::{law_list_problem, validate, MAX_DURATION_S};
 use vs6d_sim::sim::claims::{evaluate_claim, ClaimResult, RunResult};
 use vs6d_sim::sim::metrics::{evaluate, Metrics};
 use vs6d_sim::sim::plan::{plan, run_stem};
@@ -119,16 +119,11 @@ pub fn laws_override(laws: &[String]) -> anyhow::Result<Vec<String>> {
     if laws.iter().all(|l| l.trim().is_empty()) {
         bail!("--laws: the list is empty; name at least one of {known}");
     }
-    for (i, l) in laws.iter().enumerate() {
-        if l.trim().is_empty() {
-            bail!("--laws: entry {} is empty; known: {known}", i + 1);
-        }
-        if !NAMES.contains(&l.as_str()) {
-            bail!("--laws: unknown law {l:?}; known: {known}");
-        }
-        if laws[..i].contains(l) {
-            bail!("--laws: law {l:?} is listed twice; known: {known}");
-        }
+    if let Some(i) = laws.iter().position(|l| l.trim().is_empty()) {
+        bail!("--laws: entry {} is empty; known: {known}", i + 1);
+    }
+    if let Some((_, why)) = law_list_problem(laws) {
+        bail!("--laws: {why}");
     }
     Ok(laws.to_vec())
 }

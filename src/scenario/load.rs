@@ -8,7 +8,7 @@ use super::validate::validate;
 use crate::error::{Error, Result};
 
 /// The four law names, in the order the paper compares them.
-pub const ALL_LAWS: [&str; 4] = ["6dvs", "ibvs", "pbvs", "2.5dvs"];
+pub use crate::laws::registry::NAMES as ALL_LAWS;
 
 /// One source file of a scenario: its path, text and parsed spans.
 #[derive(Debug, Clone)]

@@ -43,19 +43,8 @@ pub fn validate(s: &Scenario) -> Result<()> {
             format!("{} s is longer than the {MAX_DURATION_S} s a run may last", spec.duration_s),
         ));
     }
-    if spec.laws.is_empty() {
-        return Err(s.error("laws", "the list is empty; name at least one of 6dvs, ibvs, pbvs, 2.5dvs"));
-    }
-    for (i, law) in spec.laws.iter().enumerate() {
-        if !ALL_LAWS.contains(&law.as_str()) {
-            return Err(s.error(
-                &format!("laws.{i}"),
-                format!("unknown law {law:?}; known: {}", ALL_LAWS.join(", ")),
-            ));
-        }
-        if spec.laws[..i].contains(law) {
-            return Err(s.error(&format!("laws.{i}"), format!("law {law:?} is listed twice")));
-        }
+    if let Some((entry, why)) = law_list_problem(&spec.laws) {
+        return Err(s.error(&entry.map_or("laws".to_string(), |i| format!("laws.{i}")), why));
     }
     positive(s, "marker.side_m", spec.marker.side_m)?;
     camera(s, "rig.left", &spec.rig.left)?;
@@ -253,6 +242,24 @@ fn whole_steps(s: &Scenario, field: &str, v: f64) -> Result<()> {
         ));
     }
     Ok(())
+}
+
+/// What is wrong with a list of law names, if anything: the entry at fault (0-based; None for
+/// the list as a whole) and why, naming the known laws. Shared by the file's `laws` and `--laws`.
+pub fn law_list_problem(laws: &[String]) -> Option<(Option<usize>, String)> {
+    let known = ALL_LAWS.join(", ");
+    if laws.is_empty() {
+        return Some((None, format!("the list is empty; name at least one of {known}")));
+    }
+    for (i, law) in laws.iter().enumerate() {
+        if !ALL_LAWS.contains(&law.as_str()) {
+            return Some((Some(i), format!("unknown law {law:?}; known: {known}")));
+        }
+        if laws[..i].contains(law) {
+            return Some((Some(i), format!("law {law:?} is listed twice; known: {known}")));
+        }
+    }
+    None
 }
 
 fn positive(s: &Scenario, field: &str, v: f64) -> Result<()> {
