@@ -24,8 +24,11 @@ fn short_runs(file: &str) -> (String, Vec<PlotRun>) {
         .into_iter()
         .filter(|s| wants(&name, &s.law, &s.variant))
         .collect();
-    let runs =
-        specs.par_iter().map(|s| PlotRun::from_trajectory(&simulate(s).expect("the run starts"))).collect();
+    let size = [solved.rig.left.width as f64, solved.rig.left.height as f64];
+    let runs = specs
+        .par_iter()
+        .map(|s| PlotRun::from_trajectory(&simulate(s).expect("the run starts"), size))
+        .collect();
     (name, runs)
 }
 

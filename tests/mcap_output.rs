@@ -203,6 +203,7 @@ fn recording_is_complete_valid_and_reads_back() {
     eprintln!("{} bytes, {count} messages; uncompressed payload bytes per topic: {sizes:?}", bytes.len());
 
     let rec = read_run(&path).expect("the recording reads back");
+    assert_eq!(rec.image_size_px, Some([640.0, 480.0]), "the left image size from the calibration");
     assert_eq!((rec.law.as_str(), rec.variant.as_str()), ("6dvs", "nominal"));
     assert_eq!(rec.t.len(), traj.samples.len());
     let (s0, r0) = (&traj.samples[10], 10);

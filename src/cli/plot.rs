@@ -60,11 +60,13 @@ pub fn run(args: &PlotArgs) -> anyhow::Result<()> {
     }
     let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build()?;
     eprintln!("{}: simulating {} runs for the figure", scenario.spec.name, specs.len());
-    let runs: Vec<PlotRun> = pool.install(|| {
-        specs.par_iter().map(|s| simulate(s).map(|t| PlotRun::from_trajectory(&t))).collect::<Result<_, _>>()
-    })?;
     let size = [solved.rig.left.width as f64, solved.rig.left.height as f64];
-    let runs: Vec<PlotRun> = runs.into_iter().map(|r| PlotRun { image_size_px: size, ..r }).collect();
+    let runs: Vec<PlotRun> = pool.install(|| {
+        specs
+            .par_iter()
+            .map(|s| simulate(s).map(|t| PlotRun::from_trajectory(&t, size)))
+            .collect::<Result<_, _>>()
+    })?;
     let files = draw_all(&scenario.spec.name, &runs, &out)
         .with_context(|| format!("{}: figures", scenario.spec.name))?;
     for f in &files {

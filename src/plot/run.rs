@@ -73,6 +73,9 @@ fn unwrap_goal_angles(goals: &mut [PlotGoal]) {
     }
 }
 
+/// The image size assumed for a recording that carries no camera calibration (the paper's).
+pub const DEFAULT_IMAGE_SIZE_PX: [f64; 2] = [640.0, 480.0];
+
 impl PlotRun {
     /// The figure data of a run read back from its MCAP recording, so figures show what
     /// was recorded.
@@ -98,7 +101,7 @@ impl PlotRun {
         PlotRun {
             law: rec.law.clone(),
             variant: rec.variant.clone(),
-            image_size_px: [640.0, 480.0],
+            image_size_px: rec.image_size_px.unwrap_or(DEFAULT_IMAGE_SIZE_PX),
             t: rec.t.clone(),
             position_m: rec.marker_position.iter().map(|p| Vector3::from(*p)).collect(),
             euler_rad,
@@ -109,8 +112,8 @@ impl PlotRun {
         }
     }
 
-    /// The figure data of a simulated run (image size 640 × 480 px, the paper's cameras).
-    pub fn from_trajectory(traj: &Trajectory) -> Self {
+    /// The figure data of a simulated run whose left image is `image_size_px` [width, height].
+    pub fn from_trajectory(traj: &Trajectory, image_size_px: [f64; 2]) -> Self {
         let mut goals: Vec<PlotGoal> = traj
             .goals
             .iter()
@@ -129,7 +132,7 @@ impl PlotRun {
         PlotRun {
             law: traj.law.clone(),
             variant: traj.variant.clone(),
-            image_size_px: [640.0, 480.0],
+            image_size_px,
             t: s.iter().map(|x| x.t).collect(),
             position_m: s.iter().map(|x| x.base_from_marker.translation.vector).collect(),
             euler_rad,

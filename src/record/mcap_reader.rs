@@ -68,6 +68,8 @@ pub struct RecordedRun {
     pub goals: Vec<RecordedGoal>,
     /// Events: time (s), kind, detail.
     pub events: Vec<(f64, String, String)>,
+    /// The left camera's image size [width, height] (px), from its calibration messages.
+    pub image_size_px: Option<[f64; 2]>,
 }
 
 impl RecordedRun {
@@ -150,6 +152,10 @@ pub fn read_run_bytes(bytes: &[u8], path: &Path) -> Result<RecordedRun> {
                     left_px: m.left_px,
                     right_px: m.right_px,
                 });
+            }
+            t if t == schemas::LEFT_CALIBRATION.topic => {
+                let c: super::foxglove::CameraCalibration = decode(path, topic, data)?;
+                run.image_size_px = Some([f64::from(c.width), f64::from(c.height)]);
             }
             t if t == schemas::EVENTS.topic => {
                 let m: EventMsg = decode(path, topic, data)?;
