@@ -142,7 +142,7 @@ fn a_law_that_stays_non_finite_ends_diverged_and_the_recording_says_why() {
     spec.faults.max_hold_s = 2.0;
     let traj =
         simulate_with(&spec, Faulty::boxed("6dvs", &spec, Fault::NanJacobian, 1.0, 1e9)).expect("runs");
-    let why = traj.diverged.clone().expect("diverged");
+    let why = traj.stop.as_ref().expect("diverged").to_string();
     assert!(why.contains("no usable law output for more than 2 s") && why.contains("not finite"), "{why}");
     // The run stops at the first law update after more than 2 s of holding: 2.004 s.
     let est_dt = spec.timing.estimate_dt_s;
@@ -178,7 +178,7 @@ fn a_corner_driven_out_of_the_image_is_recorded_and_the_run_ends_diverged() {
         .map(|e| e.detail.as_str())
         .collect();
     assert!(!left.is_empty(), "a corner leaves an image: {:?}", traj.events);
-    let why = traj.diverged.clone().expect("diverged");
+    let why = traj.stop.as_ref().expect("diverged").to_string();
     assert!(why.contains("no usable law output"), "{why}");
     assert_eq!(metrics(&traj).status, Status::Diverged);
     // The clean (true) image of the last sample has a corner outside the image.
@@ -194,7 +194,7 @@ fn a_payload_beyond_the_torque_limits_ends_diverged_by_sustained_saturation() {
     // Short enough to act before the sagging arm reaches a joint limit (≈ 0.5 s).
     spec.saturation_limit_s = 0.2;
     let traj = simulate(&spec).expect("runs");
-    let why = traj.diverged.clone().expect("diverged");
+    let why = traj.stop.as_ref().expect("diverged").to_string();
     assert!(why.contains("torque saturated for more than 0.2 s"), "{why}");
     let end = traj.samples.last().unwrap().t;
     assert!(end < 0.3, "ended at {end} s");
@@ -241,7 +241,7 @@ fn a_crossed_joint_limit_ends_diverged_with_the_joint_named() {
     let mut spec = common::run_spec("pbvs", 10.0);
     spec.plant_model.joints[5].lower = spec.q0[5] - 0.05;
     let traj = simulate(&spec).expect("runs");
-    let why = traj.diverged.clone().expect("diverged");
+    let why = traj.stop.as_ref().expect("diverged").to_string();
     assert!(why.contains("joint position limit reached (joints [6])"), "{why}");
     assert!(traj.events.iter().any(|e| e.kind == EventKind::LimitHit && e.detail.contains("[6]")));
     assert_eq!(metrics(&traj).status, Status::Diverged);

@@ -124,7 +124,10 @@ fn metadata(input: &RunRecordInput) -> BTreeMap<String, String> {
     m.insert("variant".to_string(), traj.variant.clone());
     m.insert("crate_version".to_string(), env!("CARGO_PKG_VERSION").to_string());
     m.insert("git_revision".to_string(), input.git_revision.to_string());
-    m.insert("diverged".to_string(), traj.diverged.clone().unwrap_or_default());
+    m.insert("diverged".to_string(), traj.stop.as_ref().map(ToString::to_string).unwrap_or_default());
+    // The same stop as data (JSON `sim::Stop`, `null` when the run ran its full time), so a
+    // reader gets back the value and not only its words.
+    m.insert("stop".to_string(), serde_json::to_string(&traj.stop).expect("a Stop serializes"));
     m
 }
 
@@ -224,7 +227,7 @@ fn write_messages(rec: &mut Recorder, input: &RunRecordInput) -> Result<()> {
     }
     // A closing status event, so every recording says how (and that) the run ended.
     let t = traj.events.last().map_or(end, |e| e.t.max(end));
-    let detail = match &traj.diverged {
+    let detail = match &traj.stop {
         Some(reason) => format!("diverged: {reason}"),
         None => format!("ran to t = {end:.3} s"),
     };

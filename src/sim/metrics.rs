@@ -185,8 +185,8 @@ pub fn evaluate(traj: &Trajectory, spec: &ConvergenceSpec, width: f64, height: f
     });
     let window_start = last.t - spec.settle_s;
     let still = traj.samples.iter().filter(|s| s.t >= window_start).all(|s| s.qd.norm() < spec.still_rad_s);
-    let (status, reason) = if let Some(why) = &traj.diverged {
-        (Status::Diverged, why.clone())
+    let (status, reason) = if let Some(stop) = &traj.stop {
+        (Status::Diverged, stop.to_string())
     } else if convergence_time_s.is_some() {
         (
             Status::Converged,

@@ -6,6 +6,7 @@ use std::collections::VecDeque;
 
 use nalgebra::{DVector, Vector2, Vector6};
 
+use super::stop::Stop;
 use super::trajectory::{Event, EventKind, Goal, Sample, Trajectory};
 use crate::control::feature_filter::{FeatureFilter, FeatureFilterSpec};
 use crate::control::{ControllerSpec, JointController, SlidingReference};
@@ -166,7 +167,7 @@ fn simulate_inner(
         goals: run.goals.clone(),
         samples: Vec::with_capacity(total / n_rec + 2),
         events: Vec::new(),
-        diverged: None,
+        stop: None,
         hold_s: 0.0,
     };
     let mut saturated_since: Option<usize> = None;
@@ -186,26 +187,23 @@ fn simulate_inner(
         let q = plant.q();
         let qd = plant.qd();
         if q.iter().chain(qd.iter()).any(|x| !x.is_finite()) {
-            traj.diverged = Some(format!("non-finite joint state at t = {t:.3} s"));
+            traj.stop = Some(Stop::NonFiniteState { t });
             break;
         }
         // A real drive trips above its rated speed; the plant does not limit speed itself.
         if let Some(j) = (0..6).find(|&j| qd[j].abs() > rated_speeds[j]) {
-            traj.diverged = Some(format!(
-                "joint {} at {:.2} rad/s exceeds its maximum speed {:.2} rad/s at t = {t:.3} s",
-                j + 1,
-                qd[j].abs(),
-                rated_speeds[j]
-            ));
+            traj.stop =
+                Some(Stop::Overspeed { joint: j + 1, speed_rad_s: qd[j].abs(), max_rad_s: rated_speeds[j], t });
             break;
         }
         if goal_index + 1 < run.goals.len() && t + 1e-12 >= run.goals[goal_index + 1].from_t {
             goal_index += 1;
             if let Err(e) = law.set_goal(&ctx, &goal_obs(&run.goals[goal_index])) {
-                traj.diverged = Some(format!(
-                    "the setpoint change at t = {t:.3} s to {} cannot be used: {e}",
-                    run.goals[goal_index].name
-                ));
+                traj.stop = Some(Stop::SetpointChange {
+                    t,
+                    goal: run.goals[goal_index].name.clone(),
+                    error: e.to_string(),
+                });
                 break;
             }
             reference.restart();
@@ -297,11 +295,11 @@ fn simulate_inner(
                     qdd_r = -qd_r / est_dt;
                     qd_r = JointVector::zeros();
                     if k - since > max_hold_steps {
-                        traj.diverged = Some(format!(
-                            "no usable law output for more than {} s (since t = {:.3} s): {e}",
-                            run.faults.max_hold_s,
-                            since as f64 * dt
-                        ));
+                        traj.stop = Some(Stop::HoldTooLong {
+                            max_hold_s: run.faults.max_hold_s,
+                            since_s: since as f64 * dt,
+                            error: e.to_string(),
+                        });
                         break;
                     }
                     traj.hold_s += est_dt;
@@ -311,7 +309,7 @@ fn simulate_inner(
         if k % n_ctrl == 0 {
             let out = controller.torque(model, &q, &qd, &qd_r, &qdd_r, n_ctrl as f64 * dt);
             if out.tau.iter().any(|x| !x.is_finite()) {
-                traj.diverged = Some(format!("non-finite torque command at t = {t:.3} s"));
+                traj.stop = Some(Stop::NonFiniteTorque { t });
                 break;
             }
             tau_cmd = out.tau;
@@ -356,11 +354,8 @@ fn simulate_inner(
                 k
             });
             if (k - since) as f64 * dt > run.saturation_limit_s {
-                traj.diverged = Some(format!(
-                    "torque saturated for more than {} s (joints {:?})",
-                    run.saturation_limit_s,
-                    joints(&report.saturated)
-                ));
+                traj.stop =
+                    Some(Stop::Saturation { limit_s: run.saturation_limit_s, joints: joints(&report.saturated) });
                 break;
             }
         } else {
@@ -373,7 +368,7 @@ fn simulate_inner(
                 kind: EventKind::LimitHit,
                 detail: format!("joints {hit:?} at a position limit"),
             });
-            traj.diverged = Some(format!("joint position limit reached (joints {hit:?}) at t = {t:.3} s"));
+            traj.stop = Some(Stop::JointLimit { joints: hit, t });
             break;
         }
     }

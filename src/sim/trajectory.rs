@@ -3,6 +3,7 @@
 use nalgebra::{DVector, Isometry3, Vector2, Vector6};
 use serde::Serialize;
 
+use super::stop::Stop;
 use crate::robot::JointVector;
 
 /// One recorded instant.
@@ -129,8 +130,8 @@ pub struct Trajectory {
     pub samples: Vec<Sample>,
     /// Events in time order.
     pub events: Vec<Event>,
-    /// Set when the run was stopped early as diverged.
-    pub diverged: Option<String>,
+    /// Why the run was stopped early (status `diverged`); None when it ran its full time.
+    pub stop: Option<Stop>,
     /// Law-hold time (s): how long the law could not be evaluated.
     pub hold_s: f64,
 }
