@@ -9,10 +9,10 @@ use vs6d_sim::laws::registry::build;
 use vs6d_sim::laws::{Law, LawContext, LawEval};
 use vs6d_sim::scenario::spec::FaultSpec;
 use vs6d_sim::sim::metrics::{evaluate, ConvergenceSpec};
-use vs6d_sim::sim::{simulate, simulate_with, EventKind, RunSpec, Status};
+use vs6d_sim::sim::{simulate, simulate_with, EventKind, RunSetup, Status};
 use vs6d_sim::vision::StereoObservation;
 
-fn run_spec(law: &str, duration_s: f64) -> RunSpec {
+fn run_spec(law: &str, duration_s: f64) -> RunSetup {
     common::run_spec(law, duration_s)
 }
 

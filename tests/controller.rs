@@ -5,7 +5,7 @@ mod common;
 
 use nalgebra::DVector;
 use vs6d_sim::control::{ControllerMode, ControllerSpec, JointController, SlidingReference};
-use vs6d_sim::physics::{Plant, PlantConfig};
+use vs6d_sim::physics::{Plant, PlantConfig, DEFAULT_DT_S};
 use vs6d_sim::robot::{JointVector, RobotModel};
 
 /// A joint-space trajectory q_d(t) around the reference configuration.
@@ -22,7 +22,8 @@ fn desired(t: f64) -> (JointVector, JointVector, JointVector) {
 /// `tail` seconds.
 fn track(controller_model: &RobotModel, spec: &ControllerSpec, seconds: f64, tail: f64) -> f64 {
     let truth = common::model();
-    let mut plant = Plant::new(&truth, &PlantConfig { friction: false, ..PlantConfig::default() }).unwrap();
+    let mut plant =
+        Plant::new(&truth, &PlantConfig { friction: false, ..PlantConfig::default() }, DEFAULT_DT_S).unwrap();
     plant.set_state(&desired(0.0).0, &desired(0.0).1).unwrap();
     let mut ctrl = JointController::new(spec, controller_model);
     let lambda = 5.0;

@@ -14,7 +14,7 @@ use vs6d_sim::laws::registry::build;
 use vs6d_sim::laws::{Law, LawContext, LawEval};
 use vs6d_sim::record::{encode_run, read_run_bytes, RunRecordInput};
 use vs6d_sim::sim::metrics::{evaluate, ConvergenceSpec, Metrics};
-use vs6d_sim::sim::{simulate, simulate_with, EventKind, RunSpec, Status, Trajectory};
+use vs6d_sim::sim::{simulate, simulate_with, EventKind, RunSetup, Status, Trajectory};
 use vs6d_sim::vision::StereoObservation;
 
 /// What a [`Faulty`] law does to its inner law's output on a given call.
@@ -38,7 +38,7 @@ struct Faulty {
 }
 
 impl Faulty {
-    fn boxed(law: &str, run: &RunSpec, fault: Fault, from_s: f64, to_s: f64) -> Box<dyn Law> {
+    fn boxed(law: &str, run: &RunSetup, fault: Fault, from_s: f64, to_s: f64) -> Box<dyn Law> {
         let per_call = run.timing.estimate_dt_s;
         Box::new(Self {
             inner: build(law, &run.law_settings).expect("a registry law"),
@@ -93,7 +93,7 @@ fn assert_bounded(traj: &Trajectory, max_speed: f64) {
 }
 
 /// The recording of `traj` read back: its events as (kind, detail).
-fn recorded_events(run: &RunSpec, traj: &Trajectory) -> Vec<(String, String)> {
+fn recorded_events(run: &RunSetup, traj: &Trajectory) -> Vec<(String, String)> {
     let urdf = std::fs::read_to_string("urdf/tx90.urdf").unwrap();
     let input = RunRecordInput {
         trajectory: traj,
@@ -150,7 +150,10 @@ fn a_law_that_stays_non_finite_ends_diverged_and_the_recording_says_why() {
     assert!((start - 1.0).abs() < 1e-9, "the hold starts with the fault, not at {start} s");
     assert!(traj.hold_s > 2.0 && traj.hold_s < 2.0 + est_dt + 1e-9, "held {} s", traj.hold_s);
     let end = traj.samples.last().unwrap().t;
-    assert!(end <= start + 2.0 + est_dt + 1e-9 && end > start + 2.0 - spec.record_dt_s, "ended at {end} s");
+    assert!(
+        end <= start + 2.0 + est_dt + 1e-9 && end > start + 2.0 - spec.timing.record_dt_s,
+        "ended at {end} s"
+    );
     let m = metrics(&traj);
     assert_eq!(m.status, Status::Diverged, "{m:?}");
     assert_eq!(m.reason, why);
@@ -192,7 +195,7 @@ fn a_payload_beyond_the_torque_limits_ends_diverged_by_sustained_saturation() {
     let mut spec = common::run_spec("pbvs", 10.0);
     spec.plant_model = spec.plant_model.with_payload("marker", 150.0).expect("marker frame");
     // Short enough to act before the sagging arm reaches a joint limit (≈ 0.5 s).
-    spec.saturation_limit_s = 0.2;
+    spec.plant.saturation_limit_s = 0.2;
     let traj = simulate(&spec).expect("runs");
     let why = traj.stop.as_ref().expect("diverged").to_string();
     assert!(why.contains("torque saturated for more than 0.2 s"), "{why}");

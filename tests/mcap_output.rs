@@ -11,13 +11,13 @@ use vs6d_sim::record::{encode_run, read_run, write_run, RunRecordInput, CHANNELS
 use vs6d_sim::scenario::load;
 use vs6d_sim::scenario::solve::solve;
 use vs6d_sim::sim::plan::plan;
-use vs6d_sim::sim::{simulate, RunSpec, Trajectory};
+use vs6d_sim::sim::{simulate, RunSetup, Trajectory};
 
 const SCENARIO: &str = "scenarios/test1_large_motion.toml";
 const URDF: &str = "urdf/tx90.urdf";
 
 struct Fixture {
-    runs: Vec<RunSpec>,
+    runs: Vec<RunSetup>,
     scenario_text: String,
     include_text: String,
     urdf_text: String,
@@ -35,7 +35,7 @@ fn fixture(duration_s: f64) -> Fixture {
     }
 }
 
-fn input<'a>(f: &'a Fixture, run: &'a RunSpec, traj: &'a Trajectory) -> RunRecordInput<'a> {
+fn input<'a>(f: &'a Fixture, run: &'a RunSetup, traj: &'a Trajectory) -> RunRecordInput<'a> {
     RunRecordInput {
         trajectory: traj,
         robot: &run.plant_model,

@@ -5,7 +5,7 @@
 use std::path::Path;
 use std::time::Instant;
 
-use vs6d_sim::physics::{acceleration_under, Plant, PlantConfig, LIMIT_BAND_RAD};
+use vs6d_sim::physics::{acceleration_under, Plant, PlantConfig, DEFAULT_DT_S, LIMIT_BAND_RAD};
 use vs6d_sim::robot::dynamics::{bias_torque, forward_dynamics, gravity_torque, mass_matrix};
 use vs6d_sim::robot::kinematics::link_poses;
 use vs6d_sim::robot::{JointVector, RobotModel};
@@ -35,7 +35,7 @@ fn rel_err(a: &JointVector, b: &JointVector) -> f64 {
 fn model_gravity_torque_holds_the_plant_still_for_five_seconds() {
     let model = model();
     for (i, q0) in configs().iter().enumerate() {
-        let mut plant = Plant::new(&model, &no_friction()).unwrap();
+        let mut plant = Plant::new(&model, &no_friction(), DEFAULT_DT_S).unwrap();
         plant.set_state(q0, &JointVector::zeros()).unwrap();
         assert!((plant.q() - q0).amax() < 1e-12, "set_state places the arm");
         let mut drift: f64 = 0.0;
@@ -62,7 +62,7 @@ fn one_step_acceleration_matches_forward_dynamics() {
         for (i, q) in configs().iter().enumerate() {
             for qd in [JointVector::zeros(), qd_moving] {
                 let tau = gravity_torque(&model, q) + dtau;
-                let physics = acceleration_under(&model, &config, q, &qd, &tau).unwrap();
+                let physics = acceleration_under(&model, &config, q, &qd, &tau, DEFAULT_DT_S).unwrap();
                 let expected = forward_dynamics(&model, q, &qd, &tau).unwrap();
                 let err = rel_err(&physics, &expected);
                 // The plain norm is dominated by the light wrist; in torque space, M·q̈, every
@@ -89,8 +89,15 @@ fn zero_torque_falls_as_the_model_says() {
     let model = model();
     for q in configs() {
         let tau = JointVector::zeros();
-        let physics =
-            acceleration_under(&model, &PlantConfig::default(), &q, &JointVector::zeros(), &tau).unwrap();
+        let physics = acceleration_under(
+            &model,
+            &PlantConfig::default(),
+            &q,
+            &JointVector::zeros(),
+            &tau,
+            DEFAULT_DT_S,
+        )
+        .unwrap();
         let expected = forward_dynamics(&model, &q, &JointVector::zeros(), &tau).unwrap();
         assert!(rel_err(&physics, &expected) < 0.01, "{physics:?} vs {expected:?}");
     }
@@ -99,7 +106,7 @@ fn zero_torque_falls_as_the_model_says() {
 #[test]
 fn a_huge_command_is_clipped_and_reported() {
     let model = model();
-    let mut plant = Plant::new(&model, &no_friction()).unwrap();
+    let mut plant = Plant::new(&model, &no_friction(), DEFAULT_DT_S).unwrap();
     let q0 = configs()[0];
     plant.set_state(&q0, &JointVector::zeros()).unwrap();
     let mut command = gravity_torque(&model, &q0);
@@ -117,7 +124,7 @@ fn a_huge_command_is_clipped_and_reported() {
     let mut clipped = command;
     clipped[1] = max[1];
     clipped[4] = -max[4];
-    let mut plant = Plant::new(&model, &no_friction()).unwrap();
+    let mut plant = Plant::new(&model, &no_friction(), DEFAULT_DT_S).unwrap();
     plant.set_state(&q0, &JointVector::zeros()).unwrap();
     plant.step(&command);
     let qdd = plant.qd() / 0.001;
@@ -133,7 +140,7 @@ fn friction_slows_a_spinning_joint_without_chatter() {
     // Limits off: a free wrist at 3 rad/s would otherwise reach its ±270° stop within 2 s.
     let run = |friction: bool| {
         let config = PlantConfig { friction, joint_limits: false, ..PlantConfig::default() };
-        let mut plant = Plant::new(&model, &config).unwrap();
+        let mut plant = Plant::new(&model, &config, DEFAULT_DT_S).unwrap();
         plant.set_state(&q0, &spin).unwrap();
         let mut speeds = Vec::new();
         let mut applied = Vec::new();
@@ -191,15 +198,15 @@ fn friction_torque_enters_the_dynamics_as_the_model_says() {
         let j = &model.joints[k];
         j.viscous + j.coulomb / eps * (1.0 - (qd[k] / eps).tanh().powi(2))
     });
-    let m = mass_matrix(&model, &q) + nalgebra::Matrix6::from_diagonal(&slope) * config.dt;
+    let m = mass_matrix(&model, &q) + nalgebra::Matrix6::from_diagonal(&slope) * DEFAULT_DT_S;
     let expected = m.cholesky().unwrap().solve(&(-friction));
     let explicit = forward_dynamics(&model, &q, &qd, &(tau - friction)).unwrap();
 
-    let mut plant = Plant::new(&model, &config).unwrap();
+    let mut plant = Plant::new(&model, &config, DEFAULT_DT_S).unwrap();
     plant.set_state(&q, &qd).unwrap();
     let report = plant.step(&tau);
     assert!(!report.any_saturated());
-    let qdd = (plant.qd() - qd) / config.dt;
+    let qdd = (plant.qd() - qd) / DEFAULT_DT_S;
     let err = rel_err(&qdd, &expected);
     println!(
         "friction-only acceleration: rel. error {err:.3e} against backward Euler, {:.3e} against \
@@ -225,7 +232,8 @@ fn a_joint_driven_into_its_limit_stops_there_and_is_reported() {
     let push = JointVector::from([0.0, 0.0, 30.0, 0.0, 0.0, 0.0]);
     for iterations in [4, 1] {
         let mut plant =
-            Plant::new(&model, &PlantConfig { solver_iterations: iterations, ..no_friction() }).unwrap();
+            Plant::new(&model, &PlantConfig { solver_iterations: iterations, ..no_friction() }, DEFAULT_DT_S)
+                .unwrap();
         plant.set_state(&q0, &JointVector::zeros()).unwrap();
         let mut overshoot: f64 = 0.0;
         let mut first_report = None;
@@ -254,7 +262,8 @@ fn a_joint_driven_into_its_limit_stops_there_and_is_reported() {
     }
 
     // Without limits the same push carries the joint straight through.
-    let mut free = Plant::new(&model, &PlantConfig { joint_limits: false, ..no_friction() }).unwrap();
+    let mut free =
+        Plant::new(&model, &PlantConfig { joint_limits: false, ..no_friction() }, DEFAULT_DT_S).unwrap();
     free.set_state(&q0, &JointVector::zeros()).unwrap();
     for _ in 0..1000 {
         let r = free.step(&(gravity_torque(&model, &free.q()) + push));
@@ -284,7 +293,7 @@ fn a_free_swing_keeps_its_energy_within_a_percent() {
     let q0 = configs()[0];
     for iterations in [4, 1] {
         let config = PlantConfig { solver_iterations: iterations, joint_limits: false, ..no_friction() };
-        let mut plant = Plant::new(&model, &config).unwrap();
+        let mut plant = Plant::new(&model, &config, DEFAULT_DT_S).unwrap();
         plant.set_state(&q0, &JointVector::zeros()).unwrap();
         let e0 = energy(&model, &q0, &JointVector::zeros());
         let mut kinetic_max: f64 = 0.0;
@@ -313,11 +322,11 @@ fn a_free_swing_keeps_its_energy_within_a_percent() {
 #[test]
 fn set_state_rejects_positions_outside_the_limits() {
     let model = model();
-    let mut plant = Plant::new(&model, &PlantConfig::default()).unwrap();
+    let mut plant = Plant::new(&model, &PlantConfig::default(), DEFAULT_DT_S).unwrap();
     let mut q = configs()[0];
     q[4] = 3.0;
     assert!(plant.set_state(&q, &JointVector::zeros()).is_err());
-    assert!(Plant::new(&model, &PlantConfig { dt: 0.0, ..PlantConfig::default() }).is_err());
+    assert!(Plant::new(&model, &PlantConfig::default(), 0.0).is_err());
 }
 
 #[test]
@@ -330,9 +339,12 @@ fn plant_is_send() {
 fn time_per_step() {
     let model = model();
     for iterations in [4, 1] {
-        let mut plant =
-            Plant::new(&model, &PlantConfig { solver_iterations: iterations, ..PlantConfig::default() })
-                .unwrap();
+        let mut plant = Plant::new(
+            &model,
+            &PlantConfig { solver_iterations: iterations, ..PlantConfig::default() },
+            DEFAULT_DT_S,
+        )
+        .unwrap();
         plant.set_state(&configs()[0], &JointVector::zeros()).unwrap();
         let tau = gravity_torque(&model, &configs()[0]);
         for _ in 0..200 {

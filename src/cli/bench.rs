@@ -45,7 +45,7 @@ const BATCH: [&str; 4] = [
 
 /// Every run of the four paper scenarios, with what its recording needs.
 struct BatchRun {
-    run: vs6d_sim::sim::RunSpec,
+    run: vs6d_sim::sim::RunSetup,
     scenario: std::sync::Arc<vs6d_sim::scenario::Scenario>,
 }
 
@@ -161,7 +161,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     });
     let physics = |iterations: usize| -> anyhow::Result<f64> {
         let config = PlantConfig { solver_iterations: iterations, ..PlantConfig::default() };
-        let mut plant = Plant::new(&model, &config)?;
+        let mut plant = Plant::new(&model, &config, vs6d_sim::physics::DEFAULT_DT_S)?;
         plant.set_state(&q, &JointVector::zeros())?;
         let tau = vs6d_sim::robot::dynamics::gravity_torque(&model, &q);
         Ok(median_us(args.repeats, 2_000, |_| {

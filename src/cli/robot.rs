@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::Args;
 use serde_json::json;
-use vs6d_sim::physics::{acceleration_under, PlantConfig};
+use vs6d_sim::physics::{acceleration_under, PlantConfig, DEFAULT_DT_S};
 use vs6d_sim::robot::dynamics::{bias_torque, forward_dynamics, gravity_torque, mass_matrix};
 use vs6d_sim::robot::kinematics::{frame_jacobian, frame_pose, link_poses};
 use vs6d_sim::robot::{JointVector, RobotModel};
@@ -49,7 +49,8 @@ pub fn run(args: &RobotArgs) -> anyhow::Result<()> {
     let g = gravity_torque(&model, &args.q);
     let b = bias_torque(&model, &args.q, &args.qd);
     let qdd_model = forward_dynamics(&model, &args.q, &args.qd, &args.tau)?;
-    let qdd_physics = acceleration_under(&model, &PlantConfig::default(), &args.q, &args.qd, &args.tau)?;
+    let qdd_physics =
+        acceleration_under(&model, &PlantConfig::default(), &args.q, &args.qd, &args.tau, DEFAULT_DT_S)?;
     if args.json {
         let out = json!({
             "q": vec6(&args.q),

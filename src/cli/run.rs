@@ -16,7 +16,7 @@ use vs6d_sim::scenario::validate::{law_list_problem, validate, MAX_DURATION_S};
 use vs6d_sim::sim::claims::{evaluate_claim, ClaimResult, RunResult};
 use vs6d_sim::sim::metrics::{evaluate, Metrics};
 use vs6d_sim::sim::plan::{plan, run_stem};
-use vs6d_sim::sim::{simulate_observed, RunSpec};
+use vs6d_sim::sim::{simulate_observed, RunSetup};
 
 /// Arguments of `vs6d-sim run`.
 #[derive(Debug, Args)]
@@ -83,7 +83,7 @@ pub fn prepare_output_dir(dir: &Path) -> anyhow::Result<()> {
 /// Remove the summary and the recordings this batch will write (none with `no_mcap`), left by
 /// an earlier batch in `dir`: an interrupted or failed run must not leave an older file in its
 /// place that looks like its result. Other files are left alone.
-pub fn clear_previous_outputs(dir: &Path, runs: &[RunSpec], no_mcap: bool) -> anyhow::Result<()> {
+pub fn clear_previous_outputs(dir: &Path, runs: &[RunSetup], no_mcap: bool) -> anyhow::Result<()> {
     let names = runs.iter().filter(|_| !no_mcap).map(|r| format!("{}.mcap", run_stem(&r.law, &r.variant)));
     for name in std::iter::once("summary.json".to_string()).chain(names) {
         let path = dir.join(name);

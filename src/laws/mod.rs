@@ -44,6 +44,16 @@ pub struct LawEval {
     pub unused_corners: Vec<usize>,
 }
 
+/// How the shared path solves J_s q̇_r = ẋ_r for a law.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Inverse {
+    /// J_s⁻¹ (a square, 6-feature law; eq. 21).
+    Exact,
+    /// Damped least squares with the controller's `pinv_damping` (a redundant law, e.g.
+    /// IBVS's 16 × 6).
+    Damped,
+}
+
 /// A visual-servoing law.
 pub trait Law: Send + Sync {
     /// Registry name: `6dvs`, `ibvs`, `pbvs`, `2.5dvs`.
@@ -56,4 +66,13 @@ pub trait Law: Send + Sync {
     fn evaluate(&self, ctx: &LawContext, current: &StereoObservation) -> Result<LawEval>;
     /// A typical magnitude of each feature (px, rad, m), to scale the sliding-mode terms.
     fn units(&self) -> DVector<f64>;
+    /// How J_s is inverted: exactly for 6 features, damped otherwise, unless the law says
+    /// else.
+    fn inverse(&self) -> Inverse {
+        if self.dim() == 6 {
+            Inverse::Exact
+        } else {
+            Inverse::Damped
+        }
+    }
 }

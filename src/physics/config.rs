@@ -1,10 +1,18 @@
-//! The plant's settings: time step, solver effort and which real-robot effects are on.
+//! The plant's settings: solver effort, which real-robot effects are on, what it carries
+//! and when its drives trip. The one definition: a scenario's `[plant]` table is this struct.
+//! The time step is not here: it is the loop's `timing.physics_dt_s`, passed to
+//! [`Plant::new`](super::Plant::new).
+
+use serde::{Deserialize, Serialize};
+
+/// The default physics step (s): 1 ms, the paper's torque-control period. A scenario's
+/// `timing.physics_dt_s` defaults to it.
+pub const DEFAULT_DT_S: f64 = 0.001;
 
 /// Settings of the simulated plant. Plain `Copy` data; every field documents its default.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct PlantConfig {
-    /// Physics time step (s) (default: `0.001`).
-    pub dt: f64,
     /// rapier's `num_solver_iterations` (default: `1`; rapier's own default is 4).
     ///
     /// For a multibody these are substeps: each one re-assembles and re-factorises the joint-space
@@ -29,18 +37,26 @@ pub struct PlantConfig {
     pub torque_saturation: bool,
     /// Enforce the joints' position limits with rapier limit constraints (default: `true`).
     pub joint_limits: bool,
+    /// A payload (kg) at the marker origin that the plant carries and the controller's model
+    /// does not know (default: `0.0`, none).
+    pub payload_kg: f64,
+    /// Torque saturation lasting longer than this without a break trips the drives and ends
+    /// the run as diverged (s) (default: `1.0`). The plant only reports saturation; the loop
+    /// applies this limit.
+    pub saturation_limit_s: f64,
 }
 
 impl Default for PlantConfig {
     fn default() -> Self {
         Self {
-            dt: 0.001,
             solver_iterations: 1,
             friction: true,
             friction_scale: 1.0,
             coulomb_smoothing_rad_s: 0.01,
             torque_saturation: true,
             joint_limits: true,
+            payload_kg: 0.0,
+            saturation_limit_s: 1.0,
         }
     }
 }

@@ -8,6 +8,6 @@ mod friction;
 mod plant;
 mod probe;
 
-pub use config::PlantConfig;
+pub use config::{PlantConfig, DEFAULT_DT_S};
 pub use plant::{Plant, StepReport, LIMIT_BAND_RAD};
 pub use probe::acceleration_under;

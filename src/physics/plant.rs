@@ -80,8 +80,19 @@ impl Plant {
     /// mass, centre of mass and full inertia tensor, six revolute multibody joints with the
     /// model's frames, axes and (if enabled) position limits; no colliders, no sleeping, no
     /// rapier default joint damping. The arm starts at q = 0, at rest.
-    pub fn new(model: &RobotModel, config: &PlantConfig) -> Result<Plant> {
-        check_config(config)?;
+    pub fn new(model: &RobotModel, config: &PlantConfig, dt: f64) -> Result<Plant> {
+        check_config(config, dt)?;
+        let with_payload;
+        let model = if config.payload_kg > 0.0 {
+            with_payload = model.with_payload("marker", config.payload_kg).ok_or_else(|| Error::Config {
+                what: "plant config".into(),
+                field: "payload_kg".into(),
+                reason: "the robot has no marker frame to carry it".into(),
+            })?;
+            &with_payload
+        } else {
+            model
+        };
         if model.joints.len() != DOF {
             return Err(Error::SizeMismatch {
                 what: "robot model joints".into(),
@@ -92,7 +103,7 @@ impl Plant {
 
         let mut world = PhysicsWorld::new();
         world.gravity = vec_to_rapier(&model.gravity);
-        world.integration_parameters.dt = config.dt;
+        world.integration_parameters.dt = dt;
         world.integration_parameters.num_solver_iterations = config.solver_iterations;
         // No colliders: CCD has nothing to do.
         world.integration_parameters.max_ccd_substeps = 0;
@@ -349,12 +360,12 @@ impl Plant {
     }
 }
 
-fn check_config(config: &PlantConfig) -> Result<()> {
+fn check_config(config: &PlantConfig, dt: f64) -> Result<()> {
     let bad = |field: &str, reason: String| {
         Err(Error::Config { what: "plant config".into(), field: field.into(), reason })
     };
-    if !(config.dt.is_finite() && config.dt > 0.0) {
-        return bad("dt", format!("must be a positive time step (s), got {}", config.dt));
+    if !(dt.is_finite() && dt > 0.0) {
+        return bad("dt", format!("must be a positive time step (s), got {dt}"));
     }
     if config.solver_iterations == 0 {
         return bad("solver_iterations", "must be at least 1".into());
@@ -430,6 +441,7 @@ fn iso_to_rapier(iso: &nalgebra::Isometry3<f64>) -> Pose {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::physics::DEFAULT_DT_S;
     use crate::robot::kinematics::link_poses;
 
     fn model() -> RobotModel {
@@ -447,7 +459,7 @@ mod tests {
     #[test]
     fn rapier_bodies_sit_where_the_model_puts_the_links() {
         let model = model();
-        let mut plant = Plant::new(&model, &PlantConfig::default()).unwrap();
+        let mut plant = Plant::new(&model, &PlantConfig::default(), DEFAULT_DT_S).unwrap();
         let q = JointVector::from([0.3, -0.5, 1.2, 0.4, -0.7, 0.2]);
         plant.set_state(&q, &JointVector::zeros()).unwrap();
         assert!((plant.q() - q).amax() < 1e-12);
@@ -475,7 +487,7 @@ mod tests {
     #[test]
     fn rapier_mass_properties_are_the_models() {
         let model = model();
-        let plant = Plant::new(&model, &PlantConfig::default()).unwrap();
+        let plant = Plant::new(&model, &PlantConfig::default(), DEFAULT_DT_S).unwrap();
         for k in 0..DOF {
             let mprops = &plant.world.bodies[plant.links[k]].mass_properties().local_mprops;
             let inertial = &model.joints[k].inertial;
@@ -499,7 +511,7 @@ mod tests {
     #[test]
     fn generalized_vectors_are_six_joints_without_default_damping() {
         let model = model();
-        let plant = Plant::new(&model, &PlantConfig::default()).unwrap();
+        let plant = Plant::new(&model, &PlantConfig::default(), DEFAULT_DT_S).unwrap();
         let mb = plant.multibody();
         assert_eq!(mb.ndofs(), DOF);
         assert_eq!(plant.dofs, [0, 1, 2, 3, 4, 5]);
@@ -509,7 +521,7 @@ mod tests {
     #[test]
     fn joint_axes_in_world_match_the_model_jacobian() {
         let model = model();
-        let mut plant = Plant::new(&model, &PlantConfig::default()).unwrap();
+        let mut plant = Plant::new(&model, &PlantConfig::default(), DEFAULT_DT_S).unwrap();
         let q = JointVector::from([-1.0, 0.6, -0.4, 1.5, 1.0, -2.0]);
         plant.set_state(&q, &JointVector::zeros()).unwrap();
         let poses = link_poses(&model, &q);

@@ -10,18 +10,19 @@ use crate::robot::{JointVector, RobotModel};
 /// `qdd_physics` next to the model's M⁻¹(τ − C·q̇ − g).
 ///
 /// rapier's step is semi-implicit Euler over `solver_iterations` substeps, so this is the mean
-/// acceleration over the step, O(dt) away from the instantaneous one.
+/// acceleration over the `dt` step, O(dt) away from the instantaneous one.
 pub fn acceleration_under(
     model: &RobotModel,
     config: &PlantConfig,
     q: &JointVector,
     qd: &JointVector,
     tau: &JointVector,
+    dt: f64,
 ) -> Result<JointVector> {
     let probe = PlantConfig { friction: false, torque_saturation: false, ..*config };
-    let mut plant = Plant::new(model, &probe)?;
+    let mut plant = Plant::new(model, &probe, dt)?;
     plant.set_state(q, qd)?;
     let qd0 = plant.qd();
     plant.step(tau);
-    Ok((plant.qd() - qd0) / probe.dt)
+    Ok((plant.qd() - qd0) / dt)
 }

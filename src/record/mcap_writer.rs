@@ -23,7 +23,7 @@ use super::schemas::{self, schema_document, ChannelDef, CHANNELS};
 use crate::error::{Error, Result};
 use crate::robot::RobotModel;
 use crate::scenario::Scenario;
-use crate::sim::{RunSpec, Trajectory};
+use crate::sim::{RunSetup, Trajectory};
 use crate::vision::{Marker, StereoRig};
 
 /// Name of the metadata record that describes the run.
@@ -61,7 +61,7 @@ impl<'a> RunRecordInput<'a> {
     /// The recording of `trajectory`, a run of `run` planned from `scenario`.
     pub fn for_run(
         trajectory: &'a Trajectory,
-        run: &'a RunSpec,
+        run: &'a RunSetup,
         scenario: &'a Scenario,
         urdf_text: &'a str,
         git_revision: &'a str,

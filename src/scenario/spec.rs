@@ -9,6 +9,7 @@ use crate::control::ControllerSpec;
 use crate::laws::dvs25::ReferencePoint;
 use crate::laws::ibvs::Interaction;
 use crate::laws::registry::LawSettings;
+use crate::physics::{PlantConfig, DEFAULT_DT_S};
 use crate::robot::ik::IkBranch;
 use crate::sim::metrics::ConvergenceSpec;
 
@@ -58,7 +59,7 @@ pub struct ScenarioFileSpec {
     /// What counts as converged.
     pub convergence: Option<ConvergenceSpec>,
     /// The physics plant.
-    pub plant: Option<PlantSpec>,
+    pub plant: Option<PlantConfig>,
     /// The paper's findings, as measurable claims.
     pub claims: Option<Vec<ClaimSpec>>,
 }
@@ -103,7 +104,7 @@ pub struct ScenarioSpec {
     /// Convergence thresholds.
     pub convergence: ConvergenceSpec,
     /// Plant settings.
-    pub plant: PlantSpec,
+    pub plant: PlantConfig,
     /// Claims to evaluate.
     pub claims: Vec<ClaimSpec>,
 }
@@ -116,38 +117,6 @@ pub struct LawVariantsSpec {
     pub ibvs_interaction: Vec<Interaction>,
     /// 2.5DVS reference points to run besides `law_settings.dvs25_reference`.
     pub dvs25_reference: Vec<ReferencePoint>,
-}
-
-/// The physics plant's settings a scenario may change.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct PlantSpec {
-    /// Solver iterations (substeps) per step.
-    pub solver_iterations: usize,
-    /// Viscous + Coulomb joint friction on.
-    pub friction: bool,
-    /// Scale of the URDF's friction values.
-    pub friction_scale: f64,
-    /// Torque saturation at the effort limits.
-    pub torque_saturation: bool,
-    /// Torque saturation longer than this ends a run as diverged (s).
-    pub saturation_limit_s: f64,
-    /// A payload (kg) at the marker origin that the plant carries and the controller's model
-    /// does not know (0: none).
-    pub payload_kg: f64,
-}
-
-impl Default for PlantSpec {
-    fn default() -> Self {
-        Self {
-            solver_iterations: 1,
-            friction: true,
-            friction_scale: 1.0,
-            torque_saturation: true,
-            saturation_limit_s: 1.0,
-            payload_kg: 0.0,
-        }
-    }
 }
 
 /// One of the paper's findings as a measurable criterion on a run's metrics.
@@ -304,7 +273,7 @@ pub struct TimingSpec {
 impl Default for TimingSpec {
     fn default() -> Self {
         Self {
-            physics_dt_s: 0.001,
+            physics_dt_s: DEFAULT_DT_S,
             control_dt_s: 0.001,
             estimate_dt_s: 0.004,
             camera_dt_s: 0.030,

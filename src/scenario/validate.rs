@@ -120,6 +120,7 @@ pub fn validate(s: &Scenario) -> Result<()> {
         return Err(s.error("plant.friction_scale", "must be zero or positive"));
     }
     positive(s, "plant.saturation_limit_s", spec.plant.saturation_limit_s)?;
+    positive(s, "plant.coulomb_smoothing_rad_s", spec.plant.coulomb_smoothing_rad_s)?;
     if !(spec.plant.payload_kg.is_finite() && spec.plant.payload_kg >= 0.0) {
         return Err(
             s.error("plant.payload_kg", format!("must be zero or positive, got {}", spec.plant.payload_kg))

@@ -1,13 +1,19 @@
 //! The simulation core: one run as a plain function returning a [`Trajectory`], and the
 //! metrics computed from it.
 
+pub mod camera_path;
 pub mod claims;
+pub mod law_step;
 pub mod metrics;
 pub mod plan;
+pub mod rates;
 pub mod run;
+pub mod setup;
 pub mod stop;
 pub mod trajectory;
 
-pub use run::{simulate, simulate_observed, simulate_with, RunSpec};
+pub use rates::Rates;
+pub use run::{simulate, simulate_observed, simulate_with};
+pub use setup::RunSetup;
 pub use stop::Stop;
 pub use trajectory::{Event, EventKind, Goal, Sample, Status, Trajectory};

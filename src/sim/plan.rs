@@ -1,10 +1,9 @@
 //! A solved scenario → the list of runs (law × camera-model variant × law-setting sweep).
 
-use super::run::RunSpec;
+use super::setup::RunSetup;
 use super::trajectory::Goal;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::laws::registry::LawSettings;
-use crate::physics::PlantConfig;
 use crate::scenario::solve::{model_rig, Endpoint, Solved};
 use crate::scenario::spec::CameraModelVariant;
 use crate::scenario::Scenario;
@@ -32,7 +31,7 @@ fn setting_name<T: serde::Serialize>(v: &T) -> String {
 }
 
 /// Every run of a scenario, in a fixed order: laws as listed, then variants.
-pub fn plan(scenario: &Scenario, solved: &Solved) -> Result<Vec<RunSpec>> {
+pub fn plan(scenario: &Scenario, solved: &Solved) -> Result<Vec<RunSetup>> {
     let spec = &scenario.spec;
     let initial = solved.endpoint("initial").expect("solve gives an initial endpoint");
     let desired = solved.endpoint("desired").expect("solve gives a desired endpoint");
@@ -43,22 +42,6 @@ pub fn plan(scenario: &Scenario, solved: &Solved) -> Result<Vec<RunSpec>> {
     let camera_variants: Vec<Option<CameraModelVariant>> = match &spec.camera_error {
         Some(e) => e.variants.iter().copied().map(Some).collect(),
         None => vec![None],
-    };
-    let plant = PlantConfig {
-        dt: spec.timing.physics_dt_s,
-        solver_iterations: spec.plant.solver_iterations,
-        friction: spec.plant.friction,
-        friction_scale: spec.plant.friction_scale,
-        torque_saturation: spec.plant.torque_saturation,
-        ..PlantConfig::default()
-    };
-    let plant_model = if spec.plant.payload_kg > 0.0 {
-        solved.model.with_payload("marker", spec.plant.payload_kg).ok_or_else(|| Error::Numerical {
-            what: "plant.payload_kg".into(),
-            reason: "the robot has no marker frame to carry it".into(),
-        })?
-    } else {
-        solved.model.clone()
     };
     let mut runs = Vec::new();
     for law in &spec.laws {
@@ -91,13 +74,13 @@ pub fn plan(scenario: &Scenario, solved: &Solved) -> Result<Vec<RunSpec>> {
                     (None, Some(s)) => s.clone(),
                     (None, None) => "nominal".to_string(),
                 };
-                runs.push(RunSpec {
+                runs.push(RunSetup {
                     law: law.clone(),
                     variant,
                     law_settings: law_settings.clone(),
-                    plant_model: plant_model.clone(),
+                    plant_model: solved.model.clone(),
                     controller_model: solved.model.clone(),
-                    plant,
+                    plant: spec.plant,
                     true_rig: solved.rig,
                     model_rig: model_rig(
                         &solved.rig,
@@ -113,8 +96,6 @@ pub fn plan(scenario: &Scenario, solved: &Solved) -> Result<Vec<RunSpec>> {
                     filter: spec.filter,
                     controller: spec.controller.clone(),
                     duration_s: spec.duration_s,
-                    record_dt_s: spec.timing.record_dt_s,
-                    saturation_limit_s: spec.plant.saturation_limit_s,
                     stale_frames: 3,
                 });
             }

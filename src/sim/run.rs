@@ -1,97 +1,36 @@
-//! The multi-rate loop of one run: physics and torque control every 1 ms, the feature
-//! filter and the law every 4 ms, camera frames every 30 ms (scenario periods). A plain
-//! function from a [`RunSpec`] to a [`Trajectory`]: no I/O, deterministic.
+//! The multi-rate loop of one run (DESIGN §1): every physics step the plant's state is
+//! checked, camera frames are exposed and delivered, the filter and the law update every
+//! estimate period, the controller every control period, a sample is recorded, and the plant
+//! steps. A plain function from a [`RunSetup`] to a [`Trajectory`]: no I/O, deterministic.
 
-use std::collections::VecDeque;
+use nalgebra::{DVector, Isometry3, Vector6};
 
-use nalgebra::{DVector, Vector2, Vector6};
-
+use super::camera_path::CameraPath;
+use super::law_step::{law_step, LawStep, LawStepInput};
+use super::rates::Rates;
+use super::setup::RunSetup;
 use super::stop::Stop;
 use super::trajectory::{Event, EventKind, Goal, Sample, Trajectory};
-use crate::control::feature_filter::{FeatureFilter, FeatureFilterSpec};
-use crate::control::{ControllerSpec, JointController, SlidingReference};
+use crate::control::feature_filter::FeatureFilter;
+use crate::control::{JointController, SlidingReference};
 use crate::error::{Error, Result};
-use crate::laws::joint_path::{joint_reference, limit_speed, visual_jacobian};
-use crate::laws::registry::{build, LawSettings};
+use crate::laws::registry::build;
 use crate::laws::{Law, LawContext};
-use crate::physics::{Plant, PlantConfig};
+use crate::physics::Plant;
 use crate::robot::kinematics::{frame_jacobian, frame_pose, link_poses};
+use crate::robot::model::FixedFrame;
+use crate::robot::regressor::ParameterVector;
 use crate::robot::{JointVector, RobotModel};
-use crate::scenario::spec::{FaultSpec, NoiseSpec, TimingSpec};
-use crate::vision::{observe, Marker, PixelNoise, Rng, StereoObservation, StereoRig};
+use crate::vision::{observe, PixelNoise, StereoObservation};
 
-/// Everything one run needs, owned, so runs can go to threads independently.
-#[derive(Debug, Clone)]
-pub struct RunSpec {
-    /// Law name.
-    pub law: String,
-    /// Variant name.
-    pub variant: String,
-    /// Per-law settings.
-    pub law_settings: LawSettings,
-    /// The robot the plant simulates.
-    pub plant_model: RobotModel,
-    /// The controller's model of the robot (may differ, e.g. in masses).
-    pub controller_model: RobotModel,
-    /// Plant settings.
-    pub plant: PlantConfig,
-    /// The true rig that makes the images.
-    pub true_rig: StereoRig,
-    /// The controller's model of the rig.
-    pub model_rig: StereoRig,
-    /// The marker.
-    pub marker: Marker,
-    /// Start configuration (at rest).
-    pub q0: JointVector,
-    /// Goals in time order; the first from t = 0.
-    pub goals: Vec<Goal>,
-    /// Loop periods.
-    pub timing: TimingSpec,
-    /// Camera noise.
-    pub noise: NoiseSpec,
-    /// Camera faults.
-    pub faults: FaultSpec,
-    /// Feature filter.
-    pub filter: FeatureFilterSpec,
-    /// Controller gains.
-    pub controller: ControllerSpec,
-    /// Simulated time (s).
-    pub duration_s: f64,
-    /// Sample period of the trajectory (s).
-    pub record_dt_s: f64,
-    /// Torque saturation lasting longer than this ends the run as diverged (s).
-    pub saturation_limit_s: f64,
-    /// Frames a corner may go uncorrected before the law stops using it.
-    pub stale_frames: usize,
-}
-
-fn steps(period: f64, dt: f64) -> usize {
-    ((period / dt).round() as usize).max(1)
-}
-
-fn filtered_observation(values: &[f64], stale: &[usize], limit: usize) -> StereoObservation {
-    let pick = |cam: usize, i: usize| {
-        let k = 4 * cam + i;
-        (stale[k] <= limit).then(|| Vector2::new(values[2 * k], values[2 * k + 1]))
-    };
-    StereoObservation {
-        left: std::array::from_fn(|i| pick(0, i)),
-        right: std::array::from_fn(|i| pick(1, i)),
-    }
-}
-
-fn flatten(obs: &StereoObservation) -> Vec<Option<f64>> {
-    obs.left.iter().chain(obs.right.iter()).flat_map(|p| [p.map(|p| p.x), p.map(|p| p.y)]).collect()
-}
-
-/// Run one simulation with the law the spec names.
-pub fn simulate(run: &RunSpec) -> Result<Trajectory> {
+/// Run one simulation with the law the setup names.
+pub fn simulate(run: &RunSetup) -> Result<Trajectory> {
     simulate_observed(run, &|_| {})
 }
 
 /// Like [`simulate`], calling `progress(t)` with the simulated time about every 0.5 s
 /// (for a progress display; the callback must not influence the run).
-pub fn simulate_observed(run: &RunSpec, progress: &(dyn Fn(f64) + Sync)) -> Result<Trajectory> {
+pub fn simulate_observed(run: &RunSetup, progress: &(dyn Fn(f64) + Sync)) -> Result<Trajectory> {
     let law = build(&run.law, &run.law_settings).ok_or_else(|| Error::Numerical {
         what: "law".into(),
         reason: format!("unknown law {:?}", run.law),
@@ -100,296 +39,367 @@ pub fn simulate_observed(run: &RunSpec, progress: &(dyn Fn(f64) + Sync)) -> Resu
 }
 
 /// Run one simulation with a given law object (a law outside the registry, or a modified one).
-pub fn simulate_with(run: &RunSpec, law: Box<dyn Law>) -> Result<Trajectory> {
+pub fn simulate_with(run: &RunSetup, law: Box<dyn Law>) -> Result<Trajectory> {
     simulate_inner(run, law, &|_| {})
 }
 
-fn simulate_inner(
-    run: &RunSpec,
-    mut law: Box<dyn Law>,
-    progress: &(dyn Fn(f64) + Sync),
-) -> Result<Trajectory> {
-    let dt = run.timing.physics_dt_s;
-    let mut plant_cfg = run.plant;
-    plant_cfg.dt = dt;
-    let mut plant = Plant::new(&run.plant_model, &plant_cfg)?;
-    plant.set_state(&run.q0, &JointVector::zeros())?;
-    let model = &run.controller_model;
-    let marker_frame = model.frame("marker").cloned().ok_or_else(|| Error::Numerical {
-        what: "controller model".into(),
-        reason: "no marker frame".into(),
-    })?;
-    let true_marker_frame =
-        run.plant_model.frame("marker").cloned().expect("the plant model has a marker frame");
-    let ctx = LawContext { rig: &run.model_rig, marker: &run.marker };
-    let goal_obs = |g: &Goal| StereoObservation { left: g.left_px.map(Some), right: g.right_px.map(Some) };
-    let mut goal_index = 0;
-    law.set_goal(&ctx, &goal_obs(&run.goals[0]))?;
-    let n = law.dim();
-    let units = law.units();
+fn simulate_inner(run: &RunSetup, law: Box<dyn Law>, progress: &(dyn Fn(f64) + Sync)) -> Result<Trajectory> {
+    let mut sim = Simulation::start(run, law)?;
+    for k in 0..=sim.rates.total {
+        if sim.rates.progress_tick(k) {
+            progress(sim.rates.time(k));
+        }
+        if let Err(stop) = sim.step(k) {
+            sim.traj.stop = Some(stop);
+            break;
+        }
+    }
+    Ok(sim.traj)
+}
 
-    let (n_ctrl, n_est, n_cam) = (
-        steps(run.timing.control_dt_s, dt),
-        steps(run.timing.estimate_dt_s, dt),
-        steps(run.timing.camera_dt_s, dt),
-    );
-    let latency = (run.timing.latency_s / dt).round() as usize;
-    let n_rec = steps(run.record_dt_s, dt);
-    let total = (run.duration_s / dt).round() as usize;
-    let est_dt = n_est as f64 * dt;
+/// The law's side of the loop: the sliding reference, q̇_r and q̈_r, and the latest output.
+struct Servo {
+    reference: SlidingReference,
+    qd_r: JointVector,
+    qdd_r: JointVector,
+    /// Features, error and ẋ_r of the last usable update, and ‖S‖ (for recording).
+    s: DVector<f64>,
+    e: DVector<f64>,
+    xdot_r: DVector<f64>,
+    s_norm: f64,
+    /// The step at which the current hold began.
+    hold_since: Option<usize>,
+}
 
-    let mut noise = PixelNoise::new(run.noise.sigma_px, run.noise.round_to_pixel, run.noise.seed);
-    let true_pose = |q: &JointVector| frame_pose(&link_poses(&run.plant_model, q), &true_marker_frame);
-    let first = observe(&run.true_rig, &run.marker, &true_pose(&run.q0), &mut noise);
-    let first_flat = flatten(&first);
-    if first_flat.iter().any(Option::is_none) {
-        return Err(Error::Numerical {
-            what: "first camera frame".into(),
-            reason: "a marker corner is not visible at the start".into(),
+impl Servo {
+    fn new(n: usize) -> Servo {
+        Servo {
+            reference: SlidingReference::new(n),
+            qd_r: JointVector::zeros(),
+            qdd_r: JointVector::zeros(),
+            s: DVector::zeros(n),
+            e: DVector::zeros(n),
+            xdot_r: DVector::zeros(n),
+            s_norm: 0.0,
+            hold_since: None,
+        }
+    }
+
+    /// Take a usable law step: q̈_r as the backward difference of q̇_r over the law period.
+    fn accept(&mut self, step: LawStep, dt: f64) {
+        self.reference = step.next_reference;
+        self.qdd_r = (step.qd_r - self.qd_r) / dt;
+        self.qd_r = step.qd_r;
+        self.s = step.eval.s;
+        self.e = step.eval.e;
+        self.xdot_r = step.reference.xdot_r;
+        self.s_norm = step.reference.s_norm;
+        self.hold_since = None;
+    }
+
+    /// No usable step: bring q̇_r to zero; the step the hold began (an event when it begins).
+    fn hold(&mut self, k: usize, t: f64, why: &Error, dt: f64, events: &mut Vec<Event>) -> usize {
+        let since = *self.hold_since.get_or_insert_with(|| {
+            events.push(Event { t, kind: EventKind::LawHold, detail: why.to_string() });
+            k
+        });
+        self.qdd_r = -self.qd_r / dt;
+        self.qd_r = JointVector::zeros();
+        since
+    }
+}
+
+/// The joint torque controller's side of the loop.
+struct Drive {
+    controller: JointController,
+    /// θ̂ at the start, to report how far adaptation moved it.
+    theta0: ParameterVector,
+    tau_command: JointVector,
+    s_q_norm: f64,
+    /// The step at which the current stretch of torque saturation began.
+    saturated_since: Option<usize>,
+}
+
+/// One run in progress: the plant, the camera path, the filter, the law, the controller and
+/// the trajectory so far.
+struct Simulation<'a> {
+    run: &'a RunSetup,
+    rates: Rates,
+    plant: Plant,
+    camera: CameraPath,
+    filter: FeatureFilter,
+    law: Box<dyn Law>,
+    ctx: LawContext<'a>,
+    units: DVector<f64>,
+    /// The marker frame in the controller's model and in the plant's.
+    model_marker: FixedFrame,
+    plant_marker: FixedFrame,
+    max_speeds: JointVector,
+    rated_speeds: JointVector,
+    max_hold_steps: usize,
+    goal: usize,
+    servo: Servo,
+    drive: Drive,
+    traj: Trajectory,
+}
+
+fn goal_observation(g: &Goal) -> StereoObservation {
+    StereoObservation { left: g.left_px.map(Some), right: g.right_px.map(Some) }
+}
+
+fn marker_frame(model: &RobotModel, whose: &str) -> Result<FixedFrame> {
+    model
+        .frame("marker")
+        .cloned()
+        .ok_or_else(|| Error::Numerical { what: whose.into(), reason: "no marker frame".into() })
+}
+
+impl<'a> Simulation<'a> {
+    /// The plant at rest at q0, the first frame in the filter, the law on the first goal.
+    fn start(run: &'a RunSetup, mut law: Box<dyn Law>) -> Result<Simulation<'a>> {
+        let rates = Rates::new(&run.timing, run.duration_s);
+        let mut plant = Plant::new(&run.plant_model, &run.plant, rates.dt_s)?;
+        plant.set_state(&run.q0, &JointVector::zeros())?;
+        let model_marker = marker_frame(&run.controller_model, "controller model")?;
+        let plant_marker = marker_frame(&run.plant_model, "plant model")?;
+        let ctx = LawContext { rig: &run.model_rig, marker: &run.marker };
+        law.set_goal(&ctx, &goal_observation(&run.goals[0]))?;
+        let start_pose = frame_pose(&link_poses(&run.plant_model, &run.q0), &plant_marker);
+        let (camera, first) = CameraPath::start(
+            &run.true_rig,
+            &run.marker,
+            &run.noise,
+            &run.faults,
+            rates.latency,
+            run.stale_frames,
+            &start_pose,
+        )?;
+        let filter = FeatureFilter::new(run.filter, &first);
+        let controller = JointController::new(&run.controller, &run.controller_model);
+        let theta0 = *controller.theta_hat();
+        let n = law.dim();
+        Ok(Simulation {
+            run,
+            rates,
+            plant,
+            camera,
+            filter,
+            units: law.units(),
+            law,
+            ctx,
+            model_marker,
+            plant_marker,
+            max_speeds: run.controller_model.max_speeds(),
+            rated_speeds: run.plant_model.max_speeds(),
+            max_hold_steps: rates.steps_in(run.faults.max_hold_s),
+            goal: 0,
+            servo: Servo::new(n),
+            drive: Drive {
+                theta0,
+                controller,
+                tau_command: JointVector::zeros(),
+                s_q_norm: 0.0,
+                saturated_since: None,
+            },
+            traj: Trajectory {
+                law: run.law.clone(),
+                variant: run.variant.clone(),
+                goals: run.goals.clone(),
+                samples: Vec::with_capacity(rates.total / rates.record + 2),
+                events: Vec::new(),
+                stop: None,
+                hold_s: 0.0,
+            },
+        })
+    }
+
+    /// Physics step `k`, in the order of DESIGN §1's diagram; a [`Stop`] ends the run.
+    fn step(&mut self, k: usize) -> std::result::Result<(), Stop> {
+        let t = self.rates.time(k);
+        let (q, qd) = (self.plant.q(), self.plant.qd());
+        check_joint_state(t, &q, &qd, &self.rated_speeds)?;
+        self.change_setpoint(t)?;
+        if self.rates.camera_tick(k) {
+            let pose = self.true_marker_pose(&q);
+            self.camera.expose(k, t, &pose, &mut self.traj.events);
+        }
+        self.camera.deliver(k, t, &mut self.filter, &mut self.traj.events);
+        if self.rates.estimate_tick(k) {
+            self.update_law(k, t, &q, &qd)?;
+        }
+        if self.rates.control_tick(k) {
+            self.update_torque(t, &q, &qd)?;
+        }
+        if self.rates.record_tick(k) {
+            self.record(t, q, qd);
+        }
+        if k < self.rates.total {
+            self.advance_plant(k, t)?;
+        }
+        Ok(())
+    }
+
+    fn true_marker_pose(&self, q: &JointVector) -> Isometry3<f64> {
+        frame_pose(&link_poses(&self.run.plant_model, q), &self.plant_marker)
+    }
+
+    /// Move to the next goal when its time has come (Test 4's setpoint change).
+    fn change_setpoint(&mut self, t: f64) -> std::result::Result<(), Stop> {
+        let goals = &self.run.goals;
+        if self.goal + 1 >= goals.len() || t + 1e-12 < goals[self.goal + 1].from_t {
+            return Ok(());
+        }
+        self.goal += 1;
+        let next = &goals[self.goal];
+        self.law.set_goal(&self.ctx, &goal_observation(next)).map_err(|e| Stop::SetpointChange {
+            t,
+            goal: next.name.clone(),
+            error: e.to_string(),
+        })?;
+        self.servo.reference.restart();
+        self.traj.events.push(Event {
+            t,
+            kind: EventKind::SetpointChange,
+            detail: format!("goal → {}", next.name),
+        });
+        Ok(())
+    }
+
+    /// Filter prediction and one law step from the filtered pixels; a hold when the law has
+    /// no usable output, a stop when the hold lasts too long.
+    fn update_law(
+        &mut self,
+        k: usize,
+        t: f64,
+        q: &JointVector,
+        qd: &JointVector,
+    ) -> std::result::Result<(), Stop> {
+        let dt = self.rates.estimate_dt_s();
+        if k > 0 {
+            self.filter.predict(dt);
+        }
+        let current = self.camera.observation(&self.filter.values());
+        let model = &self.run.controller_model;
+        self.drive.controller.update_gains(model, q);
+        let robot_jacobian = frame_jacobian(model, &link_poses(model, q), &self.model_marker);
+        let input = LawStepInput {
+            robot_jacobian: &robot_jacobian,
+            qd,
+            controller: &self.run.controller,
+            max_speeds: &self.max_speeds,
+            t,
+            dt,
+            units: &self.units,
+        };
+        match law_step(self.law.as_ref(), &self.ctx, &current, &self.servo.reference, &input) {
+            Ok(step) => self.servo.accept(step, dt),
+            Err(e) => {
+                let since = self.servo.hold(k, t, &e, dt, &mut self.traj.events);
+                if k - since > self.max_hold_steps {
+                    return Err(Stop::HoldTooLong {
+                        max_hold_s: self.run.faults.max_hold_s,
+                        since_s: self.rates.time(since),
+                        error: e.to_string(),
+                    });
+                }
+                self.traj.hold_s += dt;
+            }
+        }
+        Ok(())
+    }
+
+    /// A new torque command tracking q̇_r.
+    fn update_torque(&mut self, t: f64, q: &JointVector, qd: &JointVector) -> std::result::Result<(), Stop> {
+        let (qd_r, qdd_r) = (&self.servo.qd_r, &self.servo.qdd_r);
+        let out = self.drive.controller.torque(
+            &self.run.controller_model,
+            q,
+            qd,
+            qd_r,
+            qdd_r,
+            self.rates.control_dt_s(),
+        );
+        if out.tau.iter().any(|x| !x.is_finite()) {
+            return Err(Stop::NonFiniteTorque { t });
+        }
+        self.drive.tau_command = out.tau;
+        self.drive.s_q_norm = out.s_q_norm;
+        Ok(())
+    }
+
+    /// One sample: the true state and image, the law's and the controller's latest outputs.
+    fn record(&mut self, t: f64, q: JointVector, qd: JointVector) {
+        let model = &self.run.plant_model;
+        let poses = link_poses(model, &q);
+        let pose = frame_pose(&poses, &self.plant_marker);
+        let clean = observe(&self.run.true_rig, &self.run.marker, &pose, &mut PixelNoise::none());
+        let twist: Vector6<f64> = frame_jacobian(model, &poses, &self.plant_marker) * qd;
+        let theta0 = &self.drive.theta0;
+        self.traj.samples.push(Sample {
+            t,
+            q,
+            qd,
+            tau: self.plant.applied_torque(),
+            tau_command: self.drive.tau_command,
+            base_from_marker: pose,
+            left_px: clean.left,
+            right_px: clean.right,
+            s: self.servo.s.clone(),
+            e: self.servo.e.clone(),
+            qd_r: self.servo.qd_r,
+            xdot_r: self.servo.xdot_r.clone(),
+            twist,
+            s_norm: self.servo.s_norm,
+            s_q_norm: self.drive.s_q_norm,
+            theta_drift: (self.drive.controller.theta_hat() - theta0).norm() / theta0.norm(),
+            goal: self.goal,
         });
     }
-    let mut filter =
-        FeatureFilter::new(run.filter, &first_flat.iter().map(|v| v.expect("checked")).collect::<Vec<_>>());
-    let mut stale = vec![0usize; 8];
-    let mut frames: VecDeque<(usize, StereoObservation)> = VecDeque::new();
-    let mut drops = Rng::seeded(run.faults.seed);
-    let mut drop_left = 0usize;
 
-    let mut reference = SlidingReference::new(n);
-    let mut controller = JointController::new(&run.controller, model);
-    let theta0 = *controller.theta_hat();
-    let (mut qd_r, mut qdd_r) = (JointVector::zeros(), JointVector::zeros());
-    let mut tau_cmd = JointVector::zeros();
-    let mut last = (DVector::zeros(n), DVector::zeros(n), DVector::zeros(n), 0.0, 0.0);
-    let mut traj = Trajectory {
-        law: run.law.clone(),
-        variant: run.variant.clone(),
-        goals: run.goals.clone(),
-        samples: Vec::with_capacity(total / n_rec + 2),
-        events: Vec::new(),
-        stop: None,
-        hold_s: 0.0,
-    };
-    let mut saturated_since: Option<usize> = None;
-    let mut hold_since: Option<usize> = None;
-    let max_hold_steps = (run.faults.max_hold_s / dt).round() as usize;
-    let mut last_seen = [true; 8];
-    let max_speeds = model.max_speeds();
-    let rated_speeds = run.plant_model.max_speeds();
-    let pinv_damping = if n == 6 { 0.0 } else { run.controller.pinv_damping };
-
-    let n_progress = steps(0.5, dt);
-    for k in 0..=total {
-        let t = k as f64 * dt;
-        if k % n_progress == 0 {
-            progress(t);
-        }
-        let q = plant.q();
-        let qd = plant.qd();
-        if q.iter().chain(qd.iter()).any(|x| !x.is_finite()) {
-            traj.stop = Some(Stop::NonFiniteState { t });
-            break;
-        }
-        // A real drive trips above its rated speed; the plant does not limit speed itself.
-        if let Some(j) = (0..6).find(|&j| qd[j].abs() > rated_speeds[j]) {
-            traj.stop =
-                Some(Stop::Overspeed { joint: j + 1, speed_rad_s: qd[j].abs(), max_rad_s: rated_speeds[j], t });
-            break;
-        }
-        if goal_index + 1 < run.goals.len() && t + 1e-12 >= run.goals[goal_index + 1].from_t {
-            goal_index += 1;
-            if let Err(e) = law.set_goal(&ctx, &goal_obs(&run.goals[goal_index])) {
-                traj.stop = Some(Stop::SetpointChange {
-                    t,
-                    goal: run.goals[goal_index].name.clone(),
-                    error: e.to_string(),
-                });
-                break;
-            }
-            reference.restart();
-            traj.events.push(Event {
-                t,
-                kind: EventKind::SetpointChange,
-                detail: format!("goal → {}", run.goals[goal_index].name),
-            });
-        }
-        if k % n_cam == 0 && k > 0 {
-            // The frame is exposed (and its noise drawn) whatever happens to it next, so a
-            // fault never shifts the noise sequence of the frames that do arrive.
-            let mut obs = observe(&run.true_rig, &run.marker, &true_pose(&q), &mut noise);
-            if drop_left == 0
-                && run.faults.frame_drop_probability > 0.0
-                && drops.uniform() < run.faults.frame_drop_probability
-            {
-                drop_left = run.faults.drop_burst_frames;
-            }
-            if drop_left > 0 {
-                drop_left -= 1;
-                for s in stale.iter_mut() {
-                    *s += 1;
-                }
-                traj.events.push(Event { t, kind: EventKind::FrameLost, detail: "camera frame lost".into() });
-            } else {
-                if run.faults.occlusions_s.iter().any(|[a, b]| t >= *a && t < *b) {
-                    obs = StereoObservation { left: [None; 4], right: [None; 4] };
-                }
-                frames.push_back((k + latency, obs));
-            }
-        }
-        while frames.front().is_some_and(|(at, _)| *at <= k) {
-            let (_, obs) = frames.pop_front().expect("front exists");
-            let flat = flatten(&obs);
-            filter.correct(&flat);
-            for (c, s) in stale.iter_mut().enumerate() {
-                let seen = flat[2 * c].is_some();
-                *s = if seen { 0 } else { *s + 1 };
-                if seen != last_seen[c] {
-                    let cam = if c < 4 { "left" } else { "right" };
-                    traj.events.push(Event {
-                        t,
-                        kind: EventKind::CornerVisibility,
-                        detail: format!(
-                            "corner {} {} the {cam} image",
-                            c % 4 + 1,
-                            if seen { "back in" } else { "left" }
-                        ),
-                    });
-                    last_seen[c] = seen;
-                }
-            }
-        }
-        if k % n_est == 0 {
-            if k > 0 {
-                filter.predict(est_dt);
-            }
-            let current = filtered_observation(&filter.values(), &stale, run.stale_frames);
-            controller.update_gains(model, &q);
-            let poses = link_poses(model, &q);
-            let j_q = frame_jacobian(model, &poses, &marker_frame);
-            let step = law.evaluate(&ctx, &current).and_then(|ev| {
-                let j_s = visual_jacobian(&ev.j_img, &j_q);
-                let dx_dot = &j_s * DVector::from_column_slice(qd.as_slice());
-                // A non-finite law output must not reach the sliding reference: its integral
-                // would carry the NaN into every later step.
-                usable_law_output(&ev.s, &ev.e, &j_s, &dx_dot)?;
-                // Nor may a held step (J_s singular) advance its integral: update a copy.
-                let mut next = reference.clone();
-                let r = next.update(&run.controller, t, est_dt, &ev.e, &dx_dot, &units);
-                let qd_new = joint_reference(&j_s, &r.xdot_r, pinv_damping)?;
-                Ok((ev, r, qd_new, next))
-            });
-            match step {
-                Ok((ev, r, qd_new, next)) => {
-                    reference = next;
-                    let qd_new = limit_speed(&qd_new, &max_speeds, run.controller.max_speed_fraction);
-                    qdd_r = (qd_new - qd_r) / est_dt;
-                    qd_r = qd_new;
-                    last = (ev.s, ev.e, r.xdot_r, r.s_norm, last.4);
-                    hold_since = None;
-                }
-                Err(e) => {
-                    let since = *hold_since.get_or_insert_with(|| {
-                        traj.events.push(Event { t, kind: EventKind::LawHold, detail: e.to_string() });
-                        k
-                    });
-                    qdd_r = -qd_r / est_dt;
-                    qd_r = JointVector::zeros();
-                    if k - since > max_hold_steps {
-                        traj.stop = Some(Stop::HoldTooLong {
-                            max_hold_s: run.faults.max_hold_s,
-                            since_s: since as f64 * dt,
-                            error: e.to_string(),
-                        });
-                        break;
-                    }
-                    traj.hold_s += est_dt;
-                }
-            }
-        }
-        if k % n_ctrl == 0 {
-            let out = controller.torque(model, &q, &qd, &qd_r, &qdd_r, n_ctrl as f64 * dt);
-            if out.tau.iter().any(|x| !x.is_finite()) {
-                traj.stop = Some(Stop::NonFiniteTorque { t });
-                break;
-            }
-            tau_cmd = out.tau;
-            last.4 = out.s_q_norm;
-        }
-        if k % n_rec == 0 {
-            let poses = link_poses(&run.plant_model, &q);
-            let pose = frame_pose(&poses, &true_marker_frame);
-            let clean = observe(&run.true_rig, &run.marker, &pose, &mut PixelNoise::none());
-            let twist: Vector6<f64> = frame_jacobian(&run.plant_model, &poses, &true_marker_frame) * qd;
-            traj.samples.push(Sample {
-                t,
-                q,
-                qd,
-                tau: plant.applied_torque(),
-                tau_command: tau_cmd,
-                base_from_marker: pose,
-                left_px: clean.left,
-                right_px: clean.right,
-                s: last.0.clone(),
-                e: last.1.clone(),
-                qd_r,
-                xdot_r: last.2.clone(),
-                twist,
-                s_norm: last.3,
-                s_q_norm: last.4,
-                theta_drift: (controller.theta_hat() - theta0).norm() / theta0.norm(),
-                goal: goal_index,
-            });
-        }
-        if k == total {
-            break;
-        }
-        let report = plant.step(&tau_cmd);
+    /// Step the plant under the torque command; sustained saturation or a position limit
+    /// ends the run.
+    fn advance_plant(&mut self, k: usize, t: f64) -> std::result::Result<(), Stop> {
+        let report = self.plant.step(&self.drive.tau_command);
         if report.any_saturated() {
-            let since = *saturated_since.get_or_insert_with(|| {
-                traj.events.push(Event {
-                    t,
-                    kind: EventKind::Saturation,
-                    detail: format!("torque saturated on joints {:?}", joints(&report.saturated)),
-                });
+            let events = &mut self.traj.events;
+            let since = *self.drive.saturated_since.get_or_insert_with(|| {
+                let detail = format!("torque saturated on joints {:?}", joints(&report.saturated));
+                events.push(Event { t, kind: EventKind::Saturation, detail });
                 k
             });
-            if (k - since) as f64 * dt > run.saturation_limit_s {
-                traj.stop =
-                    Some(Stop::Saturation { limit_s: run.saturation_limit_s, joints: joints(&report.saturated) });
-                break;
+            if self.rates.time(k - since) > self.run.plant.saturation_limit_s {
+                return Err(Stop::Saturation {
+                    limit_s: self.run.plant.saturation_limit_s,
+                    joints: joints(&report.saturated),
+                });
             }
         } else {
-            saturated_since = None;
+            self.drive.saturated_since = None;
         }
         if report.any_at_limit() {
             let hit = joints(&report.at_limit);
-            traj.events.push(Event {
-                t,
-                kind: EventKind::LimitHit,
-                detail: format!("joints {hit:?} at a position limit"),
-            });
-            traj.stop = Some(Stop::JointLimit { joints: hit, t });
-            break;
+            let detail = format!("joints {hit:?} at a position limit");
+            self.traj.events.push(Event { t, kind: EventKind::LimitHit, detail });
+            return Err(Stop::JointLimit { joints: hit, t });
         }
+        Ok(())
     }
-    Ok(traj)
 }
 
-/// An error unless the law's features, error, J_s and Δẋ are all finite.
-fn usable_law_output(
-    s: &DVector<f64>,
-    e: &DVector<f64>,
-    j_s: &nalgebra::DMatrix<f64>,
-    dx_dot: &DVector<f64>,
-) -> Result<()> {
-    let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
-    if finite(s.as_slice()) && finite(e.as_slice()) && finite(j_s.as_slice()) && finite(dx_dot.as_slice()) {
-        Ok(())
-    } else {
-        Err(Error::Numerical {
-            what: "law output".into(),
-            reason: "not finite (features, error or J_s)".into(),
-        })
+/// A finite state within every joint's rated speed (a real drive trips above it; the plant
+/// does not limit speed itself).
+fn check_joint_state(
+    t: f64,
+    q: &JointVector,
+    qd: &JointVector,
+    rated: &JointVector,
+) -> std::result::Result<(), Stop> {
+    if q.iter().chain(qd.iter()).any(|x| !x.is_finite()) {
+        return Err(Stop::NonFiniteState { t });
+    }
+    match (0..6).find(|&j| qd[j].abs() > rated[j]) {
+        Some(j) => Err(Stop::Overspeed { joint: j + 1, speed_rad_s: qd[j].abs(), max_rad_s: rated[j], t }),
+        None => Ok(()),
     }
 }
 

@@ -100,7 +100,10 @@ mod tests {
     #[test]
     fn the_words_are_the_summary_reasons() {
         let s = Stop::Overspeed { joint: 5, speed_rad_s: 10.512, max_rad_s: 10.0, t: 0.7 };
-        assert_eq!(s.to_string(), "joint 5 at 10.51 rad/s exceeds its maximum speed 10.00 rad/s at t = 0.700 s");
+        assert_eq!(
+            s.to_string(),
+            "joint 5 at 10.51 rad/s exceeds its maximum speed 10.00 rad/s at t = 0.700 s"
+        );
         let s = Stop::Saturation { limit_s: 0.5, joints: vec![2, 3] };
         assert_eq!(s.to_string(), "torque saturated for more than 0.5 s (joints [2, 3])");
         let s = Stop::HoldTooLong { max_hold_s: 1.0, since_s: 2.1, error: "x".into() };

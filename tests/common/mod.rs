@@ -12,7 +12,7 @@ use vs6d_sim::physics::PlantConfig;
 use vs6d_sim::robot::kinematics::{frame_pose, link_poses};
 use vs6d_sim::robot::{JointVector, RobotModel};
 use vs6d_sim::scenario::spec::{FaultSpec, NoiseSpec, TimingSpec};
-use vs6d_sim::sim::{Goal, RunSpec};
+use vs6d_sim::sim::{Goal, RunSetup};
 use vs6d_sim::vision::{cam_from_base_looking_at, observe, Camera, Marker, PixelNoise, StereoRig};
 
 /// The shipped TX90 model.
@@ -46,7 +46,7 @@ pub fn facing_rig(m: &RobotModel) -> StereoRig {
 }
 
 /// A run of `law` on the facing rig from a moderate offset of `q_ref()` to it.
-pub fn run_spec(law: &str, duration_s: f64) -> RunSpec {
+pub fn run_spec(law: &str, duration_s: f64) -> RunSetup {
     let model = model();
     let rig = facing_rig(&model);
     let marker = Marker::square(0.1);
@@ -59,7 +59,7 @@ pub fn run_spec(law: &str, duration_s: f64) -> RunSpec {
         left_px: obs.left.map(|p| p.unwrap()),
         right_px: obs.right.map(|p| p.unwrap()),
     };
-    RunSpec {
+    RunSetup {
         law: law.into(),
         variant: "nominal".into(),
         law_settings: LawSettings {
@@ -68,20 +68,18 @@ pub fn run_spec(law: &str, duration_s: f64) -> RunSpec {
         },
         plant_model: model.clone(),
         controller_model: model,
-        plant: PlantConfig::default(),
+        plant: PlantConfig { saturation_limit_s: 0.5, ..PlantConfig::default() },
         true_rig: rig,
         model_rig: rig,
         marker,
         q0: q_ref() + JointVector::new(0.12, -0.08, 0.1, -0.15, 0.12, 0.2),
         goals: vec![goal],
-        timing: TimingSpec::default(),
+        timing: TimingSpec { record_dt_s: 0.02, ..TimingSpec::default() },
         noise: NoiseSpec::default(),
         faults: FaultSpec::default(),
         filter: FeatureFilterSpec::default(),
         controller: ControllerSpec::default(),
         duration_s,
-        record_dt_s: 0.02,
-        saturation_limit_s: 0.5,
         stale_frames: 3,
     }
 }

@@ -1,0 +1,158 @@
+//! The path from the real cameras to the law: exposure (with pixel noise), lost frames,
+//! occlusions, the latency queue, and which corners are fresh enough to use.
+//!
+//! The loop calls [`CameraPath::expose`] at camera ticks and [`CameraPath::deliver`] every
+//! step; the law reads [`CameraPath::observation`] of the feature filter's estimate.
+
+use std::collections::VecDeque;
+
+use nalgebra::{Isometry3, Vector2};
+
+use super::trajectory::{Event, EventKind};
+use crate::control::feature_filter::FeatureFilter;
+use crate::error::{Error, Result};
+use crate::scenario::spec::{FaultSpec, NoiseSpec};
+use crate::vision::{observe, Marker, PixelNoise, Rng, StereoObservation, StereoRig};
+
+/// Corners in both images: left 1…4, then right 1…4.
+const POINTS: usize = 8;
+
+/// One frame on its way to the filter.
+#[derive(Debug, Clone)]
+struct InFlight {
+    /// The step at which it arrives.
+    due: usize,
+    /// What the cameras saw (None: a corner not in the image or hidden).
+    observation: StereoObservation,
+}
+
+/// The real rig and what happens to its frames before the filter sees them.
+#[derive(Debug, Clone)]
+pub struct CameraPath {
+    rig: StereoRig,
+    marker: Marker,
+    faults: FaultSpec,
+    latency_steps: usize,
+    stale_limit: usize,
+    noise: PixelNoise,
+    drops: Rng,
+    drops_left: usize,
+    in_flight: VecDeque<InFlight>,
+    /// Frames since each corner was last seen.
+    stale: [usize; POINTS],
+    /// Whether each corner was seen in the last delivered frame (for visibility events).
+    seen: [bool; POINTS],
+}
+
+/// Pixel coordinates of a stereo observation, `[u, v]` per corner, left then right.
+pub fn flatten(obs: &StereoObservation) -> Vec<Option<f64>> {
+    obs.left.iter().chain(obs.right.iter()).flat_map(|p| [p.map(|p| p.x), p.map(|p| p.y)]).collect()
+}
+
+impl CameraPath {
+    /// The path of the rig `rig` watching `marker`, and the first frame's pixel coordinates
+    /// (exposed at t = 0, with noise, delivered at once: the filter starts from it). An
+    /// error when a corner is not visible at the start.
+    pub fn start(
+        rig: &StereoRig,
+        marker: &Marker,
+        noise: &NoiseSpec,
+        faults: &FaultSpec,
+        latency_steps: usize,
+        stale_limit: usize,
+        base_from_marker: &Isometry3<f64>,
+    ) -> Result<(CameraPath, Vec<f64>)> {
+        let mut noise = PixelNoise::new(noise.sigma_px, noise.round_to_pixel, noise.seed);
+        let first = flatten(&observe(rig, marker, base_from_marker, &mut noise));
+        let first: Option<Vec<f64>> = first.into_iter().collect();
+        let first = first.ok_or_else(|| Error::Numerical {
+            what: "first camera frame".into(),
+            reason: "a marker corner is not visible at the start".into(),
+        })?;
+        let path = CameraPath {
+            rig: *rig,
+            marker: *marker,
+            faults: faults.clone(),
+            latency_steps,
+            stale_limit,
+            noise,
+            drops: Rng::seeded(faults.seed),
+            drops_left: 0,
+            in_flight: VecDeque::new(),
+            stale: [0; POINTS],
+            seen: [true; POINTS],
+        };
+        Ok((path, first))
+    }
+
+    /// Expose a frame at step `k` (time `t`) of the marker at `base_from_marker`: it is lost
+    /// (a burst of drops), or hidden by an occlusion, or queued for delivery after the
+    /// latency.
+    pub fn expose(&mut self, k: usize, t: f64, base_from_marker: &Isometry3<f64>, events: &mut Vec<Event>) {
+        // The frame is exposed (and its noise drawn) whatever happens to it next, so a
+        // fault never shifts the noise sequence of the frames that do arrive.
+        let mut observation = observe(&self.rig, &self.marker, base_from_marker, &mut self.noise);
+        if self.drops_left == 0
+            && self.faults.frame_drop_probability > 0.0
+            && self.drops.uniform() < self.faults.frame_drop_probability
+        {
+            self.drops_left = self.faults.drop_burst_frames;
+        }
+        if self.drops_left > 0 {
+            self.drops_left -= 1;
+            for s in self.stale.iter_mut() {
+                *s += 1;
+            }
+            events.push(Event { t, kind: EventKind::FrameLost, detail: "camera frame lost".into() });
+            return;
+        }
+        if self.faults.occlusions_s.iter().any(|[a, b]| t >= *a && t < *b) {
+            observation = StereoObservation { left: [None; 4], right: [None; 4] };
+        }
+        self.in_flight.push_back(InFlight { due: k + self.latency_steps, observation });
+    }
+
+    /// Hand the frames due by step `k` to the filter, in order; a corner seen again is fresh,
+    /// one not seen grows staler, and a change of visibility is an event.
+    pub fn deliver(&mut self, k: usize, t: f64, filter: &mut FeatureFilter, events: &mut Vec<Event>) {
+        while self.in_flight.front().is_some_and(|f| f.due <= k) {
+            let frame = self.in_flight.pop_front().expect("front exists");
+            let flat = flatten(&frame.observation);
+            filter.correct(&flat);
+            for (c, stale) in self.stale.iter_mut().enumerate() {
+                let seen = flat[2 * c].is_some();
+                *stale = if seen { 0 } else { *stale + 1 };
+                if seen != self.seen[c] {
+                    events.push(visibility_event(t, c, seen));
+                    self.seen[c] = seen;
+                }
+            }
+        }
+    }
+
+    /// The filtered pixels `values` (the filter's estimate, `[u, v]` per corner) as the law
+    /// sees them: a corner not seen for more than the stale limit of frames is left out.
+    pub fn observation(&self, values: &[f64]) -> StereoObservation {
+        let pick = |cam: usize, i: usize| {
+            let k = 4 * cam + i;
+            (self.stale[k] <= self.stale_limit).then(|| Vector2::new(values[2 * k], values[2 * k + 1]))
+        };
+        StereoObservation {
+            left: std::array::from_fn(|i| pick(0, i)),
+            right: std::array::from_fn(|i| pick(1, i)),
+        }
+    }
+}
+
+fn visibility_event(t: f64, corner: usize, seen: bool) -> Event {
+    let cam = if corner < 4 { "left" } else { "right" };
+    Event {
+        t,
+        kind: EventKind::CornerVisibility,
+        detail: format!(
+            "corner {} {} the {cam} image",
+            corner % 4 + 1,
+            if seen { "back in" } else { "left" }
+        ),
+    }
+}

@@ -1,0 +1,89 @@
+//! One law update, the same in the loop and in `bench`: law → J_s → sliding reference →
+//! (damped) inverse → speed limit.
+
+use nalgebra::{DMatrix, DVector, Matrix6};
+
+use crate::control::sliding_mode::ReferenceOutput;
+use crate::control::{ControllerSpec, SlidingReference};
+use crate::error::{Error, Result};
+use crate::laws::joint_path::{joint_reference, limit_speed, visual_jacobian};
+use crate::laws::{Inverse, Law, LawContext, LawEval};
+use crate::robot::JointVector;
+use crate::vision::StereoObservation;
+
+/// What one law update gives the loop.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LawStep {
+    /// The law's features, error and image Jacobian.
+    pub eval: LawEval,
+    /// ẋ_r and the sliding-surface norms.
+    pub reference: ReferenceOutput,
+    /// The sliding reference after this update (the loop keeps it only if the step is used).
+    pub next_reference: SlidingReference,
+    /// q̇_r, scaled down to the speed limit (rad/s).
+    pub qd_r: JointVector,
+}
+
+/// The inputs of one law update that come from the robot and the controller.
+#[derive(Debug, Clone, Copy)]
+pub struct LawStepInput<'a> {
+    /// The marker Jacobian J(q) of the controller's model, [v; ω] in the base frame.
+    pub robot_jacobian: &'a Matrix6<f64>,
+    /// Measured joint velocities (rad/s), for Δẋ = J_s q̇.
+    pub qd: &'a JointVector,
+    /// The controller's gains and limits.
+    pub controller: &'a ControllerSpec,
+    /// Each joint's maximum speed (rad/s) in the controller's model.
+    pub max_speeds: &'a JointVector,
+    /// The time of the update (s).
+    pub t: f64,
+    /// The law period (s).
+    pub dt: f64,
+    /// The law's feature units ([`Law::units`], taken once per run).
+    pub units: &'a DVector<f64>,
+}
+
+/// Evaluate `law` at `current` and turn its error into q̇_r (eqs. 20–21 with the sliding
+/// reference of §7). `reference` is not changed: a held step (an error) must not advance
+/// its integral, so the caller takes [`LawStep::next_reference`] when it uses the step.
+pub fn law_step(
+    law: &dyn Law,
+    ctx: &LawContext,
+    current: &StereoObservation,
+    reference: &SlidingReference,
+    input: &LawStepInput,
+) -> Result<LawStep> {
+    let eval = law.evaluate(ctx, current)?;
+    let j_s = visual_jacobian(&eval.j_img, input.robot_jacobian);
+    let dx_dot = &j_s * DVector::from_column_slice(input.qd.as_slice());
+    // A non-finite law output must not reach the sliding reference: its integral would
+    // carry the NaN into every later step.
+    usable_law_output(&eval.s, &eval.e, &j_s, &dx_dot)?;
+    let mut next_reference = reference.clone();
+    let out = next_reference.update(input.controller, input.t, input.dt, &eval.e, &dx_dot, input.units);
+    let damping = match law.inverse() {
+        Inverse::Exact => 0.0,
+        Inverse::Damped => input.controller.pinv_damping,
+    };
+    let qd = joint_reference(&j_s, &out.xdot_r, damping)?;
+    let qd_r = limit_speed(&qd, input.max_speeds, input.controller.max_speed_fraction);
+    Ok(LawStep { eval, reference: out, next_reference, qd_r })
+}
+
+/// An error unless the law's features, error, J_s and Δẋ are all finite.
+fn usable_law_output(
+    s: &DVector<f64>,
+    e: &DVector<f64>,
+    j_s: &DMatrix<f64>,
+    dx_dot: &DVector<f64>,
+) -> Result<()> {
+    let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+    if finite(s.as_slice()) && finite(e.as_slice()) && finite(j_s.as_slice()) && finite(dx_dot.as_slice()) {
+        Ok(())
+    } else {
+        Err(Error::Numerical {
+            what: "law output".into(),
+            reason: "not finite (features, error or J_s)".into(),
+        })
+    }
+}

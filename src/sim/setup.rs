@@ -1,0 +1,52 @@
+//! Everything one run needs, as runtime values: what `plan` builds from a solved scenario and
+//! what `simulate` consumes.
+
+use super::trajectory::Goal;
+use crate::control::feature_filter::FeatureFilterSpec;
+use crate::control::ControllerSpec;
+use crate::laws::registry::LawSettings;
+use crate::physics::PlantConfig;
+use crate::robot::{JointVector, RobotModel};
+use crate::scenario::spec::{FaultSpec, NoiseSpec, TimingSpec};
+use crate::vision::{Marker, StereoRig};
+
+/// One run, owned, so runs can go to threads independently.
+#[derive(Debug, Clone)]
+pub struct RunSetup {
+    /// Law name.
+    pub law: String,
+    /// Variant name.
+    pub variant: String,
+    /// Per-law settings.
+    pub law_settings: LawSettings,
+    /// The robot the plant simulates (the plant adds `plant.payload_kg`).
+    pub plant_model: RobotModel,
+    /// The controller's model of the robot (may differ, e.g. in masses).
+    pub controller_model: RobotModel,
+    /// Plant settings (effects, payload, drive trip time).
+    pub plant: PlantConfig,
+    /// The true rig that makes the images.
+    pub true_rig: StereoRig,
+    /// The controller's model of the rig.
+    pub model_rig: StereoRig,
+    /// The marker.
+    pub marker: Marker,
+    /// Start configuration (at rest).
+    pub q0: JointVector,
+    /// Goals in time order; the first from t = 0.
+    pub goals: Vec<Goal>,
+    /// Loop periods, the physics step and the recording period among them.
+    pub timing: TimingSpec,
+    /// Camera noise.
+    pub noise: NoiseSpec,
+    /// Camera faults.
+    pub faults: FaultSpec,
+    /// Feature filter.
+    pub filter: FeatureFilterSpec,
+    /// Controller gains.
+    pub controller: ControllerSpec,
+    /// Simulated time (s).
+    pub duration_s: f64,
+    /// Frames a corner may go uncorrected before the law stops using it.
+    pub stale_frames: usize,
+}
