@@ -61,7 +61,7 @@ fn main() -> anyhow::Result<()> {
     let (qd, qdd) = (JointVector::repeat(0.1), JointVector::repeat(0.2));
     println!("per call, after a warm-up call (Test 1's start state)");
 
-    let mut plant = Plant::new(&run.plant_model, &run.plant)?;
+    let mut plant = Plant::new(&run.plant_model, &run.plant, run.timing.physics_dt_s)?;
     plant.set_state(&q, &JointVector::zeros())?;
     let tau = vs6d_sim::robot::dynamics::gravity_torque(model, &q);
     row(

@@ -1,0 +1,328 @@
+//! What each piece of the simulation costs, measured here and now, and whether memory grows
+//! with run length beyond what a run logs: [`measure`] returns a [`BenchReport`];
+//! `cli/bench.rs` prints it.
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+use vs6d_sim::physics::{Plant, PlantConfig};
+use vs6d_sim::robot::dynamics::{inverse_dynamics, mass_matrix};
+use vs6d_sim::robot::regressor::{regressor, regressor_products, ParameterVector};
+use vs6d_sim::robot::{JointVector, RobotModel};
+use vs6d_sim::sim::law_step::{law_step, LawStepInput};
+
+use super::bench::BenchArgs;
+use super::bench_memory::{measure_in_child, slope, MemoryReport};
+
+const BATCH: [&str; 4] = [
+    "scenarios/test1_large_motion.toml",
+    "scenarios/test2_calibration_error.toml",
+    "scenarios/test3_local_minima.toml",
+    "scenarios/test4_decoupling.toml",
+];
+
+/// Every run of the four paper scenarios, with what its recording needs.
+struct BatchRun {
+    run: vs6d_sim::sim::RunSetup,
+    scenario: std::sync::Arc<vs6d_sim::scenario::Scenario>,
+}
+
+fn batch_runs() -> anyhow::Result<Vec<BatchRun>> {
+    let mut all = Vec::new();
+    for path in BATCH {
+        let scenario = vs6d_sim::scenario::load(std::path::Path::new(path))?;
+        let solved = vs6d_sim::scenario::solve::solve(&scenario)?;
+        let runs = vs6d_sim::sim::plan::plan(&scenario, &solved)?;
+        let scenario = std::sync::Arc::new(scenario);
+        all.extend(runs.into_iter().map(|run| BatchRun { run, scenario: scenario.clone() }));
+    }
+    Ok(all)
+}
+
+/// Median over `repeats` of the wall time of every run of the four paper scenarios on
+/// `threads` threads, each simulated and encoded to MCAP in memory as `run` would write it.
+fn batch_wall_s(all: &[BatchRun], urdf_text: &str, threads: usize, repeats: usize) -> anyhow::Result<f64> {
+    use rayon::prelude::*;
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+    let mut walls = Vec::new();
+    for _ in 0..repeats.max(1) {
+        let start = Instant::now();
+        let bytes: Vec<usize> = pool.install(|| {
+            all.par_iter()
+                .map(|b| -> anyhow::Result<usize> {
+                    let traj = vs6d_sim::sim::simulate(&b.run)?;
+                    let input = vs6d_sim::record::RunRecordInput::for_run(
+                        &traj,
+                        &b.run,
+                        &b.scenario,
+                        urdf_text,
+                        "bench",
+                    );
+                    Ok(vs6d_sim::record::encode_run(&input)?.len())
+                })
+                .collect::<anyhow::Result<Vec<_>>>()
+        })?;
+        black_box(bytes);
+        walls.push(start.elapsed().as_secs_f64());
+    }
+    walls.sort_by(f64::total_cmp);
+    Ok(walls[walls.len() / 2])
+}
+
+/// Simulated durations (s) of the memory runs, full and `--quick`.
+const MEMORY_DURATIONS_S: [f64; 3] = [10.0, 20.0, 40.0];
+const MEMORY_DURATIONS_QUICK_S: [f64; 3] = [2.0, 4.0, 8.0];
+/// The law of the memory runs (on Test 1).
+const MEMORY_LAW: &str = "6dvs";
+
+/// Peak RSS and logged bytes of one run per duration, each in its own process, and how
+/// each grows per simulated second.
+fn memory(durations: &[f64]) -> anyhow::Result<MemoryFigures> {
+    let runs: Vec<MemoryReport> = durations
+        .iter()
+        .map(|d| measure_in_child(std::path::Path::new(BATCH[0]), MEMORY_LAW, *d))
+        .collect::<anyhow::Result<_>>()?;
+    let per_s = |f: &dyn Fn(&MemoryReport) -> f64| {
+        slope(&runs.iter().map(|r| (r.duration_s, f(r))).collect::<Vec<_>>())
+    };
+    let mcap = per_s(&|r| r.mcap_bytes as f64);
+    let trajectory = per_s(&|r| r.trajectory_bytes as f64);
+    let rss = runs
+        .iter()
+        .all(|r| r.peak_rss_bytes.is_some())
+        .then(|| per_s(&|r| r.peak_rss_bytes.unwrap_or(0) as f64));
+    Ok(MemoryFigures {
+        scenario: BATCH[0],
+        law: MEMORY_LAW,
+        runs,
+        mcap_bytes_per_sim_s: mcap,
+        trajectory_bytes_per_sim_s: trajectory,
+        logged_bytes_per_sim_s: mcap + trajectory,
+        peak_rss_growth_bytes_per_sim_s: rss,
+        unlogged_growth_bytes_per_sim_s: rss.map(|g| g - (mcap + trajectory)),
+    })
+}
+
+/// Median over `repeats` of the mean µs per call of `f` over `calls` calls.
+fn median_us(repeats: usize, calls: usize, mut f: impl FnMut(usize)) -> f64 {
+    let mut samples: Vec<f64> = (0..repeats.max(1))
+        .map(|_| {
+            let start = Instant::now();
+            for i in 0..calls {
+                f(i);
+            }
+            start.elapsed().as_secs_f64() * 1e6 / calls as f64
+        })
+        .collect();
+    samples.sort_by(f64::total_cmp);
+    samples[samples.len() / 2]
+}
+
+
+/// Every figure `vs6d-sim bench` reports (DESIGN §11 keys; µs are medians of `repeats`).
+#[derive(Debug, Clone, Serialize)]
+pub struct BenchReport {
+    /// One physics step at the default solver iterations (µs).
+    pub physics_step_us: f64,
+    /// One torque-control step: gains every 4th, regressor products, adaptation (µs).
+    pub control_step_us: f64,
+    /// One camera frame: project, triangulate, fit the pose (µs).
+    pub camera_frame_us: f64,
+    /// One law update (the loop's law step) by law (µs).
+    pub law_update_us: BTreeMap<String, f64>,
+    /// Simulated seconds per wall second of one Test 1 run on one thread, by law.
+    pub realtime_factor: BTreeMap<String, f64>,
+    /// The paper batch at -j 1 (s; None with `--quick`).
+    pub batch_wall_s_j1: Option<f64>,
+    /// The paper batch at -j 2 (s; None with `--quick`).
+    pub batch_wall_s_j2: Option<f64>,
+    /// Runs in the batch.
+    pub batch_runs: usize,
+    /// j1 / j2.
+    pub batch_speedup: Option<f64>,
+    /// Repeats of each whole run and of the batch.
+    pub batch_repeats: usize,
+    /// One physics step with 1 solver iteration (µs).
+    pub physics_step_us_1_iteration: f64,
+    /// One physics step with 4 solver iterations, rapier's default (µs).
+    pub physics_step_us_4_iterations: f64,
+    /// RNEA inverse dynamics (µs).
+    pub rnea_us: f64,
+    /// The mass matrix M(q) (µs).
+    pub mass_matrix_us: f64,
+    /// The full 6×60 regressor (µs).
+    pub regressor_us: f64,
+    /// Y·θ and Yᵀ·s without Y (µs).
+    pub regressor_products_us: f64,
+    /// Cores available.
+    pub cores: usize,
+    /// Peak memory against run length.
+    pub memory: MemoryFigures,
+    /// Repeats per component figure (not in the JSON).
+    #[serde(skip)]
+    pub repeats: usize,
+}
+
+/// Peak memory and logged bytes against run length.
+#[derive(Debug, Clone, Serialize)]
+pub struct MemoryFigures {
+    /// The scenario of the memory runs.
+    pub scenario: &'static str,
+    /// Its law.
+    pub law: &'static str,
+    /// One report per duration, each from its own process.
+    pub runs: Vec<MemoryReport>,
+    /// MCAP bytes per simulated second.
+    pub mcap_bytes_per_sim_s: f64,
+    /// Trajectory bytes per simulated second.
+    pub trajectory_bytes_per_sim_s: f64,
+    /// Both, per simulated second.
+    pub logged_bytes_per_sim_s: f64,
+    /// Peak RSS growth per simulated second (None where RSS is unavailable).
+    pub peak_rss_growth_bytes_per_sim_s: Option<f64>,
+    /// Growth not explained by what is logged.
+    pub unlogged_growth_bytes_per_sim_s: Option<f64>,
+}
+
+/// Measure every figure of the report (a minute or two; `--quick` much less).
+pub fn measure(args: &BenchArgs) -> anyhow::Result<BenchReport> {
+    let model = RobotModel::from_urdf_file(&args.urdf)?;
+    let q = JointVector::new(0.3, -0.5, 1.2, 0.4, -0.7, 0.2);
+    let qd = JointVector::new(0.2, -0.1, 0.3, 0.5, -0.2, 0.4);
+    let qdd = JointVector::new(1.0, 0.5, -0.5, 2.0, 1.0, -1.0);
+    let rnea_us = median_us(args.repeats, 20_000, |_| {
+        black_box(inverse_dynamics(&model, black_box(&q), &qd, &qdd));
+    });
+    let mass_matrix_us = median_us(args.repeats, 5_000, |_| {
+        black_box(mass_matrix(&model, black_box(&q)));
+    });
+    let regressor_us = median_us(args.repeats, 5_000, |_| {
+        black_box(regressor(&model, black_box(&q), &qd, &qd, &qdd));
+    });
+    let theta = ParameterVector::from_iterator(model.parameters().iter().copied());
+    let regressor_products_us = median_us(args.repeats, 20_000, |_| {
+        black_box(regressor_products(&model, black_box(&q), &qd, &qd, &qdd, &theta, &qd));
+    });
+    let physics = |iterations: usize| -> anyhow::Result<f64> {
+        let config = PlantConfig { solver_iterations: iterations, ..PlantConfig::default() };
+        let mut plant = Plant::new(&model, &config, vs6d_sim::physics::DEFAULT_DT_S)?;
+        plant.set_state(&q, &JointVector::zeros())?;
+        let tau = vs6d_sim::robot::dynamics::gravity_torque(&model, &q);
+        Ok(median_us(args.repeats, 2_000, |_| {
+            black_box(plant.step(&tau));
+        }))
+    };
+    let physics_step_us = physics(PlantConfig::default().solver_iterations)?;
+    // One torque-control step: gains, regressor, feed-forward and adaptation.
+    let spec = vs6d_sim::control::ControllerSpec::default();
+    let mut controller = vs6d_sim::control::JointController::new(&spec, &model);
+    let control_step_us = median_us(args.repeats, 5_000, |i| {
+        if i % 4 == 0 {
+            controller.update_gains(&model, &q);
+        }
+        black_box(controller.torque(&model, black_box(&q), &qd, &qd, &qdd, 0.001));
+    });
+    // One camera frame: project 4 corners in 2 cameras, triangulate, fit the pose.
+    let scenario = vs6d_sim::scenario::load(std::path::Path::new(BATCH[0]))?;
+    let solved = vs6d_sim::scenario::solve::solve(&scenario)?;
+    let pose = solved.endpoint("initial").expect("initial").base_from_marker;
+    let mut noise = vs6d_sim::vision::PixelNoise::new(0.3, false, 7);
+    let camera_frame_us = median_us(args.repeats, 5_000, |_| {
+        let obs = vs6d_sim::vision::observe(&solved.rig, &solved.marker, black_box(&pose), &mut noise);
+        black_box(vs6d_sim::vision::marker_pose_from_stereo(&solved.rig, &solved.marker, &obs).ok());
+    });
+    // One law update: features, J_img, J_s and q̇_r, per law.
+    let runs = vs6d_sim::sim::plan::plan(&scenario, &solved)?;
+    let mut law_update_us = BTreeMap::new();
+    let mut realtime_factor = BTreeMap::new();
+    for run in &runs {
+        let mut law = vs6d_sim::laws::registry::build(&run.law, &run.law_settings).expect("registered");
+        let ctx = vs6d_sim::laws::LawContext { rig: &run.model_rig, marker: &run.marker };
+        let goal = &run.goals[0];
+        law.set_goal(
+            &ctx,
+            &vs6d_sim::vision::StereoObservation {
+                left: goal.left_px.map(Some),
+                right: goal.right_px.map(Some),
+            },
+        )?;
+        let start_obs = vs6d_sim::vision::observe(
+            &run.true_rig,
+            &run.marker,
+            &pose,
+            &mut vs6d_sim::vision::PixelNoise::none(),
+        );
+        let frame = run.controller_model.frame("marker").expect("marker").clone();
+        let units = law.units();
+        let max_speeds = run.controller_model.max_speeds();
+        let reference = vs6d_sim::control::SlidingReference::new(law.dim());
+        let dt = run.timing.estimate_dt_s;
+        let us = median_us(args.repeats, 2_000, |_| {
+            let poses = vs6d_sim::robot::kinematics::link_poses(&run.controller_model, &run.q0);
+            let j = vs6d_sim::robot::kinematics::frame_jacobian(&run.controller_model, &poses, &frame);
+            let input = LawStepInput {
+                robot_jacobian: &j,
+                qd: &JointVector::zeros(),
+                controller: &run.controller,
+                max_speeds: &max_speeds,
+                t: 0.0,
+                dt,
+                units: &units,
+            };
+            black_box(law_step(law.as_ref(), &ctx, black_box(&start_obs), &reference, &input).ok());
+        });
+        law_update_us.insert(run.law.clone(), us);
+        if !args.quick {
+            let mut walls = Vec::new();
+            let mut simulated_s = run.duration_s;
+            for _ in 0..args.batch_repeats.max(1) {
+                let start = Instant::now();
+                let traj = vs6d_sim::sim::simulate(run)?;
+                walls.push(start.elapsed().as_secs_f64());
+                // A run that ends early (diverged) simulated only up to its last sample.
+                simulated_s = traj.samples.last().map_or(0.0, |s| s.t);
+                black_box(traj);
+            }
+            walls.sort_by(f64::total_cmp);
+            realtime_factor.insert(run.law.clone(), simulated_s / walls[walls.len() / 2]);
+        }
+    }
+    let (batch_j1, batch_j2, batch_runs_n) = if args.quick {
+        (None, None, 0)
+    } else {
+        let all = batch_runs()?;
+        let urdf_text = std::fs::read_to_string(&args.urdf)?;
+        let j1 = batch_wall_s(&all, &urdf_text, 1, args.batch_repeats)?;
+        let j2 = batch_wall_s(&all, &urdf_text, 2, args.batch_repeats)?;
+        (Some(j1), Some(j2), all.len())
+    };
+    let physics_step_us_1_iteration =
+        if PlantConfig::default().solver_iterations == 1 { physics_step_us } else { physics(1)? };
+    let physics_step_us_4_iterations = physics(4)?;
+    let memory = memory(if args.quick { &MEMORY_DURATIONS_QUICK_S } else { &MEMORY_DURATIONS_S })?;
+    let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    Ok(BenchReport {
+        physics_step_us,
+        control_step_us,
+        camera_frame_us,
+        law_update_us,
+        realtime_factor,
+        batch_wall_s_j1: batch_j1,
+        batch_wall_s_j2: batch_j2,
+        batch_runs: batch_runs_n,
+        batch_speedup: batch_j1.zip(batch_j2).map(|(a, b)| a / b),
+        batch_repeats: args.batch_repeats,
+        physics_step_us_1_iteration,
+        physics_step_us_4_iterations,
+        rnea_us,
+        mass_matrix_us,
+        regressor_us,
+        regressor_products_us,
+        cores,
+        memory,
+        repeats: args.repeats,
+    })
+}
