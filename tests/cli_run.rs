@@ -131,7 +131,7 @@ fn bench_quick_prints_the_cost_keys() {
     {
         assert!(v[key].as_f64().is_some_and(|x| x > 0.0), "{key} in {v}");
     }
-    for law in ["6dvs", "ibvs", "pbvs", "2.5dvs"] {
+    for law in vs6d_sim::laws::registry::names() {
         assert!(v["law_update_us"][law].as_f64().is_some(), "law_update_us.{law}");
     }
 }

@@ -8,7 +8,7 @@ use proptest::prelude::*;
 use vs6d_sim::laws::dvs25::ReferencePoint;
 use vs6d_sim::laws::ibvs::Interaction;
 use vs6d_sim::laws::joint_path::visual_jacobian;
-use vs6d_sim::laws::registry::{build, LawSettings, NAMES};
+use vs6d_sim::laws::registry::{build, names, LawSettings};
 use vs6d_sim::laws::virtual_cameras::VirtualCameras;
 use vs6d_sim::laws::LawContext;
 use vs6d_sim::robot::JointVector;
@@ -86,7 +86,7 @@ proptest! {
 
 #[test]
 fn every_registered_law_builds() {
-    for name in NAMES {
+    for name in names() {
         assert_eq!(build(name, &LawSettings::default()).expect(name).name(), name);
     }
     assert!(build("nope", &LawSettings::default()).is_none());

@@ -264,7 +264,7 @@ fn thread_count_does_not_change_the_recordings() {
         d
     };
     let (d1, d2) = (out("1"), out("2"));
-    for law in ["6dvs", "ibvs", "pbvs", "2.5dvs"] {
+    for law in &vs6d_sim::scenario::load(Path::new(SCENARIO)).expect("loads").spec.laws {
         let read = |d: &Path| std::fs::read(d.join(format!("{law}.mcap"))).expect("a recording per law");
         let (a, b) = (read(&d1), read(&d2));
         assert!(!messages(&a).is_empty());

@@ -121,7 +121,6 @@ fn median_us(repeats: usize, calls: usize, mut f: impl FnMut(usize)) -> f64 {
     samples[samples.len() / 2]
 }
 
-
 /// Every figure `vs6d-sim bench` reports (DESIGN §11 keys; µs are medians of `repeats`).
 #[derive(Debug, Clone, Serialize)]
 pub struct BenchReport {

@@ -8,7 +8,7 @@ use anyhow::{bail, Context};
 use clap::Args;
 use rayon::prelude::*;
 use serde_json::json;
-use vs6d_sim::laws::registry::NAMES;
+use vs6d_sim::laws::registry;
 use vs6d_sim::record::{write_run, RunRecordInput};
 use vs6d_sim::scenario::load;
 use vs6d_sim::scenario::solve::solve;
@@ -115,7 +115,7 @@ fn fmt_opt(x: Option<f64>) -> String {
 
 /// The `--laws` list checked: no empty names, only known laws, none twice.
 pub fn laws_override(laws: &[String]) -> anyhow::Result<Vec<String>> {
-    let known = NAMES.join(", ");
+    let known = registry::names().join(", ");
     if laws.iter().all(|l| l.trim().is_empty()) {
         bail!("--laws: the list is empty; name at least one of {known}");
     }

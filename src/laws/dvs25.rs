@@ -8,6 +8,7 @@ use nalgebra::{DMatrix, DVector, Matrix3, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::euler::{j_omega, wrap_angle, zyx_angles};
+use super::layout::{FeatureBlock, DEG};
 use super::{Law, LawContext, LawEval};
 use crate::error::{Error, Result};
 use crate::vision::{marker_pose_from_points, triangulate_corners, StereoObservation};
@@ -132,5 +133,12 @@ impl Law for Dvs25 {
 
     fn units(&self) -> DVector<f64> {
         DVector::from_vec(vec![10.0, 10.0, 0.01, 0.05, 0.05, 0.05])
+    }
+    fn feature_layout(&self) -> Vec<FeatureBlock> {
+        vec![
+            FeatureBlock::new("image error (px)", 0, &["u", "v"], 1.0),
+            FeatureBlock::new("ln z error (−)", 2, &["ln z"], 1.0),
+            FeatureBlock::new("θ error (deg)", 3, &["α", "β", "γ"], DEG),
+        ]
     }
 }

@@ -8,6 +8,7 @@
 use nalgebra::{DMatrix, DVector, Matrix3x6, Vector3};
 use serde::{Deserialize, Serialize};
 
+use super::layout::FeatureBlock;
 use super::{Law, LawContext, LawEval};
 use crate::error::{Error, Result};
 use crate::vision::{triangulate_corners, Camera, StereoObservation};
@@ -133,5 +134,10 @@ impl Law for Ibvs {
 
     fn units(&self) -> DVector<f64> {
         DVector::from_element(16, 10.0)
+    }
+    /// The left image only (the right one mirrors it), as corner (u, v) pairs.
+    fn feature_layout(&self) -> Vec<FeatureBlock> {
+        let names = ["u1", "v1", "u2", "v2", "u3", "v3", "u4", "v4"];
+        vec![FeatureBlock::new("left-image error s − s_d (px)", 0, &names, 1.0).corner_pairs()]
     }
 }

@@ -6,12 +6,13 @@
 //! J(q) of the marker centre and inverts: q̇_r = J_s⁺ ẋ_r. Every law uses only the
 //! controller-side model: the (possibly wrong) camera model, the robot model, the marker.
 //!
-//! A fifth law is one new file implementing [`Law`] and one line in [`registry::build`].
+//! A fifth law is one new file implementing [`Law`] and one entry in [`registry::LAWS`].
 
 pub mod dvs25;
 pub mod euler;
 pub mod ibvs;
 pub mod joint_path;
+pub mod layout;
 pub mod pbvs;
 pub mod registry;
 pub mod sixdvs;
@@ -21,6 +22,7 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::error::Result;
 use crate::vision::{Marker, StereoObservation, StereoRig};
+use layout::FeatureBlock;
 
 /// What every law may know: the controller's camera model and the marker geometry.
 #[derive(Debug, Clone, Copy)]
@@ -66,6 +68,11 @@ pub trait Law: Send + Sync {
     fn evaluate(&self, ctx: &LawContext, current: &StereoObservation) -> Result<LawEval>;
     /// A typical magnitude of each feature (px, rad, m), to scale the sliding-mode terms.
     fn units(&self) -> DVector<f64>;
+    /// How e is laid out for figures (blocks sharing a unit); one unitless block unless the
+    /// law says else.
+    fn feature_layout(&self) -> Vec<FeatureBlock> {
+        vec![FeatureBlock::unitless(self.dim())]
+    }
     /// How J_s is inverted: exactly for 6 features, damped otherwise, unless the law says
     /// else.
     fn inverse(&self) -> Inverse {

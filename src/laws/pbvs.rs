@@ -4,6 +4,7 @@
 use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Vector3};
 
 use super::euler::zyx_angles;
+use super::layout::{FeatureBlock, DEG};
 use super::{Law, LawContext, LawEval};
 use crate::error::Result;
 use crate::vision::{marker_pose_from_stereo, StereoObservation};
@@ -62,5 +63,11 @@ impl Law for Pbvs {
 
     fn units(&self) -> DVector<f64> {
         DVector::from_vec(vec![0.01, 0.01, 0.01, 0.05, 0.05, 0.05])
+    }
+    fn feature_layout(&self) -> Vec<FeatureBlock> {
+        vec![
+            FeatureBlock::new("X_b error (mm)", 0, &["x", "y", "z"], 1000.0),
+            FeatureBlock::new("θu error (deg)", 3, &["θu_x", "θu_y", "θu_z"], DEG),
+        ]
     }
 }

@@ -4,6 +4,7 @@
 use nalgebra::{DMatrix, DVector, Vector3};
 
 use super::euler::{j_omega, wrap_angle, zyx_angles};
+use super::layout::{FeatureBlock, DEG};
 use super::virtual_cameras::VirtualCameras;
 use super::{Law, LawContext, LawEval};
 use crate::error::{Error, Result};
@@ -98,5 +99,11 @@ impl Law for SixDvs {
 
     fn units(&self) -> DVector<f64> {
         DVector::from_vec(vec![10.0, 10.0, 10.0, 0.05, 0.05, 0.05])
+    }
+    fn feature_layout(&self) -> Vec<FeatureBlock> {
+        vec![
+            FeatureBlock::new("X_s error (px)", 0, &["u_v1", "u_v2", "v_v2"], 1.0),
+            FeatureBlock::new("θ error (deg)", 3, &["α", "β", "γ"], DEG),
+        ]
     }
 }

@@ -173,7 +173,7 @@ pub fn feature_errors(file: &Path, title: &str, run: &PlotRun) -> Result<()> {
                 .enumerate()
                 .map(|(k, (&idx, name))| {
                     let values = run.feature_error.iter().map(|e| e.get(idx).map(|v| v * b.scale));
-                    if run.law == "ibvs" {
+                    if b.corner_pairs {
                         // Pixel pairs (u_i, v_i): corner colour, v dashed, as in the pixel-error panel.
                         let curve = Curve::from_samples(name.clone(), corner_colour(k / 2), &run.t, values);
                         if k % 2 == 1 {

@@ -1,6 +1,8 @@
 //! What every figure shares: the bundled font, colours per law, variant and corner, sizes,
 //! and how each law's error vector e is laid out.
 
+use crate::laws::layout::FeatureBlock;
+use crate::laws::registry::{build, entry, LawSettings};
 use std::path::Path;
 use std::sync::Once;
 
@@ -48,15 +50,9 @@ pub fn register_font() {
     });
 }
 
-/// The colour of a law, the same in every figure.
+/// The colour of a law, the same in every figure (the registry's; grey for an unknown law).
 pub fn law_colour(law: &str) -> RGBColor {
-    match law {
-        "6dvs" => RGBColor(214, 39, 40),
-        "ibvs" => RGBColor(31, 119, 180),
-        "pbvs" => RGBColor(44, 160, 44),
-        "2.5dvs" => RGBColor(148, 103, 189),
-        _ => RGBColor(90, 90, 90),
-    }
+    entry(law).map_or(RGBColor(90, 90, 90), |l| RGBColor(l.colour[0], l.colour[1], l.colour[2]))
 }
 
 /// The colour of a camera-model variant (Fig. 4, where each panel is one law).
@@ -88,15 +84,9 @@ pub fn component_colour(k: usize) -> RGBColor {
     ][k % 8]
 }
 
-/// The display name of a law, as the paper writes it.
+/// The display name of a law, as the paper writes it (the registry's label).
 pub fn law_label(law: &str) -> &str {
-    match law {
-        "6dvs" => "6DVS",
-        "ibvs" => "IBVS",
-        "pbvs" => "PBVS",
-        "2.5dvs" => "2.5DVS",
-        other => other,
-    }
+    entry(law).map_or(law, |l| l.label)
 }
 
 /// Law and variant for a legend or title: `6DVS`, `PBVS (literal)`.
@@ -108,58 +98,13 @@ pub fn run_label(law: &str, variant: &str) -> String {
     }
 }
 
-/// One block of components of a law's error e that share a unit.
-#[derive(Debug, Clone, PartialEq)]
-pub struct FeatureBlock {
-    /// Axis label with unit, e.g. `X_s error (px)`.
-    pub axis: String,
-    /// Indices into e.
-    pub indices: Vec<usize>,
-    /// Legend name of each component.
-    pub names: Vec<String>,
-    /// Factor from e's unit to the plotted unit (e.g. rad → deg).
-    pub scale: f64,
-}
-
-fn block(axis: &str, start: usize, names: &[&str], scale: f64) -> FeatureBlock {
-    FeatureBlock {
-        axis: axis.to_string(),
-        indices: (start..start + names.len()).collect(),
-        names: names.iter().map(|s| s.to_string()).collect(),
-        scale,
-    }
-}
-
-/// How the error e of a law is laid out, in blocks of one unit each (left camera only for
-/// IBVS). `n` is the length of e; an unknown layout is one unitless block.
+/// How the error e of a law is laid out, in blocks of one unit each: the law's own layout
+/// ([`Law::feature_layout`](crate::laws::Law::feature_layout)). `n` is the length of e; an
+/// unknown law, or an e of another length, is one unitless block.
 pub fn feature_layout(law: &str, n: usize) -> Vec<FeatureBlock> {
-    let deg = 180.0 / std::f64::consts::PI;
-    match (law, n) {
-        ("6dvs", 6) => vec![
-            block("X_s error (px)", 0, &["u_v1", "u_v2", "v_v2"], 1.0),
-            block("θ error (deg)", 3, &["α", "β", "γ"], deg),
-        ],
-        ("ibvs", 16) => {
-            vec![block(
-                "left-image error s − s_d (px)",
-                0,
-                &["u1", "v1", "u2", "v2", "u3", "v3", "u4", "v4"],
-                1.0,
-            )]
-        }
-        ("pbvs", 6) => vec![
-            block("X_b error (mm)", 0, &["x", "y", "z"], 1000.0),
-            block("θu error (deg)", 3, &["θu_x", "θu_y", "θu_z"], deg),
-        ],
-        ("2.5dvs", 6) => vec![
-            block("image error (px)", 0, &["u", "v"], 1.0),
-            block("ln z error (−)", 2, &["ln z"], 1.0),
-            block("θ error (deg)", 3, &["α", "β", "γ"], deg),
-        ],
-        _ => {
-            let names: Vec<String> = (1..=n).map(|k| format!("e{k}")).collect();
-            vec![FeatureBlock { axis: "e (law units)".into(), indices: (0..n).collect(), names, scale: 1.0 }]
-        }
+    match build(law, &LawSettings::default()) {
+        Some(l) if l.dim() == n => l.feature_layout(),
+        _ => vec![FeatureBlock::unitless(n)],
     }
 }
 

@@ -1,14 +1,12 @@
 //! Reading a scenario file and its include into a [`ScenarioSpec`], with errors that name
 //! the file, the line and the field.
 
+use crate::laws::registry;
 use std::path::{Path, PathBuf};
 
 use super::spec::{ScenarioFileSpec, ScenarioSpec};
 use super::validate::validate;
 use crate::error::{Error, Result};
-
-/// The four law names, in the order the paper compares them.
-pub use crate::laws::registry::NAMES as ALL_LAWS;
 
 /// One source file of a scenario: its path, text and parsed spans.
 #[derive(Debug, Clone)]
@@ -167,7 +165,10 @@ pub fn load(path: &Path) -> Result<Scenario> {
         }),
         description: file.description.or(inc_spec.description).unwrap_or_default(),
         duration_s: file.duration_s.or(inc_spec.duration_s).ok_or_else(|| missing("duration_s"))?,
-        laws: file.laws.or(inc_spec.laws).unwrap_or_else(|| ALL_LAWS.iter().map(|s| s.to_string()).collect()),
+        laws: file
+            .laws
+            .or(inc_spec.laws)
+            .unwrap_or_else(|| registry::names().into_iter().map(String::from).collect()),
         robot,
         marker: file.marker.or(inc_spec.marker).ok_or_else(|| missing("marker"))?,
         rig: file.rig.or(inc_spec.rig).ok_or_else(|| missing("rig"))?,
