@@ -117,26 +117,20 @@ fn last_t(traj: &Trajectory) -> f64 {
     traj.samples.last().map_or(0.0, |s| s.t)
 }
 
-/// Compute the metrics of a trajectory.
-pub fn evaluate(traj: &Trajectory, spec: &ConvergenceSpec, width: f64, height: f64) -> Metrics {
-    let n = traj.samples.len();
-    let last_goal = traj.goals.len() - 1;
-    let goal = &traj.goals[last_goal];
-    let last = traj.samples.last().expect("a run records at least one sample");
-    let err: Vec<f64> = (0..n).map(|i| pixel_error(traj, i, traj.samples[i].goal)).collect();
-    let final_error_px = pixel_error(traj, n - 1, last_goal);
-    let settled_from =
-        (0..n).rev().take_while(|&i| err[i] < spec.tolerance_px && traj.samples[i].goal == last_goal).last();
-    // "Staying there": the error must stay below tolerance for settle_s at the end.
-    let convergence_time_s = settled_from
-        .map(|i| traj.samples[i].t)
-        .filter(|t0| last_t(traj) - t0 >= spec.settle_s || traj.samples[0].t == *t0);
-    let p_end = last.base_from_marker.translation.vector;
-    let final_position_error_mm = (p_end - goal.base_from_marker.translation.vector).norm() * 1e3;
-    let final_orientation_error_deg =
-        last.base_from_marker.rotation.angle_to(&goal.base_from_marker.rotation).to_degrees();
+/// What the recorded path shows: its length, how far it strays from the straight line (and
+/// the image paths from theirs), how near the image border it comes, and peak speeds and
+/// torques. The line and image paths count while the first goal is in force.
+struct PathFigures {
+    path_length_m: f64,
+    max_dev: f64,
+    margin: f64,
+    peak_qd: [f64; 6],
+    peak_tau: [f64; 6],
+    img_dev: f64,
+}
+
+fn path_figures(traj: &Trajectory, width: f64, height: f64) -> PathFigures {
     let start = traj.samples[0].base_from_marker.translation.vector;
-    let target = goal.base_from_marker.translation.vector;
     let mut path_length_m = 0.0;
     let mut max_dev: f64 = 0.0;
     let mut margin = f64::INFINITY;
@@ -169,23 +163,19 @@ pub fn evaluate(traj: &Trajectory, spec: &ConvergenceSpec, width: f64, height: f
             peak_tau[j] = peak_tau[j].max(s.tau[j].abs());
         }
     }
-    let limit_hits = traj
-        .events
-        .iter()
-        .filter(|e| matches!(e.kind, super::EventKind::Saturation | super::EventKind::LimitHit))
-        .count();
-    let position_disturbance_mm = (traj.goals.len() > 1).then(|| {
-        let change = traj.samples.iter().position(|s| s.goal == last_goal).unwrap_or(n - 1);
-        let at = traj.samples[change].base_from_marker.translation.vector;
-        traj.samples[change..]
-            .iter()
-            .map(|s| (s.base_from_marker.translation.vector - at).norm())
-            .fold(0.0, f64::max)
-            * 1e3
-    });
-    let window_start = last.t - spec.settle_s;
-    let still = traj.samples.iter().filter(|s| s.t >= window_start).all(|s| s.qd.norm() < spec.still_rad_s);
-    let (status, reason) = if let Some(stop) = &traj.stop {
+    PathFigures { path_length_m, max_dev, margin, peak_qd, peak_tau, img_dev }
+}
+
+/// The status of a run and the words for it: diverged (it stopped early), converged,
+/// a local minimum (joints still with error left), or not converged.
+fn outcome(
+    traj: &Trajectory,
+    spec: &ConvergenceSpec,
+    convergence_time_s: Option<f64>,
+    final_error_px: f64,
+    still: bool,
+) -> (Status, String) {
+    if let Some(stop) = &traj.stop {
         (Status::Diverged, stop.to_string())
     } else if convergence_time_s.is_some() {
         (
@@ -211,7 +201,48 @@ pub fn evaluate(traj: &Trajectory, spec: &ConvergenceSpec, width: f64, height: f
             ""
         };
         (Status::NotConverged, format!("time ran out with {final_error_px:.2} px error{settling}"))
-    };
+    }
+}
+
+/// Compute the metrics of a trajectory.
+pub fn evaluate(traj: &Trajectory, spec: &ConvergenceSpec, width: f64, height: f64) -> Metrics {
+    let n = traj.samples.len();
+    let last_goal = traj.goals.len() - 1;
+    let goal = &traj.goals[last_goal];
+    let last = traj.samples.last().expect("a run records at least one sample");
+    let err: Vec<f64> = (0..n).map(|i| pixel_error(traj, i, traj.samples[i].goal)).collect();
+    let final_error_px = pixel_error(traj, n - 1, last_goal);
+    let settled_from =
+        (0..n).rev().take_while(|&i| err[i] < spec.tolerance_px && traj.samples[i].goal == last_goal).last();
+    // "Staying there": the error must stay below tolerance for settle_s at the end.
+    let convergence_time_s = settled_from
+        .map(|i| traj.samples[i].t)
+        .filter(|t0| last_t(traj) - t0 >= spec.settle_s || traj.samples[0].t == *t0);
+    let p_end = last.base_from_marker.translation.vector;
+    let final_position_error_mm = (p_end - goal.base_from_marker.translation.vector).norm() * 1e3;
+    let final_orientation_error_deg =
+        last.base_from_marker.rotation.angle_to(&goal.base_from_marker.rotation).to_degrees();
+    let start = traj.samples[0].base_from_marker.translation.vector;
+    let target = goal.base_from_marker.translation.vector;
+    let PathFigures { path_length_m, max_dev, margin, peak_qd, peak_tau, img_dev } =
+        path_figures(traj, width, height);
+    let limit_hits = traj
+        .events
+        .iter()
+        .filter(|e| matches!(e.kind, super::EventKind::Saturation | super::EventKind::LimitHit))
+        .count();
+    let position_disturbance_mm = (traj.goals.len() > 1).then(|| {
+        let change = traj.samples.iter().position(|s| s.goal == last_goal).unwrap_or(n - 1);
+        let at = traj.samples[change].base_from_marker.translation.vector;
+        traj.samples[change..]
+            .iter()
+            .map(|s| (s.base_from_marker.translation.vector - at).norm())
+            .fold(0.0, f64::max)
+            * 1e3
+    });
+    let window_start = last.t - spec.settle_s;
+    let still = traj.samples.iter().filter(|s| s.t >= window_start).all(|s| s.qd.norm() < spec.still_rad_s);
+    let (status, reason) = outcome(traj, spec, convergence_time_s, final_error_px, still);
     Metrics {
         status,
         reason,
