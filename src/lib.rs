@@ -10,6 +10,7 @@ pub mod laws;
 pub mod physics;
 pub mod plot;
 pub mod record;
+pub mod rng;
 pub mod robot;
 pub mod scenario;
 pub mod sim;

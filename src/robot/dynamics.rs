@@ -168,7 +168,7 @@ mod tests {
     use std::path::Path;
 
     use super::*;
-    use crate::vision::Rng;
+    use crate::rng::Rng;
 
     #[test]
     fn mass_matrix_diagonal_is_the_diagonal_of_the_mass_matrix() {

@@ -103,8 +103,8 @@ mod tests {
     use std::path::Path;
 
     use super::*;
+    use crate::rng::Rng;
     use crate::robot::dynamics::{coriolis_matrix, gravity_torque, mass_matrix, rnea_reference};
-    use crate::vision::Rng;
 
     fn model() -> RobotModel {
         RobotModel::from_urdf_file(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/tx90.urdf")))

@@ -168,7 +168,7 @@ impl SpatialInertia {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::vision::Rng;
+    use crate::rng::Rng;
 
     fn motion(rng: &mut Rng) -> Motion {
         let mut v = || Vector3::new(rng.gaussian(), rng.gaussian(), rng.gaussian());

@@ -14,10 +14,11 @@ use crate::laws::joint_path::{joint_reference, limit_speed, visual_jacobian};
 use crate::laws::registry::{build, LawSettings};
 use crate::laws::{Law, LawContext};
 use crate::physics::{Plant, PlantConfig};
+use crate::rng::Rng;
 use crate::robot::kinematics::{frame_jacobian, frame_pose, link_poses};
 use crate::robot::{JointVector, RobotModel};
 use crate::scenario::spec::{FaultSpec, NoiseSpec, TimingSpec};
-use crate::vision::{observe, Marker, PixelNoise, Rng, StereoObservation, StereoRig};
+use crate::vision::{observe, Marker, PixelNoise, StereoObservation, StereoRig};
 
 /// Everything one run needs, owned, so runs can go to threads independently.
 #[derive(Debug, Clone)]

@@ -13,7 +13,7 @@ pub mod triangulate;
 
 pub use camera::{cam_from_base_looking_at, Camera, MIN_DEPTH};
 pub use kabsch::{kabsch_rotation, marker_pose_from_points, marker_pose_from_stereo};
-pub use noise::{PixelNoise, Rng};
+pub use noise::PixelNoise;
 pub use pnp::{solve_pnp, solve_pnp_all, PnpSolution};
 pub use rig::{observe, observe_points, Marker, StereoObservation, StereoRig};
 pub use triangulate::{triangulate, triangulate_corners, triangulate_in_left, MIN_PARALLAX_RAD};

@@ -1,74 +1,8 @@
-//! Seeded pixel noise: a small portable PRNG and Gaussian draws.
-//!
-//! Every operation is IEEE-754 basic arithmetic (`+ − × ÷ √`), including the logarithm
-//! the Gaussian draw needs, so one seed gives bit-identical noise on every platform and
-//! golden trajectories do not depend on the system's maths library.
+//! Seeded pixel noise: Gaussian draws from [`Rng`], added to each projected corner.
 
 use nalgebra::Vector2;
 
-/// A xoshiro256** generator seeded through SplitMix64 (Blackman & Vigna).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Rng {
-    // Never all zero: SplitMix64 seeding cannot produce four zero words in a row.
-    state: [u64; 4],
-    // Box–Muller draws come in pairs; the second one waits here.
-    spare_gaussian: Option<f64>,
-}
-
-impl Rng {
-    /// A generator whose whole sequence is fixed by `seed`.
-    ///
-    /// ```
-    /// use vs6d_sim::vision::noise::Rng;
-    /// let mut a = Rng::seeded(7);
-    /// let mut b = Rng::seeded(7);
-    /// assert_eq!(a.next_u64(), b.next_u64());
-    /// ```
-    pub fn seeded(seed: u64) -> Rng {
-        let mut sm = seed;
-        let mut state = [0; 4];
-        for word in &mut state {
-            *word = splitmix64(&mut sm);
-        }
-        Rng { state, spare_gaussian: None }
-    }
-
-    /// The next 64 random bits (xoshiro256**).
-    pub fn next_u64(&mut self) -> u64 {
-        let s = &mut self.state;
-        let result = s[1].wrapping_mul(5).rotate_left(7).wrapping_mul(9);
-        let t = s[1] << 17;
-        s[2] ^= s[0];
-        s[3] ^= s[1];
-        s[1] ^= s[2];
-        s[0] ^= s[3];
-        s[2] ^= t;
-        s[3] = s[3].rotate_left(45);
-        result
-    }
-
-    /// A uniform draw in [0, 1) with 53 random bits.
-    pub fn uniform(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
-
-    /// A standard normal draw N(0, 1) (Box–Muller, Marsaglia's polar form).
-    pub fn gaussian(&mut self) -> f64 {
-        if let Some(g) = self.spare_gaussian.take() {
-            return g;
-        }
-        loop {
-            let x = 2.0 * self.uniform() - 1.0;
-            let y = 2.0 * self.uniform() - 1.0;
-            let r2 = x * x + y * y;
-            if r2 > 0.0 && r2 < 1.0 {
-                let scale = (-2.0 * ln_portable(r2) / r2).sqrt();
-                self.spare_gaussian = Some(y * scale);
-                return x * scale;
-            }
-        }
-    }
-}
+use crate::rng::Rng;
 
 /// Gaussian pixel noise with optional quantisation, applied to each projected corner.
 #[derive(Clone, Debug, PartialEq)]
@@ -109,101 +43,9 @@ impl PixelNoise {
     }
 }
 
-/// One SplitMix64 step: advances `state` and returns a well-mixed word.
-fn splitmix64(state: &mut u64) -> u64 {
-    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
-/// Natural logarithm of a positive, finite, normal `x` from basic arithmetic only.
-///
-/// x = m·2^e with m in [√½, √2); ln m = 2·atanh(s), s = (m − 1)/(m + 1), |s| < 0.172, whose
-/// odd series reaches double precision in 13 terms.
-fn ln_portable(x: f64) -> f64 {
-    debug_assert!(x.is_normal() && x > 0.0, "ln_portable needs a positive normal number");
-    let bits = x.to_bits();
-    let mut e = ((bits >> 52) & 0x7ff) as i64 - 1023;
-    let mut m = f64::from_bits((bits & 0x000f_ffff_ffff_ffff) | 0x3ff0_0000_0000_0000);
-    if m > std::f64::consts::SQRT_2 {
-        m *= 0.5;
-        e += 1;
-    }
-    let s = (m - 1.0) / (m + 1.0);
-    let s2 = s * s;
-    let mut term = s;
-    let mut sum = 0.0;
-    for k in 0..13 {
-        sum += term / (2 * k + 1) as f64;
-        term *= s2;
-    }
-    2.0 * sum + e as f64 * std::f64::consts::LN_2
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use proptest::prelude::*;
-    // proptest's prelude exports rand's `Rng` trait; this module means ours.
-    use super::Rng;
-
-    #[test]
-    fn same_seed_gives_same_draws() {
-        let mut a = Rng::seeded(42);
-        let mut b = Rng::seeded(42);
-        for _ in 0..1000 {
-            assert_eq!(a.next_u64(), b.next_u64());
-            assert_eq!(a.gaussian().to_bits(), b.gaussian().to_bits());
-        }
-        let mut c = Rng::seeded(43);
-        assert_ne!(Rng::seeded(42).next_u64(), c.next_u64());
-    }
-
-    #[test]
-    fn sequence_matches_an_independent_implementation() {
-        // Reference values from a separate Python transcription of SplitMix64 seeding,
-        // xoshiro256** and the polar method (with the platform's log): a change of algorithm,
-        // word order or draw order shows up here.
-        let mut sm = 0u64;
-        assert_eq!(splitmix64(&mut sm), 0xE220_A839_7B1D_CDAF);
-        let mut rng = Rng::seeded(0);
-        for expected in [0x99EC_5F36_CB75_F2B4, 0xBF6E_1F78_4956_452A, 0x1A5F_849D_4933_E6E0] {
-            assert_eq!(rng.next_u64(), expected);
-        }
-        let mut rng = Rng::seeded(1234);
-        for expected in [0.3915523971265856, 0.7594519339475665, -0.23144399375486077, -1.4037922500548898] {
-            let g = rng.gaussian();
-            assert!((g - expected).abs() < 1e-15, "{g} vs {expected}");
-        }
-    }
-
-    #[test]
-    fn gaussian_moments_are_standard() {
-        let mut rng = Rng::seeded(2024);
-        let n = 10_000;
-        let draws: Vec<f64> = (0..n).map(|_| rng.gaussian()).collect();
-        let mean = draws.iter().sum::<f64>() / n as f64;
-        let var = draws.iter().map(|g| (g - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
-        // 3σ bounds: σ(mean) = 0.01, σ(std) ≈ 0.007.
-        assert!(mean.abs() < 0.03, "mean {mean}");
-        assert!((var.sqrt() - 1.0).abs() < 0.025, "std {}", var.sqrt());
-    }
-
-    #[test]
-    fn uniform_is_in_unit_interval() {
-        let mut rng = Rng::seeded(5);
-        let mean = (0..10_000)
-            .map(|_| {
-                let u = rng.uniform();
-                assert!((0.0..1.0).contains(&u));
-                u
-            })
-            .sum::<f64>()
-            / 10_000.0;
-        assert!((mean - 0.5).abs() < 0.01, "mean {mean}");
-    }
 
     #[test]
     fn zero_sigma_is_identity() {
@@ -222,19 +64,6 @@ mod tests {
             let p = noise.perturb(&Vector2::new(320.3, 240.6));
             assert_eq!(p, p.map(f64::round));
             assert!((p.x - 320.3).abs() < 6.0 && (p.y - 240.6).abs() < 6.0);
-        }
-    }
-
-    proptest! {
-        #[test]
-        fn ln_portable_matches_std(x in 1e-300f64..1e300) {
-            let err = (ln_portable(x) - x.ln()).abs();
-            prop_assert!(err <= 4.0 * f64::EPSILON * x.ln().abs().max(1.0), "x {x} err {err}");
-        }
-
-        #[test]
-        fn ln_portable_near_one(x in 0.5f64..2.0) {
-            prop_assert!((ln_portable(x) - x.ln()).abs() < 4e-16);
         }
     }
 }

@@ -231,7 +231,7 @@ mod tests {
     fn noisy_triangulation_is_within_a_few_millimetres() {
         let rig = test_rig();
         let mut noise = PixelNoise::new(0.5, false, 7);
-        let mut sampler = crate::vision::noise::Rng::seeded(8);
+        let mut sampler = crate::rng::Rng::seeded(8);
         let n = 500;
         let mut sum_sq = 0.0;
         for _ in 0..n {
