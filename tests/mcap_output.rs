@@ -49,73 +49,6 @@ fn input<'a>(f: &'a Fixture, run: &'a RunSpec, traj: &'a Trajectory) -> RunRecor
     }
 }
 
-/// A JSON-Schema validator for the subset the recordings use: type (one or a list), properties,
-/// required, items, enum, minItems/maxItems, minimum/maximum.
-fn validate(schema: &Value, value: &Value, at: &str) -> Result<(), String> {
-    if let Some(t) = schema.get("type") {
-        let types: Vec<&str> = match t {
-            Value::String(s) => vec![s.as_str()],
-            Value::Array(a) => a.iter().filter_map(Value::as_str).collect(),
-            _ => return Err(format!("{at}: bad type keyword")),
-        };
-        let ok = types.iter().any(|t| match *t {
-            "object" => value.is_object(),
-            "array" => value.is_array(),
-            "string" => value.is_string(),
-            "number" => value.is_number(),
-            "integer" => value.is_i64() || value.is_u64(),
-            "boolean" => value.is_boolean(),
-            "null" => value.is_null(),
-            _ => false,
-        });
-        if !ok {
-            return Err(format!("{at}: {value} is not of type {t}"));
-        }
-    }
-    if let Some(options) = schema.get("enum").and_then(Value::as_array) {
-        if !options.contains(value) {
-            return Err(format!("{at}: {value} is not one of {options:?}"));
-        }
-    }
-    if let Some(x) = value.as_f64() {
-        if schema.get("minimum").and_then(Value::as_f64).is_some_and(|m| x < m) {
-            return Err(format!("{at}: {x} is below the minimum"));
-        }
-        if schema.get("maximum").and_then(Value::as_f64).is_some_and(|m| x > m) {
-            return Err(format!("{at}: {x} is above the maximum"));
-        }
-    }
-    if let Some(obj) = value.as_object() {
-        for r in schema.get("required").and_then(Value::as_array).into_iter().flatten() {
-            let key = r.as_str().expect("required names are strings");
-            if !obj.contains_key(key) {
-                return Err(format!("{at}: missing required {key}"));
-            }
-        }
-        if let Some(props) = schema.get("properties").and_then(Value::as_object) {
-            for (k, v) in obj {
-                let sub = props.get(k).ok_or_else(|| format!("{at}: property {k} is not in the schema"))?;
-                validate(sub, v, &format!("{at}.{k}"))?;
-            }
-        }
-    }
-    if let Some(items) = value.as_array() {
-        let n = items.len() as u64;
-        if schema.get("minItems").and_then(Value::as_u64).is_some_and(|m| n < m) {
-            return Err(format!("{at}: {n} items, fewer than minItems"));
-        }
-        if schema.get("maxItems").and_then(Value::as_u64).is_some_and(|m| n > m) {
-            return Err(format!("{at}: {n} items, more than maxItems"));
-        }
-        if let Some(item_schema) = schema.get("items") {
-            for (i, v) in items.iter().enumerate() {
-                validate(item_schema, v, &format!("{at}[{i}]"))?;
-            }
-        }
-    }
-    Ok(())
-}
-
 /// (topic, log time, payload) of every message, in file order.
 fn messages(bytes: &[u8]) -> Vec<(String, u64, Vec<u8>)> {
     mcap::MessageStream::new(bytes)
@@ -178,17 +111,29 @@ fn recording_is_complete_valid_and_reads_back() {
     assert_eq!(meta["crate_version"], env!("CARGO_PKG_VERSION"));
 
     // Every message against its schema; times monotonic and log = publish per channel.
-    let mut schemas: HashMap<u16, Value> = HashMap::new();
+    let mut validators: HashMap<u16, jsonschema::Validator> = HashMap::new();
     let mut last: HashMap<String, (u64, u32)> = HashMap::new();
     let mut count = 0;
     let mut sizes: BTreeMap<String, usize> = BTreeMap::new();
     for m in mcap::MessageStream::new(&bytes).unwrap() {
         let m = m.unwrap();
         let schema = m.channel.schema.as_ref().unwrap();
-        let doc = schemas.entry(schema.id).or_insert_with(|| serde_json::from_slice(&schema.data).unwrap());
+        let validator = validators.entry(schema.id).or_insert_with(|| {
+            let doc: Value = serde_json::from_slice(&schema.data).expect("the schema is JSON");
+            if let Err(e) = jsonschema::meta::validate(&doc) {
+                panic!("{}: schema {} is not a valid JSON Schema: {e}", m.channel.topic, schema.name);
+            }
+            jsonschema::validator_for(&doc).expect("the schema compiles")
+        });
         let value: Value = serde_json::from_slice(&m.data).unwrap();
-        if let Err(e) = validate(doc, &value, &m.channel.topic) {
-            panic!("message {} at {} ns: {e}", m.sequence, m.log_time);
+        if let Err(e) = validator.validate(&value) {
+            panic!(
+                "{} message {} at {} ns: {e} (at {})",
+                m.channel.topic,
+                m.sequence,
+                m.log_time,
+                e.instance_path()
+            );
         }
         assert_eq!(m.log_time, m.publish_time);
         if let Some((t, seq)) = last.get(&m.channel.topic) {

@@ -11,6 +11,7 @@
 //! The data channels (`/joint_state`, `/marker/pose`, the features) keep full precision.
 
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector2, Vector3};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use super::messages::{PoseMsg, QuaternionMsg, Vector3Msg};
@@ -29,12 +30,18 @@ pub const FRUSTUM_DEPTH_M: f64 = 0.3;
 /// Thickness (m) of the drawn marker plate, behind its printed face.
 pub const PLATE_THICKNESS_M: f64 = 0.005;
 
+/// What the Foxglove message schemas say of themselves (as the JSON Schema `$comment`).
+pub const FOXGLOVE_SUBSET: &str =
+    "Subset of the Foxglove schema of this name (https://github.com/foxglove/schemas)";
+
 /// A time stamp (foxglove `time`): whole seconds and nanoseconds.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[schemars(title = "time")]
 pub struct Time {
     /// Whole seconds.
     pub sec: u32,
     /// Nanoseconds, 0 … 999 999 999.
+    #[schemars(range(max = 999_999_999))]
     pub nsec: u32,
 }
 
@@ -46,16 +53,19 @@ impl Time {
 }
 
 /// A duration (foxglove `duration`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[schemars(title = "duration")]
 pub struct Duration {
     /// Whole seconds.
     pub sec: i32,
     /// Nanoseconds, 0 … 999 999 999.
+    #[schemars(range(max = 999_999_999))]
     pub nsec: u32,
 }
 
 /// An RGBA colour, components in [0, 1] (foxglove.Color).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(title = "foxglove.Color")]
 pub struct Color {
     /// Red.
     pub r: f64,
@@ -74,7 +84,8 @@ pub const DESIRED_COLOR: Color = Color { r: 0.95, g: 0.2, b: 0.2, a: 1.0 };
 const CLEAR: Color = Color { r: 0.0, g: 0.0, b: 0.0, a: 0.0 };
 
 /// An image point (foxglove.Point2), pixels.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(title = "foxglove.Point2")]
 pub struct Point2 {
     /// u (px).
     pub x: f64,
@@ -83,7 +94,8 @@ pub struct Point2 {
 }
 
 /// One frame's pose relative to its parent (foxglove.FrameTransform).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(title = "foxglove.FrameTransform")]
 pub struct FrameTransform {
     /// Time stamp.
     pub timestamp: Time,
@@ -98,14 +110,16 @@ pub struct FrameTransform {
 }
 
 /// `/tf` (foxglove.FrameTransforms).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(title = "foxglove.FrameTransforms", extend("$comment" = FOXGLOVE_SUBSET))]
 pub struct FrameTransforms {
     /// The transforms.
     pub transforms: Vec<FrameTransform>,
 }
 
 /// `/camera/*/calibration` (foxglove.CameraCalibration).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(title = "foxglove.CameraCalibration", extend("$comment" = FOXGLOVE_SUBSET))]
 pub struct CameraCalibration {
     /// Time stamp.
     pub timestamp: Time,
@@ -116,6 +130,7 @@ pub struct CameraCalibration {
     /// Image height (px).
     pub height: u32,
     /// Distortion model (`plumb_bob`; the simulated cameras are ideal pinholes).
+    #[schemars(extend("enum" = ["plumb_bob", "rational_polynomial"]))]
     pub distortion_model: String,
     /// Distortion coefficients (all zero).
     #[serde(rename = "D")]
@@ -132,7 +147,8 @@ pub struct CameraCalibration {
 }
 
 /// A circle drawn on an image (foxglove.CircleAnnotation).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(title = "foxglove.CircleAnnotation")]
 pub struct CircleAnnotation {
     /// Time stamp.
     pub timestamp: Time,
@@ -149,12 +165,14 @@ pub struct CircleAnnotation {
 }
 
 /// Points or a polyline drawn on an image (foxglove.PointsAnnotation).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(title = "foxglove.PointsAnnotation")]
 pub struct PointsAnnotation {
     /// Time stamp.
     pub timestamp: Time,
     /// 0 unknown, 1 points, 2 line loop, 3 line strip, 4 line list.
     #[serde(rename = "type")]
+    #[schemars(extend("enum" = [0, 1, 2, 3, 4]))]
     pub kind: u8,
     /// The points (px).
     pub points: Vec<Point2>,
@@ -169,18 +187,21 @@ pub struct PointsAnnotation {
 }
 
 /// `/camera/*/annotations` (foxglove.ImageAnnotations).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(title = "foxglove.ImageAnnotations", extend("$comment" = FOXGLOVE_SUBSET))]
 pub struct ImageAnnotations {
     /// Circles (the desired corners).
     pub circles: Vec<CircleAnnotation>,
     /// Point sets (the current corners and their outline).
     pub points: Vec<PointsAnnotation>,
     /// Texts (unused, empty).
+    #[schemars(length(max = 0))]
     pub texts: Vec<serde_json::Value>,
 }
 
 /// A box (foxglove.CubePrimitive).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(title = "foxglove.CubePrimitive")]
 pub struct CubePrimitive {
     /// Centre and orientation in the entity's frame.
     pub pose: PoseMsg,
@@ -191,10 +212,12 @@ pub struct CubePrimitive {
 }
 
 /// Line segments (foxglove.LinePrimitive).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(title = "foxglove.LinePrimitive")]
 pub struct LinePrimitive {
     /// 0 line strip, 1 line loop, 2 line list.
     #[serde(rename = "type")]
+    #[schemars(extend("enum" = [0, 1, 2]))]
     pub kind: u8,
     /// Origin of the points in the entity's frame.
     pub pose: PoseMsg,
@@ -213,7 +236,8 @@ pub struct LinePrimitive {
 }
 
 /// One object of the 3-D scene (foxglove.SceneEntity).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(title = "foxglove.SceneEntity")]
 pub struct SceneEntity {
     /// Time stamp.
     pub timestamp: Time,
@@ -226,29 +250,38 @@ pub struct SceneEntity {
     /// Whether it follows `frame_id` as that frame moves.
     pub frame_locked: bool,
     /// Key–value pairs (unused, empty).
+    #[schemars(length(max = 0))]
     pub metadata: Vec<serde_json::Value>,
     /// Arrows (unused, empty).
+    #[schemars(length(max = 0))]
     pub arrows: Vec<serde_json::Value>,
     /// Boxes.
     pub cubes: Vec<CubePrimitive>,
     /// Spheres (unused, empty).
+    #[schemars(length(max = 0))]
     pub spheres: Vec<serde_json::Value>,
     /// Cylinders (unused, empty).
+    #[schemars(length(max = 0))]
     pub cylinders: Vec<serde_json::Value>,
     /// Lines.
     pub lines: Vec<LinePrimitive>,
     /// Triangles (unused, empty).
+    #[schemars(length(max = 0))]
     pub triangles: Vec<serde_json::Value>,
     /// Texts (unused, empty).
+    #[schemars(length(max = 0))]
     pub texts: Vec<serde_json::Value>,
     /// Models (unused, empty).
+    #[schemars(length(max = 0))]
     pub models: Vec<serde_json::Value>,
 }
 
 /// `/scene` (foxglove.SceneUpdate).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(title = "foxglove.SceneUpdate", extend("$comment" = FOXGLOVE_SUBSET))]
 pub struct SceneUpdate {
     /// Deletions (unused, empty).
+    #[schemars(length(max = 0))]
     pub deletions: Vec<serde_json::Value>,
     /// Entities to add or replace.
     pub entities: Vec<SceneEntity>,

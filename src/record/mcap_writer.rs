@@ -18,12 +18,12 @@ use super::foxglove::{
     annotations, calibration, camera_transforms, robot_transforms, scene, FrameTransforms, Time,
     LEFT_CAMERA_FRAME, RIGHT_CAMERA_FRAME,
 };
-use super::messages::{self, event_kind_name, EventMsg};
+use super::messages::{self, EventMsg};
 use super::schemas::{self, schema_document, ChannelDef, CHANNELS};
 use crate::error::{Error, Result};
 use crate::robot::RobotModel;
 use crate::scenario::Scenario;
-use crate::sim::{RunSpec, Trajectory};
+use crate::sim::{EventKind, RunSpec, Trajectory};
 use crate::vision::{Marker, StereoRig};
 
 /// Name of the metadata record that describes the run.
@@ -185,8 +185,7 @@ fn write_messages(rec: &mut Recorder, input: &RunRecordInput) -> Result<()> {
             next_goal += 1;
         }
         while let Some(e) = events.next_if(|e| e.t <= s.t) {
-            let msg =
-                EventMsg { t: e.t, kind: event_kind_name(e.kind).to_string(), detail: e.detail.clone() };
+            let msg = EventMsg::new(e.t, e.kind, e.detail.clone());
             rec.put(schemas::EVENTS, nanoseconds(e.t), &msg)?;
         }
         rec.put(schemas::JOINT_STATE, ns, &messages::joint_state(s))?;
@@ -219,7 +218,7 @@ fn write_messages(rec: &mut Recorder, input: &RunRecordInput) -> Result<()> {
     }
     let end = samples.last().map_or(0.0, |s| s.t);
     for e in events {
-        let msg = EventMsg { t: e.t, kind: event_kind_name(e.kind).to_string(), detail: e.detail.clone() };
+        let msg = EventMsg::new(e.t, e.kind, e.detail.clone());
         rec.put(schemas::EVENTS, nanoseconds(e.t), &msg)?;
     }
     // A closing status event, so every recording says how (and that) the run ended.
@@ -228,7 +227,7 @@ fn write_messages(rec: &mut Recorder, input: &RunRecordInput) -> Result<()> {
         Some(reason) => format!("diverged: {reason}"),
         None => format!("ran to t = {end:.3} s"),
     };
-    rec.put(schemas::EVENTS, nanoseconds(t), &EventMsg { t, kind: "status".to_string(), detail })?;
+    rec.put(schemas::EVENTS, nanoseconds(t), &EventMsg::new(t, EventKind::Status, detail))?;
     Ok(())
 }
 

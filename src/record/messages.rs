@@ -4,13 +4,15 @@
 //! simulated seconds; the MCAP log time carries the same instant in nanoseconds.
 
 use nalgebra::{Isometry3, Vector2};
+use schemars::{json_schema, JsonSchema, Schema, SchemaGenerator};
 use serde::{Deserialize, Serialize};
 
 use crate::laws::euler::zyx_angles;
 use crate::sim::{EventKind, Goal, Sample};
 
 /// A point or vector in 3-D, as Foxglove spells it.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(title = "foxglove.Vector3")]
 pub struct Vector3Msg {
     /// x (m).
     pub x: f64,
@@ -21,7 +23,8 @@ pub struct Vector3Msg {
 }
 
 /// A unit quaternion, as Foxglove spells it.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(title = "foxglove.Quaternion")]
 pub struct QuaternionMsg {
     /// x.
     pub x: f64,
@@ -34,7 +37,8 @@ pub struct QuaternionMsg {
 }
 
 /// A rigid pose: position and orientation (foxglove.Pose).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(title = "foxglove.Pose")]
 pub struct PoseMsg {
     /// Position (m).
     pub position: Vector3Msg,
@@ -55,7 +59,8 @@ impl PoseMsg {
 }
 
 /// `/joint_state`: the plant's joint state and torques.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(title = "vs6d.JointState")]
 pub struct JointStateMsg {
     /// Simulated time (s).
     pub t: f64,
@@ -70,7 +75,8 @@ pub struct JointStateMsg {
 }
 
 /// `/marker/pose`: the true marker pose in the base frame.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(title = "vs6d.MarkerPose")]
 pub struct MarkerPoseMsg {
     /// Simulated time (s).
     pub t: f64,
@@ -83,7 +89,8 @@ pub struct MarkerPoseMsg {
 }
 
 /// One marker corner in one image.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(title = "vs6d.FeaturePoint")]
 pub struct FeaturePointMsg {
     /// u (px), null when the corner is not in the image.
     pub u: Option<f64>,
@@ -94,16 +101,19 @@ pub struct FeaturePointMsg {
 }
 
 /// `/camera/{left,right}/features`: the true (noise-free) corner pixels, corners 1–4.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(title = "vs6d.Features")]
 pub struct FeaturesMsg {
     /// Simulated time (s).
     pub t: f64,
     /// Corners 1–4.
+    #[schemars(length(equal = 4))]
     pub points: Vec<FeaturePointMsg>,
 }
 
 /// `/law/error`: the law's features s and error e at its last update.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(title = "vs6d.LawError")]
 pub struct LawErrorMsg {
     /// Simulated time (s).
     pub t: f64,
@@ -114,7 +124,8 @@ pub struct LawErrorMsg {
 }
 
 /// `/law/output`: what the law asks of the robot, and what the marker does.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(title = "vs6d.LawOutput")]
 pub struct LawOutputMsg {
     /// Simulated time (s).
     pub t: f64,
@@ -127,7 +138,8 @@ pub struct LawOutputMsg {
 }
 
 /// `/controller`: the sliding-mode controller's state.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(title = "vs6d.Controller")]
 pub struct ControllerMsg {
     /// Simulated time (s).
     pub t: f64,
@@ -142,18 +154,33 @@ pub struct ControllerMsg {
 }
 
 /// `/events`: one event of the run.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(title = "vs6d.Event")]
 pub struct EventMsg {
     /// Simulated time (s).
     pub t: f64,
     /// Kind (snake case: `frame_lost`, `corner_visibility`, `setpoint_change`, …).
+    #[schemars(schema_with = "event_kind_schema")]
     pub kind: String,
     /// Words for a person.
     pub detail: String,
 }
 
+/// The schema of `EventMsg::kind`: one of [`EventKind::ALL`], by [`EventKind::as_str`].
+fn event_kind_schema(_: &mut SchemaGenerator) -> Schema {
+    json_schema!({ "type": "string", "enum": EventKind::ALL.map(EventKind::as_str) })
+}
+
+impl EventMsg {
+    /// The message of one event.
+    pub fn new(t: f64, kind: EventKind, detail: String) -> EventMsg {
+        EventMsg { t, kind: kind.as_str().to_string(), detail }
+    }
+}
+
 /// `/goal`: the goal the run servoes to, published when it changes.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(title = "vs6d.Goal")]
 pub struct GoalMsg {
     /// Simulated time (s) from which the goal holds.
     pub t: f64,
@@ -167,23 +194,6 @@ pub struct GoalMsg {
     pub left_px: [[f64; 2]; 4],
     /// Desired pixels, right camera (px).
     pub right_px: [[f64; 2]; 4],
-}
-
-/// The snake-case names of every event kind, as they appear in `/events`.
-pub const EVENT_KINDS: [&str; 7] =
-    ["frame_lost", "corner_visibility", "setpoint_change", "saturation", "law_hold", "limit_hit", "status"];
-
-/// The `/events` name of an event kind.
-pub fn event_kind_name(kind: EventKind) -> &'static str {
-    match kind {
-        EventKind::FrameLost => EVENT_KINDS[0],
-        EventKind::CornerVisibility => EVENT_KINDS[1],
-        EventKind::SetpointChange => EVENT_KINDS[2],
-        EventKind::Saturation => EVENT_KINDS[3],
-        EventKind::LawHold => EVENT_KINDS[4],
-        EventKind::LimitHit => EVENT_KINDS[5],
-        EventKind::Status => EVENT_KINDS[6],
-    }
 }
 
 fn arr6(v: &crate::robot::JointVector) -> [f64; 6] {

@@ -2,18 +2,30 @@
 //!
 //! The project's own types are `vs6d.*`; the Foxglove ones keep Foxglove's schema names
 //! (`foxglove.FrameTransforms`, …) and field names, which is what makes Foxglove's panels
-//! recognise them. Every object schema lists all its properties as required, since the
-//! writer always fills every field. Keys come out sorted (serde_json's map is ordered), so
-//! the schema bytes are the same on every run.
+//! recognise them. The schemas are derived (schemars) from the message structs themselves,
+//! so they cannot drift from what serde writes. They are generated for serialisation: every
+//! field is required, since the writer always fills every field (an `Option` is written as
+//! `null`). Sub-schemas are inlined rather than referenced, and every object is closed
+//! (`additionalProperties: false`), so a message with a field the struct lacks is invalid.
+//! Keys come out sorted (serde_json's map is ordered), so the schema bytes are the same on
+//! every run.
 
-use serde_json::{json, Value};
+use schemars::generate::SchemaSettings;
+use schemars::transform::RecursiveTransform;
+use schemars::{JsonSchema, Schema};
+use serde_json::Value;
+
+use super::foxglove::{CameraCalibration, FrameTransforms, ImageAnnotations, SceneUpdate};
+use super::messages::{
+    ControllerMsg, EventMsg, FeaturesMsg, GoalMsg, JointStateMsg, LawErrorMsg, LawOutputMsg, MarkerPoseMsg,
+};
 
 /// One channel: its topic and the name of its schema.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ChannelDef {
     /// Topic name.
     pub topic: &'static str,
-    /// Schema name (a key of [`schema_document`]).
+    /// Schema name (a key of [`schema_document`], and the title of its document).
     pub schema: &'static str,
 }
 
@@ -72,235 +84,74 @@ pub const CHANNELS: [ChannelDef; 15] = [
     SCENE,
 ];
 
-fn num() -> Value {
-    json!({ "type": "number" })
-}
-
-fn int() -> Value {
-    json!({ "type": "integer", "minimum": 0 })
-}
-
-fn string() -> Value {
-    json!({ "type": "string" })
-}
-
-fn boolean() -> Value {
-    json!({ "type": "boolean" })
-}
-
-fn array(items: Value) -> Value {
-    json!({ "type": "array", "items": items })
-}
-
-fn numbers(n: Option<usize>) -> Value {
-    match n {
-        Some(n) => json!({ "type": "array", "items": num(), "minItems": n, "maxItems": n }),
-        None => array(num()),
+/// Closes an object schema: the message structs have exactly the fields they list.
+fn close_object(schema: &mut Schema) {
+    if schema.get("properties").is_some() {
+        schema.insert("additionalProperties".to_string(), Value::Bool(false));
     }
 }
 
-fn object(title: &str, props: &[(&str, Value)]) -> Value {
-    let properties: serde_json::Map<String, Value> =
-        props.iter().map(|(k, v)| (k.to_string(), v.clone())).collect();
-    let required: Vec<&str> = props.iter().map(|(k, _)| *k).collect();
-    json!({ "title": title, "type": "object", "properties": properties, "required": required })
+/// The JSON Schema (draft 2020-12) of message type `T`, every sub-schema inlined.
+fn document<T: JsonSchema>() -> Value {
+    SchemaSettings::draft2020_12()
+        .for_serialize()
+        .with(|s| s.inline_subschemas = true)
+        .with_transform(RecursiveTransform(close_object as fn(&mut Schema)))
+        .into_generator()
+        .into_root_schema_for::<T>()
+        .to_value()
 }
-
-fn time() -> Value {
-    object(
-        "time",
-        &[("sec", int()), ("nsec", json!({ "type": "integer", "minimum": 0, "maximum": 999_999_999 }))],
-    )
-}
-
-fn vector3() -> Value {
-    object("foxglove.Vector3", &[("x", num()), ("y", num()), ("z", num())])
-}
-
-fn quaternion() -> Value {
-    object("foxglove.Quaternion", &[("x", num()), ("y", num()), ("z", num()), ("w", num())])
-}
-
-fn pose() -> Value {
-    object("foxglove.Pose", &[("position", vector3()), ("orientation", quaternion())])
-}
-
-fn color() -> Value {
-    object("foxglove.Color", &[("r", num()), ("g", num()), ("b", num()), ("a", num())])
-}
-
-fn point2() -> Value {
-    object("foxglove.Point2", &[("x", num()), ("y", num())])
-}
-
-fn pixel_quad() -> Value {
-    json!({ "type": "array", "items": numbers(Some(2)), "minItems": 4, "maxItems": 4 })
-}
-
-fn unused() -> Value {
-    json!({ "type": "array", "maxItems": 0, "description": "not used by vs6d-sim (always empty)" })
-}
-
-fn with_comment(mut schema: Value, comment: &str) -> Value {
-    schema["$comment"] = json!(comment);
-    schema
-}
-
-const FOXGLOVE: &str = "Subset of the Foxglove schema of this name (https://github.com/foxglove/schemas)";
 
 /// The JSON Schema document of a schema name in [`CHANNELS`]; None for an unknown name.
 pub fn schema_document(name: &str) -> Option<Value> {
-    let t = || ("t", num());
-    let six = || numbers(Some(6));
     let schema = match name {
-        "vs6d.JointState" => {
-            object(name, &[t(), ("q", six()), ("qd", six()), ("tau", six()), ("tau_command", six())])
-        }
-        "vs6d.MarkerPose" => object(
-            name,
-            &[t(), ("position", vector3()), ("orientation", quaternion()), ("euler_zyx", numbers(Some(3)))],
-        ),
-        "vs6d.Features" => {
-            let nullable = json!({ "type": ["number", "null"] });
-            let point = object(
-                "vs6d.FeaturePoint",
-                &[("u", nullable.clone()), ("v", nullable), ("visible", boolean())],
-            );
-            object(
-                name,
-                &[t(), ("points", json!({ "type": "array", "items": point, "minItems": 4, "maxItems": 4 }))],
-            )
-        }
-        "vs6d.LawError" => object(name, &[t(), ("s", numbers(None)), ("e", numbers(None))]),
-        "vs6d.LawOutput" => {
-            object(name, &[t(), ("qd_r", six()), ("xdot_r", numbers(None)), ("twist", six())])
-        }
-        "vs6d.Controller" => object(
-            name,
-            &[t(), ("s_norm", num()), ("s_q_norm", num()), ("theta_drift", num()), ("goal", int())],
-        ),
-        "vs6d.Event" => object(
-            name,
-            &[
-                t(),
-                ("kind", json!({ "type": "string", "enum": super::messages::EVENT_KINDS })),
-                ("detail", string()),
-            ],
-        ),
-        "vs6d.Goal" => object(
-            name,
-            &[
-                t(),
-                ("index", int()),
-                ("name", string()),
-                ("pose", pose()),
-                ("left_px", pixel_quad()),
-                ("right_px", pixel_quad()),
-            ],
-        ),
-        "foxglove.FrameTransforms" => {
-            let transform = object(
-                "foxglove.FrameTransform",
-                &[
-                    ("timestamp", time()),
-                    ("parent_frame_id", string()),
-                    ("child_frame_id", string()),
-                    ("translation", vector3()),
-                    ("rotation", quaternion()),
-                ],
-            );
-            with_comment(object(name, &[("transforms", array(transform))]), FOXGLOVE)
-        }
-        "foxglove.CameraCalibration" => with_comment(
-            object(
-                name,
-                &[
-                    ("timestamp", time()),
-                    ("frame_id", string()),
-                    ("width", int()),
-                    ("height", int()),
-                    (
-                        "distortion_model",
-                        json!({ "type": "string", "enum": ["plumb_bob", "rational_polynomial"] }),
-                    ),
-                    ("D", numbers(None)),
-                    ("K", numbers(Some(9))),
-                    ("R", numbers(Some(9))),
-                    ("P", numbers(Some(12))),
-                ],
-            ),
-            FOXGLOVE,
-        ),
-        "foxglove.ImageAnnotations" => {
-            let circle = object(
-                "foxglove.CircleAnnotation",
-                &[
-                    ("timestamp", time()),
-                    ("position", point2()),
-                    ("diameter", num()),
-                    ("thickness", num()),
-                    ("fill_color", color()),
-                    ("outline_color", color()),
-                ],
-            );
-            let points = object(
-                "foxglove.PointsAnnotation",
-                &[
-                    ("timestamp", time()),
-                    ("type", json!({ "type": "integer", "enum": [0, 1, 2, 3, 4] })),
-                    ("points", array(point2())),
-                    ("outline_color", color()),
-                    ("outline_colors", array(color())),
-                    ("fill_color", color()),
-                    ("thickness", num()),
-                ],
-            );
-            with_comment(
-                object(name, &[("circles", array(circle)), ("points", array(points)), ("texts", unused())]),
-                FOXGLOVE,
-            )
-        }
-        "foxglove.SceneUpdate" => {
-            let cube = object(
-                "foxglove.CubePrimitive",
-                &[("pose", pose()), ("size", vector3()), ("color", color())],
-            );
-            let line = object(
-                "foxglove.LinePrimitive",
-                &[
-                    ("type", json!({ "type": "integer", "enum": [0, 1, 2] })),
-                    ("pose", pose()),
-                    ("thickness", num()),
-                    ("scale_invariant", boolean()),
-                    ("points", array(vector3())),
-                    ("color", color()),
-                    ("colors", array(color())),
-                    ("indices", array(int())),
-                ],
-            );
-            let duration = object("duration", &[("sec", json!({ "type": "integer" })), ("nsec", int())]);
-            let entity = object(
-                "foxglove.SceneEntity",
-                &[
-                    ("timestamp", time()),
-                    ("frame_id", string()),
-                    ("id", string()),
-                    ("lifetime", duration),
-                    ("frame_locked", boolean()),
-                    ("metadata", unused()),
-                    ("arrows", unused()),
-                    ("cubes", array(cube)),
-                    ("spheres", unused()),
-                    ("cylinders", unused()),
-                    ("lines", array(line)),
-                    ("triangles", unused()),
-                    ("texts", unused()),
-                    ("models", unused()),
-                ],
-            );
-            with_comment(object(name, &[("deletions", unused()), ("entities", array(entity))]), FOXGLOVE)
-        }
+        "vs6d.JointState" => document::<JointStateMsg>(),
+        "vs6d.MarkerPose" => document::<MarkerPoseMsg>(),
+        "vs6d.Features" => document::<FeaturesMsg>(),
+        "vs6d.LawError" => document::<LawErrorMsg>(),
+        "vs6d.LawOutput" => document::<LawOutputMsg>(),
+        "vs6d.Controller" => document::<ControllerMsg>(),
+        "vs6d.Event" => document::<EventMsg>(),
+        "vs6d.Goal" => document::<GoalMsg>(),
+        "foxglove.FrameTransforms" => document::<FrameTransforms>(),
+        "foxglove.CameraCalibration" => document::<CameraCalibration>(),
+        "foxglove.ImageAnnotations" => document::<ImageAnnotations>(),
+        "foxglove.SceneUpdate" => document::<SceneUpdate>(),
         _ => return None,
     };
     Some(schema)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::EventKind;
+
+    #[test]
+    fn every_channel_schema_is_titled_by_its_name() {
+        for c in CHANNELS {
+            let doc = schema_document(c.schema).expect("every channel's schema is defined");
+            assert_eq!(doc["title"], c.schema, "{}", c.topic);
+            assert_eq!(doc["type"], "object", "{}", c.topic);
+        }
+        assert_eq!(schema_document("vs6d.Nothing"), None);
+    }
+
+    #[test]
+    fn event_schema_lists_every_kind() {
+        let doc = schema_document(EVENTS.schema).unwrap();
+        let kinds: Vec<&str> = EventKind::ALL.iter().map(|k| k.as_str()).collect();
+        assert_eq!(doc["properties"]["kind"]["enum"], serde_json::json!(kinds));
+        assert_eq!(doc["required"], serde_json::json!(["t", "kind", "detail"]));
+    }
+
+    #[test]
+    fn foxglove_schemas_keep_their_names_inside() {
+        let doc = schema_document(TF.schema).unwrap();
+        let transform = &doc["properties"]["transforms"]["items"];
+        assert_eq!(transform["title"], "foxglove.FrameTransform");
+        assert_eq!(transform["properties"]["translation"]["title"], "foxglove.Vector3");
+        assert_eq!(transform["additionalProperties"], false);
+        assert!(doc["$comment"].as_str().unwrap().contains("foxglove/schemas"));
+    }
 }

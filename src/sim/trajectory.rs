@@ -45,8 +45,10 @@ pub struct Sample {
 }
 
 /// What can happen during a run, besides the samples.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
+///
+/// [`EventKind::as_str`] is the one spelling of each kind: serde writes it, and the
+/// `/events` schema lists [`EventKind::ALL`] through it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum EventKind {
     /// A camera frame was not delivered.
     FrameLost,
@@ -62,6 +64,38 @@ pub enum EventKind {
     LimitHit,
     /// The run ended with a status.
     Status,
+}
+
+impl EventKind {
+    /// Every kind, in declaration order.
+    pub const ALL: [EventKind; 7] = [
+        EventKind::FrameLost,
+        EventKind::CornerVisibility,
+        EventKind::SetpointChange,
+        EventKind::Saturation,
+        EventKind::LawHold,
+        EventKind::LimitHit,
+        EventKind::Status,
+    ];
+
+    /// The snake-case name, as it appears in `/events` and in JSON.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            EventKind::FrameLost => "frame_lost",
+            EventKind::CornerVisibility => "corner_visibility",
+            EventKind::SetpointChange => "setpoint_change",
+            EventKind::Saturation => "saturation",
+            EventKind::LawHold => "law_hold",
+            EventKind::LimitHit => "limit_hit",
+            EventKind::Status => "status",
+        }
+    }
+}
+
+impl Serialize for EventKind {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(self.as_str())
+    }
 }
 
 /// One event.
@@ -133,4 +167,28 @@ pub struct Trajectory {
     pub diverged: Option<String>,
     /// Law-hold time (s): how long the law could not be evaluated.
     pub hold_s: f64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_event_kind_is_listed_once_and_serialises_as_its_name() {
+        for (i, kind) in EventKind::ALL.iter().enumerate() {
+            // A new variant does not compile until this match names it, and then fails here
+            // until ALL lists it in its place.
+            let declared = match kind {
+                EventKind::FrameLost => 0,
+                EventKind::CornerVisibility => 1,
+                EventKind::SetpointChange => 2,
+                EventKind::Saturation => 3,
+                EventKind::LawHold => 4,
+                EventKind::LimitHit => 5,
+                EventKind::Status => 6,
+            };
+            assert_eq!(declared, i, "{kind:?}");
+            assert_eq!(serde_json::to_value(kind).unwrap(), serde_json::json!(kind.as_str()));
+        }
+    }
 }
