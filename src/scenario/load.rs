@@ -1,7 +1,12 @@
 //! Reading a scenario file and its include into a [`ScenarioSpec`], with errors that name
 //! the file, the line and the field.
 
+use std::ops::Range;
 use std::path::{Path, PathBuf};
+
+use serde::de::IntoDeserializer;
+use serde::Deserialize;
+use toml_edit::{DocumentMut, ImDocument, Item, Table, TableLike, Value};
 
 use super::spec::{ScenarioFileSpec, ScenarioSpec};
 use super::validate::validate;
@@ -84,52 +89,92 @@ fn read(path: &Path) -> Result<Source> {
     Ok(Source { path: path.to_path_buf(), text })
 }
 
-fn parse(source: &Source) -> Result<ScenarioFileSpec> {
-    toml::from_str(&source.text).map_err(|e| {
-        let line = e.span().map(|s| line_at(&source.text, s.start));
-        let field = field_at(&source.text, e.span()).unwrap_or_else(|| "<file>".to_string());
-        Error::Scenario {
-            file: source.path.clone(),
-            line,
-            field,
-            reason: e.message().trim().replace('\n', " "),
-        }
-    })
+/// An error of the toml crate at `span` of `source`, named by the field the span falls in.
+fn toml_error(source: &Source, doc: Option<&Table>, span: Option<Range<usize>>, message: &str) -> Error {
+    let field = span.as_ref().and_then(|s| match doc {
+        Some(doc) => key_path_at(doc, s.start),
+        None => table_before(&source.text, s.start),
+    });
+    Error::Scenario {
+        file: source.path.clone(),
+        line: span.map(|s| line_at(&source.text, s.start)),
+        field: field.unwrap_or_else(|| "<file>".to_string()),
+        reason: message.trim().replace('\n', " "),
+    }
 }
 
-/// The key on the line of an error span, for naming the field in the message.
-fn field_at(text: &str, span: Option<std::ops::Range<usize>>) -> Option<String> {
-    let span = span?;
-    let start = text[..span.start.min(text.len())].rfind('\n').map(|i| i + 1).unwrap_or(0);
-    let line = text[start..].lines().next()?.trim();
-    let table = text[..start]
-        .lines()
-        .rev()
-        .find_map(|l| {
-            let l = l.trim();
-            (l.starts_with('[') && l.ends_with(']'))
-                .then(|| l.trim_matches(|c| c == '[' || c == ']').to_string())
-        })
-        .filter(|_| !line.starts_with('['));
-    let key = if line.starts_with('[') {
-        line.trim_matches(|c| c == '[' || c == ']').to_string()
-    } else {
-        line.split('=').next()?.trim().to_string()
-    };
-    if key.is_empty() {
-        return None;
+/// Parse one file and check it against [`ScenarioFileSpec`] (types, unknown fields), so
+/// every mistake is reported in the file that makes it, even in a table the scenario
+/// overrides. Returns the parsed document for the merge.
+fn parse(source: &Source) -> Result<ImDocument<String>> {
+    let doc = ImDocument::parse(source.text.clone())
+        .map_err(|e| toml_error(source, None, e.span(), e.message()))?;
+    if let Err(e) = ScenarioFileSpec::deserialize(doc.clone().into_deserializer()) {
+        return Err(toml_error(source, Some(doc.as_table()), e.span(), e.message()));
     }
-    Some(match table {
-        Some(t) if !t.is_empty() => format!("{t}.{key}"),
-        _ => key,
-    })
+    Ok(doc)
+}
+
+/// The dotted key path (array indices left out) of the innermost entry whose key or value
+/// holds byte `pos`, or of the table whose header holds it.
+fn key_path_at(table: &dyn TableLike, pos: usize) -> Option<String> {
+    fn walk(table: &dyn TableLike, pos: usize, path: &mut Vec<String>) -> bool {
+        let holds = |span: Option<Range<usize>>| span.is_some_and(|s| s.contains(&pos));
+        for (key, item) in table.iter() {
+            path.push(key.to_string());
+            let deeper = match item {
+                Item::Table(t) => walk(t, pos, path),
+                Item::Value(Value::InlineTable(t)) => walk(t, pos, path),
+                Item::ArrayOfTables(a) => a.iter().any(|t| holds(t.span()) || walk(t, pos, path)),
+                _ => false,
+            };
+            if deeper || holds(table.key(key).and_then(|k| k.span())) || holds(item.span()) {
+                return true;
+            }
+            path.pop();
+        }
+        false
+    }
+    let mut path = Vec::new();
+    walk(table, pos, &mut path).then(|| path.join("."))
+}
+
+/// For a syntax error at byte `pos`: the table in force there (the last header before the
+/// error's line), from the spans of the longest run of whole lines before it that is still
+/// TOML. A syntax error has no document to name the key on its line from.
+fn table_before(text: &str, pos: usize) -> Option<String> {
+    fn walk(table: &dyn TableLike, path: &mut Vec<String>, best: &mut Option<(usize, String)>) {
+        for (key, item) in table.iter() {
+            path.push(key.to_string());
+            let tables: Vec<&Table> = match item {
+                Item::Table(t) => vec![t],
+                Item::ArrayOfTables(a) => a.iter().collect(),
+                _ => Vec::new(),
+            };
+            for t in tables {
+                if let Some(start) = t.span().map(|s| s.start) {
+                    if best.as_ref().is_none_or(|(b, _)| start > *b) {
+                        *best = Some((start, path.join(".")));
+                    }
+                }
+                walk(t, path, best);
+            }
+            path.pop();
+        }
+    }
+    let before = &text[..pos.min(text.len())];
+    let line_starts = before.match_indices('\n').map(|(i, _)| i + 1).rev();
+    let doc = line_starts.filter_map(|end| ImDocument::parse(&text[..end]).ok()).next()?;
+    let mut best = None;
+    walk(doc.as_table(), &mut Vec::new(), &mut best);
+    best.map(|(_, path)| path)
 }
 
 /// Load, merge with the include, fill defaults and validate a scenario file.
 pub fn load(path: &Path) -> Result<Scenario> {
     let source = read(path)?;
-    let file = parse(&source)?;
-    let (include, inc_spec) = match &file.include {
+    let doc = parse(&source)?;
+    let include = match doc.get("include").and_then(Item::as_str) {
         Some(rel) => {
             let inc_path = path.parent().unwrap_or(Path::new(".")).join(rel);
             let inc = read(&inc_path).map_err(|e| {
@@ -139,17 +184,22 @@ pub fn load(path: &Path) -> Result<Scenario> {
                 };
                 source.error("include", format!("{}: cannot read: {why}", inc_path.display()))
             })?;
-            let spec = parse(&inc)?;
-            if spec.include.is_some() {
+            let inc_doc = parse(&inc)?;
+            if inc_doc.contains_key("include") {
                 return Err(inc.error("include", "an included file cannot include another"));
             }
-            (Some(inc), spec)
+            Some((inc, inc_doc))
         }
-        None => (None, ScenarioFileSpec::default()),
+        None => None,
     };
-    // Relative paths resolve against the file that states them.
-    let urdf_base =
-        if file.robot.is_some() { path } else { include.as_ref().map(|i| i.path.as_path()).unwrap_or(path) };
+    // The scenario's top-level entries win over the include's, whole tables at a time.
+    let mut merged = DocumentMut::new();
+    for d in include.iter().map(|(_, d)| d).chain([&doc]) {
+        for (key, item) in d.iter() {
+            merged.insert(key, item.clone());
+        }
+    }
+    merged.remove("include");
     let missing = |key: &str| Error::Scenario {
         file: path.to_path_buf(),
         line: None,
@@ -159,32 +209,25 @@ pub fn load(path: &Path) -> Result<Scenario> {
             if include.is_some() { " or in the included file" } else { " or include a shared file" }
         ),
     };
-    let robot = file.robot.or(inc_spec.robot).ok_or_else(|| missing("robot"))?;
-    let urdf_path = urdf_base.parent().unwrap_or(Path::new(".")).join(&robot.urdf);
-    let spec = ScenarioSpec {
-        name: file.name.or(inc_spec.name).unwrap_or_else(|| {
-            path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default()
-        }),
-        description: file.description.or(inc_spec.description).unwrap_or_default(),
-        duration_s: file.duration_s.or(inc_spec.duration_s).ok_or_else(|| missing("duration_s"))?,
-        laws: file.laws.or(inc_spec.laws).unwrap_or_else(|| ALL_LAWS.iter().map(|s| s.to_string()).collect()),
-        robot,
-        marker: file.marker.or(inc_spec.marker).ok_or_else(|| missing("marker"))?,
-        rig: file.rig.or(inc_spec.rig).ok_or_else(|| missing("rig"))?,
-        table_px: file.table_px.or(inc_spec.table_px).ok_or_else(|| missing("table_px"))?,
-        timing: file.timing.or(inc_spec.timing).unwrap_or_default(),
-        noise: file.noise.or(inc_spec.noise).unwrap_or_default(),
-        faults: file.faults.or(inc_spec.faults).unwrap_or_default(),
-        camera_error: file.camera_error.or(inc_spec.camera_error),
-        setpoint_change: file.setpoint_change.or(inc_spec.setpoint_change),
-        controller: file.controller.or(inc_spec.controller).unwrap_or_default(),
-        law_settings: file.law_settings.or(inc_spec.law_settings).unwrap_or_default(),
-        law_variants: file.law_variants.or(inc_spec.law_variants).unwrap_or_default(),
-        filter: file.filter.or(inc_spec.filter).unwrap_or_default(),
-        convergence: file.convergence.or(inc_spec.convergence).unwrap_or_default(),
-        plant: file.plant.or(inc_spec.plant).unwrap_or_default(),
-        claims: file.claims.or(inc_spec.claims).unwrap_or_default(),
+    for key in ["robot", "duration_s", "marker", "rig", "table_px"] {
+        if !merged.contains_key(key) {
+            return Err(missing(key));
+        }
+    }
+    if !merged.contains_key("name") {
+        let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        merged.insert("name", toml_edit::value(stem));
+    }
+    // Each file passed `parse` alone, so the merge of their entries deserialises.
+    let spec: ScenarioSpec =
+        toml_edit::de::from_document(merged).expect("entries that deserialise alone deserialise together");
+    // Relative paths resolve against the file that states them.
+    let include = include.map(|(inc, _)| inc);
+    let urdf_base = match &include {
+        Some(inc) if !doc.contains_key("robot") => inc.path.as_path(),
+        _ => path,
     };
+    let urdf_path = urdf_base.parent().unwrap_or(Path::new(".")).join(&spec.robot.urdf);
     let scenario = Scenario { source, include, spec, urdf_path };
     validate(&scenario)?;
     Ok(scenario)

@@ -15,6 +15,11 @@ use crate::sim::metrics::ConvergenceSpec;
 /// Four (u, v) pixel positions, points 1–4 of Table I.
 pub type Quad = [[f64; 2]; 4];
 
+/// Every law, for a scenario that names none.
+fn all_laws() -> Vec<String> {
+    crate::laws::registry::NAMES.iter().map(|s| s.to_string()).collect()
+}
+
 /// One scenario file as written (before the include is merged in).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -64,15 +69,20 @@ pub struct ScenarioFileSpec {
 }
 
 /// A scenario with the include merged and the defaults filled in.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+///
+/// Deserialised once from the merged top-level tables of the scenario and its include; the
+/// `serde(default)`s are the defaults of the fields neither file gives.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ScenarioSpec {
     /// Scenario name.
     pub name: String,
     /// What the scenario is for.
+    #[serde(default)]
     pub description: String,
     /// Simulated time (s).
     pub duration_s: f64,
     /// Laws to run.
+    #[serde(default = "all_laws")]
     pub laws: Vec<String>,
     /// The robot.
     pub robot: RobotSpec,
@@ -83,28 +93,38 @@ pub struct ScenarioSpec {
     /// Table I pixels.
     pub table_px: TablePxSpec,
     /// Loop periods.
+    #[serde(default)]
     pub timing: TimingSpec,
     /// Pixel noise.
+    #[serde(default)]
     pub noise: NoiseSpec,
     /// Camera faults.
+    #[serde(default)]
     pub faults: FaultSpec,
     /// Controller-side camera error, if any.
     pub camera_error: Option<CameraErrorSpec>,
     /// Setpoint change, if any.
     pub setpoint_change: Option<SetpointChangeSpec>,
     /// Controller gains.
+    #[serde(default)]
     pub controller: ControllerSpec,
     /// Per-law settings.
+    #[serde(default)]
     pub law_settings: LawSettings,
     /// Law-setting sweeps.
+    #[serde(default)]
     pub law_variants: LawVariantsSpec,
     /// Feature filter.
+    #[serde(default)]
     pub filter: FeatureFilterSpec,
     /// Convergence thresholds.
+    #[serde(default)]
     pub convergence: ConvergenceSpec,
     /// Plant settings.
+    #[serde(default)]
     pub plant: PlantSpec,
     /// Claims to evaluate.
+    #[serde(default)]
     pub claims: Vec<ClaimSpec>,
 }
 
