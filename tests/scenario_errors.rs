@@ -178,3 +178,12 @@ fn fault_settings_out_of_range_name_the_field() {
     let msg = error_of(&format!("{SCENARIO}\n[faults]\nocclusions_s = [[3.0, 2.0]]\n"));
     assert_names(&msg, "case.toml", 13, "faults.occlusions_s.0", "interval");
 }
+
+#[test]
+fn unknown_claim_metric_is_named() {
+    let claim =
+        "\n[[claims]]\ntext = \"converges\"\nlaw = \"6dvs\"\nmetric = \"final_eror_px\"\nbelow = 0.5\n";
+    let msg = error_of(&format!("{SCENARIO}{claim}"));
+    assert_names(&msg, "case.toml", 12, "claims.0", "unknown metric \"final_eror_px\"");
+    assert!(msg.contains("final_error_px"), "the known metrics are listed: {msg}");
+}

@@ -4,21 +4,7 @@
 use super::load::{Scenario, ALL_LAWS};
 use super::spec::{CameraSpec, Quad};
 use crate::error::Result;
-
-/// Metrics a claim may test (the §11 run fields and two ratios).
-pub const CLAIM_METRICS: [&str; 11] = [
-    "status",
-    "convergence_time_s",
-    "final_error_px",
-    "final_position_error_mm",
-    "final_orientation_error_deg",
-    "path_length_m",
-    "max_line_deviation_mm",
-    "line_deviation_ratio",
-    "max_image_line_deviation_px",
-    "min_border_margin_px",
-    "position_disturbance_mm",
-];
+use crate::sim::claims::{is_metric, metric_names};
 
 /// The longest run a scenario may ask for (s): beyond it the step count and the recording
 /// stop being a simulation and become a memory or time bomb.
@@ -130,14 +116,14 @@ pub fn validate(s: &Scenario) -> Result<()> {
         if c.law != "all" && !ALL_LAWS.contains(&c.law.as_str()) {
             return Err(s.error(&field, format!("claim {:?}: unknown law {:?}", c.text, c.law)));
         }
-        if !CLAIM_METRICS.contains(&c.metric.as_str()) {
+        if !is_metric(&c.metric) {
             return Err(s.error(
                 &field,
                 format!(
                     "claim {:?}: unknown metric {:?}; known: {}",
                     c.text,
                     c.metric,
-                    CLAIM_METRICS.join(", ")
+                    metric_names().collect::<Vec<_>>().join(", ")
                 ),
             ));
         }

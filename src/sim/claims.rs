@@ -35,22 +35,40 @@ enum Value {
     Number(Option<f64>),
 }
 
+/// How a metric is read from a run's metrics.
+type Reader = fn(&Metrics) -> Value;
+
+/// Every metric a claim may test (the §11 run fields and a ratio) and how to read it: the
+/// one list that both validation and evaluation use, so a name is known to both or neither.
+const METRICS: [(&str, Reader); 11] = [
+    ("status", |m| Value::Text(m.status.as_str().to_string())),
+    ("convergence_time_s", |m| Value::Number(m.convergence_time_s)),
+    ("final_error_px", |m| Value::Number(Some(m.final_error_px))),
+    ("final_position_error_mm", |m| Value::Number(Some(m.final_position_error_mm))),
+    ("final_orientation_error_deg", |m| Value::Number(Some(m.final_orientation_error_deg))),
+    ("path_length_m", |m| Value::Number(Some(m.path_length_m))),
+    ("max_line_deviation_mm", |m| Value::Number(Some(m.max_line_deviation_mm))),
+    ("line_deviation_ratio", |m| {
+        Value::Number(Some(m.max_line_deviation_mm / 1e3 / m.straight_line_m.max(1e-9)))
+    }),
+    ("max_image_line_deviation_px", |m| Value::Number(Some(m.max_image_line_deviation_px))),
+    ("min_border_margin_px", |m| Value::Number(Some(m.min_border_margin_px))),
+    ("position_disturbance_mm", |m| Value::Number(m.position_disturbance_mm)),
+];
+
+/// The names of the metrics a claim may test, in the order they are listed.
+pub fn metric_names() -> impl Iterator<Item = &'static str> {
+    METRICS.iter().map(|(name, _)| *name)
+}
+
+/// Whether a claim may test metric `name`.
+pub fn is_metric(name: &str) -> bool {
+    metric_names().any(|n| n == name)
+}
+
+/// The value of metric `name`; no number for a name validation would have refused.
 fn metric(m: &Metrics, name: &str) -> Value {
-    use Value::Number as N;
-    match name {
-        "status" => Value::Text(m.status.as_str().to_string()),
-        "convergence_time_s" => N(m.convergence_time_s),
-        "final_error_px" => N(Some(m.final_error_px)),
-        "final_position_error_mm" => N(Some(m.final_position_error_mm)),
-        "final_orientation_error_deg" => N(Some(m.final_orientation_error_deg)),
-        "path_length_m" => N(Some(m.path_length_m)),
-        "max_line_deviation_mm" => N(Some(m.max_line_deviation_mm)),
-        "line_deviation_ratio" => N(Some(m.max_line_deviation_mm / 1e3 / m.straight_line_m.max(1e-9))),
-        "max_image_line_deviation_px" => N(Some(m.max_image_line_deviation_px)),
-        "min_border_margin_px" => N(Some(m.min_border_margin_px)),
-        "position_disturbance_mm" => N(m.position_disturbance_mm),
-        _ => N(None),
-    }
+    METRICS.iter().find(|(n, _)| *n == name).map_or(Value::Number(None), |(_, read)| read(m))
 }
 
 fn show(v: &Value) -> String {
