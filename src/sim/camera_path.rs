@@ -11,8 +11,9 @@ use nalgebra::{Isometry3, Vector2};
 use super::trajectory::{Event, EventKind};
 use crate::control::feature_filter::FeatureFilter;
 use crate::error::{Error, Result};
+use crate::rng::Rng;
 use crate::scenario::spec::{FaultSpec, NoiseSpec};
-use crate::vision::{observe, Marker, PixelNoise, Rng, StereoObservation, StereoRig};
+use crate::vision::{observe, Marker, PixelNoise, StereoObservation, StereoRig};
 
 /// Corners in both images: left 1…4, then right 1…4.
 const POINTS: usize = 8;
