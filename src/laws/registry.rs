@@ -12,7 +12,7 @@ use super::Law;
 /// The registered law names, in the paper's order.
 pub const NAMES: [&str; 4] = ["6dvs", "ibvs", "pbvs", "2.5dvs"];
 
-/// Per-law settings (scenario `[laws_config]` table).
+/// Per-law settings (scenario `[law_settings]` table).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LawSettings {

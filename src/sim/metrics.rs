@@ -51,7 +51,8 @@ pub struct Metrics {
     pub peak_joint_speed_rad_s: [f64; 6],
     /// Peak |τ| per joint (N·m).
     pub peak_torque_nm: [f64; 6],
-    /// Samples at which some torque was saturated or a joint at a limit.
+    /// Events at which a saturated stretch of torque began or a joint reached a position limit
+    /// (a stretch counts once however long it lasts).
     pub limit_hits: usize,
     /// With a setpoint change: largest displacement of the marker centre after the change
     /// from where it was at the change (mm).
