@@ -7,8 +7,9 @@ use nalgebra::DVector;
 use vs6d_sim::error::Result;
 use vs6d_sim::laws::registry::build;
 use vs6d_sim::laws::{Law, LawContext, LawEval};
+use vs6d_sim::scenario::spec::ConvergenceSpec;
 use vs6d_sim::scenario::spec::FaultSpec;
-use vs6d_sim::sim::metrics::{evaluate, ConvergenceSpec};
+use vs6d_sim::sim::metrics::evaluate;
 use vs6d_sim::sim::{simulate, simulate_with, EventKind, RunSpec, Status};
 use vs6d_sim::vision::StereoObservation;
 

@@ -13,7 +13,8 @@ use vs6d_sim::error::Result;
 use vs6d_sim::laws::registry::build;
 use vs6d_sim::laws::{Law, LawContext, LawEval};
 use vs6d_sim::record::{encode_run, read_run_bytes, RunRecordInput};
-use vs6d_sim::sim::metrics::{evaluate, ConvergenceSpec, Metrics};
+use vs6d_sim::scenario::spec::ConvergenceSpec;
+use vs6d_sim::sim::metrics::{evaluate, Metrics};
 use vs6d_sim::sim::{simulate, simulate_with, EventKind, RunSpec, Status, Trajectory};
 use vs6d_sim::vision::StereoObservation;
 

@@ -7,8 +7,8 @@ use super::spec::{ScenarioFileSpec, ScenarioSpec};
 use super::validate::validate;
 use crate::error::{Error, Result};
 
-/// The four law names, in the order the paper compares them.
-pub use crate::laws::registry::NAMES as ALL_LAWS;
+// The file's default law list is every registered law, in the paper's order.
+use crate::laws::registry::NAMES as ALL_LAWS;
 
 /// One source file of a scenario: its path, text and parsed spans.
 #[derive(Debug, Clone)]

@@ -10,7 +10,6 @@ use crate::laws::dvs25::ReferencePoint;
 use crate::laws::ibvs::Interaction;
 use crate::laws::registry::LawSettings;
 use crate::robot::ik::IkBranch;
-use crate::sim::metrics::ConvergenceSpec;
 
 /// Four (u, v) pixel positions, points 1–4 of Table I.
 pub type Quad = [[f64; 2]; 4];
@@ -404,4 +403,23 @@ pub enum SetpointChangeKind {
     /// Before `at_s` the goal is the desired position with the initial orientation; from
     /// `at_s` on it is the full desired pose, so only the orientation changes.
     OrientationOnly,
+}
+
+/// Thresholds that decide a run's status.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ConvergenceSpec {
+    /// Converged when the max pixel error over both images stays below this (px).
+    pub tolerance_px: f64,
+    /// A local minimum: the joints are still (‖q̇‖ below this, rad/s) over the last
+    /// `settle_s` while the error stays above tolerance.
+    pub still_rad_s: f64,
+    /// Window over which stillness is judged (s).
+    pub settle_s: f64,
+}
+
+impl Default for ConvergenceSpec {
+    fn default() -> Self {
+        Self { tolerance_px: 1.0, still_rad_s: 2e-3, settle_s: 2.0 }
+    }
 }

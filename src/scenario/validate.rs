@@ -1,9 +1,10 @@
 //! Checks of a merged scenario that serde's types cannot express. Each failure names the
 //! file, line and field.
 
-use super::load::{Scenario, ALL_LAWS};
+use super::load::Scenario;
 use super::spec::{CameraSpec, Quad};
 use crate::error::Result;
+use crate::laws::registry::NAMES;
 
 /// Metrics a claim may test (the §11 run fields and two ratios).
 pub const CLAIM_METRICS: [&str; 11] = [
@@ -127,7 +128,7 @@ pub fn validate(s: &Scenario) -> Result<()> {
     }
     for (i, c) in spec.claims.iter().enumerate() {
         let field = format!("claims.{i}");
-        if c.law != "all" && !ALL_LAWS.contains(&c.law.as_str()) {
+        if c.law != "all" && !NAMES.contains(&c.law.as_str()) {
             return Err(s.error(&field, format!("claim {:?}: unknown law {:?}", c.text, c.law)));
         }
         if !CLAIM_METRICS.contains(&c.metric.as_str()) {
@@ -247,12 +248,12 @@ fn whole_steps(s: &Scenario, field: &str, v: f64) -> Result<()> {
 /// What is wrong with a list of law names, if anything: the entry at fault (0-based; None for
 /// the list as a whole) and why, naming the known laws. Shared by the file's `laws` and `--laws`.
 pub fn law_list_problem(laws: &[String]) -> Option<(Option<usize>, String)> {
-    let known = ALL_LAWS.join(", ");
+    let known = NAMES.join(", ");
     if laws.is_empty() {
         return Some((None, format!("the list is empty; name at least one of {known}")));
     }
     for (i, law) in laws.iter().enumerate() {
-        if !ALL_LAWS.contains(&law.as_str()) {
+        if !NAMES.contains(&law.as_str()) {
             return Some((Some(i), format!("unknown law {law:?}; known: {known}")));
         }
         if laws[..i].contains(law) {

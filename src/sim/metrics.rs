@@ -4,25 +4,7 @@ use nalgebra::{Vector2, Vector3};
 use serde::Serialize;
 
 use super::trajectory::{Status, Trajectory};
-
-/// Thresholds that decide a run's status.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct ConvergenceSpec {
-    /// Converged when the max pixel error over both images stays below this (px).
-    pub tolerance_px: f64,
-    /// A local minimum: the joints are still (‖q̇‖ below this, rad/s) over the last
-    /// `settle_s` while the error stays above tolerance.
-    pub still_rad_s: f64,
-    /// Window over which stillness is judged (s).
-    pub settle_s: f64,
-}
-
-impl Default for ConvergenceSpec {
-    fn default() -> Self {
-        Self { tolerance_px: 1.0, still_rad_s: 2e-3, settle_s: 2.0 }
-    }
-}
+use crate::scenario::spec::ConvergenceSpec;
 
 /// The §11 metrics of one run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
