@@ -3,10 +3,10 @@
 
 use std::path::{Path, PathBuf};
 
+use super::figure::{nominal_runs, require};
 use super::panels::{cartesian_3d, image_corners, label_of, pixel_errors, pose_errors};
 use super::run::PlotRun;
 use super::style::law_colour;
-use super::{nominal_runs, require};
 use crate::error::Result;
 
 /// The laws of Fig. 3, in the paper's order.

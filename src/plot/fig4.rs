@@ -3,8 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
+use super::figure::require;
 use super::panels::{cartesian_3d, image_overlay};
-use super::require;
 use super::run::PlotRun;
 use super::style::{law_label, variant_colour};
 use crate::error::Result;

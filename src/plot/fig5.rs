@@ -3,10 +3,10 @@
 
 use std::path::{Path, PathBuf};
 
+use super::figure::{nominal_runs, require};
 use super::panels::{cartesian_3d, feature_errors, image_corners, label_of, velocities};
 use super::run::PlotRun;
 use super::style::law_colour;
-use super::{nominal_runs, require};
 use crate::error::Result;
 
 /// The laws of Fig. 5 (rows a, b).

@@ -6,6 +6,7 @@ pub mod fig3;
 pub mod fig4;
 pub mod fig5;
 pub mod fig6;
+pub mod figure;
 pub mod image;
 pub mod panels;
 pub mod run;
@@ -13,78 +14,9 @@ pub mod series;
 pub mod space;
 pub mod style;
 
-use std::path::{Path, PathBuf};
-
 pub use fig3::draw_fig3;
 pub use fig4::draw_fig4;
 pub use fig5::draw_fig5;
 pub use fig6::draw_fig6;
+pub use figure::{draw_all, figure_of, wants};
 pub use run::{PlotGoal, PlotRun};
-
-use crate::error::{Error, Result};
-
-/// The nominal run of each law in `laws`, in that order (laws without one are skipped).
-fn nominal_runs<'a>(runs: &'a [PlotRun], laws: &[&str]) -> Vec<&'a PlotRun> {
-    laws.iter().filter_map(|law| runs.iter().find(|r| r.law == *law && r.variant == "nominal")).collect()
-}
-
-/// An error unless some run is there to draw (and each has samples and a goal).
-fn require(figure: &str, runs: &[&PlotRun]) -> Result<()> {
-    if runs.is_empty() {
-        return Err(Error::Plot {
-            what: figure.into(),
-            reason: "none of the figure's laws is among the runs".into(),
-        });
-    }
-    for r in runs {
-        if r.t.is_empty() || r.goals.is_empty() {
-            return Err(Error::Plot {
-                what: format!("{figure}: {}", r.stem()),
-                reason: "the run has no samples or no goal".into(),
-            });
-        }
-    }
-    Ok(())
-}
-
-/// The figure of a scenario: `test1_large_motion` → Fig. 3, `test2_calibration_error` →
-/// Fig. 4, `test3_local_minima` → Fig. 5, `test4_decoupling` → Fig. 6.
-pub fn figure_of(scenario_name: &str) -> Option<u32> {
-    match scenario_name {
-        "test1_large_motion" => Some(3),
-        "test2_calibration_error" => Some(4),
-        "test3_local_minima" => Some(5),
-        "test4_decoupling" => Some(6),
-        _ => None,
-    }
-}
-
-/// Whether the figure of `scenario_name` draws the run `law`/`variant`, so a caller can
-/// skip simulating (or reading) the others. Unknown scenarios want every run.
-pub fn wants(scenario_name: &str, law: &str, variant: &str) -> bool {
-    match figure_of(scenario_name) {
-        Some(3) => fig3::LAWS.contains(&law) && variant == "nominal",
-        Some(4) => fig4::LAWS.contains(&law),
-        Some(5) => fig5::LAWS.contains(&law) && variant == "nominal",
-        Some(6) => fig6::LAWS.contains(&law) && variant == "nominal",
-        _ => true,
-    }
-}
-
-/// Draw the figure of `scenario_name` (see [`figure_of`]) from its runs into `out_dir`
-/// (created if missing); returns the files written.
-pub fn draw_all(scenario_name: &str, runs: &[PlotRun], out_dir: &Path) -> Result<Vec<PathBuf>> {
-    let figure = figure_of(scenario_name).ok_or_else(|| Error::Plot {
-        what: scenario_name.into(),
-        reason: "no paper figure for this scenario (known: test1_large_motion, test2_calibration_error, \
-                 test3_local_minima, test4_decoupling)"
-            .into(),
-    })?;
-    std::fs::create_dir_all(out_dir).map_err(|e| Error::Io { path: out_dir.to_path_buf(), cause: e })?;
-    match figure {
-        3 => draw_fig3(runs, out_dir),
-        4 => draw_fig4(runs, out_dir),
-        5 => draw_fig5(runs, out_dir),
-        _ => draw_fig6(runs, out_dir),
-    }
-}
