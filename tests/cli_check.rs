@@ -3,13 +3,7 @@
 use std::process::Command;
 
 use serde_json::Value;
-
-const SCENARIOS: [&str; 4] = [
-    "scenarios/test1_large_motion.toml",
-    "scenarios/test2_calibration_error.toml",
-    "scenarios/test3_local_minima.toml",
-    "scenarios/test4_decoupling.toml",
-];
+use vs6d_sim::scenario::PAPER_SCENARIOS;
 
 fn check(path: &str) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_vs6d-sim")).args(["check", path, "--json"]).output().expect("runs")
@@ -18,7 +12,7 @@ fn check(path: &str) -> std::process::Output {
 #[test]
 fn every_table_i_endpoint_is_reproduced_within_a_pixel_and_seen_by_both_cameras() {
     let model = vs6d_sim::robot::RobotModel::from_urdf_file(std::path::Path::new("urdf/tx90.urdf")).unwrap();
-    for path in SCENARIOS {
+    for path in PAPER_SCENARIOS {
         let out = check(path);
         assert!(out.status.success(), "{path}: {}", String::from_utf8_lossy(&out.stderr));
         let v: Value = serde_json::from_slice(&out.stdout).unwrap();
@@ -56,7 +50,7 @@ fn edited_scenario(edit: impl Fn(&mut toml::Table)) -> (tempfile::TempDir, std::
     edit(&mut common);
     std::fs::write(dir.path().join("common.toml"), toml::to_string(&common).unwrap()).unwrap();
     let path = dir.path().join("t1.toml");
-    std::fs::write(&path, std::fs::read_to_string(SCENARIOS[0]).unwrap()).unwrap();
+    std::fs::write(&path, std::fs::read_to_string(PAPER_SCENARIOS[0]).unwrap()).unwrap();
     (dir, path)
 }
 

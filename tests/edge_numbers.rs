@@ -206,12 +206,7 @@ fn periods_the_loop_would_round_are_errors_not_silent_changes() {
 
 #[test]
 fn the_shipped_scenarios_still_check() {
-    for path in [
-        "scenarios/test1_large_motion.toml",
-        "scenarios/test2_calibration_error.toml",
-        "scenarios/test3_local_minima.toml",
-        "scenarios/test4_decoupling.toml",
-    ] {
+    for path in vs6d_sim::scenario::PAPER_SCENARIOS {
         let o = vs6d(&["check", path]);
         assert!(o.status.success(), "{path}: {}", String::from_utf8_lossy(&o.stderr));
     }

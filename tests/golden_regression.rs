@@ -13,21 +13,16 @@ use vs6d_sim::record::golden::{compare_golden, golden_path, golden_table, parse_
 use vs6d_sim::record::Tolerances;
 use vs6d_sim::scenario::load;
 use vs6d_sim::scenario::solve::solve;
+use vs6d_sim::scenario::PAPER_SCENARIOS;
 use vs6d_sim::sim::plan::{plan, run_stem};
 use vs6d_sim::sim::simulate;
 
 const PREFIX_S: f64 = 8.0;
-const SCENARIOS: [&str; 4] = [
-    "scenarios/test1_large_motion.toml",
-    "scenarios/test2_calibration_error.toml",
-    "scenarios/test3_local_minima.toml",
-    "scenarios/test4_decoupling.toml",
-];
 
 #[test]
 fn runs_follow_their_golden_trajectories() {
     let mut jobs = Vec::new();
-    for file in SCENARIOS {
+    for file in PAPER_SCENARIOS {
         let mut scenario = load(Path::new(file)).expect("the scenario loads");
         scenario.spec.duration_s = scenario.spec.duration_s.min(PREFIX_S);
         let solved = solve(&scenario).expect("the scenario solves");

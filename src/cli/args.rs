@@ -35,3 +35,13 @@ pub fn matrix6_rows(m: &Matrix6<f64>) -> Vec<Vec<f64>> {
 pub fn vec6(v: &JointVector) -> Vec<f64> {
     v.iter().copied().collect()
 }
+
+/// The worker pool of a `-j N` option (default: all cores), and its size. Results never
+/// depend on the size; only the wall time does.
+pub fn thread_pool(jobs: Option<usize>) -> anyhow::Result<(rayon::ThreadPool, usize)> {
+    let n = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if n == 0 {
+        anyhow::bail!("-j: needs at least one worker thread");
+    }
+    Ok((rayon::ThreadPoolBuilder::new().num_threads(n).build()?, n))
+}

@@ -8,18 +8,10 @@ use clap::Args;
 use rayon::prelude::*;
 use vs6d_sim::record::golden::{compare_golden, golden_path, golden_table, parse_golden, table_text, Extent};
 use vs6d_sim::record::Tolerances;
-use vs6d_sim::scenario::load;
 use vs6d_sim::scenario::solve::solve;
+use vs6d_sim::scenario::{load, PAPER_SCENARIOS};
 use vs6d_sim::sim::plan::{plan, run_stem};
 use vs6d_sim::sim::simulate;
-
-/// The scenario files checked when none are given.
-pub const DEFAULT_SCENARIOS: [&str; 4] = [
-    "scenarios/test1_large_motion.toml",
-    "scenarios/test2_calibration_error.toml",
-    "scenarios/test3_local_minima.toml",
-    "scenarios/test4_decoupling.toml",
-];
 
 /// Arguments of `vs6d-sim golden`.
 #[derive(Debug, Args)]
@@ -43,7 +35,7 @@ pub struct GoldenArgs {
 /// Run the subcommand.
 pub fn run(args: &GoldenArgs) -> anyhow::Result<()> {
     let files: Vec<PathBuf> = if args.scenarios.is_empty() {
-        DEFAULT_SCENARIOS.iter().map(PathBuf::from).collect()
+        PAPER_SCENARIOS.iter().map(PathBuf::from).collect()
     } else {
         args.scenarios.clone()
     };
@@ -56,11 +48,7 @@ pub fn run(args: &GoldenArgs) -> anyhow::Result<()> {
             jobs.push((scenario.spec.name.clone(), path, r));
         }
     }
-    let threads = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    if threads == 0 {
-        bail!("-j: needs at least one worker thread");
-    }
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+    let (pool, threads) = super::args::thread_pool(args.jobs)?;
     eprintln!("golden: {} runs of {} scenario files on {threads} threads", jobs.len(), files.len());
     let tables = pool.install(|| {
         jobs.par_iter()

@@ -54,11 +54,7 @@ pub fn run(args: &PlotArgs) -> anyhow::Result<()> {
     let name = &scenario.spec.name;
     let specs: Vec<_> =
         plan(&scenario, &solved)?.into_iter().filter(|s| wants(name, &s.law, &s.variant)).collect();
-    let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    if jobs == 0 {
-        bail!("-j: needs at least one worker thread");
-    }
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build()?;
+    let (pool, _) = super::args::thread_pool(args.jobs)?;
     eprintln!("{}: simulating {} runs for the figure", scenario.spec.name, specs.len());
     let size = [solved.rig.left.width as f64, solved.rig.left.height as f64];
     let runs: Vec<PlotRun> = pool.install(|| {

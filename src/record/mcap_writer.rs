@@ -8,7 +8,7 @@
 use std::borrow::Cow;
 use std::collections::BTreeMap;
 use std::io::Cursor;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use mcap::records::{MessageHeader, Metadata};
 use mcap::{Attachment, Compression, WriteOptions, Writer};
@@ -243,13 +243,7 @@ pub fn write_run(path: &Path, input: &RunRecordInput) -> Result<u64> {
         Error::Record { reason, .. } => record_error(path, reason),
         other => other,
     })?;
-    let mut partial = path.as_os_str().to_owned();
-    partial.push(".partial");
-    let partial = PathBuf::from(partial);
-    let result = std::fs::write(&partial, &bytes).and_then(|_| std::fs::rename(&partial, path));
-    if let Err(e) = result {
-        std::fs::remove_file(&partial).ok();
-        return Err(record_error(path, format!("cannot write: {e}")));
-    }
+    super::files::write_atomically(path, &bytes)
+        .map_err(|e| record_error(path, format!("cannot write: {e}")))?;
     Ok(bytes.len() as u64)
 }

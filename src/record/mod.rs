@@ -5,6 +5,7 @@
 //! Everything here turns a [`Trajectory`](crate::sim::Trajectory) into bytes or back; the
 //! same trajectory always gives the same message payloads.
 
+pub mod files;
 pub mod foxglove;
 pub mod golden;
 pub mod mcap_reader;
@@ -12,6 +13,7 @@ pub mod mcap_writer;
 pub mod messages;
 pub mod schemas;
 
+pub use files::write_atomically;
 pub use golden::{
     compare_golden, golden_path, golden_table, golden_text, parse_golden, Divergence, Extent, GoldenTable,
     Tolerances,

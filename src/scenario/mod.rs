@@ -3,9 +3,11 @@
 //! configurations.
 
 pub mod load;
+pub mod paper;
 pub mod solve;
 pub mod spec;
 pub mod validate;
 
 pub use load::{load, Scenario};
+pub use paper::PAPER_SCENARIOS;
 pub use spec::ScenarioSpec;

@@ -12,8 +12,8 @@ use crate::error::{Error, Result};
 use crate::robot::ik::solve_branch;
 use crate::robot::{JointVector, RobotModel};
 use crate::vision::{
-    cam_from_base_looking_at, observe, solve_pnp_all, Camera, Marker, PixelNoise, StereoObservation,
-    StereoRig,
+    border_margin, cam_from_base_looking_at, observe, solve_pnp_all, Camera, Marker, PixelNoise,
+    StereoObservation, StereoRig,
 };
 
 /// Two PnP solutions whose worst residuals differ by less than this fit "as well".
@@ -127,16 +127,6 @@ impl Solved {
     }
 }
 
-/// Smallest distance of any seen corner to the image border; −∞ if one is not seen.
-pub fn border_margin(cam: &Camera, px: &[Option<Vector2<f64>>; 4]) -> f64 {
-    px.iter()
-        .map(|p| match p {
-            Some(p) => p.x.min(p.y).min(cam.width as f64 - p.x).min(cam.height as f64 - p.y),
-            None => f64::NEG_INFINITY,
-        })
-        .fold(f64::INFINITY, f64::min)
-}
-
 /// What solving an endpoint needs.
 struct World<'a> {
     scenario: &'a Scenario,
@@ -171,7 +161,13 @@ fn endpoint_from_pose(
         }
         let _ = cam;
     }
-    let margin = border_margin(&solved_rig.left, &obs.left).min(border_margin(&solved_rig.right, &obs.right));
+    // Every corner is seen here (checked above), so the unseen-corner value never shows.
+    let (l, r) = (&solved_rig.left, &solved_rig.right);
+    let margin = border_margin(l.width as f64, l.height as f64, &obs.left).min(border_margin(
+        r.width as f64,
+        r.height as f64,
+        &obs.right,
+    ));
     Ok(Endpoint {
         name: name.to_string(),
         q,

@@ -5,6 +5,7 @@ use serde::Serialize;
 
 use super::trajectory::{Status, Trajectory};
 use crate::scenario::spec::ConvergenceSpec;
+use crate::vision::border_margin;
 
 /// The §11 metrics of one run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -27,7 +28,8 @@ pub struct Metrics {
     pub straight_line_m: f64,
     /// Largest distance of the path from the start–goal segment (mm).
     pub max_line_deviation_mm: f64,
-    /// Smallest distance of any corner to any image border over the run (px; negative = left).
+    /// Smallest distance of any corner to any image border over the run (px;
+    /// [`UNSEEN_MARGIN_PX`](crate::vision::UNSEEN_MARGIN_PX) once a corner has left an image).
     pub min_border_margin_px: f64,
     /// Peak |q̇| per joint (rad/s).
     pub peak_joint_speed_rad_s: [f64; 6],
@@ -141,12 +143,11 @@ pub fn evaluate(traj: &Trajectory, spec: &ConvergenceSpec, width: f64, height: f
                 }
             }
         }
-        for px in s.left_px.iter().chain(s.right_px.iter()) {
-            margin = margin.min(match px {
-                Some(p) => p.x.min(p.y).min(width - p.x).min(height - p.y),
-                None => -1.0,
-            });
-        }
+        margin = margin.min(border_margin(width, height, &s.left_px)).min(border_margin(
+            width,
+            height,
+            &s.right_px,
+        ));
         for j in 0..6 {
             peak_qd[j] = peak_qd[j].max(s.qd[j].abs());
             peak_tau[j] = peak_tau[j].max(s.tau[j].abs());

@@ -11,6 +11,21 @@ use serde::{Deserialize, Serialize};
 /// Smallest depth (m) in front of the camera at which a point counts as seen.
 pub const MIN_DEPTH: f64 = 1e-6;
 
+/// The border margin of a corner that is not in an image (px): just outside the border. The
+/// run summaries have always reported this value for a lost corner.
+pub const UNSEEN_MARGIN_PX: f64 = -1.0;
+
+/// Smallest distance of the points `px` to the border of a `width` × `height` image (px),
+/// [`UNSEEN_MARGIN_PX`] if one is not seen; +∞ for no points.
+pub fn border_margin(width: f64, height: f64, px: &[Option<Vector2<f64>>]) -> f64 {
+    px.iter()
+        .map(|p| match p {
+            Some(p) => p.x.min(p.y).min(width - p.x).min(height - p.y),
+            None => UNSEEN_MARGIN_PX,
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
 /// A pinhole camera: intrinsics in pixels and extrinsics X_cam = rotation·X_base + translation.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Camera {

@@ -11,7 +11,7 @@ pub mod pnp;
 pub mod rig;
 pub mod triangulate;
 
-pub use camera::{cam_from_base_looking_at, Camera, MIN_DEPTH};
+pub use camera::{border_margin, cam_from_base_looking_at, Camera, MIN_DEPTH, UNSEEN_MARGIN_PX};
 pub use kabsch::{kabsch_rotation, marker_pose_from_points, marker_pose_from_stereo};
 pub use noise::{PixelNoise, Rng};
 pub use pnp::{solve_pnp, solve_pnp_all, PnpSolution};
