@@ -4,19 +4,18 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use std::sync::OnceLock;
+
 use anyhow::{bail, Context};
 use clap::Args;
-use rayon::prelude::*;
-use serde_json::json;
+use vs6d_sim::batch::{self, Batch, Observer};
 use vs6d_sim::laws::registry::NAMES;
-use vs6d_sim::record::{write_run, RunRecordInput};
-use vs6d_sim::scenario::load;
-use vs6d_sim::scenario::solve::solve;
+use vs6d_sim::record::{write_atomically, write_run, RunRecordInput};
 use vs6d_sim::scenario::validate::{law_list_problem, validate, MAX_DURATION_S};
-use vs6d_sim::sim::claims::{evaluate_claim, ClaimResult, RunResult};
-use vs6d_sim::sim::metrics::{evaluate, Metrics};
-use vs6d_sim::sim::plan::{plan, run_stem};
-use vs6d_sim::sim::{simulate_observed, RunSpec};
+use vs6d_sim::scenario::{load, Scenario};
+use vs6d_sim::sim::metrics::Metrics;
+use vs6d_sim::sim::plan::run_stem;
+use vs6d_sim::sim::{RunSpec, Trajectory};
 
 /// Arguments of `vs6d-sim run`.
 #[derive(Debug, Args)]
@@ -96,19 +95,6 @@ pub fn clear_previous_outputs(dir: &Path, runs: &[RunSpec], no_mcap: bool) -> an
     Ok(())
 }
 
-/// Write `bytes` to `path` through `path.partial` and a rename, so no half-written file
-/// ever has the final name.
-pub fn write_atomically(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
-    let mut partial = path.as_os_str().to_owned();
-    partial.push(".partial");
-    let partial = PathBuf::from(partial);
-    let result = std::fs::write(&partial, bytes).and_then(|_| std::fs::rename(&partial, path));
-    if result.is_err() {
-        std::fs::remove_file(&partial).ok();
-    }
-    result.with_context(|| format!("{}: cannot write", path.display()))
-}
-
 fn fmt_opt(x: Option<f64>) -> String {
     x.map_or("—".into(), |v| format!("{v:.2}"))
 }
@@ -143,6 +129,53 @@ pub fn duration_override(d: f64, change_at_s: Option<f64>) -> anyhow::Result<f64
     Ok(d)
 }
 
+/// What the batch reports, shown as it comes: one progress bar per run on a terminal, one
+/// line per finished run otherwise; and each run recorded to MCAP as soon as it is simulated.
+struct Shell<'a> {
+    scenario: &'a Scenario,
+    out: &'a Path,
+    /// None with `--no-mcap`.
+    recording: Option<(String, String)>,
+    bars: Option<indicatif::MultiProgress>,
+    style: indicatif::ProgressStyle,
+    started: Vec<OnceLock<(Instant, Option<indicatif::ProgressBar>)>>,
+}
+
+impl Observer for Shell<'_> {
+    fn started(&self, index: usize, run: &RunSpec) {
+        let bar = self.bars.as_ref().map(|bars| {
+            let b = bars.add(indicatif::ProgressBar::new(run.duration_s.round() as u64));
+            b.set_style(self.style.clone());
+            b.set_prefix(run_stem(&run.law, &run.variant));
+            b
+        });
+        self.started[index].set((Instant::now(), bar)).ok();
+    }
+
+    fn progress(&self, index: usize, t: f64) {
+        if let Some((_, Some(b))) = self.started[index].get() {
+            b.set_position(t as u64);
+        }
+    }
+
+    fn simulated(&self, _index: usize, run: &RunSpec, traj: &Trajectory) -> vs6d_sim::Result<()> {
+        if let Some((urdf_text, revision)) = &self.recording {
+            let input = RunRecordInput::for_run(traj, run, self.scenario, urdf_text, revision);
+            write_run(&self.out.join(format!("{}.mcap", run_stem(&run.law, &run.variant))), &input)?;
+        }
+        Ok(())
+    }
+
+    fn finished(&self, index: usize, run: &RunSpec, metrics: &Metrics) {
+        let Some((t0, bar)) = self.started[index].get() else { return };
+        let done = format!("{} ({:.1} s)", metrics.status.as_str(), t0.elapsed().as_secs_f64());
+        match bar {
+            Some(b) => b.finish_with_message(done),
+            None => eprintln!("  {}: {done}", run_stem(&run.law, &run.variant)),
+        }
+    }
+}
+
 /// Run the subcommand.
 pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     let mut scenario = load(&args.scenario)?;
@@ -156,101 +189,56 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         validate(&scenario).with_context(|| format!("--duration {d}"))?;
     }
     // Everything that can reject the scenario runs before the output directory is touched.
-    let solved = solve(&scenario)?;
-    let runs = plan(&scenario, &solved)?;
+    let planned = Batch::plan(&scenario)?;
     let stem = args.scenario.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     let out = args.out.clone().unwrap_or_else(|| PathBuf::from("results").join(&stem));
-    let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    if jobs == 0 {
-        bail!("-j: needs at least one worker thread");
-    }
+    let (pool, jobs) = super::args::thread_pool(args.jobs)?;
     prepare_output_dir(&out)?;
-    clear_previous_outputs(&out, &runs, args.no_mcap)?;
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build()?;
+    clear_previous_outputs(&out, &planned.runs, args.no_mcap)?;
     let quiet = !std::io::stderr().is_terminal();
     eprintln!(
         "{}: {} runs of {:.0} s on {jobs} threads → {}",
         scenario.spec.name,
-        runs.len(),
+        planned.runs.len(),
         scenario.spec.duration_s,
         out.display()
     );
     let started = Instant::now();
-    let cam = &solved.rig.left;
-    let (width, height) =
-        (cam.width.min(solved.rig.right.width) as f64, cam.height.min(solved.rig.right.height) as f64);
-    let urdf_text = if args.no_mcap {
-        String::new()
+    let recording = if args.no_mcap {
+        None
     } else {
-        std::fs::read_to_string(&scenario.urdf_path)
-            .with_context(|| format!("{}: cannot read the URDF", scenario.urdf_path.display()))?
+        let urdf_text = std::fs::read_to_string(&scenario.urdf_path)
+            .with_context(|| format!("{}: cannot read the URDF", scenario.urdf_path.display()))?;
+        Some((urdf_text, git_revision()))
     };
-    let revision = git_revision();
-    let bars = indicatif::MultiProgress::new();
-    let style = indicatif::ProgressStyle::with_template("  {prefix:<22} [{bar:30}] {pos:>4}/{len} s  {msg}")
-        .expect("valid template")
-        .progress_chars("=> ");
-    let results: Vec<RunResult> = pool.install(|| {
-        runs.par_iter()
-            .map(|r| -> anyhow::Result<RunResult> {
-                let t0 = Instant::now();
-                let name = run_stem(&r.law, &r.variant);
-                let bar = (!quiet).then(|| {
-                    let b = bars.add(indicatif::ProgressBar::new(r.duration_s.round() as u64));
-                    b.set_style(style.clone());
-                    b.set_prefix(name.clone());
-                    b
-                });
-                let tick = |t: f64| {
-                    if let Some(b) = &bar {
-                        b.set_position(t as u64);
-                    }
-                };
-                let outcome = simulate_observed(r, &tick);
-                let metrics = match outcome {
-                    Ok(traj) => {
-                        if !args.no_mcap {
-                            let input = RunRecordInput::for_run(&traj, r, &scenario, &urdf_text, &revision);
-                            write_run(&out.join(format!("{name}.mcap")), &input)?;
-                        }
-                        evaluate(&traj, &scenario.spec.convergence, width, height)
-                    }
-                    Err(e) => Metrics::failed(format!("could not start: {e}")),
-                };
-                match &bar {
-                    Some(b) => b.finish_with_message(format!(
-                        "{} ({:.1} s)",
-                        metrics.status.as_str(),
-                        t0.elapsed().as_secs_f64()
-                    )),
-                    None => eprintln!(
-                        "  {name}: {} ({:.1} s)",
-                        metrics.status.as_str(),
-                        t0.elapsed().as_secs_f64()
-                    ),
-                }
-                Ok(RunResult { law: r.law.clone(), variant: r.variant.clone(), metrics })
-            })
-            .collect::<anyhow::Result<Vec<_>>>()
-    })?;
-    let claims: Vec<ClaimResult> = scenario.spec.claims.iter().map(|c| evaluate_claim(c, &results)).collect();
-    let summary = json!({ "scenario": scenario.spec.name, "runs": results, "claims": claims });
-    write_atomically(&out.join("summary.json"), serde_json::to_string_pretty(&summary)?.as_bytes())?;
+    let shell = Shell {
+        scenario: &scenario,
+        out: &out,
+        recording,
+        bars: (!quiet).then(indicatif::MultiProgress::new),
+        style: indicatif::ProgressStyle::with_template("  {prefix:<22} [{bar:30}] {pos:>4}/{len} s  {msg}")
+            .expect("valid template")
+            .progress_chars("=> "),
+        started: planned.runs.iter().map(|_| OnceLock::new()).collect(),
+    };
+    let summary = pool.install(|| batch::run(&planned, &shell))?;
+    let path = out.join("summary.json");
+    write_atomically(&path, serde_json::to_string_pretty(&summary)?.as_bytes())
+        .with_context(|| format!("{}: cannot write", path.display()))?;
     println!(
         "{} — {} runs in {:.1} s wall",
         scenario.spec.name,
-        results.len(),
+        summary.runs.len(),
         started.elapsed().as_secs_f64()
     );
     println!(
         "{:<22} {:<14} {:>8} {:>9} {:>9} {:>9} {:>9} {:>10} {:>9}",
         "run", "status", "t_conv s", "err px", "pos mm", "rot deg", "path m", "line dev mm", "disturb mm"
     );
-    for r in &results {
-        let m = &r.metrics;
+    for m in &summary.runs {
         println!(
             "{:<22} {:<14} {:>8} {:>9.2} {:>9.2} {:>9.2} {:>9.3} {:>10.1} {:>9}",
-            run_stem(&r.law, &r.variant),
+            run_stem(&m.law, &m.variant),
             m.status.as_str(),
             fmt_opt(m.convergence_time_s),
             m.final_error_px,
@@ -265,12 +253,11 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         "{:<22} {:>10} {:>10} {:>14} {:>14} {:>6}  reason",
         "run", "line m", "border px", "peak q̇ rad/s", "peak τ N·m", "hits"
     );
-    for r in &results {
-        let m = &r.metrics;
+    for m in &summary.runs {
         let peak = |v: &[f64; 6]| v.iter().copied().fold(f64::NAN, f64::max);
         println!(
             "{:<22} {:>10.3} {:>10.1} {:>14.3} {:>14.1} {:>6}  {}",
-            run_stem(&r.law, &r.variant),
+            run_stem(&m.law, &m.variant),
             m.straight_line_m,
             m.min_border_margin_px,
             peak(&m.peak_joint_speed_rad_s),
@@ -279,7 +266,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
             m.reason
         );
     }
-    for c in &claims {
+    for c in &summary.claims {
         println!(
             "[{}] {} — {}",
             if c.reproduced { "reproduced" } else { "NOT reproduced" },

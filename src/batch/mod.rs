@@ -1,0 +1,9 @@
+//! A scenario's whole batch: every planned run simulated in parallel, evaluated, and summed
+//! up as the typed `summary.json`. No printing and no files: the caller records each run
+//! and shows progress through an [`Observer`].
+
+pub mod run;
+pub mod summary;
+
+pub use run::{run, Batch, Observer};
+pub use summary::{ClaimVerdict, RunSummary, Summary};
