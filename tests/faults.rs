@@ -12,6 +12,7 @@ use nalgebra::{DMatrix, DVector};
 use vs6d_sim::error::Result;
 use vs6d_sim::laws::registry::build;
 use vs6d_sim::laws::{Law, LawContext, LawEval};
+use vs6d_sim::record::messages::event_kind_name;
 use vs6d_sim::record::{encode_run, read_run_bytes, RunRecordInput};
 use vs6d_sim::scenario::spec::ConvergenceSpec;
 use vs6d_sim::sim::metrics::{evaluate, Metrics};
@@ -109,7 +110,7 @@ fn recorded_events(run: &RunSpec, traj: &Trajectory) -> Vec<(String, String)> {
     };
     let bytes = encode_run(&input).expect("the recording encodes");
     let rec = read_run_bytes(&bytes, Path::new("faults.mcap")).expect("the recording reads back");
-    rec.events.into_iter().map(|(_, kind, detail)| (kind, detail)).collect()
+    rec.trajectory.events.into_iter().map(|e| (event_kind_name(e.kind).to_string(), e.detail)).collect()
 }
 
 #[test]
@@ -294,9 +295,9 @@ fn a_diverging_run_is_recorded_as_such_and_leaves_the_other_runs_of_the_batch_un
     assert!(why.contains("exceeds its maximum speed"), "{why}");
     assert_eq!(runs[1], alone["runs"][0], "PBVS is the same with or without a diverging neighbour");
     // The failed run's recording is complete, reads back, and ends with its status.
-    let rec = vs6d_sim::record::read_run(&dir.path().join("both/6dvs.mcap")).expect("reads back");
-    assert!(rec.events.iter().any(|(_, k, _)| k == "saturation"), "{:?}", rec.events);
-    let (_, kind, detail) = rec.events.last().unwrap();
-    assert_eq!((kind.as_str(), detail.as_str()), ("status", format!("diverged: {why}").as_str()));
-    assert!(rec.t.last().unwrap() < &3.0, "the recording stops where the run did");
+    let rec = vs6d_sim::record::read_run(&dir.path().join("both/6dvs.mcap")).expect("reads back").trajectory;
+    assert!(rec.events.iter().any(|e| event_kind_name(e.kind) == "saturation"), "{:?}", rec.events);
+    let (kind, detail) = rec.events.last().map(|e| (event_kind_name(e.kind), &e.detail)).unwrap();
+    assert_eq!((kind, detail.as_str()), ("status", format!("diverged: {why}").as_str()));
+    assert!(rec.samples.last().unwrap().t < 3.0, "the recording stops where the run did");
 }

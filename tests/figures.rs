@@ -4,14 +4,15 @@
 use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
-use vs6d_sim::plot::{draw_all, wants, PlotRun};
+use vs6d_sim::plot::{draw_all, wants};
+use vs6d_sim::record::{Recording, RunMetadata};
 use vs6d_sim::scenario::load;
 use vs6d_sim::scenario::solve::solve;
 use vs6d_sim::sim::plan::plan;
 use vs6d_sim::sim::simulate;
 
 /// The runs a figure draws, simulated for 2 s (a setpoint change moved to 1 s).
-fn short_runs(file: &str) -> (String, Vec<PlotRun>) {
+fn short_runs(file: &str) -> (String, Vec<Recording>) {
     let mut scenario = load(Path::new(file)).expect("the shipped scenario loads");
     scenario.spec.duration_s = 2.0;
     if let Some(change) = scenario.spec.setpoint_change.as_mut() {
@@ -24,10 +25,10 @@ fn short_runs(file: &str) -> (String, Vec<PlotRun>) {
         .into_iter()
         .filter(|s| wants(&name, &s.law, &s.variant))
         .collect();
-    let size = [solved.rig.left.width as f64, solved.rig.left.height as f64];
+    let metadata = RunMetadata::of_run(&scenario, &solved.rig, "test");
     let runs = specs
         .par_iter()
-        .map(|s| PlotRun::from_trajectory(&simulate(s).expect("the run starts"), size))
+        .map(|s| Recording { trajectory: simulate(s).expect("the run starts"), metadata: metadata.clone() })
         .collect();
     (name, runs)
 }

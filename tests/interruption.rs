@@ -88,7 +88,7 @@ fn sigint_mid_batch_leaves_no_file_that_looks_complete() {
     for f in &mcaps(&out) {
         let rec = vs6d_sim::record::read_run(f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
         assert!(
-            rec.t.last().unwrap() > &1.5,
+            rec.trajectory.samples.last().unwrap().t > 1.5,
             "{}: a recording of the interrupted full-length batch",
             f.display()
         );

@@ -202,22 +202,28 @@ fn recording_is_complete_valid_and_reads_back() {
     assert_eq!(count as u64, stats.message_count);
     eprintln!("{} bytes, {count} messages; uncompressed payload bytes per topic: {sizes:?}", bytes.len());
 
-    let rec = read_run(&path).expect("the recording reads back");
-    assert_eq!(rec.image_size_px, Some([640.0, 480.0]), "the left image size from the calibration");
+    let read = read_run(&path).expect("the recording reads back");
+    let rec = &read.trajectory;
+    assert_eq!(read.metadata.image_size_px, Some([640.0, 480.0]), "the left image size from the calibration");
     assert_eq!((rec.law.as_str(), rec.variant.as_str()), ("6dvs", "nominal"));
-    assert_eq!(rec.t.len(), traj.samples.len());
+    assert_eq!(rec.samples.len(), traj.samples.len());
     let (s0, r0) = (&traj.samples[10], 10);
-    assert_eq!(rec.t[r0], s0.t);
-    assert_eq!(rec.q[r0], std::array::from_fn(|i| s0.q[i]));
-    assert_eq!(rec.marker_position[r0][0], s0.base_from_marker.translation.x);
-    assert_eq!(rec.left_px[r0][2], s0.left_px[2].map(|p| [p.x, p.y]));
-    assert_eq!(rec.e[r0], s0.e.iter().copied().collect::<Vec<_>>());
-    assert_eq!(rec.twist[r0][5], s0.twist[5]);
+    assert_eq!(rec.samples[r0].t, s0.t);
+    assert_eq!(rec.samples[r0].q, s0.q);
+    assert_eq!(rec.samples[r0].base_from_marker.translation.x, s0.base_from_marker.translation.x);
+    assert_eq!(rec.samples[r0].left_px[2], s0.left_px[2]);
+    assert_eq!(rec.samples[r0].e, s0.e);
+    assert_eq!(rec.samples[r0].twist[5], s0.twist[5]);
     assert_eq!(rec.goals.len(), traj.goals.len());
-    assert_eq!(
-        rec.goal_at(1.0).unwrap().left_px[0],
-        [traj.goals[0].left_px[0].x, traj.goals[0].left_px[0].y]
-    );
+    assert_eq!(rec.goals[rec.goal_index_at(1.0)].left_px[0], traj.goals[0].left_px[0]);
+    // One shape of a finished run: what was simulated is what reads back, bit for bit.
+    assert_eq!(rec.samples, traj.samples);
+    assert_eq!(rec.goals, traj.goals);
+    assert_eq!(rec.stop, traj.stop);
+    assert_eq!(&rec.events[..traj.events.len()], &traj.events[..], "then the closing status event");
+    assert_eq!(rec.events.last().map(|e| e.kind), Some(vs6d_sim::sim::EventKind::Status));
+    assert_eq!(read.metadata.scenario, "test1_large_motion");
+    assert_eq!(read.metadata.scenario_toml, f.scenario_text);
 }
 
 #[test]

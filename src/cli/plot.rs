@@ -8,13 +8,14 @@ use std::path::PathBuf;
 use anyhow::{bail, Context};
 use clap::Args;
 use rayon::prelude::*;
-use vs6d_sim::plot::{draw_all, wants, PlotRun};
+use vs6d_sim::plot::{draw_all, wants};
+use vs6d_sim::record::{Recording, RunMetadata};
 use vs6d_sim::scenario::load;
 use vs6d_sim::scenario::solve::solve;
 use vs6d_sim::sim::plan::plan;
 use vs6d_sim::sim::simulate;
 
-use super::run::prepare_output_dir;
+use super::run::{git_revision, prepare_output_dir};
 
 /// Arguments of `vs6d-sim plot`.
 #[derive(Debug, Args)]
@@ -56,11 +57,11 @@ pub fn run(args: &PlotArgs) -> anyhow::Result<()> {
         plan(&scenario, &solved)?.into_iter().filter(|s| wants(name, &s.law, &s.variant)).collect();
     let (pool, _) = super::args::thread_pool(args.jobs)?;
     eprintln!("{}: simulating {} runs for the figure", scenario.spec.name, specs.len());
-    let size = [solved.rig.left.width as f64, solved.rig.left.height as f64];
-    let runs: Vec<PlotRun> = pool.install(|| {
+    let metadata = RunMetadata::of_run(&scenario, &solved.rig, &git_revision());
+    let runs: Vec<Recording> = pool.install(|| {
         specs
             .par_iter()
-            .map(|s| simulate(s).map(|t| PlotRun::from_trajectory(&t, size)))
+            .map(|s| simulate(s).map(|trajectory| Recording { trajectory, metadata: metadata.clone() }))
             .collect::<Result<_, _>>()
     })?;
     let files = draw_all(&scenario.spec.name, &runs, &out)
@@ -88,15 +89,17 @@ fn plot_recorded(dir: &std::path::Path, out: &std::path::Path) -> anyhow::Result
             dir.display()
         );
     }
-    let recorded: Vec<_> = files
+    let recorded: Vec<Recording> = files
         .par_iter()
         .map(|f| vs6d_sim::record::read_run(f).map_err(anyhow::Error::from))
         .collect::<anyhow::Result<_>>()?;
-    let scenario = recorded[0].scenario.clone();
-    let runs: Vec<PlotRun> = recorded
-        .iter()
-        .filter(|r| r.scenario == scenario && wants(&scenario, &r.law, &r.variant))
-        .map(PlotRun::from_recorded)
+    let scenario = recorded[0].metadata.scenario.clone();
+    let runs: Vec<Recording> = recorded
+        .into_iter()
+        .filter(|r| {
+            let t = &r.trajectory;
+            r.metadata.scenario == scenario && wants(&scenario, &t.law, &t.variant)
+        })
         .collect();
     if runs.is_empty() {
         bail!("{}: none of the recordings is a run the figure of {scenario} draws", dir.display());

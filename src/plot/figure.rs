@@ -8,6 +8,7 @@ use super::fig5::{self, draw_fig5};
 use super::fig6::{self, draw_fig6};
 use super::run::PlotRun;
 use crate::error::{Error, Result};
+use crate::record::Recording;
 
 /// The nominal run of each law in `laws`, in that order (laws without one are skipped).
 pub(crate) fn nominal_runs<'a>(runs: &'a [PlotRun], laws: &[&str]) -> Vec<&'a PlotRun> {
@@ -59,7 +60,7 @@ pub fn wants(scenario_name: &str, law: &str, variant: &str) -> bool {
 
 /// Draw the figure of `scenario_name` (see [`figure_of`]) from its runs into `out_dir`
 /// (created if missing); returns the files written.
-pub fn draw_all(scenario_name: &str, runs: &[PlotRun], out_dir: &Path) -> Result<Vec<PathBuf>> {
+pub fn draw_all(scenario_name: &str, runs: &[Recording], out_dir: &Path) -> Result<Vec<PathBuf>> {
     let figure = figure_of(scenario_name).ok_or_else(|| Error::Plot {
         what: scenario_name.into(),
         reason: "no paper figure for this scenario (known: test1_large_motion, test2_calibration_error, \
@@ -67,6 +68,8 @@ pub fn draw_all(scenario_name: &str, runs: &[PlotRun], out_dir: &Path) -> Result
             .into(),
     })?;
     std::fs::create_dir_all(out_dir).map_err(|e| Error::Io { path: out_dir.to_path_buf(), cause: e })?;
+    let runs: Vec<PlotRun> = runs.iter().map(PlotRun::new).collect();
+    let runs = &runs[..];
     match figure {
         3 => draw_fig3(runs, out_dir),
         4 => draw_fig4(runs, out_dir),

@@ -1,10 +1,10 @@
-//! [`PlotRun`]: the plain data the figures need from one run, free of physics types, so a
-//! simulated [`Trajectory`] and a recorded MCAP file both convert to it.
+//! [`PlotRun`]: the series a figure draws of one run, derived once from its [`Recording`]
+//! (the trajectory and its metadata) whether it was read from a file or just simulated.
 
 use nalgebra::{Isometry3, Vector2, Vector3, Vector6};
 
 use crate::laws::euler::{wrap_angle, zyx_angles};
-use crate::sim::trajectory::Trajectory;
+use crate::record::Recording;
 
 /// One goal of a run as the figures show it.
 #[derive(Debug, Clone, PartialEq)]
@@ -22,8 +22,9 @@ pub struct PlotGoal {
     pub left_px: [Vector2<f64>; 4],
 }
 
-/// Everything the figures draw from one run, sample by sample (all vectors have the
-/// length of `t`, except `goals`).
+/// What the figures draw from one run, sample by sample (all vectors have the length of
+/// `t`, except `goals`): the trajectory's values in the figures' terms, with the angles
+/// unwrapped, computed once per figure rather than per panel.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlotRun {
     /// Law name: `6dvs`, `ibvs`, `pbvs`, `2.5dvs`.
@@ -77,43 +78,11 @@ fn unwrap_goal_angles(goals: &mut [PlotGoal]) {
 pub const DEFAULT_IMAGE_SIZE_PX: [f64; 2] = [640.0, 480.0];
 
 impl PlotRun {
-    /// The figure data of a run read back from its MCAP recording, so figures show what
-    /// was recorded.
-    pub fn from_recorded(rec: &crate::record::RecordedRun) -> Self {
-        let quat = |o: &[f64; 4]| {
-            nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(o[3], o[0], o[1], o[2]))
-        };
-        let mut goals: Vec<PlotGoal> = rec
-            .goals
-            .iter()
-            .map(|g| PlotGoal {
-                from_t: g.from_t,
-                name: g.name.clone(),
-                position_m: Vector3::from(g.position),
-                euler_rad: zyx_angles(&quat(&g.orientation).to_rotation_matrix()),
-                left_px: g.left_px.map(|p| Vector2::new(p[0], p[1])),
-            })
-            .collect();
-        unwrap_goal_angles(&mut goals);
-        let mut euler_rad: Vec<Vector3<f64>> =
-            rec.marker_euler_zyx.iter().map(|e| Vector3::from(*e)).collect();
-        unwrap_angles(&mut euler_rad);
-        PlotRun {
-            law: rec.law.clone(),
-            variant: rec.variant.clone(),
-            image_size_px: rec.image_size_px.unwrap_or(DEFAULT_IMAGE_SIZE_PX),
-            t: rec.t.clone(),
-            position_m: rec.marker_position.iter().map(|p| Vector3::from(*p)).collect(),
-            euler_rad,
-            left_px: rec.left_px.iter().map(|c| c.map(|p| p.map(|p| Vector2::new(p[0], p[1])))).collect(),
-            feature_error: rec.e.clone(),
-            twist: rec.twist.iter().map(|v| Vector6::from_column_slice(v)).collect(),
-            goals,
-        }
-    }
-
-    /// The figure data of a simulated run whose left image is `image_size_px` [width, height].
-    pub fn from_trajectory(traj: &Trajectory, image_size_px: [f64; 2]) -> Self {
+    /// The figure data of a run; the image size is the recording's left calibration, or the
+    /// paper's 640 × 480 when it has none.
+    pub fn new(run: &Recording) -> Self {
+        let (traj, image_size_px) =
+            (&run.trajectory, run.metadata.image_size_px.unwrap_or(DEFAULT_IMAGE_SIZE_PX));
         let mut goals: Vec<PlotGoal> = traj
             .goals
             .iter()

@@ -1,182 +1,180 @@
-//! Reading a run's MCAP file back into the series the plots need.
+//! Reading a run's MCAP file back into the [`Trajectory`] it was written from, with the
+//! run's metadata.
 
-use std::collections::BTreeMap;
 use std::path::Path;
 
+use nalgebra::{DVector, Isometry3, Quaternion, Translation3, UnitQuaternion, Vector2, Vector6};
 use serde::de::DeserializeOwned;
 
 use super::mcap_writer::METADATA_NAME;
 use super::messages::{
-    EventMsg, FeaturesMsg, GoalMsg, JointStateMsg, LawErrorMsg, LawOutputMsg, MarkerPoseMsg,
+    event_kind_from_name, ControllerMsg, EventMsg, FeaturesMsg, GoalMsg, JointStateMsg, LawErrorMsg,
+    LawOutputMsg, MarkerPoseMsg, PoseMsg,
 };
+use super::recording::{Recording, RunMetadata};
 use super::schemas;
 use crate::error::{Error, Result};
-
-/// One goal as recorded.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RecordedGoal {
-    /// Time from which it holds (s).
-    pub from_t: f64,
-    /// Endpoint name.
-    pub name: String,
-    /// Goal marker position, base frame (m).
-    pub position: [f64; 3],
-    /// Goal marker orientation as a quaternion [x, y, z, w].
-    pub orientation: [f64; 4],
-    /// Desired pixels, left camera (px).
-    pub left_px: [[f64; 2]; 4],
-    /// Desired pixels, right camera (px).
-    pub right_px: [[f64; 2]; 4],
-}
-
-/// The series of one recorded run, one entry per sample (all series have the same length).
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct RecordedRun {
-    /// The `vs6d-sim` metadata record (scenario, scenario_toml, law, variant, versions).
-    pub metadata: BTreeMap<String, String>,
-    /// Scenario name.
-    pub scenario: String,
-    /// Law name.
-    pub law: String,
-    /// Variant name.
-    pub variant: String,
-    /// Sample times (s).
-    pub t: Vec<f64>,
-    /// Joint angles (rad).
-    pub q: Vec<[f64; 6]>,
-    /// Joint velocities (rad/s).
-    pub qd: Vec<[f64; 6]>,
-    /// Applied torques (N·m).
-    pub tau: Vec<[f64; 6]>,
-    /// Marker origin in the base frame (m).
-    pub marker_position: Vec<[f64; 3]>,
-    /// Marker orientation as a quaternion [x, y, z, w].
-    pub marker_orientation: Vec<[f64; 4]>,
-    /// Marker ZYX Euler angles [α, β, γ] (rad).
-    pub marker_euler_zyx: Vec<[f64; 3]>,
-    /// Left-camera corner pixels; None where not in the image.
-    pub left_px: Vec<[Option<[f64; 2]>; 4]>,
-    /// Right-camera corner pixels.
-    pub right_px: Vec<[Option<[f64; 2]>; 4]>,
-    /// The law's error e.
-    pub e: Vec<Vec<f64>>,
-    /// The joint-velocity reference q̇_r (rad/s).
-    pub qd_r: Vec<[f64; 6]>,
-    /// The true marker twist [v; ω] (base frame).
-    pub twist: Vec<[f64; 6]>,
-    /// Goals in time order.
-    pub goals: Vec<RecordedGoal>,
-    /// Events: time (s), kind, detail.
-    pub events: Vec<(f64, String, String)>,
-    /// The left camera's image size [width, height] (px), from its calibration messages.
-    pub image_size_px: Option<[f64; 2]>,
-}
-
-impl RecordedRun {
-    /// The goal in force at time `t` (the last one that started at or before it).
-    pub fn goal_at(&self, t: f64) -> Option<&RecordedGoal> {
-        self.goals.iter().rev().find(|g| g.from_t <= t + 1e-12).or(self.goals.first())
-    }
-}
+use crate::robot::JointVector;
+use crate::sim::{Event, Goal, Sample, Stop, Trajectory};
 
 fn decode<T: DeserializeOwned>(path: &Path, topic: &str, data: &[u8]) -> Result<T> {
     serde_json::from_slice(data)
         .map_err(|e| Error::Record { path: path.to_path_buf(), reason: format!("{topic}: bad message: {e}") })
 }
 
-fn pixels(f: &FeaturesMsg) -> [Option<[f64; 2]>; 4] {
+fn pixels(f: &FeaturesMsg) -> [Option<Vector2<f64>>; 4] {
     std::array::from_fn(|i| {
         f.points.get(i).and_then(|p| match (p.visible, p.u, p.v) {
-            (true, Some(u), Some(v)) => Some([u, v]),
+            (true, Some(u), Some(v)) => Some(Vector2::new(u, v)),
             _ => None,
         })
     })
 }
 
+/// The pose a message was made from. The quaternion is taken as written (not normalised
+/// again), so a pose reads back bit for bit.
+fn isometry(position: [f64; 3], o: [f64; 4]) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::new(position[0], position[1], position[2]),
+        UnitQuaternion::new_unchecked(Quaternion::new(o[3], o[0], o[1], o[2])),
+    )
+}
+
+fn pose(p: &PoseMsg) -> Isometry3<f64> {
+    let (t, o) = (&p.position, &p.orientation);
+    isometry([t.x, t.y, t.z], [o.x, o.y, o.z, o.w])
+}
+
 /// Read a run's MCAP file.
-pub fn read_run(path: &Path) -> Result<RecordedRun> {
+pub fn read_run(path: &Path) -> Result<Recording> {
     let bytes = std::fs::read(path).map_err(|cause| Error::Io { path: path.to_path_buf(), cause })?;
     read_run_bytes(&bytes, path)
 }
 
 /// Read a run from MCAP bytes; `path` only names the source in errors.
-pub fn read_run_bytes(bytes: &[u8], path: &Path) -> Result<RecordedRun> {
+///
+/// Every sample field is recorded, so the samples, goals and `stop` are the simulated ones
+/// exactly. The events are the recorded ones, which end with the writer's closing `status`
+/// event; `hold_s` is not recorded and reads as 0.
+pub fn read_run_bytes(bytes: &[u8], path: &Path) -> Result<Recording> {
     let err = |reason: String| Error::Record { path: path.to_path_buf(), reason };
-    let mut run = RecordedRun::default();
     let summary = mcap::Summary::read(bytes)
         .map_err(|e| err(format!("cannot read the summary: {e}")))?
         .ok_or_else(|| err("no summary section (the file is incomplete)".into()))?;
+    let mut fields = std::collections::BTreeMap::new();
     for index in summary.metadata_indexes.iter().filter(|m| m.name == METADATA_NAME) {
         let m = mcap::read::metadata(bytes, index).map_err(|e| err(format!("cannot read metadata: {e}")))?;
-        run.metadata = m.metadata;
+        fields = m.metadata;
     }
-    let field = |k: &str| run.metadata.get(k).cloned().unwrap_or_default();
-    (run.scenario, run.law, run.variant) = (field("scenario"), field("law"), field("variant"));
-    let mut pose_t = Vec::new();
+    let field = |k: &str| fields.get(k).cloned().unwrap_or_default();
+    // Recordings made before the key existed say nothing of a stop.
+    let stop: Option<Stop> = match fields.get("stop") {
+        Some(text) => serde_json::from_str(text).map_err(|e| err(format!("metadata stop: {e}")))?,
+        None => None,
+    };
+    let mut metadata = RunMetadata {
+        scenario: field("scenario"),
+        scenario_toml: field("scenario_toml"),
+        include_toml: fields.get("include_toml").cloned(),
+        crate_version: field("crate_version"),
+        git_revision: field("git_revision"),
+        image_size_px: None,
+    };
+    let mut joints: Vec<JointStateMsg> = Vec::new();
+    let mut poses: Vec<MarkerPoseMsg> = Vec::new();
+    let (mut left, mut right) = (Vec::new(), Vec::new());
+    let mut errors: Vec<LawErrorMsg> = Vec::new();
+    let mut outputs: Vec<LawOutputMsg> = Vec::new();
+    let mut controller: Vec<ControllerMsg> = Vec::new();
+    let mut goals = Vec::new();
+    let mut events = Vec::new();
     for message in mcap::MessageStream::new(bytes).map_err(|e| err(format!("cannot read messages: {e}")))? {
         let message = message.map_err(|e| err(format!("cannot read a message: {e}")))?;
         let topic = message.channel.topic.as_str();
         let data = &message.data[..];
         match topic {
-            t if t == schemas::JOINT_STATE.topic => {
-                let m: JointStateMsg = decode(path, topic, data)?;
-                run.t.push(m.t);
-                run.q.push(m.q);
-                run.qd.push(m.qd);
-                run.tau.push(m.tau);
-            }
-            t if t == schemas::MARKER_POSE.topic => {
-                let m: MarkerPoseMsg = decode(path, topic, data)?;
-                pose_t.push(m.t);
-                run.marker_position.push([m.position.x, m.position.y, m.position.z]);
-                let o = m.orientation;
-                run.marker_orientation.push([o.x, o.y, o.z, o.w]);
-                run.marker_euler_zyx.push(m.euler_zyx);
-            }
-            t if t == schemas::LEFT_FEATURES.topic => run.left_px.push(pixels(&decode(path, topic, data)?)),
-            t if t == schemas::RIGHT_FEATURES.topic => run.right_px.push(pixels(&decode(path, topic, data)?)),
-            t if t == schemas::LAW_ERROR.topic => run.e.push(decode::<LawErrorMsg>(path, topic, data)?.e),
-            t if t == schemas::LAW_OUTPUT.topic => {
-                let m: LawOutputMsg = decode(path, topic, data)?;
-                run.qd_r.push(m.qd_r);
-                run.twist.push(m.twist);
-            }
+            t if t == schemas::JOINT_STATE.topic => joints.push(decode(path, topic, data)?),
+            t if t == schemas::MARKER_POSE.topic => poses.push(decode(path, topic, data)?),
+            t if t == schemas::LEFT_FEATURES.topic => left.push(pixels(&decode(path, topic, data)?)),
+            t if t == schemas::RIGHT_FEATURES.topic => right.push(pixels(&decode(path, topic, data)?)),
+            t if t == schemas::LAW_ERROR.topic => errors.push(decode(path, topic, data)?),
+            t if t == schemas::LAW_OUTPUT.topic => outputs.push(decode(path, topic, data)?),
+            t if t == schemas::CONTROLLER.topic => controller.push(decode(path, topic, data)?),
             t if t == schemas::GOAL.topic => {
                 let m: GoalMsg = decode(path, topic, data)?;
-                let (p, o) = (&m.pose.position, &m.pose.orientation);
-                run.goals.push(RecordedGoal {
+                let px = |p: [[f64; 2]; 4]| p.map(|p| Vector2::new(p[0], p[1]));
+                goals.push(Goal {
                     from_t: m.t,
                     name: m.name,
-                    position: [p.x, p.y, p.z],
-                    orientation: [o.x, o.y, o.z, o.w],
-                    left_px: m.left_px,
-                    right_px: m.right_px,
+                    base_from_marker: pose(&m.pose),
+                    left_px: px(m.left_px),
+                    right_px: px(m.right_px),
                 });
             }
             t if t == schemas::LEFT_CALIBRATION.topic => {
                 let c: super::foxglove::CameraCalibration = decode(path, topic, data)?;
-                run.image_size_px = Some([f64::from(c.width), f64::from(c.height)]);
+                metadata.image_size_px = Some([f64::from(c.width), f64::from(c.height)]);
             }
             t if t == schemas::EVENTS.topic => {
                 let m: EventMsg = decode(path, topic, data)?;
-                run.events.push((m.t, m.kind, m.detail));
+                let kind = event_kind_from_name(&m.kind)
+                    .ok_or_else(|| err(format!("{topic}: unknown kind {:?}", m.kind)))?;
+                events.push(Event { t: m.t, kind, detail: m.detail });
             }
             _ => {}
         }
     }
-    let n = run.t.len();
+    let n = joints.len();
     let lengths = [
-        ("/marker/pose", run.marker_position.len()),
-        ("/camera/left/features", run.left_px.len()),
-        ("/camera/right/features", run.right_px.len()),
-        ("/law/error", run.e.len()),
-        ("/law/output", run.twist.len()),
+        ("/marker/pose", poses.len()),
+        ("/camera/left/features", left.len()),
+        ("/camera/right/features", right.len()),
+        ("/law/error", errors.len()),
+        ("/law/output", outputs.len()),
+        ("/controller", controller.len()),
     ];
     if let Some((topic, len)) = lengths.iter().find(|(_, len)| *len != n) {
         return Err(err(format!("{topic} has {len} messages but /joint_state has {n}")));
     }
-    if pose_t != run.t {
+    if poses.iter().zip(&joints).any(|(p, j)| p.t != j.t) {
         return Err(err("/marker/pose and /joint_state have different times".into()));
     }
-    Ok(run)
+    let samples = joints
+        .into_iter()
+        .zip(poses)
+        .zip(left.into_iter().zip(right))
+        .zip(errors.into_iter().zip(outputs).zip(controller))
+        .map(|(((j, p), (left_px, right_px)), ((le, lo), c))| {
+            let o = p.orientation;
+            Sample {
+                t: j.t,
+                q: JointVector::from(j.q),
+                qd: JointVector::from(j.qd),
+                tau: JointVector::from(j.tau),
+                tau_command: JointVector::from(j.tau_command),
+                base_from_marker: isometry([p.position.x, p.position.y, p.position.z], [o.x, o.y, o.z, o.w]),
+                left_px,
+                right_px,
+                s: DVector::from_vec(le.s),
+                e: DVector::from_vec(le.e),
+                qd_r: JointVector::from(lo.qd_r),
+                xdot_r: DVector::from_vec(lo.xdot_r),
+                twist: Vector6::from(lo.twist),
+                s_norm: c.s_norm,
+                s_q_norm: c.s_q_norm,
+                theta_drift: c.theta_drift,
+                goal: c.goal,
+            }
+        })
+        .collect();
+    let trajectory = Trajectory {
+        law: field("law"),
+        variant: field("variant"),
+        goals,
+        samples,
+        events,
+        stop,
+        hold_s: 0.0,
+    };
+    Ok(Recording { trajectory, metadata })
 }

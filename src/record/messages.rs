@@ -186,6 +186,20 @@ pub fn event_kind_name(kind: EventKind) -> &'static str {
     }
 }
 
+/// The event kind of an `/events` name, or None for a name this build does not know.
+pub fn event_kind_from_name(name: &str) -> Option<EventKind> {
+    const KINDS: [EventKind; 7] = [
+        EventKind::FrameLost,
+        EventKind::CornerVisibility,
+        EventKind::SetpointChange,
+        EventKind::Saturation,
+        EventKind::LawHold,
+        EventKind::LimitHit,
+        EventKind::Status,
+    ];
+    KINDS.into_iter().find(|k| event_kind_name(*k) == name)
+}
+
 fn arr6(v: &crate::robot::JointVector) -> [f64; 6] {
     std::array::from_fn(|i| v[i])
 }

@@ -11,6 +11,7 @@ pub mod golden;
 pub mod mcap_reader;
 pub mod mcap_writer;
 pub mod messages;
+pub mod recording;
 pub mod schemas;
 
 pub use files::write_atomically;
@@ -18,6 +19,7 @@ pub use golden::{
     compare_golden, golden_path, golden_table, golden_text, parse_golden, Divergence, Extent, GoldenTable,
     Tolerances,
 };
-pub use mcap_reader::{read_run, read_run_bytes, RecordedGoal, RecordedRun};
+pub use mcap_reader::{read_run, read_run_bytes};
 pub use mcap_writer::{encode_run, write_run, RunRecordInput, METADATA_NAME};
+pub use recording::{Recording, RunMetadata};
 pub use schemas::{schema_document, ChannelDef, CHANNELS};

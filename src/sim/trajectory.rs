@@ -135,3 +135,11 @@ pub struct Trajectory {
     /// Law-hold time (s): how long the law could not be evaluated.
     pub hold_s: f64,
 }
+
+impl Trajectory {
+    /// Index of the goal in force at time `t` (s): the last one started at or before it, or
+    /// the first for a time before every goal.
+    pub fn goal_index_at(&self, t: f64) -> usize {
+        self.goals.iter().rposition(|g| g.from_t <= t).unwrap_or(0)
+    }
+}
