@@ -1,12 +1,12 @@
 //! `vs6d-sim check` on the four paper scenarios, and the errors of impossible ones.
 
-use std::process::Command;
+mod common;
 
 use serde_json::Value;
 use vs6d_sim::scenario::PAPER_SCENARIOS;
 
 fn check(path: &str) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_vs6d-sim")).args(["check", path, "--json"]).output().expect("runs")
+    common::vs6d(&["check", path, "--json"])
 }
 
 #[test]

@@ -1,13 +1,11 @@
 //! `vs6d-sim robot` at the process boundary: its JSON, its accelerations, its errors.
 
-use std::process::{Command, Output};
+mod common;
 
 use proptest::prelude::*;
 use serde_json::Value;
 
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vs6d-sim")).args(args).output().expect("the binary runs")
-}
+use common::vs6d as run;
 
 fn json(args: &[&str]) -> Value {
     let out = run(args);

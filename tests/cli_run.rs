@@ -1,12 +1,10 @@
 //! `vs6d-sim run` at the process boundary: the summary's fields, claims, and bad output paths.
 
-use std::process::Command;
+mod common;
 
 use serde_json::Value;
 
-fn vs6d(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_vs6d-sim")).args(args).output().expect("runs")
-}
+use common::vs6d;
 
 #[test]
 fn a_short_run_writes_every_summary_field_and_every_claim() {

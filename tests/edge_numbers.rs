@@ -3,24 +3,15 @@
 //! setpoint change: each is a one-line error naming the file, line and field (or the CLI
 //! flag), or a run that ends with a truthful recorded outcome. A rejected run writes nothing.
 
+mod common;
+
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
 use serde_json::Value;
 use vs6d_sim::scenario::load;
 use vs6d_sim::scenario::solve::solve;
 
-/// A paper scenario made standalone: its own keys first, then the shared rig with the URDF
-/// path made absolute, so a test can edit any table by text and write it anywhere.
-fn standalone(paper: &str) -> String {
-    let own = std::fs::read_to_string(paper).unwrap();
-    let own: String = own.lines().filter(|l| !l.starts_with("include")).map(|l| format!("{l}\n")).collect();
-    let urdf = std::fs::canonicalize("urdf/tx90.urdf").unwrap().display().to_string();
-    let common = std::fs::read_to_string("scenarios/common.toml")
-        .unwrap()
-        .replace("urdf = \"../urdf/tx90.urdf\"", &format!("urdf = \"{urdf}\""));
-    format!("{own}\n{common}")
-}
+use common::{standalone, vs6d};
 
 fn test1() -> String {
     standalone("scenarios/test1_large_motion.toml")
@@ -75,10 +66,6 @@ fn assert_loads(text: &str) {
     let case = write(text);
     let s = load(&case.path).unwrap_or_else(|e| panic!("must load: {e}"));
     solve(&s).unwrap_or_else(|e| panic!("must solve: {e}"));
-}
-
-fn vs6d(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vs6d-sim")).args(args).output().expect("runs")
 }
 
 /// `vs6d-sim run` on `case` with `extra` flags must fail, name `flag` and `why` on one line,
@@ -316,6 +303,7 @@ fn law_lists_in_the_file_are_checked() {
         ("[\"6dvs\", \"6dvs\"]", "laws.1", "listed twice"),
         ("[\"\"]", "laws.0", "unknown law"),
         ("[\"6DVS\"]", "laws.0", "known: 6dvs, ibvs, pbvs, 2.5dvs"),
+        ("[\"6dvs\", \"ibvs2\"]", "laws.1", "unknown law"),
     ] {
         assert_error(&laws(list), line, field, why);
     }

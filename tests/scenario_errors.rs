@@ -1,4 +1,6 @@
-//! Every malformed scenario is one error line naming the file, the line, the field and why.
+//! Every malformed scenario is one error line naming the file, the line, the field and why:
+//! the file's shape (fields, types, Table I quadrilaterals, the include). The value ranges
+//! (periods, durations, gains, law lists, setpoint times) are in `edge_numbers.rs`.
 
 use std::path::PathBuf;
 
@@ -120,30 +122,6 @@ fn mirrored_quadrilateral_shows_the_back() {
         "[[486, 360], [471, 290], [406, 307], [422, 379]]",
     ));
     assert_names(&msg, "case.toml", 7, "table_px.desired", "back");
-}
-
-#[test]
-fn negative_rate() {
-    let msg = error_of(&SCENARIO.replace("camera_dt_s = 0.03", "camera_dt_s = -0.03"));
-    assert_names(&msg, "case.toml", 10, "timing.camera_dt_s", "positive");
-}
-
-#[test]
-fn setpoint_change_after_the_end() {
-    let msg = error_of(&format!("{SCENARIO}\n[setpoint_change]\nat_s = 30.0\nkind = \"orientation_only\"\n"));
-    assert_names(&msg, "case.toml", 13, "setpoint_change.at_s", "inside the run");
-}
-
-#[test]
-fn unknown_law() {
-    let msg = error_of(&SCENARIO.replace("\"ibvs\"]", "\"ibvs2\"]"));
-    assert_names(&msg, "case.toml", 3, "laws.1", "unknown law");
-}
-
-#[test]
-fn empty_law_list() {
-    let msg = error_of(&SCENARIO.replace("laws = [\"6dvs\", \"ibvs\"]", "laws = []"));
-    assert_names(&msg, "case.toml", 3, "laws", "empty");
 }
 
 #[test]

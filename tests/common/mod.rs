@@ -85,3 +85,20 @@ pub fn run_spec(law: &str, duration_s: f64) -> RunSpec {
         stale_frames: 3,
     }
 }
+
+/// Run the `vs6d-sim` binary with `args` and collect its exit status and output.
+pub fn vs6d(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_vs6d-sim")).args(args).output().expect("the binary runs")
+}
+
+/// A paper scenario made standalone: its own keys first, then the shared rig with the URDF
+/// path made absolute, so a test can edit any table by text and write it anywhere.
+pub fn standalone(paper: &str) -> String {
+    let own = std::fs::read_to_string(paper).unwrap();
+    let own: String = own.lines().filter(|l| !l.starts_with("include")).map(|l| format!("{l}\n")).collect();
+    let urdf = std::fs::canonicalize("urdf/tx90.urdf").unwrap().display().to_string();
+    let common = std::fs::read_to_string("scenarios/common.toml")
+        .unwrap()
+        .replace("urdf = \"../urdf/tx90.urdf\"", &format!("urdf = \"{urdf}\""));
+    format!("{own}\n{common}")
+}
