@@ -4,25 +4,8 @@ use nalgebra::{Vector2, Vector3};
 use serde::Serialize;
 
 use super::trajectory::{Status, Trajectory};
-
-/// Thresholds that decide a run's status.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct ConvergenceSpec {
-    /// Converged when the max pixel error over both images stays below this (px).
-    pub tolerance_px: f64,
-    /// A local minimum: the joints are still (‖q̇‖ below this, rad/s) over the last
-    /// `settle_s` while the error stays above tolerance.
-    pub still_rad_s: f64,
-    /// Window over which stillness is judged (s).
-    pub settle_s: f64,
-}
-
-impl Default for ConvergenceSpec {
-    fn default() -> Self {
-        Self { tolerance_px: 1.0, still_rad_s: 2e-3, settle_s: 2.0 }
-    }
-}
+use crate::scenario::spec::ConvergenceSpec;
+use crate::vision::border_margin;
 
 /// The §11 metrics of one run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -45,13 +28,15 @@ pub struct Metrics {
     pub straight_line_m: f64,
     /// Largest distance of the path from the start–goal segment (mm).
     pub max_line_deviation_mm: f64,
-    /// Smallest distance of any corner to any image border over the run (px; negative = left).
+    /// Smallest distance of any corner to any image border over the run (px;
+    /// [`UNSEEN_MARGIN_PX`](crate::vision::UNSEEN_MARGIN_PX) once a corner has left an image).
     pub min_border_margin_px: f64,
     /// Peak |q̇| per joint (rad/s).
     pub peak_joint_speed_rad_s: [f64; 6],
     /// Peak |τ| per joint (N·m).
     pub peak_torque_nm: [f64; 6],
-    /// Samples at which some torque was saturated or a joint at a limit.
+    /// Events at which a saturated stretch of torque began or a joint reached a position limit
+    /// (a stretch counts once however long it lasts).
     pub limit_hits: usize,
     /// With a setpoint change: largest displacement of the marker centre after the change
     /// from where it was at the change (mm).
@@ -152,12 +137,11 @@ fn path_figures(traj: &Trajectory, width: f64, height: f64) -> PathFigures {
                 }
             }
         }
-        for px in s.left_px.iter().chain(s.right_px.iter()) {
-            margin = margin.min(match px {
-                Some(p) => p.x.min(p.y).min(width - p.x).min(height - p.y),
-                None => -1.0,
-            });
-        }
+        margin = margin.min(border_margin(width, height, &s.left_px)).min(border_margin(
+            width,
+            height,
+            &s.right_px,
+        ));
         for j in 0..6 {
             peak_qd[j] = peak_qd[j].max(s.qd[j].abs());
             peak_tau[j] = peak_tau[j].max(s.tau[j].abs());
