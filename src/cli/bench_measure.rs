@@ -17,12 +17,8 @@ use vs6d_sim::sim::law_step::{law_step, LawStepInput};
 use super::bench::BenchArgs;
 use super::bench_memory::{measure_in_child, slope, MemoryReport};
 
-const BATCH: [&str; 4] = [
-    "scenarios/test1_large_motion.toml",
-    "scenarios/test2_calibration_error.toml",
-    "scenarios/test3_local_minima.toml",
-    "scenarios/test4_decoupling.toml",
-];
+/// The batch: the four paper scenarios.
+const BATCH: [&str; 4] = vs6d_sim::scenario::PAPER_SCENARIOS;
 
 /// Every run of the four paper scenarios, with what its recording needs.
 struct BatchRun {
@@ -46,7 +42,7 @@ fn batch_runs() -> anyhow::Result<Vec<BatchRun>> {
 /// `threads` threads, each simulated and encoded to MCAP in memory as `run` would write it.
 fn batch_wall_s(all: &[BatchRun], urdf_text: &str, threads: usize, repeats: usize) -> anyhow::Result<f64> {
     use rayon::prelude::*;
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+    let (pool, _) = super::args::thread_pool(Some(threads))?;
     let mut walls = Vec::new();
     for _ in 0..repeats.max(1) {
         let start = Instant::now();
