@@ -5,9 +5,11 @@
 pub mod load;
 pub mod paper;
 pub mod solve;
+pub mod source;
 pub mod spec;
 pub mod validate;
 
-pub use load::{load, Scenario};
+pub use load::load;
 pub use paper::PAPER_SCENARIOS;
+pub use source::Scenario;
 pub use spec::ScenarioSpec;

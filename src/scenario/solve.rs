@@ -4,7 +4,7 @@
 
 use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion, Vector2};
 
-use super::load::Scenario;
+use super::source::Scenario;
 use super::spec::{
     CameraErrorSpec, CameraModelVariant, CameraSpec, DesiredPoseChoice, Quad, RigSpec, SetpointChangeKind,
 };

@@ -1,7 +1,7 @@
 //! Checks of a merged scenario that serde's types cannot express. Each failure names the
 //! file, line and field.
 
-use super::load::Scenario;
+use super::source::Scenario;
 use super::spec::{CameraSpec, Quad};
 use crate::error::Result;
 use crate::laws::registry;
