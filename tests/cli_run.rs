@@ -129,7 +129,10 @@ fn bench_quick_prints_the_cost_keys() {
     {
         assert!(v[key].as_f64().is_some_and(|x| x > 0.0), "{key} in {v}");
     }
-    for law in vs6d_sim::laws::registry::names() {
+    // bench times the law update of every run of Test 1.
+    let test1 =
+        vs6d_sim::scenario::load(std::path::Path::new(vs6d_sim::scenario::PAPER_SCENARIOS[0])).unwrap();
+    for law in &test1.spec.laws {
         assert!(v["law_update_us"][law].as_f64().is_some(), "law_update_us.{law}");
     }
 }
