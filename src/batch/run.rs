@@ -3,11 +3,11 @@
 
 use rayon::prelude::*;
 
-use super::summary::{ClaimVerdict, RunSummary, Summary};
+use super::summary::Summary;
 use crate::error::Result;
 use crate::scenario::solve::{solve, Solved};
 use crate::scenario::Scenario;
-use crate::sim::claims::{evaluate_claim, RunResult};
+use crate::sim::claims::{evaluate_claim, RunSummary};
 use crate::sim::metrics::{evaluate, Metrics};
 use crate::sim::plan::plan;
 use crate::sim::{simulate_observed, RunSetup, Trajectory};
@@ -65,11 +65,11 @@ impl Observer for () {}
 pub fn run(batch: &Batch, observer: &dyn Observer) -> Result<Summary> {
     let spec = &batch.scenario.spec;
     let [width, height] = batch.image_size_px();
-    let results: Vec<RunResult> = batch
+    let results: Vec<RunSummary> = batch
         .runs
         .par_iter()
         .enumerate()
-        .map(|(i, r)| -> Result<RunResult> {
+        .map(|(i, r)| -> Result<RunSummary> {
             observer.started(i, r);
             let metrics = match simulate_observed(r, &|t| observer.progress(i, t)) {
                 Ok(traj) => {
@@ -79,9 +79,9 @@ pub fn run(batch: &Batch, observer: &dyn Observer) -> Result<Summary> {
                 Err(e) => Metrics::failed(format!("could not start: {e}")),
             };
             observer.finished(i, r, &metrics);
-            Ok(RunResult { law: r.law.clone(), variant: r.variant.clone(), metrics })
+            Ok(RunSummary { law: r.law.clone(), variant: r.variant.clone(), metrics })
         })
         .collect::<Result<_>>()?;
-    let claims = spec.claims.iter().map(|c| ClaimVerdict::from(evaluate_claim(c, &results))).collect();
-    Ok(Summary { claims, runs: results.iter().map(RunSummary::from).collect(), scenario: spec.name.clone() })
+    let claims = spec.claims.iter().map(|c| evaluate_claim(c, &results)).collect();
+    Ok(Summary { scenario: spec.name.clone(), runs: results, claims })
 }

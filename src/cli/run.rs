@@ -223,7 +223,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     };
     let summary = pool.install(|| batch::run(&planned, &shell))?;
     let path = out.join("summary.json");
-    write_atomically(&path, serde_json::to_string_pretty(&summary)?.as_bytes())
+    write_atomically(&path, summary.to_json()?.as_bytes())
         .with_context(|| format!("{}: cannot write", path.display()))?;
     println!(
         "{} — {} runs in {:.1} s wall",
@@ -235,10 +235,11 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         "{:<22} {:<14} {:>8} {:>9} {:>9} {:>9} {:>9} {:>10} {:>9}",
         "run", "status", "t_conv s", "err px", "pos mm", "rot deg", "path m", "line dev mm", "disturb mm"
     );
-    for m in &summary.runs {
+    for r in &summary.runs {
+        let m = &r.metrics;
         println!(
             "{:<22} {:<14} {:>8} {:>9.2} {:>9.2} {:>9.2} {:>9.3} {:>10.1} {:>9}",
-            run_stem(&m.law, &m.variant),
+            run_stem(&r.law, &r.variant),
             m.status.as_str(),
             fmt_opt(m.convergence_time_s),
             m.final_error_px,
@@ -253,11 +254,12 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         "{:<22} {:>10} {:>10} {:>14} {:>14} {:>6}  reason",
         "run", "line m", "border px", "peak q̇ rad/s", "peak τ N·m", "hits"
     );
-    for m in &summary.runs {
+    for r in &summary.runs {
+        let m = &r.metrics;
         let peak = |v: &[f64; 6]| v.iter().copied().fold(f64::NAN, f64::max);
         println!(
             "{:<22} {:>10.3} {:>10.1} {:>14.3} {:>14.1} {:>6}  {}",
-            run_stem(&m.law, &m.variant),
+            run_stem(&r.law, &r.variant),
             m.straight_line_m,
             m.min_border_margin_px,
             peak(&m.peak_joint_speed_rad_s),

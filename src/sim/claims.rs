@@ -5,9 +5,9 @@ use serde::Serialize;
 use super::metrics::Metrics;
 use crate::scenario::spec::ClaimSpec;
 
-/// One run's identity and metrics.
+/// One run's line of `summary.json`: its identity and metrics (the §11 run fields).
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct RunResult {
+pub struct RunSummary {
     /// Law.
     pub law: String,
     /// Variant.
@@ -17,9 +17,9 @@ pub struct RunResult {
     pub metrics: Metrics,
 }
 
-/// A claim's verdict.
+/// A claim's verdict, as `summary.json` lists it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ClaimResult {
+pub struct ClaimVerdict {
     /// The finding.
     pub text: String,
     /// The law it concerns.
@@ -80,8 +80,8 @@ fn show(v: &Value) -> String {
 }
 
 /// Evaluate one claim over the runs it names.
-pub fn evaluate_claim(claim: &ClaimSpec, runs: &[RunResult]) -> ClaimResult {
-    let chosen: Vec<&RunResult> = runs
+pub fn evaluate_claim(claim: &ClaimSpec, runs: &[RunSummary]) -> ClaimVerdict {
+    let chosen: Vec<&RunSummary> = runs
         .iter()
         .filter(|r| claim.law == "all" || r.law == claim.law)
         .filter(|r| claim.variant.as_ref().is_none_or(|v| &r.variant == v))
@@ -126,7 +126,7 @@ pub fn evaluate_claim(claim: &ClaimSpec, runs: &[RunResult]) -> ClaimResult {
     if chosen.is_empty() {
         parts.push(format!("no run of law {:?} was made", claim.law));
     }
-    ClaimResult {
+    ClaimVerdict {
         text: claim.text.clone(),
         law: claim.law.clone(),
         reproduced: ok,
