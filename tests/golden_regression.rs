@@ -33,18 +33,14 @@ fn runs_follow_their_golden_trajectories() {
     }
     // Every run has a golden file and every golden file a run (a new law or variant is
     // blessed on purpose, a removed one deleted), whatever the number of laws registered.
-    let mut expected: Vec<_> = PAPER_SCENARIOS
-        .iter()
-        .flat_map(|file| {
-            let dir = golden_path(Path::new("tests/golden"), Path::new(file), "x");
-            let dir = dir.parent().expect("a golden directory").to_path_buf();
-            std::fs::read_dir(&dir)
-                .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-                .map(|e| e.expect("a directory entry").path())
-                .collect::<Vec<_>>()
-        })
-        .collect();
     let mut planned: Vec<_> = jobs.iter().map(|(_, path, _)| path.clone()).collect();
+    let mut dirs: Vec<_> = planned.iter().filter_map(|p| p.parent()).map(Path::to_path_buf).collect();
+    dirs.dedup();
+    let mut expected: Vec<_> = dirs
+        .iter()
+        .flat_map(|dir| std::fs::read_dir(dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display())))
+        .map(|e| e.expect("a directory entry").path())
+        .collect();
     expected.sort();
     planned.sort();
     assert_eq!(planned, expected, "the runs of the four tests and the golden files differ");

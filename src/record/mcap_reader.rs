@@ -8,14 +8,14 @@ use serde::de::DeserializeOwned;
 
 use super::mcap_writer::METADATA_NAME;
 use super::messages::{
-    event_kind_from_name, ControllerMsg, EventMsg, FeaturesMsg, GoalMsg, JointStateMsg, LawErrorMsg,
-    LawOutputMsg, MarkerPoseMsg, PoseMsg,
+    ControllerMsg, EventMsg, FeaturesMsg, GoalMsg, JointStateMsg, LawErrorMsg, LawOutputMsg, MarkerPoseMsg,
+    PoseMsg,
 };
 use super::recording::{Recording, RunMetadata};
 use super::schemas;
 use crate::error::{Error, Result};
 use crate::robot::JointVector;
-use crate::sim::{Event, Goal, Sample, Stop, Trajectory};
+use crate::sim::{Event, EventKind, Goal, Sample, Stop, Trajectory};
 
 fn decode<T: DeserializeOwned>(path: &Path, topic: &str, data: &[u8]) -> Result<T> {
     serde_json::from_slice(data)
@@ -117,7 +117,7 @@ pub fn read_run_bytes(bytes: &[u8], path: &Path) -> Result<Recording> {
             }
             t if t == schemas::EVENTS.topic => {
                 let m: EventMsg = decode(path, topic, data)?;
-                let kind = event_kind_from_name(&m.kind)
+                let kind = EventKind::from_name(&m.kind)
                     .ok_or_else(|| err(format!("{topic}: unknown kind {:?}", m.kind)))?;
                 events.push(Event { t: m.t, kind, detail: m.detail });
             }

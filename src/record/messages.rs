@@ -196,11 +196,6 @@ pub struct GoalMsg {
     pub right_px: [[f64; 2]; 4],
 }
 
-/// The event kind of an `/events` name, or None for a name this build does not know.
-pub fn event_kind_from_name(name: &str) -> Option<EventKind> {
-    EventKind::ALL.iter().copied().find(|k| k.as_str() == name)
-}
-
 fn arr6(v: &crate::robot::JointVector) -> [f64; 6] {
     std::array::from_fn(|i| v[i])
 }

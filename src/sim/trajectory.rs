@@ -91,6 +91,11 @@ impl EventKind {
             EventKind::Status => "status",
         }
     }
+
+    /// The kind of an `/events` name, or None for a name this build does not know.
+    pub fn from_name(name: &str) -> Option<EventKind> {
+        EventKind::ALL.into_iter().find(|k| k.as_str() == name)
+    }
 }
 
 impl Serialize for EventKind {
