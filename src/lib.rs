@@ -16,6 +16,7 @@ pub mod robot;
 pub mod scenario;
 pub mod sim;
 pub mod sweep;
+pub mod target;
 pub mod vision;
 
 pub use error::{Error, Result};

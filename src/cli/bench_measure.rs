@@ -282,6 +282,7 @@ pub fn measure(args: &BenchArgs) -> anyhow::Result<BenchReport> {
                 t: 0.0,
                 dt,
                 units: &units,
+                goal_rate: None,
             };
             black_box(law_step(law.as_ref(), &ctx, black_box(&start_obs), &reference, &input).ok());
         });

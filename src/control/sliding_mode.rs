@@ -156,6 +156,31 @@ impl SlidingReference {
         dx_dot: &DVector<f64>,
         units: &DVector<f64>,
     ) -> ReferenceOutput {
+        self.update_tracking(spec, t, dt, dx, dx_dot, units, None)
+    }
+
+    /// ẋ_r for a moving goal: with `goal_rate` = ∂e/∂t, the part of the error's rate due to
+    /// the goal's own motion, Δẋ = J_s q̇ + ∂e/∂t and ẋ_d = −∂e/∂t, so that J_s q̇ = ẋ_r gives
+    /// the error the surface's dynamics whatever the goal does. `dx_dot` is J_s q̇.
+    #[allow(clippy::too_many_arguments)]
+    pub fn update_tracking(
+        &mut self,
+        spec: &ControllerSpec,
+        t: f64,
+        dt: f64,
+        dx: &DVector<f64>,
+        dx_dot: &DVector<f64>,
+        units: &DVector<f64>,
+        goal_rate: Option<&DVector<f64>>,
+    ) -> ReferenceOutput {
+        let with_goal;
+        let dx_dot = match goal_rate {
+            Some(r) => {
+                with_goal = dx_dot + r;
+                &with_goal
+            }
+            None => dx_dot,
+        };
         let s = dx_dot + dx * spec.alpha_per_s;
         if !self.started || self.s0.len() != s.len() {
             self.t0 = t;
@@ -167,7 +192,10 @@ impl SlidingReference {
         let s_delta = &s - &s_d;
         let scaled_delta = s_delta.component_div(units);
         self.integral += scaled_delta.map(|x| (spec.beta_s * x).tanh()).component_mul(units) * dt;
-        let xdot_r = -dx * spec.alpha_per_s + &s_d - &self.integral * spec.gamma_per_s2;
+        let mut xdot_r = -dx * spec.alpha_per_s + &s_d - &self.integral * spec.gamma_per_s2;
+        if let Some(r) = goal_rate {
+            xdot_r -= r;
+        }
         ReferenceOutput { xdot_r, s_norm: s.component_div(units).norm(), s_delta_norm: scaled_delta.norm() }
     }
 }

@@ -56,8 +56,21 @@ pub enum Inverse {
     Damped,
 }
 
+/// A copy of a law behind the trait object (a tracking run evaluates a second copy of its
+/// law at the goal a moment earlier, for the goal's rate). Every `Clone` law has it.
+pub trait LawClone {
+    /// A boxed copy of this law, goal included.
+    fn clone_law(&self) -> Box<dyn Law>;
+}
+
+impl<T: Law + Clone + 'static> LawClone for T {
+    fn clone_law(&self) -> Box<dyn Law> {
+        Box::new(self.clone())
+    }
+}
+
 /// A visual-servoing law.
-pub trait Law: Send + Sync {
+pub trait Law: LawClone + Send + Sync {
     /// Registry name: `6dvs`, `ibvs`, `pbvs`, `2.5dvs`.
     fn name(&self) -> &'static str;
     /// Number of features.

@@ -68,6 +68,8 @@ pub struct ScenarioFileSpec {
     pub model: Option<NominalModelSpec>,
     /// The paper's findings, as measurable claims.
     pub claims: Option<Vec<ClaimSpec>>,
+    /// A moving target to track instead of a fixed goal (Sec. V).
+    pub target: Option<crate::target::TargetSpec>,
 }
 
 /// A scenario with the include merged and the defaults filled in.
@@ -131,6 +133,8 @@ pub struct ScenarioSpec {
     /// Claims to evaluate.
     #[serde(default)]
     pub claims: Vec<ClaimSpec>,
+    /// A moving target, if any.
+    pub target: Option<crate::target::TargetSpec>,
 }
 
 /// The controller's nominal dynamic model (scenario `[model]` table): the plant's URDF with

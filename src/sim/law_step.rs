@@ -41,6 +41,8 @@ pub struct LawStepInput<'a> {
     pub dt: f64,
     /// The law's feature units ([`Law::units`], taken once per run).
     pub units: &'a DVector<f64>,
+    /// ∂e/∂t, the error's rate due to a moving goal (feed-forward); None for a fixed goal.
+    pub goal_rate: Option<&'a DVector<f64>>,
 }
 
 /// Evaluate `law` at `current` and turn its error into q̇_r (eqs. 20–21 with the sliding
@@ -60,7 +62,15 @@ pub fn law_step(
     // carry the NaN into every later step.
     usable_law_output(&eval.s, &eval.e, &j_s, &dx_dot)?;
     let mut next_reference = reference.clone();
-    let out = next_reference.update(input.controller, input.t, input.dt, &eval.e, &dx_dot, input.units);
+    let out = next_reference.update_tracking(
+        input.controller,
+        input.t,
+        input.dt,
+        &eval.e,
+        &dx_dot,
+        input.units,
+        input.goal_rate,
+    );
     let damping = match law.inverse() {
         Inverse::Exact => 0.0,
         Inverse::Damped => input.controller.pinv_damping,

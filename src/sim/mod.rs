@@ -12,6 +12,7 @@ pub mod rates;
 pub mod run;
 pub mod setup;
 pub mod stop;
+pub mod target_servo;
 pub mod trajectory;
 
 pub use rates::Rates;

@@ -1,12 +1,16 @@
 //! A solved scenario → the list of runs (law × camera-model variant × law-setting sweep).
 
-use super::setup::RunSetup;
+use super::setup::{RunSetup, TargetSetup};
 use super::trajectory::Goal;
-use crate::error::Result;
+use nalgebra::Vector2;
+
+use crate::error::{Error, Result};
 use crate::laws::registry::LawSettings;
 use crate::scenario::solve::{model_rig, Endpoint, Solved};
 use crate::scenario::spec::CameraModelVariant;
 use crate::scenario::Scenario;
+use crate::target::{TargetPath, TargetSpec};
+use crate::vision::{observe, Marker, PixelNoise, StereoRig};
 
 fn goal(from_t: f64, ep: &Endpoint) -> Goal {
     Goal {
@@ -15,6 +19,24 @@ fn goal(from_t: f64, ep: &Endpoint) -> Goal {
         base_from_marker: ep.base_from_marker,
         left_px: ep.left_px,
         right_px: ep.right_px,
+    }
+}
+
+/// The goal of a target's runs: where its path ends, as the true rig sees it.
+fn target_goal(target: &TargetSpec, desired: &Endpoint, rig: &StereoRig, marker: &Marker) -> Result<Goal> {
+    let end = TargetPath::new(target, &desired.base_from_marker).end_pose();
+    let seen = observe(rig, marker, &end, &mut PixelNoise::none());
+    let all = |px: [Option<Vector2<f64>>; 4]| -> Option<[Vector2<f64>; 4]> {
+        Some([px[0]?, px[1]?, px[2]?, px[3]?])
+    };
+    match (all(seen.left), all(seen.right)) {
+        (Some(left_px), Some(right_px)) => {
+            Ok(Goal { from_t: 0.0, name: "target_end".into(), base_from_marker: end, left_px, right_px })
+        }
+        _ => Err(Error::Numerical {
+            what: "target".into(),
+            reason: "the end of the target's path is not in both images".into(),
+        }),
     }
 }
 
@@ -63,9 +85,19 @@ pub fn plan_laws(scenario: &Scenario, solved: &Solved, laws: &[String]) -> Resul
     let spec = &scenario.spec;
     let initial = solved.endpoint("initial").expect("solve gives an initial endpoint");
     let desired = solved.endpoint("desired").expect("solve gives a desired endpoint");
-    let goals = match (&spec.setpoint_change, solved.endpoint("intermediate")) {
-        (Some(change), Some(mid)) => vec![goal(0.0, mid), goal(change.at_s, desired)],
+    let goals = match (&spec.target, &spec.setpoint_change, solved.endpoint("intermediate")) {
+        (Some(target), _, _) => vec![target_goal(target, desired, &solved.rig, &solved.marker)?],
+        (None, Some(change), Some(mid)) => vec![goal(0.0, mid), goal(change.at_s, desired)],
         _ => vec![goal(0.0, desired)],
+    };
+    // A target's runs with and without feed-forward of its features' rate.
+    let targets: Vec<(Option<&str>, Option<TargetSpec>)> = match &spec.target {
+        None => vec![(None, None)],
+        Some(t) if t.compare_without_feed_forward && t.feed_forward => vec![
+            (None, Some(t.clone())),
+            (Some("no_feed_forward"), Some(TargetSpec { feed_forward: false, ..t.clone() })),
+        ],
+        Some(t) => vec![(None, Some(t.clone()))],
     };
     let camera_variants: Vec<Option<CameraModelVariant>> = match &spec.camera_error {
         Some(e) => e.variants.iter().copied().map(Some).collect(),
@@ -95,13 +127,12 @@ pub fn plan_laws(scenario: &Scenario, solved: &Solved, laws: &[String]) -> Resul
             }
         }
         for cam in &camera_variants {
-            for (setting, law_settings) in &settings {
-                let variant = match (cam, setting) {
-                    (Some(c), Some(s)) => format!("{}-{s}", variant_name(*c)),
-                    (Some(c), None) => variant_name(*c).to_string(),
-                    (None, Some(s)) => s.clone(),
-                    (None, None) => "nominal".to_string(),
-                };
+            for ((setting, law_settings), (target_name, target)) in
+                settings.iter().flat_map(|s| targets.iter().map(move |t| (s, t)))
+            {
+                let names: Vec<&str> =
+                    [cam.map(variant_name), setting.as_deref(), *target_name].into_iter().flatten().collect();
+                let variant = if names.is_empty() { "nominal".to_string() } else { names.join("-") };
                 runs.push(RunSetup {
                     law: law.clone(),
                     variant,
@@ -130,6 +161,9 @@ pub fn plan_laws(scenario: &Scenario, solved: &Solved, laws: &[String]) -> Resul
                     duration_s: spec.duration_s,
                     stale_frames: 3,
                     early_stop: None,
+                    target: target
+                        .clone()
+                        .map(|spec| TargetSetup { spec, base_from_start: desired.base_from_marker }),
                 });
             }
         }

@@ -13,7 +13,8 @@ use super::law_step::{law_step, LawStep, LawStepInput};
 use super::rates::Rates;
 use super::setup::RunSetup;
 use super::stop::Stop;
-use super::trajectory::{Event, EventKind, Goal, Sample, Trajectory};
+use super::target_servo::TargetServo;
+use super::trajectory::{Event, EventKind, Goal, Sample, TargetSample, Trajectory};
 use crate::control::feature_filter::FeatureFilter;
 use crate::control::{JointController, SlidingReference};
 use crate::error::{Error, Result};
@@ -24,6 +25,7 @@ use crate::robot::kinematics::{frame_jacobian, frame_pose, link_poses};
 use crate::robot::model::FixedFrame;
 use crate::robot::regressor::ParameterVector;
 use crate::robot::{JointVector, RobotModel};
+use crate::target::{TargetPath, TargetStream};
 use crate::vision::{observe, PixelNoise, StereoObservation};
 
 /// Run one simulation with the law the setup names.
@@ -182,6 +184,8 @@ struct Simulation<'a> {
     goal: usize,
     servo: Servo,
     drive: Drive,
+    /// A moving target, when the run tracks one.
+    target: Option<TargetServo>,
     traj: Trajectory,
 }
 
@@ -221,6 +225,15 @@ impl<'a> Simulation<'a> {
         let start_jacobian = frame_jacobian(model, &link_poses(model, &run.q0), &model_marker);
         // Without triangulated corners the filter predicts with its residual rate alone.
         let pixel_motion = pixel_motion(&run.model_rig, &first, &start_jacobian).unwrap_or_default();
+        let target = match &run.target {
+            Some(target) => {
+                let spec = &target.spec;
+                let path = TargetPath::new(spec, &target.base_from_start);
+                let stream = TargetStream::start(spec, path, &run.true_rig, &run.marker, rates.latency)?;
+                Some(TargetServo::new(spec, stream, law.as_ref()))
+            }
+            None => None,
+        };
         let controller = JointController::new(&run.controller, &run.controller_model);
         let theta0 = *controller.theta_hat();
         let n = law.dim();
@@ -249,6 +262,7 @@ impl<'a> Simulation<'a> {
                 s_q_norm: 0.0,
                 saturated_since: None,
             },
+            target,
             traj: Trajectory {
                 law: run.law.clone(),
                 variant: run.variant.clone(),
@@ -258,6 +272,7 @@ impl<'a> Simulation<'a> {
                 stop: None,
                 hold_s: 0.0,
                 theta_hat: Vec::new(),
+                target: Vec::new(),
             },
         })
     }
@@ -269,13 +284,22 @@ impl<'a> Simulation<'a> {
         check_joint_state(t, &q, &qd, &self.rated_speeds)?;
         if k > 0 {
             self.predict_features(t, &q);
+            if let Some(target) = &mut self.target {
+                target.stream.predict(t);
+            }
         }
         self.change_setpoint(t)?;
         if self.rates.camera_tick(k) {
             let pose = self.true_marker_pose(&q);
             self.camera.expose(k, t, &pose, &mut self.traj.events);
+            if let Some(target) = &mut self.target {
+                target.stream.expose(k, t);
+            }
         }
         self.camera.deliver(k, t, &mut self.filter, &mut self.traj.events);
+        if let Some(target) = &mut self.target {
+            target.stream.deliver(k);
+        }
         if self.rates.estimate_tick(k) {
             self.update_law(k, t, &q, &qd)?;
         }
@@ -346,16 +370,24 @@ impl<'a> Simulation<'a> {
         if let Ok(m) = pixel_motion(&self.run.model_rig, &values, &robot_jacobian) {
             self.pixel_motion = m;
         }
-        let input = LawStepInput {
-            robot_jacobian: &robot_jacobian,
-            qd,
-            controller: &self.run.controller,
-            max_speeds: &self.max_speeds,
-            t,
-            dt,
-            units: &self.units,
+        let goal_rate = match &mut self.target {
+            Some(target) => target.update_goal(self.law.as_mut(), &self.ctx, &current),
+            None => Ok(None),
         };
-        match law_step(self.law.as_ref(), &self.ctx, &current, &self.servo.reference, &input) {
+        let step = goal_rate.and_then(|goal_rate| {
+            let input = LawStepInput {
+                robot_jacobian: &robot_jacobian,
+                qd,
+                controller: &self.run.controller,
+                max_speeds: &self.max_speeds,
+                t,
+                dt,
+                units: &self.units,
+                goal_rate: goal_rate.as_ref(),
+            };
+            law_step(self.law.as_ref(), &self.ctx, &current, &self.servo.reference, &input)
+        });
+        match step {
             Ok(step) => self.servo.accept(step, t, dt),
             Err(e) => {
                 let since = self.servo.hold(k, t, &e, dt, &mut self.traj.events);
@@ -419,6 +451,19 @@ impl<'a> Simulation<'a> {
             theta_drift: (self.drive.controller.theta_hat() - theta0).norm() / theta0.norm(),
             goal: self.goal,
         });
+        if let Some(target) = &self.target {
+            let path = target.stream.path();
+            let intended = path.pose(t);
+            let seen = observe(&self.run.true_rig, &self.run.marker, &intended, &mut PixelNoise::none());
+            self.traj.target.push(TargetSample {
+                intended,
+                held: path.held_pose(t),
+                intended_left_px: seen.left,
+                intended_right_px: seen.right,
+                desired_px: target.stream.desired().0,
+                detected: target.stream.detected(),
+            });
+        }
     }
 
     /// Step the plant under the torque command; sustained saturation or a position limit

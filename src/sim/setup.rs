@@ -1,6 +1,8 @@
 //! Everything one run needs, as runtime values: what `plan` builds from a solved scenario and
 //! what `simulate` consumes.
 
+use nalgebra::Isometry3;
+
 use super::trajectory::Goal;
 use crate::control::feature_filter::FeatureFilterSpec;
 use crate::control::ControllerSpec;
@@ -8,6 +10,7 @@ use crate::laws::registry::LawSettings;
 use crate::physics::PlantConfig;
 use crate::robot::{JointVector, RobotModel};
 use crate::scenario::spec::{FaultSpec, NoiseSpec, TimingSpec};
+use crate::target::TargetSpec;
 use crate::vision::{Marker, StereoRig};
 
 /// One run, owned, so runs can go to threads independently.
@@ -51,6 +54,17 @@ pub struct RunSetup {
     pub stale_frames: usize,
     /// End the run early once its outcome is decided (sweeps); None runs the full duration.
     pub early_stop: Option<EarlyStop>,
+    /// A moving target whose features are the law's goal (Sec. V); None: the fixed goals.
+    pub target: Option<TargetSetup>,
+}
+
+/// A run's moving target: the scenario's `[target]` and where its path starts.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TargetSetup {
+    /// The target as the scenario gives it (its `feed_forward` as this run uses it).
+    pub spec: TargetSpec,
+    /// The marker pose the path starts from (the desired endpoint), base frame.
+    pub base_from_start: Isometry3<f64>,
 }
 
 /// When a run may end before its duration: its outcome is then already decided.

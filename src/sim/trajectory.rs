@@ -181,6 +181,26 @@ pub struct Trajectory {
     /// then armatures: [`crate::robot::regressor::N_PARAMS`] values); empty when read back
     /// from a recording.
     pub theta_hat: Vec<f64>,
+    /// With a moving target: the target at each sample (the same length as `samples`);
+    /// empty otherwise.
+    pub target: Vec<TargetSample>,
+}
+
+/// A moving target at one recorded instant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TargetSample {
+    /// The pose the person means (the scripted path, no tremor), base frame.
+    pub intended: Isometry3<f64>,
+    /// The pose the hand really holds (with tremor), base frame.
+    pub held: Isometry3<f64>,
+    /// True pixels of the intended pose, left camera.
+    pub intended_left_px: [Option<Vector2<f64>>; 4],
+    /// True pixels of the intended pose, right camera.
+    pub intended_right_px: [Option<Vector2<f64>>; 4],
+    /// The desired pixels the law was given (filtered; 16 coordinates, left then right).
+    pub desired_px: Vec<f64>,
+    /// Whether the last exposure detected the target (false: the last detection is held).
+    pub detected: bool,
 }
 
 impl Trajectory {

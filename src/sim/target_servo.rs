@@ -1,0 +1,81 @@
+//! The law's side of a moving target: every law update the goal becomes the target's
+//! filtered features, and (with feed-forward) the error's rate due to the goal's own motion,
+//! ∂e/∂t, is found by evaluating a second copy of the law at the goal a moment earlier.
+//!
+//! ```text
+//! ∂e/∂t ≈ [e(s; s_d) − e(s; s_d − ṡ_d h)] / h
+//! ```
+//!
+//! at the current features s, with s_d and ṡ_d the filtered desired pixels and their rate.
+//! Being a derivative of the law's own error, it serves every law alike (6DVS's virtual
+//! visual space, IBVS's pixels, PBVS's and 2.5DVS's pose errors).
+
+use nalgebra::DVector;
+
+use crate::error::Result;
+use crate::laws::euler::wrap_angle;
+use crate::laws::layout::DEG;
+use crate::laws::{Law, LawContext};
+use crate::target::stream::observation_of;
+use crate::target::{TargetSpec, TargetStream};
+use crate::vision::StereoObservation;
+
+/// The step of the goal's finite difference (s): well below the target's time scales, well
+/// above round-off in pixels.
+pub const GOAL_RATE_STEP_S: f64 = 0.004;
+
+/// A moving target and what the law needs of it.
+pub struct TargetServo {
+    /// The target's detections and their filter.
+    pub stream: TargetStream,
+    /// The law at the goal a moment earlier (None without feed-forward).
+    earlier: Option<Box<dyn Law>>,
+}
+
+impl TargetServo {
+    /// The servo of `stream` for `law` (copied when `spec` feeds the goal's rate forward).
+    pub fn new(spec: &TargetSpec, stream: TargetStream, law: &dyn Law) -> TargetServo {
+        TargetServo { stream, earlier: spec.feed_forward.then(|| law.clone_law()) }
+    }
+
+    /// Set `law`'s goal to the target's desired features now; with feed-forward, ∂e/∂t at
+    /// the features `current` (feature units per s).
+    pub fn update_goal(
+        &mut self,
+        law: &mut dyn Law,
+        ctx: &LawContext,
+        current: &StereoObservation,
+    ) -> Result<Option<DVector<f64>>> {
+        let (desired, rate) = self.stream.desired();
+        law.set_goal(ctx, &observation_of(&desired))?;
+        let Some(earlier) = self.earlier.as_mut() else {
+            return Ok(None);
+        };
+        goal_rate(law, earlier.as_mut(), ctx, current, &desired, &rate).map(Some)
+    }
+}
+
+/// ∂e/∂t at `current` for a goal at the pixels `desired` moving at `rate` (px/s): `law`
+/// has its goal at `desired`, `earlier` is set here to the goal `GOAL_RATE_STEP_S` before.
+pub fn goal_rate(
+    law: &dyn Law,
+    earlier: &mut dyn Law,
+    ctx: &LawContext,
+    current: &StereoObservation,
+    desired: &[f64],
+    rate: &[f64],
+) -> Result<DVector<f64>> {
+    let h = GOAL_RATE_STEP_S;
+    let before: Vec<f64> = desired.iter().zip(rate).map(|(s, r)| s - r * h).collect();
+    earlier.set_goal(ctx, &observation_of(&before))?;
+    let e_now = law.evaluate(ctx, current)?.e;
+    let e_before = earlier.evaluate(ctx, current)?.e;
+    let mut de = e_now - e_before;
+    // An angle error that wraps at ±π between the two goals moved by 2π less than it seems.
+    for block in law.feature_layout().iter().filter(|b| b.scale == DEG) {
+        for &i in &block.indices {
+            de[i] = wrap_angle(de[i]);
+        }
+    }
+    Ok(de / h)
+}

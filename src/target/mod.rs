@@ -1,0 +1,10 @@
+//! A moving desired pose (the paper's Sec. V): a scripted path of the target marker, the
+//! hand's tremor on it, and the stream of desired features the stereo rig makes of it.
+
+pub mod path;
+pub mod spec;
+pub mod stream;
+
+pub use path::TargetPath;
+pub use spec::{SegmentKind, TargetMode, TargetSegmentSpec, TargetSpec};
+pub use stream::TargetStream;
