@@ -55,7 +55,7 @@ type Reader = fn(&RunSummary) -> Value;
 /// Every metric a claim may test (the §11 run fields, a ratio, and the path shifts) and how to
 /// read it: the one list that both validation and evaluation use, so a name is known to both
 /// or neither.
-const METRICS: [(&str, Reader); 15] = [
+const METRICS: [(&str, Reader); 21] = [
     ("status", |r| Value::Text(r.metrics.status.as_str().to_string())),
     ("convergence_time_s", |r| Value::Number(r.metrics.convergence_time_s)),
     ("final_error_px", |r| Value::Number(Some(r.metrics.final_error_px))),
@@ -74,6 +74,12 @@ const METRICS: [(&str, Reader); 15] = [
     ("joint_tracking_rms_rad_s", |r| Value::Number(Some(r.metrics.joint_tracking_rms_rad_s))),
     ("path_shift_mm", |r| Value::Number(r.shift.path_shift_mm)),
     ("image_path_shift_px", |r| Value::Number(r.shift.image_path_shift_px)),
+    ("tracking_rms_px", |r| Value::Number(r.metrics.tracking.tracking_rms_px)),
+    ("tracking_rms_mm", |r| Value::Number(r.metrics.tracking.tracking_rms_mm)),
+    ("tracking_rms_deg", |r| Value::Number(r.metrics.tracking.tracking_rms_deg)),
+    ("tracking_max_mm", |r| Value::Number(r.metrics.tracking.tracking_max_mm)),
+    ("tracking_chatter_ratio", |r| Value::Number(r.metrics.tracking.tracking_chatter_ratio)),
+    ("reacquire_torque_step_ratio", |r| Value::Number(r.metrics.tracking.reacquire_torque_step_ratio)),
 ];
 
 /// The names of the metrics a claim may test, in the order they are listed.

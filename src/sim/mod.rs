@@ -13,6 +13,7 @@ pub mod run;
 pub mod setup;
 pub mod stop;
 pub mod target_servo;
+pub mod tracking;
 pub mod trajectory;
 
 pub use rates::Rates;

@@ -462,6 +462,7 @@ impl<'a> Simulation<'a> {
                 intended_right_px: seen.right,
                 desired_px: target.stream.desired().0,
                 detected: target.stream.detected(),
+                in_window: t >= target.track_from_s,
             });
         }
     }

@@ -30,12 +30,18 @@ pub struct TargetServo {
     pub stream: TargetStream,
     /// The law at the goal a moment earlier (None without feed-forward).
     earlier: Option<Box<dyn Law>>,
+    /// Start of the tracking-error window (s).
+    pub track_from_s: f64,
 }
 
 impl TargetServo {
     /// The servo of `stream` for `law` (copied when `spec` feeds the goal's rate forward).
     pub fn new(spec: &TargetSpec, stream: TargetStream, law: &dyn Law) -> TargetServo {
-        TargetServo { stream, earlier: spec.feed_forward.then(|| law.clone_law()) }
+        TargetServo {
+            stream,
+            earlier: spec.feed_forward.then(|| law.clone_law()),
+            track_from_s: spec.track_from(),
+        }
     }
 
     /// Set `law`'s goal to the target's desired features now; with feed-forward, ∂e/∂t at

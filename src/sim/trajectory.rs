@@ -201,6 +201,8 @@ pub struct TargetSample {
     pub desired_px: Vec<f64>,
     /// Whether the last exposure detected the target (false: the last detection is held).
     pub detected: bool,
+    /// Whether the sample is in the window the tracking errors are reported over.
+    pub in_window: bool,
 }
 
 impl Trajectory {
