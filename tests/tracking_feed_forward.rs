@@ -1,0 +1,83 @@
+//! A moving target's feed-forward: ∂e/∂t of every law, found from a second copy of the law
+//! at the goal a moment earlier, matches a central difference of the law's error along a
+//! moving goal; and in closed loop (Experiment 1) feed-forward cuts 6DVS's tracking error,
+//! which it would not if its sign were flipped (the flipped term doubles the lag instead).
+
+mod common;
+
+use std::path::Path;
+
+use nalgebra::DVector;
+use vs6d_sim::laws::registry::{build, names, LawSettings};
+use vs6d_sim::laws::LawContext;
+use vs6d_sim::robot::JointVector;
+use vs6d_sim::scenario::{load, solve::solve};
+use vs6d_sim::sim::metrics::evaluate;
+use vs6d_sim::sim::plan::plan;
+use vs6d_sim::sim::simulate;
+use vs6d_sim::sim::target_servo::goal_rate;
+use vs6d_sim::target::stream::observation_of;
+use vs6d_sim::vision::{observe, Marker, PixelNoise};
+
+fn pixels(obs: &vs6d_sim::vision::StereoObservation) -> Vec<f64> {
+    obs.left.iter().chain(obs.right.iter()).flat_map(|p| [p.unwrap().x, p.unwrap().y]).collect()
+}
+
+#[test]
+fn every_laws_goal_rate_matches_a_central_difference_of_its_error() {
+    let model = common::model();
+    let rig = common::facing_rig(&model);
+    let marker = Marker::square(0.1);
+    let ctx = LawContext { rig: &rig, marker: &marker };
+    let q_now = common::q_ref() + JointVector::new(0.05, -0.04, 0.03, 0.06, -0.05, 0.08);
+    let current = observe(&rig, &marker, &common::marker_pose(&model, &q_now), &mut PixelNoise::none());
+    // The goal moves as the marker would along a joint-space line through q_ref.
+    let dq = JointVector::new(0.10, -0.06, 0.08, -0.12, 0.09, 0.15);
+    let goal_px = |t: f64| {
+        let pose = common::marker_pose(&model, &(common::q_ref() + dq * t));
+        pixels(&observe(&rig, &marker, &pose, &mut PixelNoise::none()))
+    };
+    let delta = 1e-4;
+    let desired = goal_px(0.0);
+    let rate: Vec<f64> =
+        goal_px(delta).iter().zip(goal_px(-delta)).map(|(a, b)| (a - b) / (2.0 * delta)).collect();
+    for name in names() {
+        let settings = LawSettings::default();
+        let mut law = build(name, &settings).unwrap();
+        law.set_goal(&ctx, &observation_of(&desired)).unwrap();
+        let mut earlier = law.clone_law();
+        let analytic = goal_rate(law.as_ref(), earlier.as_mut(), &ctx, &current, &desired, &rate).unwrap();
+        let e_at = |t: f64| -> DVector<f64> {
+            let mut l = build(name, &settings).unwrap();
+            l.set_goal(&ctx, &observation_of(&goal_px(t))).unwrap();
+            l.evaluate(&ctx, &current).unwrap().e
+        };
+        let numeric = (e_at(delta) - e_at(-delta)) / (2.0 * delta);
+        let scale = numeric.amax().max(1e-9);
+        let worst = (&analytic - &numeric).amax() / scale;
+        assert!(numeric.amax() > 1e-3, "{name}: the goal's motion must move the error");
+        // The loop's step h = 4 ms is a backward difference: first-order accurate.
+        assert!(worst < 2e-2, "{name}: ∂e/∂t off by {worst:.2e} of its size\n{analytic}\n{numeric}");
+    }
+}
+
+#[test]
+fn feed_forward_cuts_the_tracking_error_of_experiment_1() {
+    let scenario = load(Path::new("scenarios/exp1_teach_execute.toml")).unwrap();
+    let solved = solve(&scenario).unwrap();
+    let runs: Vec<_> = plan(&scenario, &solved).unwrap().into_iter().filter(|r| r.law == "6dvs").collect();
+    let variants: Vec<&str> = runs.iter().map(|r| r.variant.as_str()).collect();
+    assert_eq!(variants, ["nominal", "no_feed_forward"]);
+    let rms: Vec<f64> = runs
+        .iter()
+        .map(|r| {
+            let traj = simulate(r).unwrap();
+            assert!(traj.stop.is_none(), "{}: {:?}", r.variant, traj.stop);
+            let [w, h] = r.true_rig.common_image_size_px();
+            let m = evaluate(&traj, &scenario.spec.convergence, w, h);
+            m.tracking.tracking_rms_mm.expect("a tracking run has tracking figures")
+        })
+        .collect();
+    assert!(rms[0] < 5.0, "with feed-forward: {:.2} mm RMS", rms[0]);
+    assert!(rms[0] < 0.5 * rms[1], "feed-forward {:.2} mm vs without {:.2} mm", rms[0], rms[1]);
+}
