@@ -11,7 +11,7 @@ help:
 	@echo "make test    - the full test suite (what CI runs)"
 	@echo "make bench   - print the cost of each piece of the simulation"
 	@echo "make lint    - cargo fmt --check and clippy -D warnings"
-	@echo "make figures - the four paper tests as Figs. 3-6, results/figures/fig3_*.png ... fig6_*.png"
+	@echo "make figures - the paper tests and Sec. V experiments as Figs. 3-6, 8-9, results/figures/fig*_*.png"
 	@echo "make golden  - rewrite the golden trajectories in tests/golden on purpose (--bless)"
 	@echo "make all-scenarios - run every scenario in scenarios/ into results/"
 
@@ -27,12 +27,13 @@ test:
 bench:
 	$(VS6D) bench
 
-# The paper's tests, the ones with a figure (Figs. 3-6).
+# The paper's tests, the ones with a figure (Figs. 3-6), and the Sec. V experiments (Figs. 8-9).
 PAPER := test1_large_motion test2_calibration_error test3_local_minima test4_decoupling
+SEC5  := exp1_teach_execute
 
 # Runs a scenario only when its recordings are missing, then draws from the MCAP files.
 figures:
-	@for s in $(PAPER); do \
+	@for s in $(PAPER) $(SEC5); do \
 		ls results/$$s/*.mcap >/dev/null 2>&1 || $(VS6D) run scenarios/$$s.toml || exit 1; \
 		$(VS6D) plot results/$$s --out results/figures || exit 1; \
 	done

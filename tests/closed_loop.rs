@@ -18,6 +18,7 @@ fn run_spec(law: &str, duration_s: f64) -> RunSetup {
 }
 
 /// A law with its image Jacobian's sign reversed (the eye-in-hand sign in an eye-to-hand rig).
+#[derive(Clone)]
 struct Flipped(Box<dyn Law>);
 
 impl Law for Flipped {

@@ -41,6 +41,18 @@ struct Faulty {
     calls: AtomicUsize,
 }
 
+impl Clone for Faulty {
+    fn clone(&self) -> Self {
+        Faulty {
+            inner: self.inner.clone(),
+            fault: self.fault,
+            from: self.from,
+            to: self.to,
+            calls: AtomicUsize::new(self.calls.load(std::sync::atomic::Ordering::Relaxed)),
+        }
+    }
+}
+
 impl Faulty {
     fn boxed(law: &str, run: &RunSetup, fault: Fault, from_s: f64, to_s: f64) -> Box<dyn Law> {
         let per_call = run.timing.estimate_dt_s;

@@ -69,6 +69,13 @@ impl<T: Law + Clone + 'static> LawClone for T {
     }
 }
 
+/// A boxed law copies itself (so a wrapper of one, as tests write, can derive `Clone`).
+impl Clone for Box<dyn Law> {
+    fn clone(&self) -> Self {
+        self.clone_law()
+    }
+}
+
 /// A visual-servoing law.
 pub trait Law: LawClone + Send + Sync {
     /// Registry name: `6dvs`, `ibvs`, `pbvs`, `2.5dvs`.

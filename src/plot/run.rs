@@ -48,6 +48,24 @@ pub struct PlotRun {
     pub twist: Vec<Vector6<f64>>,
     /// The goals in time order; the first from t = 0.
     pub goals: Vec<PlotGoal>,
+    /// The law's features s at each sample (s − e is the goal's, for a law whose error is
+    /// a difference).
+    pub features: Vec<Vec<f64>>,
+    /// A moving target, when the run tracked one.
+    pub target: Option<PlotTarget>,
+}
+
+/// A moving target as the figures draw it, sample by sample.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlotTarget {
+    /// Marker-centre position the hand holds (with tremor), base frame (m).
+    pub held_position_m: Vec<Vector3<f64>>,
+    /// ZYX Euler angles the hand holds (rad), unwrapped like the robot's and within π of them.
+    pub held_euler_rad: Vec<Vector3<f64>>,
+    /// The intended (scripted) marker-centre position (m).
+    pub intended_position_m: Vec<Vector3<f64>>,
+    /// Whether the target was detected (false: the last detection held).
+    pub detected: Vec<bool>,
 }
 
 fn euler_of(pose: &Isometry3<f64>) -> Vector3<f64> {
@@ -98,6 +116,20 @@ impl PlotRun {
         let s = &traj.samples;
         let mut euler_rad: Vec<Vector3<f64>> = s.iter().map(|x| euler_of(&x.base_from_marker)).collect();
         unwrap_angles(&mut euler_rad);
+        let target = (traj.target.len() == s.len() && !s.is_empty()).then(|| {
+            let mut held_euler_rad: Vec<Vector3<f64>> =
+                traj.target.iter().map(|x| euler_of(&x.held)).collect();
+            if let (Some(h), Some(r)) = (held_euler_rad.first_mut(), euler_rad.first()) {
+                *h = r + (*h - r).map(wrap_angle);
+            }
+            unwrap_angles(&mut held_euler_rad);
+            PlotTarget {
+                held_position_m: traj.target.iter().map(|x| x.held.translation.vector).collect(),
+                held_euler_rad,
+                intended_position_m: traj.target.iter().map(|x| x.intended.translation.vector).collect(),
+                detected: traj.target.iter().map(|x| x.detected).collect(),
+            }
+        });
         PlotRun {
             law: traj.law.clone(),
             variant: traj.variant.clone(),
@@ -108,6 +140,8 @@ impl PlotRun {
             left_px: s.iter().map(|x| x.left_px).collect(),
             feature_error: s.iter().map(|x| x.e.iter().copied().collect()).collect(),
             twist: s.iter().map(|x| x.twist).collect(),
+            features: s.iter().map(|x| x.s.iter().copied().collect()).collect(),
+            target,
             goals,
         }
     }

@@ -13,8 +13,10 @@ use super::messages::{
 };
 use super::recording::{Recording, RunMetadata};
 use super::schemas;
+use super::target_messages::{PoseInFrame, TargetFeaturesMsg};
 use crate::error::{Error, Result};
 use crate::robot::JointVector;
+use crate::sim::trajectory::TargetSample;
 use crate::sim::{Event, EventKind, Goal, Sample, Stop, Trajectory};
 
 fn decode<T: DeserializeOwned>(path: &Path, topic: &str, data: &[u8]) -> Result<T> {
@@ -38,6 +40,55 @@ fn isometry(position: [f64; 3], o: [f64; 4]) -> Isometry3<f64> {
         Translation3::new(position[0], position[1], position[2]),
         UnitQuaternion::new_unchecked(Quaternion::new(o[3], o[0], o[1], o[2])),
     )
+}
+
+/// The target samples of a recording with a moving target (its three channels, one message
+/// per sample each); none for a recording without.
+fn target_samples(
+    path: &Path,
+    n: usize,
+    held: Vec<PoseInFrame>,
+    intended: Vec<PoseInFrame>,
+    features: Vec<TargetFeaturesMsg>,
+) -> Result<Vec<TargetSample>> {
+    if held.is_empty() && intended.is_empty() && features.is_empty() {
+        return Ok(Vec::new());
+    }
+    if held.len() != n || intended.len() != n || features.len() != n {
+        return Err(Error::Record {
+            path: path.to_path_buf(),
+            reason: format!(
+                "/target/* have {}, {} and {} messages but /joint_state has {n}",
+                held.len(),
+                intended.len(),
+                features.len()
+            ),
+        });
+    }
+    let px = |t: f64, points: &[super::messages::FeaturePointMsg]| {
+        pixels(&FeaturesMsg { t, points: points.to_vec() })
+    };
+    Ok(held
+        .iter()
+        .zip(&intended)
+        .zip(&features)
+        .map(|((h, i), f)| {
+            let (dl, dr) = (px(f.t, &f.desired_left), px(f.t, &f.desired_right));
+            TargetSample {
+                intended: pose(&i.pose),
+                held: pose(&h.pose),
+                intended_left_px: px(f.t, &f.intended_left),
+                intended_right_px: px(f.t, &f.intended_right),
+                desired_px: dl
+                    .iter()
+                    .chain(&dr)
+                    .flat_map(|p| p.map_or([f64::NAN; 2], |p| [p.x, p.y]))
+                    .collect(),
+                detected: f.detected,
+                in_window: f.in_window,
+            }
+        })
+        .collect())
 }
 
 fn pose(p: &PoseMsg) -> Isometry3<f64> {
@@ -88,6 +139,11 @@ pub fn read_run_bytes(bytes: &[u8], path: &Path) -> Result<Recording> {
     let mut controller: Vec<ControllerMsg> = Vec::new();
     let mut goals = Vec::new();
     let mut events = Vec::new();
+    let (mut held, mut intended, mut target_px): (
+        Vec<PoseInFrame>,
+        Vec<PoseInFrame>,
+        Vec<TargetFeaturesMsg>,
+    ) = (Vec::new(), Vec::new(), Vec::new());
     for message in mcap::MessageStream::new(bytes).map_err(|e| err(format!("cannot read messages: {e}")))? {
         let message = message.map_err(|e| err(format!("cannot read a message: {e}")))?;
         let topic = message.channel.topic.as_str();
@@ -100,6 +156,9 @@ pub fn read_run_bytes(bytes: &[u8], path: &Path) -> Result<Recording> {
             t if t == schemas::LAW_ERROR.topic => errors.push(decode(path, topic, data)?),
             t if t == schemas::LAW_OUTPUT.topic => outputs.push(decode(path, topic, data)?),
             t if t == schemas::CONTROLLER.topic => controller.push(decode(path, topic, data)?),
+            t if t == schemas::TARGET_POSE.topic => held.push(decode(path, topic, data)?),
+            t if t == schemas::TARGET_INTENDED_POSE.topic => intended.push(decode(path, topic, data)?),
+            t if t == schemas::TARGET_FEATURES.topic => target_px.push(decode(path, topic, data)?),
             t if t == schemas::GOAL.topic => {
                 let m: GoalMsg = decode(path, topic, data)?;
                 let px = |p: [[f64; 2]; 4]| p.map(|p| Vector2::new(p[0], p[1]));
@@ -167,7 +226,8 @@ pub fn read_run_bytes(bytes: &[u8], path: &Path) -> Result<Recording> {
                 goal: c.goal,
             }
         })
-        .collect();
+        .collect::<Vec<Sample>>();
+    let target = target_samples(path, samples.len(), held, intended, target_px)?;
     let trajectory = Trajectory {
         law: field("law"),
         variant: field("variant"),
@@ -177,7 +237,7 @@ pub fn read_run_bytes(bytes: &[u8], path: &Path) -> Result<Recording> {
         stop,
         hold_s: 0.0,
         theta_hat: Vec::new(),
-        target: Vec::new(),
+        target,
     };
     Ok(Recording { trajectory, metadata })
 }

@@ -19,7 +19,8 @@ use super::foxglove::{
     LEFT_CAMERA_FRAME, RIGHT_CAMERA_FRAME,
 };
 use super::messages::{self, EventMsg};
-use super::schemas::{self, schema_document, ChannelDef, CHANNELS};
+use super::schemas::{self, schema_document, ChannelDef, CHANNELS, TARGET_CHANNELS};
+use super::target_messages::{self, taught_path};
 use crate::error::{Error, Result};
 use crate::robot::RobotModel;
 use crate::scenario::Scenario;
@@ -93,13 +94,24 @@ pub fn nanoseconds(t: f64) -> u64 {
 
 struct Recorder {
     writer: Writer<Cursor<Vec<u8>>>,
+    channels: Vec<ChannelDef>,
     ids: Vec<u16>,
     sequence: Vec<u32>,
 }
 
+/// The channels of a recording: [`CHANNELS`], then [`TARGET_CHANNELS`] for a run with a
+/// moving target (a channel is registered only when it will carry messages).
+pub fn channels_of(trajectory: &Trajectory) -> Vec<ChannelDef> {
+    let mut channels = CHANNELS.to_vec();
+    if !trajectory.target.is_empty() {
+        channels.extend(TARGET_CHANNELS);
+    }
+    channels
+}
+
 impl Recorder {
     fn put<T: Serialize>(&mut self, channel: ChannelDef, ns: u64, message: &T) -> Result<()> {
-        let i = CHANNELS.iter().position(|c| *c == channel).expect("every channel is in CHANNELS");
+        let i = self.channels.iter().position(|c| *c == channel).expect("every channel put is registered");
         let data = serde_json::to_vec(message).map_err(|e| record_error(Path::new(MEMORY), e))?;
         let header = MessageHeader {
             channel_id: self.ids[i],
@@ -150,8 +162,9 @@ pub fn encode_run(input: &RunRecordInput) -> Result<Vec<u8>> {
         })
         .map_err(err)?;
     let mut schema_ids: BTreeMap<&str, u16> = BTreeMap::new();
-    let mut ids = Vec::with_capacity(CHANNELS.len());
-    for c in CHANNELS {
+    let channels = channels_of(input.trajectory);
+    let mut ids = Vec::with_capacity(channels.len());
+    for c in &channels {
         let id = match schema_ids.get(c.schema) {
             Some(id) => *id,
             None => {
@@ -164,7 +177,7 @@ pub fn encode_run(input: &RunRecordInput) -> Result<Vec<u8>> {
         };
         ids.push(writer.add_channel(id, c.topic, "json", &BTreeMap::new()).map_err(err)?);
     }
-    let mut rec = Recorder { writer, sequence: vec![0; ids.len()], ids };
+    let mut rec = Recorder { writer, sequence: vec![0; ids.len()], ids, channels };
     write_messages(&mut rec, input)?;
     let Recorder { mut writer, .. } = rec;
     writer.finish().map_err(err)?;
@@ -198,6 +211,11 @@ fn write_messages(rec: &mut Recorder, input: &RunRecordInput) -> Result<()> {
         rec.put(schemas::LAW_ERROR, ns, &messages::law_error(s))?;
         rec.put(schemas::LAW_OUTPUT, ns, &messages::law_output(s))?;
         rec.put(schemas::CONTROLLER, ns, &messages::controller(s))?;
+        if let Some(target) = traj.target.get(i) {
+            rec.put(schemas::TARGET_POSE, ns, &target_messages::held_pose(stamp, target))?;
+            rec.put(schemas::TARGET_INTENDED_POSE, ns, &target_messages::intended_pose(stamp, target))?;
+            rec.put(schemas::TARGET_FEATURES, ns, &target_messages::target_features(s.t, target))?;
+        }
         if i % fixed == 0 {
             rec.put(schemas::LEFT_CALIBRATION, ns, &calibration(stamp, &input.rig.left, LEFT_CAMERA_FRAME))?;
             rec.put(
@@ -205,7 +223,11 @@ fn write_messages(rec: &mut Recorder, input: &RunRecordInput) -> Result<()> {
                 ns,
                 &calibration(stamp, &input.rig.right, RIGHT_CAMERA_FRAME),
             )?;
-            rec.put(schemas::SCENE, ns, &scene(stamp, input.rig, input.marker))?;
+            let mut update = scene(stamp, input.rig, input.marker);
+            if !traj.target.is_empty() {
+                update.entities.push(taught_path(stamp, &traj.target));
+            }
+            rec.put(schemas::SCENE, ns, &update)?;
         }
         if i % display == 0 || i % fixed == 0 {
             let mut transforms = robot_transforms(stamp, input.robot, &s.q);

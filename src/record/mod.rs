@@ -13,6 +13,7 @@ pub mod mcap_writer;
 pub mod messages;
 pub mod recording;
 pub mod schemas;
+pub mod target_messages;
 
 pub use files::write_atomically;
 pub use golden::{

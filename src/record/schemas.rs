@@ -19,6 +19,7 @@ use super::foxglove::{CameraCalibration, FrameTransforms, ImageAnnotations, Scen
 use super::messages::{
     ControllerMsg, EventMsg, FeaturesMsg, GoalMsg, JointStateMsg, LawErrorMsg, LawOutputMsg, MarkerPoseMsg,
 };
+use super::target_messages::{PoseInFrame, TargetFeaturesMsg};
 
 /// One channel: its topic and the name of its schema.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -64,6 +65,18 @@ pub const RIGHT_ANNOTATIONS: ChannelDef =
     ChannelDef { topic: "/camera/right/annotations", schema: "foxglove.ImageAnnotations" };
 /// `/scene`: marker plate and camera frusta, at the static rate.
 pub const SCENE: ChannelDef = ChannelDef { topic: "/scene", schema: "foxglove.SceneUpdate" };
+
+/// `/target/pose`: the moving target's pose as the hand holds it (with tremor), base frame.
+pub const TARGET_POSE: ChannelDef = ChannelDef { topic: "/target/pose", schema: "foxglove.PoseInFrame" };
+/// `/target/intended_pose`: the pose the person means (the scripted path), base frame.
+pub const TARGET_INTENDED_POSE: ChannelDef =
+    ChannelDef { topic: "/target/intended_pose", schema: "foxglove.PoseInFrame" };
+/// `/target/features`: the desired pixels the law was given, and the intended pose's.
+pub const TARGET_FEATURES: ChannelDef =
+    ChannelDef { topic: "/target/features", schema: "vs6d.TargetFeatures" };
+
+/// The channels a run with a moving target adds, after [`CHANNELS`].
+pub const TARGET_CHANNELS: [ChannelDef; 3] = [TARGET_POSE, TARGET_INTENDED_POSE, TARGET_FEATURES];
 
 /// Every channel a run recording has, in the order the writer registers them.
 pub const CHANNELS: [ChannelDef; 15] = [
@@ -117,6 +130,8 @@ pub fn schema_document(name: &str) -> Option<Value> {
         "foxglove.CameraCalibration" => document::<CameraCalibration>(),
         "foxglove.ImageAnnotations" => document::<ImageAnnotations>(),
         "foxglove.SceneUpdate" => document::<SceneUpdate>(),
+        "foxglove.PoseInFrame" => document::<PoseInFrame>(),
+        "vs6d.TargetFeatures" => document::<TargetFeaturesMsg>(),
         _ => return None,
     };
     Some(schema)
@@ -129,7 +144,7 @@ mod tests {
 
     #[test]
     fn every_channel_schema_is_titled_by_its_name() {
-        for c in CHANNELS {
+        for c in CHANNELS.iter().chain(&TARGET_CHANNELS) {
             let doc = schema_document(c.schema).expect("every channel's schema is defined");
             assert_eq!(doc["title"], c.schema, "{}", c.topic);
             assert_eq!(doc["type"], "object", "{}", c.topic);

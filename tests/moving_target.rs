@@ -1,7 +1,8 @@
 //! A moving target's feed-forward: ∂e/∂t of every law, found from a second copy of the law
 //! at the goal a moment earlier, matches a central difference of the law's error along a
 //! moving goal; and in closed loop (Experiment 1) feed-forward cuts 6DVS's tracking error,
-//! which it would not if its sign were flipped (the flipped term doubles the lag instead).
+//! which it would not if its sign were flipped (the flipped term doubles the lag instead);
+//! the target is recorded in MCAP and reads back.
 
 mod common;
 
@@ -10,6 +11,8 @@ use std::path::Path;
 use nalgebra::DVector;
 use vs6d_sim::laws::registry::{build, names, LawSettings};
 use vs6d_sim::laws::LawContext;
+use vs6d_sim::record::mcap_reader::read_run_bytes;
+use vs6d_sim::record::{encode_run, RunRecordInput};
 use vs6d_sim::robot::JointVector;
 use vs6d_sim::scenario::{load, solve::solve};
 use vs6d_sim::sim::metrics::evaluate;
@@ -80,4 +83,31 @@ fn feed_forward_cuts_the_tracking_error_of_experiment_1() {
         .collect();
     assert!(rms[0] < 5.0, "with feed-forward: {:.2} mm RMS", rms[0]);
     assert!(rms[0] < 0.5 * rms[1], "feed-forward {:.2} mm vs without {:.2} mm", rms[0], rms[1]);
+}
+
+#[test]
+fn a_tracking_run_records_its_target_and_reads_it_back() {
+    let scenario = load(Path::new("scenarios/exp1_teach_execute.toml")).unwrap();
+    let solved = solve(&scenario).unwrap();
+    let mut run = plan(&scenario, &solved).unwrap().remove(0);
+    run.duration_s = 6.0;
+    let traj = simulate(&run).unwrap();
+    assert_eq!(traj.target.len(), traj.samples.len());
+    let bytes = encode_run(&RunRecordInput::for_run(&traj, &run, &scenario, "<robot/>", "test")).unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+    let topics: Vec<&str> = summary.channels.values().map(|c| c.topic.as_str()).collect();
+    for topic in ["/target/pose", "/target/intended_pose", "/target/features"] {
+        assert!(topics.contains(&topic), "{topic} missing from {topics:?}");
+    }
+    let back = read_run_bytes(&bytes, Path::new("memory.mcap")).unwrap().trajectory;
+    assert_eq!(back.target, traj.target);
+    // A run without a target registers none of the target's channels.
+    let test1 = load(Path::new("scenarios/test1_large_motion.toml")).unwrap();
+    let solved1 = solve(&test1).unwrap();
+    let mut plain = plan(&test1, &solved1).unwrap().remove(0);
+    plain.duration_s = 0.2;
+    let traj1 = simulate(&plain).unwrap();
+    let bytes1 = encode_run(&RunRecordInput::for_run(&traj1, &plain, &test1, "<robot/>", "test")).unwrap();
+    let summary1 = mcap::Summary::read(&bytes1).unwrap().unwrap();
+    assert!(summary1.channels.values().all(|c| !c.topic.starts_with("/target")));
 }

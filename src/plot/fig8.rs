@@ -1,0 +1,156 @@
+//! Fig. 8 (Sec. V, Experiment 1, teach and execute): (1) the 3D visual position of 6DVS,
+//! desired (the taught features) vs actual; (2) the Cartesian position and (3) the ZYX Euler
+//! angles of the marker, the hand's (noisy, trembling) against the robot's (smooth), with the
+//! run without feed-forward for contrast.
+
+use std::path::{Path, PathBuf};
+
+use plotters::style::RGBColor;
+
+use super::figure::require;
+use super::run::PlotRun;
+use super::series::{draw_time_panel, Curve, TimeChart};
+use super::style::{component_colour, feature_layout, law_colour, law_label};
+use crate::error::{Error, Result};
+use crate::laws::layout::DEG;
+
+/// The law Fig. 8 shows.
+pub const LAW: &str = "6dvs";
+/// The runs it draws: with and without feed-forward.
+pub const VARIANTS: [&str; 2] = ["nominal", "no_feed_forward"];
+
+/// The hand's colour (the taught, noisy target).
+const HAND: RGBColor = RGBColor(150, 150, 150);
+
+fn t_range(run: &PlotRun) -> (f64, f64) {
+    match (run.t.first(), run.t.last()) {
+        (Some(a), Some(b)) if b > a => (*a, *b),
+        _ => (0.0, 1.0),
+    }
+}
+
+/// Draw Fig. 8 from the Experiment 1 runs into `out_dir`; returns the files written.
+pub fn draw_fig8(runs: &[PlotRun], out_dir: &Path) -> Result<Vec<PathBuf>> {
+    let pick = |v: &str| runs.iter().find(|r| r.law == LAW && r.variant == v);
+    let run = pick(VARIANTS[0]).ok_or_else(|| Error::Plot {
+        what: "fig8".into(),
+        reason: format!("no {LAW} run with feed-forward among the runs"),
+    })?;
+    require("fig8", &[run])?;
+    let target = run.target.as_ref().ok_or_else(|| Error::Plot {
+        what: "fig8".into(),
+        reason: "the run tracked no moving target (no /target/* in its recording)".into(),
+    })?;
+    let contrast = pick(VARIANTS[1]);
+    let law = law_label(LAW);
+    let mut files = Vec::new();
+
+    let n = run.features.iter().map(Vec::len).max().unwrap_or(0);
+    let block = feature_layout(LAW, n)
+        .into_iter()
+        .next()
+        .ok_or_else(|| Error::Plot { what: "fig8".into(), reason: "the run recorded no features".into() })?;
+    let visual: Vec<TimeChart> = block
+        .indices
+        .iter()
+        .zip(&block.names)
+        .map(|(&k, name)| {
+            let actual = run.features.iter().map(|s| s.get(k).map(|v| v * block.scale));
+            let desired = run
+                .features
+                .iter()
+                .zip(&run.feature_error)
+                .map(|(s, e)| Some((s.get(k)? - e.get(k)?) * block.scale));
+            TimeChart {
+                y_axis: format!("{name} (px)"),
+                curves: vec![
+                    Curve::from_samples(format!("{name} desired (taught)"), HAND, &run.t, desired),
+                    Curve::from_samples(format!("{name} robot"), law_colour(LAW), &run.t, actual),
+                ],
+                marks_s: Vec::new(),
+            }
+        })
+        .collect();
+    let file = out_dir.join("fig8_1_visual_position_6dvs.png");
+    draw_time_panel(
+        &file,
+        &format!("Fig. 8(1) Exp. 1: {law} 3D visual position, desired vs actual"),
+        t_range(run),
+        &visual,
+    )?;
+    files.push(file);
+
+    let position: Vec<TimeChart> = ["x", "y", "z"]
+        .iter()
+        .enumerate()
+        .map(|(k, axis)| {
+            let mut curves = vec![
+                Curve::from_samples(
+                    format!("{axis} hand"),
+                    HAND,
+                    &run.t,
+                    target.held_position_m.iter().map(|p| Some(p[k])),
+                ),
+                Curve::from_samples(
+                    format!("{axis} robot"),
+                    component_colour(k),
+                    &run.t,
+                    run.position_m.iter().map(|p| Some(p[k])),
+                ),
+            ];
+            if let Some(c) = contrast {
+                let values = c.position_m.iter().map(|p| Some(p[k]));
+                curves.push(
+                    Curve::from_samples(
+                        format!("{axis} robot, no feed-forward"),
+                        component_colour(k),
+                        &c.t,
+                        values,
+                    )
+                    .dashed(),
+                );
+            }
+            TimeChart { y_axis: format!("{axis} (m)"), curves, marks_s: Vec::new() }
+        })
+        .collect();
+    let file = out_dir.join("fig8_2_cartesian_position_6dvs.png");
+    draw_time_panel(
+        &file,
+        &format!("Fig. 8(2) Exp. 1: {law} marker position, hand vs robot"),
+        t_range(run),
+        &position,
+    )?;
+    files.push(file);
+
+    let angles: Vec<TimeChart> = ["α", "β", "γ"]
+        .iter()
+        .enumerate()
+        .map(|(k, axis)| TimeChart {
+            y_axis: format!("{axis} (deg)"),
+            curves: vec![
+                Curve::from_samples(
+                    format!("{axis} hand"),
+                    HAND,
+                    &run.t,
+                    target.held_euler_rad.iter().map(|a| Some(a[k] * DEG)),
+                ),
+                Curve::from_samples(
+                    format!("{axis} robot"),
+                    component_colour(k),
+                    &run.t,
+                    run.euler_rad.iter().map(|a| Some(a[k] * DEG)),
+                ),
+            ],
+            marks_s: Vec::new(),
+        })
+        .collect();
+    let file = out_dir.join("fig8_3_euler_angles_6dvs.png");
+    draw_time_panel(
+        &file,
+        &format!("Fig. 8(3) Exp. 1: {law} ZYX Euler angles, hand (noisy) vs robot (smooth)"),
+        t_range(run),
+        &angles,
+    )?;
+    files.push(file);
+    Ok(files)
+}
