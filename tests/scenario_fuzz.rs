@@ -10,8 +10,11 @@ use proptest::prelude::*;
 use vs6d_sim::error::Error;
 use vs6d_sim::scenario::load;
 use vs6d_sim::scenario::solve::solve;
+use vs6d_sim::sim::plan::plan;
 
 const BASE: &str = include_str!("../scenarios/test4_decoupling.toml");
+/// A tracking scenario: its `[target]` and segments get mutated too.
+const TRACKING: &str = include_str!("../scenarios/exp1_teach_execute.toml");
 
 fn setup() -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();
@@ -29,7 +32,8 @@ fn check_one(dir: &Path, text: &str, solve_too: bool) -> Result<(), TestCaseErro
     match load(&path) {
         Ok(s) => {
             if solve_too {
-                if let Err(e) = solve(&s) {
+                let planned = solve(&s).and_then(|solved| plan(&s, &solved));
+                if let Err(e) = planned {
                     prop_assert!(
                         e.to_string().contains("case.toml") || e.to_string().contains("common.toml"),
                         "{e}"
@@ -64,6 +68,17 @@ proptest! {
     fn mutated_scenarios_fail_cleanly(m1 in mutation(BASE.len()), m2 in mutation(BASE.len()), solve_too in prop::bool::weighted(0.02)) {
         thread_local!(static DIR: tempfile::TempDir = setup());
         let text = apply(&apply(BASE, &m1), &m2);
+        DIR.with(|d| check_one(d.path(), &text, solve_too))?;
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: cases(3_000), failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn mutated_tracking_scenarios_fail_cleanly(m1 in mutation(TRACKING.len()), m2 in mutation(TRACKING.len()), solve_too in prop::bool::weighted(0.05)) {
+        thread_local!(static DIR: tempfile::TempDir = setup());
+        let text = apply(&apply(TRACKING, &m1), &m2);
         DIR.with(|d| check_one(d.path(), &text, solve_too))?;
     }
 }

@@ -4,7 +4,7 @@ use super::setup::{RunSetup, TargetSetup};
 use super::trajectory::Goal;
 use nalgebra::Vector2;
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::laws::registry::LawSettings;
 use crate::scenario::solve::{model_rig, Endpoint, Solved};
 use crate::scenario::spec::CameraModelVariant;
@@ -22,23 +22,45 @@ fn goal(from_t: f64, ep: &Endpoint) -> Goal {
     }
 }
 
-/// The goal of a target's runs: where its path ends, as the true rig sees it.
-fn target_goal(target: &TargetSpec, desired: &Endpoint, rig: &StereoRig, marker: &Marker) -> Result<Goal> {
-    let end = TargetPath::new(target, &desired.base_from_marker).end_pose();
-    let seen = observe(rig, marker, &end, &mut PixelNoise::none());
+/// The goal of a target's runs: where its path ends, as the true rig sees it. An error
+/// naming the segment when the path leaves either image (sampled every 50 ms).
+fn target_goal(
+    scenario: &Scenario,
+    target: &TargetSpec,
+    desired: &Endpoint,
+    rig: &StereoRig,
+    marker: &Marker,
+) -> Result<Goal> {
+    let path = TargetPath::new(target, &desired.base_from_marker);
     let all = |px: [Option<Vector2<f64>>; 4]| -> Option<[Vector2<f64>; 4]> {
         Some([px[0]?, px[1]?, px[2]?, px[3]?])
     };
-    match (all(seen.left), all(seen.right)) {
-        (Some(left_px), Some(right_px)) => {
-            Ok(Goal { from_t: 0.0, name: "target_end".into(), base_from_marker: end, left_px, right_px })
+    let in_view = |t: f64| {
+        let seen = observe(rig, marker, &path.held_pose(t), &mut PixelNoise::none());
+        all(seen.left).zip(all(seen.right))
+    };
+    let mut seg_start = target.start_s;
+    for (i, seg) in target.segments.iter().enumerate() {
+        let steps = (seg.duration_s / TARGET_CHECK_S).ceil() as usize;
+        for k in 0..=steps {
+            let t = (seg_start + k as f64 * TARGET_CHECK_S).min(seg_start + seg.duration_s);
+            if in_view(t).is_none() {
+                return Err(scenario.error(
+                    &format!("target.segment.{i}"),
+                    format!("the target leaves an image at t = {t:.2} s (a corner is out of the left or right image)"),
+                ));
+            }
         }
-        _ => Err(Error::Numerical {
-            what: "target".into(),
-            reason: "the end of the target's path is not in both images".into(),
-        }),
+        seg_start += seg.duration_s;
     }
+    let end = path.end_pose();
+    let (left_px, right_px) = in_view(target.end_s())
+        .ok_or_else(|| scenario.error("target", "the end of the target's path is not in both images"))?;
+    Ok(Goal { from_t: 0.0, name: "target_end".into(), base_from_marker: end, left_px, right_px })
 }
+
+/// How often the target's path is checked to stay in view (s).
+const TARGET_CHECK_S: f64 = 0.05;
 
 fn variant_name(v: CameraModelVariant) -> &'static str {
     match v {
@@ -86,7 +108,7 @@ pub fn plan_laws(scenario: &Scenario, solved: &Solved, laws: &[String]) -> Resul
     let initial = solved.endpoint("initial").expect("solve gives an initial endpoint");
     let desired = solved.endpoint("desired").expect("solve gives a desired endpoint");
     let goals = match (&spec.target, &spec.setpoint_change, solved.endpoint("intermediate")) {
-        (Some(target), _, _) => vec![target_goal(target, desired, &solved.rig, &solved.marker)?],
+        (Some(target), _, _) => vec![target_goal(scenario, target, desired, &solved.rig, &solved.marker)?],
         (None, Some(change), Some(mid)) => vec![goal(0.0, mid), goal(change.at_s, desired)],
         _ => vec![goal(0.0, desired)],
     };
