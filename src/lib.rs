@@ -13,6 +13,7 @@ pub mod plot;
 pub mod record;
 pub mod rng;
 pub mod robot;
+pub mod safety;
 pub mod scenario;
 pub mod sim;
 pub mod sweep;
