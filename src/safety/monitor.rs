@@ -241,3 +241,84 @@ impl Safety {
         SafetyState { readings, qd_apf }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::safety::spec::{ObstacleSpec, SelfCollisionSpec, SingularitySpec, TableSpec};
+    use crate::safety::ScenePrimitive;
+
+    fn model() -> RobotModel {
+        RobotModel::from_urdf_file(std::path::Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/urdf/tx90.urdf"
+        )))
+        .expect("the project URDF loads")
+    }
+
+    fn everything(enabled: bool) -> SafetySpec {
+        SafetySpec {
+            singularity: Some(SingularitySpec { enabled, ..Default::default() }),
+            table: Some(TableSpec { enabled, ..Default::default() }),
+            self_collision: Some(SelfCollisionSpec { enabled, ..Default::default() }),
+            obstacle: vec![ObstacleSpec { enabled, ..Default::default() }],
+        }
+    }
+
+    #[test]
+    fn nothing_measured_by_default() {
+        let model = model();
+        let safety = Safety::new(&SafetySpec::default(), &model).unwrap();
+        let state = safety.evaluate(&model, &JointVector::zeros(), 0.0);
+        assert!(state.readings.is_empty());
+        assert_eq!(state.qd_apf, JointVector::zeros());
+        assert_eq!(safety.scene(&model, &JointVector::zeros(), 0.0).len(), 6);
+    }
+
+    #[test]
+    fn readings_come_in_constraint_order_and_a_disabled_field_still_measures() {
+        let model = model();
+        // Straight up (q3 = 0): the singularity is violated.
+        let q = JointVector::zeros();
+        let on = Safety::new(&everything(true), &model).unwrap().evaluate(&model, &q, 0.0);
+        let off = Safety::new(&everything(false), &model).unwrap().evaluate(&model, &q, 0.0);
+        let names: Vec<&str> = on.readings.iter().map(|r| r.name.as_str()).collect();
+        assert_eq!(names, ["singularity", "table", "self_collision", "obstacle_1"]);
+        assert!((on.readings[0].margin + 0.1).abs() < 1e-12 && on.readings[0].active);
+        assert!(on.qd_apf[2] > 0.0, "pushed towards q3 > 0");
+        assert_eq!(off.qd_apf, JointVector::zeros());
+        assert!(off.readings.iter().all(|r| !r.active));
+        for (a, b) in on.readings.iter().zip(&off.readings) {
+            assert_eq!(a.margin, b.margin);
+        }
+    }
+
+    #[test]
+    fn a_table_through_the_shoulder_is_rejected_by_field() {
+        let spec = SafetySpec {
+            table: Some(TableSpec { height_m: 0.4, ..Default::default() }),
+            ..Default::default()
+        };
+        match Safety::new(&spec, &model()) {
+            Err(Error::Config { field, .. }) => assert_eq!(field, "safety.table.height_m"),
+            other => panic!("expected a config error, got {other:?}"),
+        }
+        let bad = SafetySpec {
+            table: Some(TableSpec { gain: f64::NAN, ..Default::default() }),
+            ..Default::default()
+        };
+        assert!(
+            matches!(Safety::new(&bad, &model()), Err(Error::Config { field, .. }) if field == "safety.table.gain")
+        );
+    }
+
+    #[test]
+    fn the_scene_holds_capsules_table_and_obstacles() {
+        let model = model();
+        let safety = Safety::new(&everything(true), &model).unwrap();
+        let scene = safety.scene(&model, &JointVector::zeros(), 0.0);
+        assert_eq!(scene.len(), 6 + 1 + 1);
+        assert!(matches!(scene[6], ScenePrimitive::Table { height_m } if height_m == 0.0));
+        assert!(matches!(&scene[7], ScenePrimitive::Sphere { name, .. } if name == "obstacle_1"));
+    }
+}
