@@ -10,7 +10,7 @@
 //!   which spoils finite-difference checks of the gradient; so those pairs are solved on the
 //!   cores (segment–segment, exact; segment–box, GJK on polytopes, exact) and the radius is
 //!   subtracted. When the cores themselves touch, a box falls back to `contact` (EPA) on
-//!   the rounded shapes; two crossing axes are handled in [`crossed_axes`] (EPA gives 0);
+//!   the rounded shapes; two crossing axes are handled by `crossed_axes` (EPA gives 0);
 //! - capsule–half-space and capsule–ball use `contact`, which is exact for those (support
 //!   point; projection onto the capsule);
 //! - parry 0.31.1's capsule–half-space `contact` takes the half-space's pose for its inverse,

@@ -15,7 +15,12 @@
 //! with the distances by parry3d-f64 ([`distance`]), the capsules of [`capsules`] and every
 //! pair inside its influence distance ρ₀ contributing Khatib's field ([`field`]):
 //! U = ½ η (1/ρ − 1/ρ₀)², q̇_apf = −Σ ∇_q U = Σ η (1/ρ − 1/ρ₀) / ρ² ∇_q ρ. The loop adds
-//! q̇_apf to the law's q̇_r before the speed limit.
+//! q̇_apf to the law's q̇_r before the speed limit. ρ is clamped at 1 % of ρ₀ inside the
+//! field, so a violated constraint gets the largest finite push back.
+//!
+//! A violation is a sampled margin below zero. A constraint whose `enabled` is false is
+//! still measured (its readings are reported) but adds nothing to q̇_apf. The field ignores
+//! an obstacle's own velocity (Khatib's static potential); the margin uses its position at t.
 
 pub mod capsules;
 pub mod distance;
