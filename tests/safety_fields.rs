@@ -170,14 +170,15 @@ fn the_table_field_keeps_the_arm_above_the_table() {
 }
 
 #[test]
-fn the_self_collision_field_keeps_the_wrist_off_the_upper_arm() {
+fn the_self_collision_field_keeps_the_marker_off_the_forearm() {
     let spec = |enabled| SafetySpec {
         self_collision: Some(SelfCollisionSpec { enabled, ..Default::default() }),
         ..Default::default()
     };
-    // Fold the elbow at 0.5 rad/s from q3 = 1.5 rad: the wrist comes down onto the upper arm.
-    let q0 = JointVector::from([0.0, 0.3, 1.5, 0.0, 0.0, 0.0]);
-    holds_only_with_the_field(spec, "self_collision", q0, 4.0, joint_push(2, 0.5));
+    // Bend the wrist back at 0.5 rad/s from q5 = 0.5 rad to 2.25 rad (inside its 2.44 rad
+    // limit): the marker plate comes down onto the forearm from about q5 = 1.9 rad.
+    let q0 = JointVector::from([0.0, 0.3, 1.2, 0.0, 0.5, 0.0]);
+    holds_only_with_the_field(spec, "self_collision", q0, 3.5, joint_push(4, 0.5));
 }
 
 #[test]
