@@ -283,6 +283,7 @@ pub fn measure(args: &BenchArgs) -> anyhow::Result<BenchReport> {
                 dt,
                 units: &units,
                 goal_rate: None,
+                qd_field: None,
             };
             black_box(law_step(law.as_ref(), &ctx, black_box(&start_obs), &reference, &input).ok());
         });

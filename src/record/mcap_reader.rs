@@ -238,6 +238,8 @@ pub fn read_run_bytes(bytes: &[u8], path: &Path) -> Result<Recording> {
         hold_s: 0.0,
         theta_hat: Vec::new(),
         target,
+        constraint_names: Vec::new(),
+        constraints: Vec::new(),
     };
     Ok(Recording { trajectory, metadata })
 }

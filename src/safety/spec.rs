@@ -19,6 +19,30 @@ pub struct SafetySpec {
     pub self_collision: Option<SelfCollisionSpec>,
     /// Obstacles, each a sphere or an axis-aligned box (`[[safety.obstacle]]`). Default: none.
     pub obstacle: Vec<ObstacleSpec>,
+    /// Also run every law with every field switched off (variant `fields_off`, the margins
+    /// still measured), to show what the fields prevent. Default: false.
+    pub compare_fields_off: bool,
+}
+
+impl SafetySpec {
+    /// The same constraints, measured, with every field switched off.
+    pub fn fields_off(&self) -> SafetySpec {
+        let mut off = self.clone();
+        if let Some(s) = &mut off.singularity {
+            s.enabled = false;
+        }
+        if let Some(t) = &mut off.table {
+            t.enabled = false;
+        }
+        if let Some(c) = &mut off.self_collision {
+            c.enabled = false;
+        }
+        for o in &mut off.obstacle {
+            o.enabled = false;
+        }
+        off.compare_fields_off = false;
+        off
+    }
 }
 
 /// The elbow singularity as a joint-space constraint: margin = |q3| − `clearance_rad`.

@@ -70,6 +70,8 @@ pub struct ScenarioFileSpec {
     pub claims: Option<Vec<ClaimSpec>>,
     /// A moving target to track instead of a fixed goal (Sec. V).
     pub target: Option<crate::target::TargetSpec>,
+    /// Safety fields after the law (Sec. V).
+    pub safety: Option<crate::safety::SafetySpec>,
 }
 
 /// A scenario with the include merged and the defaults filled in.
@@ -135,6 +137,8 @@ pub struct ScenarioSpec {
     pub claims: Vec<ClaimSpec>,
     /// A moving target, if any.
     pub target: Option<crate::target::TargetSpec>,
+    /// Safety fields, if any.
+    pub safety: Option<crate::safety::SafetySpec>,
 }
 
 /// The controller's nominal dynamic model (scenario `[model]` table): the plant's URDF with

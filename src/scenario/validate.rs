@@ -95,6 +95,9 @@ pub fn validate(s: &Scenario) -> Result<()> {
     if let Some(Err((field, reason))) = spec.target.as_ref().map(|t| t.check()) {
         return Err(s.error(&field, reason));
     }
+    if let Some(Err((field, reason))) = spec.safety.as_ref().map(|t| t.check()) {
+        return Err(s.error(&field, reason));
+    }
     let vc = &spec.law_settings.virtual_cameras;
     positive(s, "law_settings.virtual_cameras.f_beta_px", vc.f_beta_px)?;
     positive(s, "law_settings.virtual_cameras.lambda_m", vc.lambda_m)?;

@@ -55,7 +55,7 @@ type Reader = fn(&RunSummary) -> Value;
 /// Every metric a claim may test (the §11 run fields, a ratio, and the path shifts) and how to
 /// read it: the one list that both validation and evaluation use, so a name is known to both
 /// or neither.
-const METRICS: [(&str, Reader); 21] = [
+const METRICS: [(&str, Reader); 23] = [
     ("status", |r| Value::Text(r.metrics.status.as_str().to_string())),
     ("convergence_time_s", |r| Value::Number(r.metrics.convergence_time_s)),
     ("final_error_px", |r| Value::Number(Some(r.metrics.final_error_px))),
@@ -80,6 +80,14 @@ const METRICS: [(&str, Reader); 21] = [
     ("tracking_max_mm", |r| Value::Number(r.metrics.tracking.tracking_max_mm)),
     ("tracking_chatter_ratio", |r| Value::Number(r.metrics.tracking.tracking_chatter_ratio)),
     ("reacquire_torque_step_ratio", |r| Value::Number(r.metrics.tracking.reacquire_torque_step_ratio)),
+    // Over every constraint of the run; none for a run without safety fields.
+    ("constraint_violations", |r| {
+        let c = &r.metrics.constraints;
+        Value::Number((!c.is_empty()).then(|| c.values().map(|m| m.violations as f64).sum()))
+    }),
+    ("min_constraint_margin", |r| {
+        Value::Number(r.metrics.constraints.values().map(|m| m.min_distance_m).reduce(f64::min))
+    }),
 ];
 
 /// The names of the metrics a claim may test, in the order they are listed.

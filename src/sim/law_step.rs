@@ -43,6 +43,8 @@ pub struct LawStepInput<'a> {
     pub units: &'a DVector<f64>,
     /// ∂e/∂t, the error's rate due to a moving goal (feed-forward); None for a fixed goal.
     pub goal_rate: Option<&'a DVector<f64>>,
+    /// Joint velocities the safety fields add to J_s⁺ ẋ_r before the speed limit (rad/s).
+    pub qd_field: Option<&'a JointVector>,
 }
 
 /// Evaluate `law` at `current` and turn its error into q̇_r (eqs. 20–21 with the sliding
@@ -75,7 +77,10 @@ pub fn law_step(
         Inverse::Exact => 0.0,
         Inverse::Damped => input.controller.pinv_damping,
     };
-    let qd = joint_reference(&j_s, &out.xdot_r, damping)?;
+    let mut qd = joint_reference(&j_s, &out.xdot_r, damping)?;
+    if let Some(field) = input.qd_field {
+        qd += field;
+    }
     let qd_r = limit_speed(&qd, input.max_speeds, input.controller.max_speed_fraction);
     Ok(LawStep { eval, reference: out, next_reference, qd_r })
 }

@@ -3,6 +3,9 @@
 use nalgebra::{Vector2, Vector3};
 use serde::Serialize;
 
+use std::collections::BTreeMap;
+
+use super::constraint_metrics::{constraint_metrics, ConstraintMetrics};
 use super::tracking::{tracking_metrics, TrackingMetrics};
 use super::trajectory::{Status, Trajectory};
 use crate::scenario::spec::ConvergenceSpec;
@@ -55,6 +58,8 @@ pub struct Metrics {
     /// With a moving target: how well it was tracked (every field None otherwise).
     #[serde(flatten)]
     pub tracking: TrackingMetrics,
+    /// With safety fields: each constraint by name (empty otherwise).
+    pub constraints: BTreeMap<String, ConstraintMetrics>,
 }
 
 fn segment_distance(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
@@ -108,6 +113,7 @@ impl Metrics {
             estimate_rms_error_px: f64::NAN,
             joint_tracking_rms_rad_s: f64::NAN,
             tracking: TrackingMetrics::default(),
+            constraints: BTreeMap::new(),
         }
     }
 }
@@ -270,5 +276,6 @@ pub fn evaluate(traj: &Trajectory, spec: &ConvergenceSpec, width: f64, height: f
         estimate_rms_error_px: rms(traj.samples.iter().map(|s| s.estimate_error_px)),
         joint_tracking_rms_rad_s: rms(traj.samples.iter().map(|s| s.s_q_norm)),
         tracking: tracking_metrics(traj),
+        constraints: constraint_metrics(traj),
     }
 }

@@ -3,6 +3,7 @@
 
 pub mod camera_path;
 pub mod claims;
+pub mod constraint_metrics;
 pub mod joint_ramp;
 pub mod law_step;
 pub mod metrics;

@@ -4,8 +4,9 @@ use super::setup::{RunSetup, TargetSetup};
 use super::trajectory::Goal;
 use nalgebra::Vector2;
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::laws::registry::LawSettings;
+use crate::safety::{Safety, SafetySpec};
 use crate::scenario::solve::{model_rig, Endpoint, Solved};
 use crate::scenario::spec::CameraModelVariant;
 use crate::scenario::Scenario;
@@ -121,6 +122,20 @@ pub fn plan_laws(scenario: &Scenario, solved: &Solved, laws: &[String]) -> Resul
         ],
         Some(t) => vec![(None, Some(t.clone()))],
     };
+    // Safety fields, and the same constraints measured with the fields off.
+    let safeties: Vec<(Option<&str>, Option<SafetySpec>)> = match &spec.safety {
+        None => vec![(None, None)],
+        Some(s) => {
+            if let Err(Error::Config { field, reason, .. }) = Safety::new(s, &solved.model) {
+                return Err(scenario.error(&field, reason));
+            }
+            let mut v = vec![(None, Some(s.clone()))];
+            if s.compare_fields_off {
+                v.push((Some("fields_off"), Some(s.fields_off())));
+            }
+            v
+        }
+    };
     let camera_variants: Vec<Option<CameraModelVariant>> = match &spec.camera_error {
         Some(e) => e.variants.iter().copied().map(Some).collect(),
         None => vec![None],
@@ -149,11 +164,16 @@ pub fn plan_laws(scenario: &Scenario, solved: &Solved, laws: &[String]) -> Resul
             }
         }
         for cam in &camera_variants {
-            for ((setting, law_settings), (target_name, target)) in
-                settings.iter().flat_map(|s| targets.iter().map(move |t| (s, t)))
+            for (((setting, law_settings), (target_name, target)), (safety_name, safety)) in settings
+                .iter()
+                .flat_map(|s| targets.iter().map(move |t| (s, t)))
+                .flat_map(|st| safeties.iter().map(move |f| (st, f)))
             {
                 let names: Vec<&str> =
-                    [cam.map(variant_name), setting.as_deref(), *target_name].into_iter().flatten().collect();
+                    [cam.map(variant_name), setting.as_deref(), *target_name, *safety_name]
+                        .into_iter()
+                        .flatten()
+                        .collect();
                 let variant = if names.is_empty() { "nominal".to_string() } else { names.join("-") };
                 runs.push(RunSetup {
                     law: law.clone(),
@@ -186,6 +206,7 @@ pub fn plan_laws(scenario: &Scenario, solved: &Solved, laws: &[String]) -> Resul
                     target: target
                         .clone()
                         .map(|spec| TargetSetup { spec, base_from_start: desired.base_from_marker }),
+                    safety: safety.clone(),
                 });
             }
         }

@@ -14,7 +14,7 @@ use super::rates::Rates;
 use super::setup::RunSetup;
 use super::stop::Stop;
 use super::target_servo::TargetServo;
-use super::trajectory::{Event, EventKind, Goal, Sample, TargetSample, Trajectory};
+use super::trajectory::{ConstraintSample, Event, EventKind, Goal, Sample, TargetSample, Trajectory};
 use crate::control::feature_filter::FeatureFilter;
 use crate::control::{JointController, SlidingReference};
 use crate::error::{Error, Result};
@@ -25,6 +25,7 @@ use crate::robot::kinematics::{frame_jacobian, frame_pose, link_poses};
 use crate::robot::model::FixedFrame;
 use crate::robot::regressor::ParameterVector;
 use crate::robot::{JointVector, RobotModel};
+use crate::safety::Safety;
 use crate::target::{TargetPath, TargetStream};
 use crate::vision::{observe, PixelNoise, StereoObservation};
 
@@ -186,6 +187,8 @@ struct Simulation<'a> {
     drive: Drive,
     /// A moving target, when the run tracks one.
     target: Option<TargetServo>,
+    /// Safety fields, when the run has them.
+    safety: Option<Safety>,
     traj: Trajectory,
 }
 
@@ -234,6 +237,8 @@ impl<'a> Simulation<'a> {
             }
             None => None,
         };
+        let safety = run.safety.as_ref().map(|s| Safety::new(s, &run.controller_model)).transpose()?;
+        let constraint_names = safety.as_ref().map(Safety::constraint_names).unwrap_or_default();
         let controller = JointController::new(&run.controller, &run.controller_model);
         let theta0 = *controller.theta_hat();
         let n = law.dim();
@@ -263,6 +268,7 @@ impl<'a> Simulation<'a> {
                 saturated_since: None,
             },
             target,
+            safety,
             traj: Trajectory {
                 law: run.law.clone(),
                 variant: run.variant.clone(),
@@ -273,6 +279,8 @@ impl<'a> Simulation<'a> {
                 hold_s: 0.0,
                 theta_hat: Vec::new(),
                 target: Vec::new(),
+                constraint_names,
+                constraints: Vec::new(),
             },
         })
     }
@@ -374,6 +382,7 @@ impl<'a> Simulation<'a> {
             Some(target) => target.update_goal(self.law.as_mut(), &self.ctx, &current),
             None => Ok(None),
         };
+        let qd_field = self.safety.as_ref().map(|s| s.evaluate(model, q, t).qd_apf);
         let step = goal_rate.and_then(|goal_rate| {
             let input = LawStepInput {
                 robot_jacobian: &robot_jacobian,
@@ -384,6 +393,7 @@ impl<'a> Simulation<'a> {
                 dt,
                 units: &self.units,
                 goal_rate: goal_rate.as_ref(),
+                qd_field: qd_field.as_ref(),
             };
             law_step(self.law.as_ref(), &self.ctx, &current, &self.servo.reference, &input)
         });
@@ -451,6 +461,13 @@ impl<'a> Simulation<'a> {
             theta_drift: (self.drive.controller.theta_hat() - theta0).norm() / theta0.norm(),
             goal: self.goal,
         });
+        if let Some(safety) = &self.safety {
+            let state = safety.evaluate(model, &q, t);
+            self.traj.constraints.push(ConstraintSample {
+                margins: state.readings.iter().map(|r| r.margin).collect(),
+                active: state.readings.iter().map(|r| r.active).collect(),
+            });
+        }
         if let Some(target) = &self.target {
             let path = target.stream.path();
             let intended = path.pose(t);

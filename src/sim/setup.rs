@@ -9,6 +9,7 @@ use crate::control::ControllerSpec;
 use crate::laws::registry::LawSettings;
 use crate::physics::PlantConfig;
 use crate::robot::{JointVector, RobotModel};
+use crate::safety::SafetySpec;
 use crate::scenario::spec::{FaultSpec, NoiseSpec, TimingSpec};
 use crate::target::TargetSpec;
 use crate::vision::{Marker, StereoRig};
@@ -56,6 +57,8 @@ pub struct RunSetup {
     pub early_stop: Option<EarlyStop>,
     /// A moving target whose features are the law's goal (Sec. V); None: the fixed goals.
     pub target: Option<TargetSetup>,
+    /// Safety fields after the law, and the constraints they measure; None: none.
+    pub safety: Option<SafetySpec>,
 }
 
 /// A run's moving target: the scenario's `[target]` and where its path starts.

@@ -184,6 +184,20 @@ pub struct Trajectory {
     /// With a moving target: the target at each sample (the same length as `samples`);
     /// empty otherwise.
     pub target: Vec<TargetSample>,
+    /// The constraints the safety fields measure, in reading order; empty without any.
+    pub constraint_names: Vec<String>,
+    /// With safety fields: every constraint's margin at each sample (the same length as
+    /// `samples`); empty otherwise.
+    pub constraints: Vec<ConstraintSample>,
+}
+
+/// The constraints at one recorded instant, in [`Trajectory::constraint_names`] order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConstraintSample {
+    /// Each constraint's margin (m; rad for the singularity): below zero a violation.
+    pub margins: Vec<f64>,
+    /// Whether each field acts (enabled and inside its influence distance).
+    pub active: Vec<bool>,
 }
 
 /// A moving target at one recorded instant.

@@ -85,6 +85,7 @@ pub fn run_spec(law: &str, duration_s: f64) -> RunSetup {
         stale_frames: 3,
         early_stop: None,
         target: None,
+        safety: None,
     }
 }
 
