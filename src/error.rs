@@ -138,11 +138,29 @@ pub enum Error {
         /// Why it is rejected.
         reason: String,
     },
+    /// A results file the report reads (`summary.json`, `sweep_summary.json`) is not of the
+    /// expected format, or a results directory has nothing to report.
+    #[error("{}: {reason}", at_field(path, field))]
+    Report {
+        /// The file (or directory) at fault.
+        path: PathBuf,
+        /// Dotted field path, e.g. `runs[2].status`; empty for the whole file.
+        field: String,
+        /// Why it is rejected.
+        reason: String,
+    },
 }
 
 fn location(file: &std::path::Path, line: Option<usize>) -> String {
     match line {
         Some(l) => format!("{}:{l}", file.display()),
         None => file.display().to_string(),
+    }
+}
+
+fn at_field(path: &std::path::Path, field: &str) -> String {
+    match field {
+        "" => path.display().to_string(),
+        f => format!("{}: {f}", path.display()),
     }
 }

@@ -118,5 +118,5 @@ pub fn run(batch: &Batch, observer: &dyn Observer) -> Result<Summary> {
         })
         .collect();
     let claims = spec.claims.iter().map(|c| evaluate_claim(c, &batch.scenario_runs, &runs)).collect();
-    Ok(Summary { scenario: spec.name.clone(), runs, claims })
+    Ok(Summary { scenario: spec.name.clone(), runs, claims, provenance: None })
 }

@@ -2,6 +2,8 @@
 
 use serde::Serialize;
 
+use crate::provenance::Provenance;
+
 pub use crate::sim::claims::{ClaimVerdict, RunSummary};
 
 /// The summary of one batch: the scenario, each run's metrics, and the paper's claims.
@@ -13,6 +15,9 @@ pub struct Summary {
     pub runs: Vec<RunSummary>,
     /// The claims' verdicts, in the scenario file's order.
     pub claims: Vec<ClaimVerdict>,
+    /// What produced it (set by `run`; absent from a batch run in a test).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub provenance: Option<Provenance>,
 }
 
 impl Summary {
@@ -38,11 +43,18 @@ mod tests {
         let claim = ClaimVerdict {
             text: "t".into(),
             law: "all".into(),
+            variant: None,
+            criterion: "status = converged".into(),
             reproduced: Some(false),
             evidence: "e".into(),
         };
         let not_evaluated = ClaimVerdict { reproduced: None, ..claim.clone() };
-        let s = Summary { scenario: "s".into(), runs: vec![run], claims: vec![claim, not_evaluated] };
+        let s = Summary {
+            scenario: "s".into(),
+            runs: vec![run],
+            claims: vec![claim, not_evaluated],
+            provenance: None,
+        };
         let v: serde_json::Value = serde_json::from_str(&s.to_json().unwrap()).unwrap();
         let keys: Vec<&String> = v["runs"][0].as_object().unwrap().keys().collect();
         let mut sorted = keys.clone();

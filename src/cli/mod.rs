@@ -8,6 +8,7 @@ pub mod check;
 pub mod golden;
 pub mod merge;
 pub mod plot;
+pub mod report;
 pub mod robot;
 pub mod run;
 pub mod scenarios;
@@ -53,6 +54,9 @@ pub enum Command {
     /// Merge a sweep's shards into sweep.csv, sweep_summary.json (success rates with Wilson
     /// intervals) and figures.
     Merge(merge::MergeArgs),
+    /// Write one page (HTML or Markdown) of a results directory: every scenario's claims,
+    /// runs and figure panels, the sweeps, and what produced them.
+    Report(report::ReportArgs),
     /// List the scenario files of a directory (default scenarios/), shared include files
     /// left out.
     Scenarios(scenarios::ScenariosArgs),
@@ -77,5 +81,6 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Scenarios(a) => scenarios::run(&a),
         Command::Sweep(a) => sweep::run(&a),
         Command::Merge(a) => merge::run(&a),
+        Command::Report(a) => report::run(&a),
     }
 }

@@ -10,6 +10,7 @@ use anyhow::{bail, Context};
 use clap::Args;
 use vs6d_sim::batch::{self, Batch, Observer};
 use vs6d_sim::laws::registry;
+use vs6d_sim::provenance::Provenance;
 use vs6d_sim::record::{write_atomically, write_run, RunRecordInput};
 use vs6d_sim::scenario::validate::{law_list_problem, validate, MAX_DURATION_S};
 use vs6d_sim::scenario::{load, Scenario};
@@ -42,20 +43,8 @@ pub struct RunArgs {
     pub no_mcap: bool,
 }
 
-/// The source revision for the recordings' metadata: `git rev-parse HEAD`, or `unknown`
-/// outside a git checkout.
-pub fn git_revision() -> String {
-    std::process::Command::new("git")
-        .args(["rev-parse", "HEAD"])
-        .stderr(std::process::Stdio::null())
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .and_then(|o| String::from_utf8(o.stdout).ok())
-        .map(|s| s.trim().to_string())
-        .filter(|s| !s.is_empty())
-        .unwrap_or_else(|| "unknown".to_string())
-}
+/// The source revision for the recordings' metadata (one definition, in the library).
+pub use vs6d_sim::provenance::git_revision;
 
 /// Make sure `dir` is a writable directory before any simulation starts.
 pub fn prepare_output_dir(dir: &Path) -> anyhow::Result<()> {
@@ -220,7 +209,12 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
             .progress_chars("=> "),
         started: planned.runs.iter().map(|_| OnceLock::new()).collect(),
     };
-    let summary = pool.install(|| batch::run(&planned, &shell))?;
+    let mut summary = pool.install(|| batch::run(&planned, &shell))?;
+    let files = std::iter::once(&scenario.source).chain(&scenario.include);
+    summary.provenance = Some(Provenance::of_this_process(
+        files.map(|s| (s.path.display().to_string(), s.text.as_str())),
+        jobs,
+    ));
     let path = out.join("summary.json");
     write_atomically(&path, summary.to_json()?.as_bytes())
         .with_context(|| format!("{}: cannot write", path.display()))?;

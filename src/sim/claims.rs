@@ -37,6 +37,11 @@ pub struct ClaimVerdict {
     pub text: String,
     /// The law it concerns.
     pub law: String,
+    /// The variant it concerns (None: every variant of the law).
+    pub variant: Option<String>,
+    /// What every run it concerns must satisfy, e.g. `status = converged` or
+    /// `path_shift_mm < 1.5 × ibvs/consistent`.
+    pub criterion: String,
     /// Whether every run it concerns satisfies it; None (`null`) when it was not evaluated
     /// because some of the runs it needs were not made (`run --laws`).
     pub reproduced: Option<bool>,
@@ -142,6 +147,22 @@ fn judge(claim: &ClaimSpec, v: &Value, runs: &[RunSummary]) -> (bool, String) {
     }
 }
 
+/// A claim's criterion in words: its metric and the bound it must meet.
+pub fn criterion_of(claim: &ClaimSpec) -> String {
+    let m = &claim.metric;
+    let factor =
+        |sign: &str, rel: &RelativeSpec| format!("{m} {sign} {} × {}/{}", rel.factor, rel.law, rel.variant);
+    match claim {
+        ClaimSpec { equals: Some(e), .. } => format!("{m} = {e}"),
+        ClaimSpec { not_equals: Some(e), .. } => format!("{m} ≠ {e}"),
+        ClaimSpec { below: Some(b), .. } => format!("{m} < {b}"),
+        ClaimSpec { above: Some(a), .. } => format!("{m} > {a}"),
+        ClaimSpec { above_factor_of: Some(rel), .. } => factor(">", rel),
+        ClaimSpec { below_factor_of: Some(rel), .. } => factor("<", rel),
+        _ => format!("{m}: no bound"),
+    }
+}
+
 /// Evaluate one claim over the runs it concerns: those of `scenario_runs` (every run the
 /// scenario file plans, whatever was selected to run) of its law (every law for `all`) and
 /// variant (every variant when it names none), with their results in `runs` (the runs made).
@@ -153,6 +174,8 @@ pub fn evaluate_claim(claim: &ClaimSpec, scenario_runs: &[RunId], runs: &[RunSum
     let verdict = |reproduced, evidence| ClaimVerdict {
         text: claim.text.clone(),
         law: claim.law.clone(),
+        variant: claim.variant.clone(),
+        criterion: criterion_of(claim),
         reproduced,
         evidence,
     };
@@ -308,6 +331,8 @@ mod tests {
         let v = evaluate_claim(&robust, &planned, &made);
         assert_eq!(v.reproduced, Some(true), "{v:?}");
         assert_eq!(v.evidence, "6dvs/consistent: path_shift_mm = 5.000 (< 1.5 × ibvs/consistent = 6.000)");
+        assert_eq!(v.criterion, "path_shift_mm < 1.5 × ibvs/consistent");
+        assert_eq!(v.variant.as_deref(), Some("consistent"));
         made[1].shift.path_shift_mm = Some(6.5);
         assert_eq!(evaluate_claim(&robust, &planned, &made).reproduced, Some(false));
         let bends = ClaimSpec { below_factor_of: None, above_factor_of: Some(rel), ..robust.clone() };
@@ -324,5 +349,7 @@ mod tests {
         let v = evaluate_claim(&converges("all"), &[id("6dvs", "nominal")], &[]);
         let json = serde_json::to_value(&v).unwrap();
         assert!(json["reproduced"].is_null(), "{json}");
+        assert_eq!(json["criterion"], "status = converged");
+        assert!(json["variant"].is_null(), "{json}");
     }
 }

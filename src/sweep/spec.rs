@@ -118,15 +118,7 @@ pub struct SweepFile {
     pub base: Scenario,
 }
 
-/// FNV-1a 64-bit hash of bytes, as 16 hex digits.
-pub fn fnv1a_hex(bytes: &[u8]) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in bytes {
-        h ^= u64::from(*b);
-        h = h.wrapping_mul(0x0100_0000_01b3);
-    }
-    format!("{h:016x}")
-}
+pub use crate::provenance::fnv1a_hex;
 
 fn invalid(path: &Path, field: &str, reason: String) -> Error {
     Error::Scenario { file: path.to_path_buf(), line: None, field: field.to_string(), reason }
