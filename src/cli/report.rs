@@ -27,7 +27,7 @@ pub struct ReportArgs {
     /// The results directory (default: results): its summary.json files, figures/ and sweeps.
     pub results_dir: Option<PathBuf>,
     /// The page to write (default: RESULTS_DIR/report.html, or report.md for Markdown); `-`
-    /// for standard output.
+    /// for standard output (figure links then relative to RESULTS_DIR).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// The format.
@@ -65,9 +65,8 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<()> {
         ("command".into(), std::env::args().collect::<Vec<_>>().join(" ")),
     ];
     let to_stdout = out.as_os_str() == "-";
-    // Figure links are relative to where the page goes (the current directory for stdout).
-    let page_dir =
-        if to_stdout { PathBuf::from(".") } else { out.parent().map(PathBuf::from).unwrap_or_default() };
+    // Figure links are relative to where the page goes (the results directory for stdout).
+    let page_dir = if to_stdout { dir.clone() } else { out.parent().map(PathBuf::from).unwrap_or_default() };
     let page_dir = if page_dir.as_os_str().is_empty() { PathBuf::from(".") } else { page_dir };
     if !to_stdout {
         std::fs::create_dir_all(&page_dir)

@@ -297,6 +297,21 @@ pub fn sweep_table(s: &SweepResult) -> Table {
             }
         }
     }
+    // The reading order of `merge`'s fields; any other field after them, as found.
+    const ORDER: [&str; 11] = [
+        "runs",
+        "success_rate",
+        "success_ci95",
+        "converged",
+        "local_minimum",
+        "not_converged",
+        "diverged",
+        "convergence_time_s.p50",
+        "convergence_time_s.p90",
+        "max_line_deviation_mm.p50",
+        "max_line_deviation_mm.p90",
+    ];
+    keys.sort_by_key(|k| ORDER.iter().position(|o| o == k).unwrap_or(ORDER.len()));
     let mut headers = vec!["law".to_string()];
     headers.extend(keys.iter().cloned());
     let rows = flat

@@ -1,0 +1,196 @@
+//! `vs6d-sim report` at the process boundary: what the page says follows the summaries (a
+//! claim changed shows changed), every scenario and run field appears, and bad input is one
+//! line or a visible mark.
+
+mod common;
+mod report_fixture;
+
+use std::path::Path;
+
+use common::vs6d;
+use report_fixture::{claims_in, write_results, LEFT_OUT};
+
+fn report(dir: &Path, extra: &[&str]) -> std::process::Output {
+    let mut args = vec!["report", dir.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    vs6d(&args)
+}
+
+fn markdown(dir: &Path) -> String {
+    let o = report(dir, &["--format", "markdown", "--out", "-"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    String::from_utf8(o.stdout).unwrap()
+}
+
+/// The claims table's row of the claim whose text is `text`.
+fn claim_row<'a>(md: &'a str, text: &str) -> &'a str {
+    md.lines().find(|l| l.starts_with("| ") && l.contains(&format!("| {text} |"))).unwrap_or_else(|| {
+        panic!("no claim row for {text:?} in\n{md}");
+    })
+}
+
+#[test]
+fn a_claim_changed_in_a_summary_shows_changed_in_the_report() {
+    let dir = tempfile::tempdir().unwrap();
+    write_results(dir.path());
+    let before = markdown(dir.path());
+    let row = claim_row(&before, "6DVS converges");
+    assert!(row.contains("| reproduced |") && row.contains("6dvs/nominal: status = converged"), "{row}");
+
+    let path = dir.path().join("test1_large_motion/summary.json");
+    let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    v["claims"][1]["reproduced"] = false.into();
+    v["claims"][1]["evidence"] = "6dvs/nominal: status = diverged (= converged, fails)".into();
+    std::fs::write(&path, serde_json::to_string(&v).unwrap()).unwrap();
+    let after = markdown(dir.path());
+    let row = claim_row(&after, "6DVS converges");
+    assert!(
+        row.contains("| not reproduced |") && row.contains("status = diverged (= converged, fails)"),
+        "{row}"
+    );
+    // Only that row changed.
+    // The page's own date aside.
+    let changed: Vec<(&str, &str)> =
+        before.lines().zip(after.lines()).filter(|(a, b)| a != b && !a.starts_with("This page:")).collect();
+    assert_eq!(changed.len(), 2, "{changed:#?}"); // the counts line and the claim row
+    assert!(
+        changed[0].1.contains("5 claims (2 reproduced, 2 not reproduced, 1 not evaluated)"),
+        "{changed:#?}"
+    );
+
+    // The HTML page marks the row by its verdict.
+    let out = dir.path().join("page.html");
+    let o = report(dir.path(), &["--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let html = std::fs::read_to_string(&out).unwrap();
+    let row = html.lines().find(|l| l.contains("<td>6DVS converges</td>")).unwrap();
+    assert!(row.starts_with("<tr class=\"claim not-reproduced\">"), "{row}");
+}
+
+#[test]
+fn every_scenario_claim_and_run_field_appears() {
+    let dir = tempfile::tempdir().unwrap();
+    write_results(dir.path());
+    let md = markdown(dir.path());
+    let claims = claims_in(dir.path());
+    assert_eq!(claims.len(), 5);
+    for (stem, text, reproduced) in &claims {
+        let row = claim_row(&md, text);
+        assert!(row.starts_with(&format!("| {stem} |")), "{row}");
+        let verdict = match reproduced.as_bool() {
+            Some(true) => "| reproduced |",
+            Some(false) => "| not reproduced |",
+            None => "| not evaluated |",
+        };
+        assert!(row.contains(verdict), "{row}");
+    }
+    for section in [
+        "## test1_large_motion (Fig. 3)",
+        "## exp1_teach_execute (Fig. 8)",
+        "## uncalibrated_rig",
+        "## Sweeps",
+        "### Sweep smoke",
+        "## Provenance",
+    ] {
+        assert!(md.lines().any(|l| l == section), "no {section:?} in\n{md}");
+    }
+    // Fields added by other work show when some run has them; a null is a dash.
+    for header in [
+        "tracking RMS (px)",
+        "tracking RMS (mm)",
+        "tracking max (mm)",
+        "constraints",
+        "extrinsic error (deg)",
+        "extrinsic error (mm)",
+        "brand_new_metric_m",
+    ] {
+        assert!(md.contains(&format!("| {header} |")), "no column {header:?}");
+    }
+    assert!(!md.contains("| tracking RMS (deg) |"), "a column with no value anywhere is left out");
+    assert!(md.contains("table (active_s: 1.500; min_distance_m: 0.050; violations: 0)"), "{md}");
+    let ibvs = md
+        .lines()
+        .find(|l| l.starts_with("| ibvs | not_converged |") && l.contains("ibvs not_converged"))
+        .unwrap();
+    assert!(ibvs.contains("| — |"), "{ibvs}");
+    // Figures: relative links, the paper's caption, the left-out panel marked, Fig. 8 by prefix.
+    assert!(
+        md.contains("![Fig. 3 (1) 3D marker trajectories, all laws](figures/fig3_1_cartesian_3d.png)"),
+        "{md}"
+    );
+    assert!(md.contains(&format!("**missing: {LEFT_OUT}**")), "{md}");
+    assert!(md.contains("(figures/fig8_1_visual_position.png)"), "{md}");
+    assert!(md.contains("(sweeps/smoke/figures/success_by_scale.png)"), "{md}");
+    assert!(
+        md.contains("| 6dvs | 8 | 0.875 | [0.530, 0.980] | 7 | 1 | 0 | 0 | 14.500 | 16.000 | 12.000 | — |"),
+        "{md}"
+    );
+    // Summaries without provenance say so.
+    assert!(md.contains("not recorded"), "{md}");
+}
+
+#[test]
+fn markdown_links_are_relative_to_where_the_page_is_written() {
+    let dir = tempfile::tempdir().unwrap();
+    write_results(dir.path());
+    let out = dir.path().join("supplement/report.md");
+    let o = report(dir.path(), &["--format", "markdown", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let md = std::fs::read_to_string(&out).unwrap();
+    assert!(md.contains("(../figures/fig3_1_cartesian_3d.png)"), "{md}");
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        stdout.contains("3 scenarios, 5 claims, 1 sweeps") && stdout.contains("1 figures missing"),
+        "{stdout}"
+    );
+}
+
+#[test]
+fn a_missing_figure_is_a_visible_mark_in_the_html() {
+    let dir = tempfile::tempdir().unwrap();
+    write_results(dir.path());
+    std::fs::write(dir.path().join("figures/fig3_2_image_ibvs.png"), "not a png").unwrap();
+    let o = report(dir.path(), &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let html = std::fs::read_to_string(dir.path().join("report.html")).unwrap();
+    assert!(html.contains(&format!("<div class=\"missing\">missing: {LEFT_OUT}</div>")));
+    assert!(html.contains("<div class=\"missing\">missing: fig3_2_image_ibvs.png (not a PNG file)</div>"));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("2 figure panels are missing"));
+    assert_eq!(html.matches("<img src=\"data:image/png;base64,").count(), report_fixture::DRAWN - 1);
+}
+
+fn one_line_error(o: &std::process::Output) -> String {
+    assert!(!o.status.success());
+    let err = String::from_utf8(o.stderr.clone()).unwrap();
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    err
+}
+
+#[test]
+fn a_results_directory_without_summaries_is_a_one_line_error() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir_all(dir.path().join("figures")).unwrap();
+    let err = one_line_error(&report(dir.path(), &[]));
+    assert!(err.contains("no summary.json"), "{err}");
+    assert!(!dir.path().join("report.html").exists());
+    let err = one_line_error(&report(&dir.path().join("nowhere"), &[]));
+    assert!(err.contains("not a directory"), "{err}");
+}
+
+#[test]
+fn a_summary_of_an_older_format_is_a_one_line_error_naming_file_and_field() {
+    let dir = tempfile::tempdir().unwrap();
+    write_results(dir.path());
+    let path = dir.path().join("exp1_teach_execute/summary.json");
+    let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    v["runs"][1].as_object_mut().unwrap().remove("status");
+    std::fs::write(&path, serde_json::to_string(&v).unwrap()).unwrap();
+    let err = one_line_error(&report(dir.path(), &[]));
+    assert!(err.contains("exp1_teach_execute/summary.json: runs[1].status: missing"), "{err}");
+    // A summary from before claims had a criterion still reads, with the gap shown.
+    v["runs"][1]["status"] = "converged".into();
+    v["claims"][0].as_object_mut().unwrap().remove("criterion");
+    std::fs::write(&path, serde_json::to_string(&v).unwrap()).unwrap();
+    let md = markdown(dir.path());
+    assert!(claim_row(&md, "6DVS tracks the taught path within 5 mm").contains("— (not recorded)"), "{md}");
+}
