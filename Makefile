@@ -4,7 +4,7 @@ CARGO ?= cargo
 # workspace) and is rebuilt when the sources changed.
 VS6D  := $(CARGO) run --release --quiet --
 
-.PHONY: help build run test bench lint fmt figures golden all-scenarios
+.PHONY: help build run test bench lint fmt figures golden all-scenarios report
 
 help:
 	@echo "make run     - build (release) and run the main job"
@@ -12,6 +12,7 @@ help:
 	@echo "make bench   - print the cost of each piece of the simulation"
 	@echo "make lint    - cargo fmt --check and clippy -D warnings"
 	@echo "make figures - the four paper tests as Figs. 3-6, results/figures/fig3_*.png ... fig6_*.png"
+	@echo "make report  - results/report.html: claims, runs, figures, sweeps, provenance (runs make figures first)"
 	@echo "make golden  - rewrite the golden trajectories in tests/golden on purpose (--bless)"
 	@echo "make all-scenarios - run every scenario in scenarios/ into results/"
 
@@ -36,6 +37,10 @@ figures:
 		ls results/$$s/*.mcap >/dev/null 2>&1 || $(VS6D) run scenarios/$$s.toml || exit 1; \
 		$(VS6D) plot results/$$s --out results/figures || exit 1; \
 	done
+
+# One page of everything in results/ (scenarios missing a recording are run first, as above).
+report: figures
+	$(VS6D) report results --out results/report.html
 
 golden:
 	$(VS6D) golden --bless
