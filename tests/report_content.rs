@@ -125,6 +125,7 @@ fn every_scenario_claim_and_run_field_appears() {
         md.contains("| 6dvs | 8 | 0.875 | [0.530, 0.980] | 7 | 1 | 0 | 0 | 14.500 | 16.000 | 12.000 | — |"),
         "{md}"
     );
+    assert!(md.contains("git revision feedc0de; sweep file hash (fnv1a) 0123456789abcdef"), "{md}");
     // Summaries without provenance say so.
     assert!(md.contains("not recorded"), "{md}");
 }

@@ -448,6 +448,15 @@ pub fn build(input: &ReportInput, page_dir: &Path) -> Document {
             n(s.samples),
             n(s.shards)
         )));
+        if let Some(r) = &s.shard_record {
+            let get = |k: &str| r.get(k).map_or(NONE.to_string(), |v| cell(v, 0));
+            b.push(Block::Paragraph(format!(
+                "Made by vs6d-sim {} at git revision {}; sweep file hash (fnv1a) {}.",
+                get("crate_version"),
+                get("git_revision"),
+                get("sweep_hash")
+            )));
+        }
         b.push(Block::Table(sweep_table(s)));
         let figs: Vec<Figure> =
             s.figures.iter().map(|f| figure(page_dir, &file_name(&f.path), Some(f))).collect();

@@ -111,6 +111,9 @@ pub struct SweepResult {
     pub laws: Vec<(String, Map<String, Value>)>,
     /// Its figure files, sorted.
     pub figures: Vec<FigureFile>,
+    /// The first shard record (`shard-K-of-N.json`: crate version, git revision, sweep file
+    /// hash), when the directory still has one.
+    pub shard_record: Option<Map<String, Value>>,
 }
 
 /// A figure file found under the results directory.
@@ -251,6 +254,7 @@ pub fn parse_sweep(path: &Path, dir: &Path, text: &str, figures: Vec<FigureFile>
         shards: count("shards"),
         laws,
         figures,
+        shard_record: None,
     })
 }
 

@@ -53,7 +53,19 @@ fn sweep_dirs(dir: &Path, depth: usize, out: &mut Vec<PathBuf>) {
 fn sweep(dir: &Path) -> Result<SweepResult> {
     let path = dir.join("sweep_summary.json");
     let text = std::fs::read_to_string(&path).map_err(io(&path))?;
-    parse_sweep(&path, dir, &text, pngs(&dir.join("figures"))?)
+    let mut sweep = parse_sweep(&path, dir, &text, pngs(&dir.join("figures"))?)?;
+    // Provenance is what the shards recorded; a record that does not parse is left out (merge
+    // has checked them).
+    sweep.shard_record = entries(dir)
+        .into_iter()
+        .filter(|p| {
+            let name = p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+            name.starts_with("shard-") && name.ends_with(".json")
+        })
+        .find_map(|p| std::fs::read_to_string(p).ok())
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|v| v.as_object().cloned());
+    Ok(sweep)
 }
 
 /// Read `results_dir`: its `summary.json` and its subdirectories' (scenario results), the

@@ -145,6 +145,12 @@ pub fn write_results(dir: &Path) {
                      "convergence_time_s": {"p50": 14.5, "p90": 16.0},
                      "max_line_deviation_mm": {"p50": 12.0, "p90": null}}}}"#,
     );
+    write(
+        &sweep.join("shard-0-of-2.json"),
+        r#"{"sweep": "smoke", "sweep_hash": "0123456789abcdef", "crate_version": "0.1.0",
+            "git_revision": "feedc0de", "shard": 0, "shards": 2, "samples_total": 8,
+            "samples": [0, 1, 2, 3], "runs": 4}"#,
+    );
     std::fs::create_dir_all(sweep.join("figures")).unwrap();
     std::fs::write(sweep.join("figures").join("success_by_scale.png"), png(120, 90)).unwrap();
 }
