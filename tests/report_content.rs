@@ -195,3 +195,53 @@ fn a_summary_of_an_older_format_is_a_one_line_error_naming_file_and_field() {
     let md = markdown(dir.path());
     assert!(claim_row(&md, "6DVS tracks the taught path within 5 mm").contains("— (not recorded)"), "{md}");
 }
+
+#[test]
+fn run_records_provenance_and_the_report_shows_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("test1_large_motion");
+    let scenario = "scenarios/test1_large_motion.toml";
+    let o = vs6d(&[
+        "run",
+        scenario,
+        "--duration",
+        "1",
+        "--laws",
+        "6dvs",
+        "--no-mcap",
+        "-j",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let p = &v["provenance"];
+    assert_eq!(p["crate_version"], env!("CARGO_PKG_VERSION"));
+    let revision = p["git_revision"].as_str().unwrap();
+    assert!(
+        revision == "unknown" || (revision.len() == 40 && revision.chars().all(|c| c.is_ascii_hexdigit())),
+        "{p}"
+    );
+    assert!(p["git_dirty"].is_boolean() || p["git_dirty"].is_null(), "{p}");
+    let files = p["scenario_files"].as_array().unwrap();
+    assert_eq!(files[0]["path"], scenario);
+    let text = std::fs::read(scenario).unwrap();
+    assert_eq!(files[0]["fnv1a"], vs6d_sim::provenance::fnv1a_hex(&text));
+    assert!(files.iter().any(|f| f["path"].as_str().unwrap().ends_with("common.toml")), "the include: {p}");
+    let args: Vec<&str> = p["command_line"].as_array().unwrap().iter().map(|a| a.as_str().unwrap()).collect();
+    assert_eq!(&args[1..3], ["run", scenario]);
+    assert!(p["date_utc"].as_str().unwrap().ends_with('Z') && p["cores"].as_u64().unwrap() >= 1, "{p}");
+    assert_eq!(p["threads"], 1);
+    // Claims carry their criterion.
+    assert!(v["claims"].as_array().unwrap().iter().all(|c| c["criterion"].is_string()), "{v}");
+
+    let md = markdown(dir.path());
+    let row = md
+        .lines()
+        .find(|l| l.starts_with("| test1_large_motion | 0.1.0 |"))
+        .unwrap_or_else(|| panic!("{md}"));
+    assert!(row.contains(revision) && row.contains(&format!("{scenario} (fnv1a ")), "{row}");
+    assert!(row.contains(&format!("run {scenario} --duration 1")), "{row}");
+}
