@@ -120,7 +120,10 @@ fn every_scenario_claim_and_run_field_appears() {
     );
     assert!(md.contains(&format!("**missing: {LEFT_OUT}**")), "{md}");
     assert!(md.contains("(figures/fig8_1_visual_position.png)"), "{md}");
-    assert!(md.contains("(sweeps/smoke/figures/success_by_scale.png)"), "{md}");
+    assert!(
+        md.contains("![Sweep smoke: success by scale](sweeps/smoke/figures/success_by_scale.png)"),
+        "{md}"
+    );
     assert!(
         md.contains("| 6dvs | 8 | 0.875 | [0.530, 0.980] | 7 | 1 | 0 | 0 | 14.500 | 16.000 | 12.000 | — |"),
         "{md}"

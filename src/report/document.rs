@@ -458,8 +458,15 @@ pub fn build(input: &ReportInput, page_dir: &Path) -> Document {
             )));
         }
         b.push(Block::Table(sweep_table(s)));
-        let figs: Vec<Figure> =
-            s.figures.iter().map(|f| figure(page_dir, &file_name(&f.path), Some(f))).collect();
+        let figs: Vec<Figure> = s
+            .figures
+            .iter()
+            .map(|f| {
+                let name = file_name(&f.path);
+                let stem = name.strip_suffix(".png").unwrap_or(&name).replace('_', " ");
+                Figure { caption: format!("Sweep {}: {stem}", s.sweep), ..figure(page_dir, &name, Some(f)) }
+            })
+            .collect();
         if !figs.is_empty() {
             b.push(Block::Figures(figs));
         }
