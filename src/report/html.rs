@@ -57,7 +57,7 @@ figcaption{font-size:.8em;color:#444}code{background:#f3f3f3;padding:0 .2em}\
 .missing{border:2px dashed #c00;color:#c00;padding:2em 1em;font-weight:bold}\
 @page{size:A4 landscape;margin:12mm}\
 @media print{body{max-width:none;padding:0;font-size:9pt}nav{display:none}.table{overflow:visible}\
-figure{break-inside:avoid}h2{break-after:avoid}tr{break-inside:avoid}}";
+figure{break-inside:avoid}h2,h3,p{break-after:avoid}tr{break-inside:avoid}}";
 
 fn table(t: &Table, out: &mut String) {
     out.push_str(&format!("<div class=\"table\"><table class=\"{}\">\n<thead><tr>", t.class));
