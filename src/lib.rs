@@ -5,6 +5,7 @@
 //! core returns values and never prints or writes files; only the CLI does I/O.
 
 pub mod batch;
+pub mod calibration;
 pub mod control;
 pub mod error;
 pub mod laws;

@@ -177,6 +177,7 @@ pub fn read_run_bytes(bytes: &[u8], path: &Path) -> Result<Recording> {
         stop,
         hold_s: 0.0,
         theta_hat: Vec::new(),
+        calibration: Vec::new(),
     };
     Ok(Recording { trajectory, metadata })
 }

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
+use crate::calibration::{CalibrationSpec, RigMoveSpec};
 use crate::control::feature_filter::FeatureFilterSpec;
 use crate::control::ControllerSpec;
 use crate::laws::dvs25::ReferencePoint;
@@ -68,6 +69,10 @@ pub struct ScenarioFileSpec {
     pub model: Option<NominalModelSpec>,
     /// The paper's findings, as measurable claims.
     pub claims: Option<Vec<ClaimSpec>>,
+    /// Online estimation of the left camera → base transform (issue 14).
+    pub calibration: Option<CalibrationSpec>,
+    /// The true rig moved during the run (issue 14).
+    pub rig_move: Option<RigMoveSpec>,
 }
 
 /// A scenario with the include merged and the defaults filled in.
@@ -131,6 +136,11 @@ pub struct ScenarioSpec {
     /// Claims to evaluate.
     #[serde(default)]
     pub claims: Vec<ClaimSpec>,
+    /// Online camera calibration (off by default).
+    #[serde(default)]
+    pub calibration: CalibrationSpec,
+    /// A move of the true rig, if any.
+    pub rig_move: Option<RigMoveSpec>,
 }
 
 /// The controller's nominal dynamic model (scenario `[model]` table): the plant's URDF with

@@ -169,6 +169,11 @@ pub fn validate(s: &Scenario) -> Result<()> {
             }
         }
     }
+    if let Err((field, reason)) =
+        crate::calibration::spec::check(&spec.calibration, spec.rig_move.as_ref(), spec.duration_s)
+    {
+        return Err(s.error(&field, reason));
+    }
     if let Some(c) = &spec.setpoint_change {
         if !(c.at_s.is_finite() && c.at_s > 0.0 && c.at_s < spec.duration_s) {
             return Err(s.error(

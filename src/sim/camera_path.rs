@@ -46,6 +46,9 @@ pub struct CameraPath {
     stale: [usize; POINTS],
     /// Whether each corner was seen in the last delivered frame (for visibility events).
     seen: [bool; POINTS],
+    /// The frames the last [`CameraPath::deliver`] handed on: exposure time and what the
+    /// cameras saw (for the online calibration, which pairs raw frames with the joints).
+    delivered: Vec<(f64, StereoObservation)>,
 }
 
 /// ∂s/∂q of the 16 corner pixel coordinates (laid out as [`flatten`] does): the rate the
@@ -121,6 +124,7 @@ impl CameraPath {
             in_flight: VecDeque::new(),
             stale: [0; POINTS],
             seen: [true; POINTS],
+            delivered: Vec::new(),
         };
         Ok((path, first))
     }
@@ -156,8 +160,10 @@ impl CameraPath {
     /// corner seen again is fresh, one not seen grows staler, and a change of visibility is
     /// an event.
     pub fn deliver(&mut self, k: usize, t: f64, filter: &mut FeatureFilter, events: &mut Vec<Event>) {
+        self.delivered.clear();
         while self.in_flight.front().is_some_and(|f| f.due <= k) {
             let frame = self.in_flight.pop_front().expect("front exists");
+            self.delivered.push((frame.exposed_t, frame.observation));
             let flat = flatten(&frame.observation);
             filter.correct(&flat, frame.exposed_t);
             for (c, stale) in self.stale.iter_mut().enumerate() {
@@ -169,6 +175,18 @@ impl CameraPath {
                 }
             }
         }
+    }
+
+    /// The frames the last [`CameraPath::deliver`] handed to the filter, in order: (exposure
+    /// time, observation).
+    pub fn delivered(&self) -> &[(f64, StereoObservation)] {
+        &self.delivered
+    }
+
+    /// From now on `rig` makes the images (the real rig was moved; frames in flight keep what
+    /// they saw).
+    pub fn move_rig(&mut self, rig: &StereoRig) {
+        self.rig = *rig;
     }
 
     /// The filtered pixels `values` (the filter's estimate, `[u, v]` per corner) as the law

@@ -55,7 +55,7 @@ type Reader = fn(&RunSummary) -> Value;
 /// Every metric a claim may test (the §11 run fields, a ratio, and the path shifts) and how to
 /// read it: the one list that both validation and evaluation use, so a name is known to both
 /// or neither.
-const METRICS: [(&str, Reader); 15] = [
+const METRICS: [(&str, Reader); 18] = [
     ("status", |r| Value::Text(r.metrics.status.as_str().to_string())),
     ("convergence_time_s", |r| Value::Number(r.metrics.convergence_time_s)),
     ("final_error_px", |r| Value::Number(Some(r.metrics.final_error_px))),
@@ -74,6 +74,9 @@ const METRICS: [(&str, Reader); 15] = [
     ("joint_tracking_rms_rad_s", |r| Value::Number(Some(r.metrics.joint_tracking_rms_rad_s))),
     ("path_shift_mm", |r| Value::Number(r.shift.path_shift_mm)),
     ("image_path_shift_px", |r| Value::Number(r.shift.image_path_shift_px)),
+    ("extrinsic_estimate_error_deg", |r| Value::Number(r.metrics.estimate.extrinsic_estimate_error_deg)),
+    ("extrinsic_estimate_error_mm", |r| Value::Number(r.metrics.estimate.extrinsic_estimate_error_mm)),
+    ("extrinsic_estimate_settle_s", |r| Value::Number(r.metrics.estimate.extrinsic_estimate_settle_s)),
 ];
 
 /// The names of the metrics a claim may test, in the order they are listed.

@@ -4,6 +4,7 @@ use nalgebra::{Vector2, Vector3};
 use serde::Serialize;
 
 use super::trajectory::{Status, Trajectory};
+use crate::calibration::{estimate_metrics, EstimateMetrics};
 use crate::scenario::spec::ConvergenceSpec;
 use crate::vision::border_margin;
 
@@ -51,6 +52,9 @@ pub struct Metrics {
     /// RMS over the samples of ‖q̇ − q̇_r‖ (rad/s): how closely the joints track the law's
     /// reference.
     pub joint_tracking_rms_rad_s: f64,
+    /// The online camera estimate's final errors and settling time (null when it is off).
+    #[serde(flatten)]
+    pub estimate: EstimateMetrics,
 }
 
 fn segment_distance(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
@@ -103,6 +107,7 @@ impl Metrics {
             max_image_line_deviation_px: f64::NAN,
             estimate_rms_error_px: f64::NAN,
             joint_tracking_rms_rad_s: f64::NAN,
+            estimate: EstimateMetrics::default(),
         }
     }
 }
@@ -264,5 +269,6 @@ pub fn evaluate(traj: &Trajectory, spec: &ConvergenceSpec, width: f64, height: f
         max_image_line_deviation_px: img_dev,
         estimate_rms_error_px: rms(traj.samples.iter().map(|s| s.estimate_error_px)),
         joint_tracking_rms_rad_s: rms(traj.samples.iter().map(|s| s.s_q_norm)),
+        estimate: estimate_metrics(&traj.calibration),
     }
 }

@@ -2,6 +2,7 @@
 
 use super::setup::RunSetup;
 use super::trajectory::Goal;
+use crate::calibration::{CalibrationSetup, RigMove};
 use crate::error::Result;
 use crate::laws::registry::LawSettings;
 use crate::scenario::solve::{model_rig, Endpoint, Solved};
@@ -63,10 +64,16 @@ pub fn plan_laws(scenario: &Scenario, solved: &Solved, laws: &[String]) -> Resul
     let spec = &scenario.spec;
     let initial = solved.endpoint("initial").expect("solve gives an initial endpoint");
     let desired = solved.endpoint("desired").expect("solve gives a desired endpoint");
-    let goals = match (&spec.setpoint_change, solved.endpoint("intermediate")) {
+    let mut goals = match (&spec.setpoint_change, solved.endpoint("intermediate")) {
         (Some(change), Some(mid)) => vec![goal(0.0, mid), goal(change.at_s, desired)],
         _ => vec![goal(0.0, desired)],
     };
+    let rig_move = spec.rig_move.as_ref().map(|m| RigMove::plan(m, &solved.rig));
+    if let Some(m) = &rig_move {
+        // The goal is its pixels: after the move they are seen with the marker where the
+        // moved cameras see it there, so the metrics measure against that pose.
+        move_goals(&mut goals, &solved.rig, &m.rig);
+    }
     let camera_variants: Vec<Option<CameraModelVariant>> = match &spec.camera_error {
         Some(e) => e.variants.iter().copied().map(Some).collect(),
         None => vec![None],
@@ -96,6 +103,11 @@ pub fn plan_laws(scenario: &Scenario, solved: &Solved, laws: &[String]) -> Resul
         }
         for cam in &camera_variants {
             for (setting, law_settings) in &settings {
+                let model_rig = model_rig(
+                    &solved.rig,
+                    spec.camera_error.as_ref(),
+                    cam.unwrap_or(CameraModelVariant::Nominal),
+                );
                 let variant = match (cam, setting) {
                     (Some(c), Some(s)) => format!("{}-{s}", variant_name(*c)),
                     (Some(c), None) => variant_name(*c).to_string(),
@@ -114,11 +126,7 @@ pub fn plan_laws(scenario: &Scenario, solved: &Solved, laws: &[String]) -> Resul
                     ),
                     plant: spec.plant,
                     true_rig: solved.rig,
-                    model_rig: model_rig(
-                        &solved.rig,
-                        spec.camera_error.as_ref(),
-                        cam.unwrap_or(CameraModelVariant::Nominal),
-                    ),
+                    model_rig,
                     marker: solved.marker,
                     q0: initial.q,
                     goals: goals.clone(),
@@ -130,11 +138,30 @@ pub fn plan_laws(scenario: &Scenario, solved: &Solved, laws: &[String]) -> Resul
                     duration_s: spec.duration_s,
                     stale_frames: 3,
                     early_stop: None,
+                    calibration: CalibrationSetup::plan(&spec.calibration, &model_rig),
+                    rig_move,
                 });
             }
         }
     }
     Ok(runs)
+}
+
+/// Each goal's marker pose carried with the rig from `before` to `after` (the pose at which the
+/// moved rig sees the goal's pixels): base_from_marker' = G·base_from_marker, G the rig's
+/// motion in the base frame (base_from_left' · left_from_base).
+fn move_goals(goals: &mut [Goal], before: &crate::vision::StereoRig, after: &crate::vision::StereoRig) {
+    let pose = |c: &crate::vision::Camera| {
+        let r = nalgebra::Rotation3::from_matrix_unchecked(c.rotation);
+        nalgebra::Isometry3::from_parts(
+            c.translation.into(),
+            nalgebra::UnitQuaternion::from_rotation_matrix(&r),
+        )
+    };
+    let g = pose(&after.left).inverse() * pose(&before.left);
+    for goal in goals {
+        goal.base_from_marker = g * goal.base_from_marker;
+    }
 }
 
 /// For each run, the run it differs from only by the controller's camera error: the run of

@@ -14,6 +14,7 @@ use super::rates::Rates;
 use super::setup::RunSetup;
 use super::stop::Stop;
 use super::trajectory::{Event, EventKind, Goal, Sample, Trajectory};
+use crate::calibration::OnlineCalibration;
 use crate::control::feature_filter::FeatureFilter;
 use crate::control::{JointController, SlidingReference};
 use crate::error::{Error, Result};
@@ -24,7 +25,7 @@ use crate::robot::kinematics::{frame_jacobian, frame_pose, link_poses};
 use crate::robot::model::FixedFrame;
 use crate::robot::regressor::ParameterVector;
 use crate::robot::{JointVector, RobotModel};
-use crate::vision::{observe, PixelNoise, StereoObservation};
+use crate::vision::{observe, PixelNoise, StereoObservation, StereoRig};
 
 /// Run one simulation with the law the setup names.
 pub fn simulate(run: &RunSetup) -> Result<Trajectory> {
@@ -171,7 +172,11 @@ struct Simulation<'a> {
     pixel_motion: PixelMotion,
     q_prev: JointVector,
     law: Box<dyn Law>,
-    ctx: LawContext<'a>,
+    /// The rig the law sees (`run.model_rig`, or the online estimate) and the rig that makes
+    /// the images (`run.true_rig`, until a rig move).
+    model_rig: StereoRig,
+    true_rig: StereoRig,
+    online: Option<OnlineCalibration>,
     units: DVector<f64>,
     /// The marker frame in the controller's model and in the plant's.
     model_marker: FixedFrame,
@@ -204,8 +209,9 @@ impl<'a> Simulation<'a> {
         plant.set_state(&run.q0, &JointVector::zeros())?;
         let model_marker = marker_frame(&run.controller_model, "controller model")?;
         let plant_marker = marker_frame(&run.plant_model, "plant model")?;
-        let ctx = LawContext { rig: &run.model_rig, marker: &run.marker };
-        law.set_goal(&ctx, &goal_observation(&run.goals[0]))?;
+        let online = run.calibration.as_ref().map(|c| OnlineCalibration::new(c, &run.model_rig));
+        let model_rig = online.as_ref().map_or(run.model_rig, |o| *o.rig());
+        law.set_goal(&LawContext { rig: &model_rig, marker: &run.marker }, &goal_observation(&run.goals[0]))?;
         let start_pose = frame_pose(&link_poses(&run.plant_model, &run.q0), &plant_marker);
         let (camera, first) = CameraPath::start(
             &run.true_rig,
@@ -220,7 +226,7 @@ impl<'a> Simulation<'a> {
         let model = &run.controller_model;
         let start_jacobian = frame_jacobian(model, &link_poses(model, &run.q0), &model_marker);
         // Without triangulated corners the filter predicts with its residual rate alone.
-        let pixel_motion = pixel_motion(&run.model_rig, &first, &start_jacobian).unwrap_or_default();
+        let pixel_motion = pixel_motion(&model_rig, &first, &start_jacobian).unwrap_or_default();
         let controller = JointController::new(&run.controller, &run.controller_model);
         let theta0 = *controller.theta_hat();
         let n = law.dim();
@@ -234,7 +240,9 @@ impl<'a> Simulation<'a> {
             q_prev: run.q0,
             units: law.units(),
             law,
-            ctx,
+            model_rig,
+            true_rig: run.true_rig,
+            online,
             model_marker,
             plant_marker,
             max_speeds: run.controller_model.max_speeds(),
@@ -258,6 +266,7 @@ impl<'a> Simulation<'a> {
                 stop: None,
                 hold_s: 0.0,
                 theta_hat: Vec::new(),
+                calibration: Vec::new(),
             },
         })
     }
@@ -271,11 +280,16 @@ impl<'a> Simulation<'a> {
             self.predict_features(t, &q);
         }
         self.change_setpoint(t)?;
+        self.move_rig(t);
         if self.rates.camera_tick(k) {
             let pose = self.true_marker_pose(&q);
             self.camera.expose(k, t, &pose, &mut self.traj.events);
+            if let Some(online) = &mut self.online {
+                online.exposed(t, &q);
+            }
         }
         self.camera.deliver(k, t, &mut self.filter, &mut self.traj.events);
+        self.update_calibration();
         if self.rates.estimate_tick(k) {
             self.update_law(k, t, &q, &qd)?;
         }
@@ -303,6 +317,33 @@ impl<'a> Simulation<'a> {
         frame_pose(&link_poses(&self.run.plant_model, q), &self.plant_marker)
     }
 
+    /// The true rig moves when the scenario's time for it has come (the controller is not told).
+    fn move_rig(&mut self, t: f64) {
+        if let Some(m) = &self.run.rig_move {
+            if t + 1e-12 >= m.at_s && self.true_rig != m.rig {
+                self.true_rig = m.rig;
+                self.camera.move_rig(&m.rig);
+            }
+        }
+    }
+
+    /// The online estimate refitted with the frames just delivered; when it changes, the law's
+    /// goal is set afresh through it (its desired pixels are fixed, the features they give
+    /// depend on the rig), and the law sees it from now on. A goal the new rig cannot express
+    /// keeps the previous rig.
+    fn update_calibration(&mut self) {
+        let Some(online) = &mut self.online else { return };
+        let model = &self.run.controller_model;
+        if !online.delivered(self.camera.delivered(), model, &self.model_marker, &self.run.marker) {
+            return;
+        }
+        let rig = *online.rig();
+        let ctx = LawContext { rig: &rig, marker: &self.run.marker };
+        if self.law.set_goal(&ctx, &goal_observation(&self.run.goals[self.goal])).is_ok() {
+            self.model_rig = rig;
+        }
+    }
+
     /// Move to the next goal when its time has come (Test 4's setpoint change).
     fn change_setpoint(&mut self, t: f64) -> std::result::Result<(), Stop> {
         let goals = &self.run.goals;
@@ -311,7 +352,8 @@ impl<'a> Simulation<'a> {
         }
         self.goal += 1;
         let next = &goals[self.goal];
-        self.law.set_goal(&self.ctx, &goal_observation(next)).map_err(|e| Stop::SetpointChange {
+        let ctx = LawContext { rig: &self.model_rig, marker: &self.run.marker };
+        self.law.set_goal(&ctx, &goal_observation(next)).map_err(|e| Stop::SetpointChange {
             t,
             goal: next.name.clone(),
             error: e.to_string(),
@@ -337,13 +379,13 @@ impl<'a> Simulation<'a> {
         let dt = self.rates.estimate_dt_s();
         let values = self.filter.values();
         let truth =
-            observe(&self.run.true_rig, &self.run.marker, &self.true_marker_pose(q), &mut PixelNoise::none());
+            observe(&self.true_rig, &self.run.marker, &self.true_marker_pose(q), &mut PixelNoise::none());
         self.servo.estimate_error_px = rms_error_px(&values, &truth);
         let current = self.camera.observation(&values);
         let model = &self.run.controller_model;
         self.drive.controller.update_gains(model, q);
         let robot_jacobian = frame_jacobian(model, &link_poses(model, q), &self.model_marker);
-        if let Ok(m) = pixel_motion(&self.run.model_rig, &values, &robot_jacobian) {
+        if let Ok(m) = pixel_motion(&self.model_rig, &values, &robot_jacobian) {
             self.pixel_motion = m;
         }
         let input = LawStepInput {
@@ -355,7 +397,8 @@ impl<'a> Simulation<'a> {
             dt,
             units: &self.units,
         };
-        match law_step(self.law.as_ref(), &self.ctx, &current, &self.servo.reference, &input) {
+        let ctx = LawContext { rig: &self.model_rig, marker: &self.run.marker };
+        match law_step(self.law.as_ref(), &ctx, &current, &self.servo.reference, &input) {
             Ok(step) => self.servo.accept(step, t, dt),
             Err(e) => {
                 let since = self.servo.hold(k, t, &e, dt, &mut self.traj.events);
@@ -396,7 +439,10 @@ impl<'a> Simulation<'a> {
         let model = &self.run.plant_model;
         let poses = link_poses(model, &q);
         let pose = frame_pose(&poses, &self.plant_marker);
-        let clean = observe(&self.run.true_rig, &self.run.marker, &pose, &mut PixelNoise::none());
+        let clean = observe(&self.true_rig, &self.run.marker, &pose, &mut PixelNoise::none());
+        if let Some(online) = &self.online {
+            self.traj.calibration.push(online.sample(t, &self.true_rig));
+        }
         let twist: Vector6<f64> = frame_jacobian(model, &poses, &self.plant_marker) * qd;
         let theta0 = &self.drive.theta0;
         self.traj.samples.push(Sample {

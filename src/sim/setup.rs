@@ -2,6 +2,7 @@
 //! what `simulate` consumes.
 
 use super::trajectory::Goal;
+use crate::calibration::{CalibrationSetup, RigMove};
 use crate::control::feature_filter::FeatureFilterSpec;
 use crate::control::ControllerSpec;
 use crate::laws::registry::LawSettings;
@@ -51,6 +52,11 @@ pub struct RunSetup {
     pub stale_frames: usize,
     /// End the run early once its outcome is decided (sweeps); None runs the full duration.
     pub early_stop: Option<EarlyStop>,
+    /// Online estimation of the left camera's pose: the laws then see the estimate instead of
+    /// `model_rig` (whose intrinsics and stereo calibration it keeps). None: off.
+    pub calibration: Option<CalibrationSetup>,
+    /// A move of the true rig during the run; None: it stays put.
+    pub rig_move: Option<RigMove>,
 }
 
 /// When a run may end before its duration: its outcome is then already decided.

@@ -4,6 +4,7 @@ use nalgebra::{DVector, Isometry3, Vector2, Vector6};
 use serde::Serialize;
 
 use super::stop::Stop;
+use crate::calibration::EstimateSample;
 use crate::robot::JointVector;
 
 /// One recorded instant.
@@ -181,6 +182,8 @@ pub struct Trajectory {
     /// then armatures: [`crate::robot::regressor::N_PARAMS`] values); empty when read back
     /// from a recording.
     pub theta_hat: Vec<f64>,
+    /// The online camera estimate at each sample; empty when online calibration is off.
+    pub calibration: Vec<EstimateSample>,
 }
 
 impl Trajectory {

@@ -31,6 +31,16 @@ pub fn kabsch_rotation(model: &[Vector3<f64>], measured: &[Vector3<f64>]) -> Res
     let measured_mean = centroid(measured);
     let cross_covariance: Matrix3<f64> =
         model.iter().zip(measured).map(|(m, p)| (p - measured_mean) * (m - model_mean).transpose()).sum();
+    proper_rotation(&cross_covariance)
+}
+
+/// The proper rotation R maximising tr(Rᵀ·H) for a cross-covariance H = Σ wᵢ·pᵢ·mᵢᵀ of
+/// centred point pairs (measured p ≈ R·m): R = U·diag(1, 1, d)·Vᵀ from H = U S Vᵀ.
+///
+/// Fails when H is not finite or has rank below two (the points are collinear or coincident,
+/// so the rotation about their line is undetermined).
+fn proper_rotation(cross_covariance: &Matrix3<f64>) -> Result<Rotation3<f64>> {
+    let fail = |reason: String| Error::Estimation { what: "rigid fit (Kabsch)".to_string(), reason };
     if !cross_covariance.iter().all(|x| x.is_finite()) {
         return Err(fail("the points are not finite".to_string()));
     }
@@ -49,6 +59,108 @@ pub fn kabsch_rotation(model: &[Vector3<f64>], measured: &[Vector3<f64>]) -> Res
     s[order[2]] = d;
     let r = u * Matrix3::from_diagonal(&s) * v_t;
     Ok(Rotation3::from_matrix_unchecked(r))
+}
+
+/// A weighted rigid fit `to ≈ R·from + t` (weighted Kabsch) with what says how well the data
+/// determine it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RigidFit {
+    /// The fitted transform: `to_from_from * from_i ≈ to_i`.
+    pub to_from_from: Isometry3<f64>,
+    /// √ of the eigenvalues of the weighted covariance of the `from` points, largest first
+    /// (m): the RMS spread of the cloud along its principal axes. The second one near zero
+    /// means the points lie on a line, and the rotation about it is not determined.
+    pub spread_m: [f64; 3],
+    /// Weighted RMS of |R·from_i + t − to_i| (m).
+    pub rms_residual_m: f64,
+    /// Umeyama's similarity scale s of `to ≈ s·R·from + t` (a diagnostic: 1 when the `to`
+    /// points have the metric of the `from` points; it is not applied to the fit).
+    pub scale: f64,
+}
+
+/// The rigid transform minimising Σ wᵢ·|R·fromᵢ + t − toᵢ|² (Kabsch with weights; Umeyama
+/// without scale): with centroids f̄ = Σ wᵢ fromᵢ / Σ wᵢ, t̄ likewise, R is the proper
+/// rotation of H = Σ wᵢ (toᵢ − t̄)(fromᵢ − f̄)ᵀ and t = t̄ − R·f̄.
+///
+/// Fails on mismatched lengths, fewer than three pairs, weights that are negative, not
+/// finite or sum to zero, or (nearly) collinear points.
+pub fn weighted_rigid_fit(from: &[Vector3<f64>], to: &[Vector3<f64>], weights: &[f64]) -> Result<RigidFit> {
+    let fail = |reason: String| Error::Estimation { what: "weighted rigid fit".to_string(), reason };
+    for (what, n) in [("target points", to.len()), ("weights", weights.len())] {
+        if n != from.len() {
+            return Err(Error::SizeMismatch {
+                what: format!("weighted rigid fit: {what}"),
+                input: n,
+                required: from.len(),
+            });
+        }
+    }
+    if from.len() < 3 {
+        return Err(fail(format!("{} point pairs, at least 3 are needed", from.len())));
+    }
+    if weights.iter().any(|w| !(w.is_finite() && *w >= 0.0)) {
+        return Err(fail("a weight is negative or not finite".to_string()));
+    }
+    let total: f64 = weights.iter().sum();
+    if total <= 0.0 {
+        return Err(fail("the weights sum to zero".to_string()));
+    }
+    let mean = |points: &[Vector3<f64>]| {
+        points.iter().zip(weights).map(|(p, w)| p * *w).sum::<Vector3<f64>>() / total
+    };
+    let (from_mean, to_mean) = (mean(from), mean(to));
+    let mut h = Matrix3::zeros();
+    let mut covariance = Matrix3::zeros();
+    for ((f, t), w) in from.iter().zip(to).zip(weights) {
+        let (df, dt) = (f - from_mean, t - to_mean);
+        h += dt * df.transpose() * *w;
+        covariance += df * df.transpose() * *w;
+    }
+    covariance /= total;
+    let spread_m = principal_spread(&covariance);
+    let rotation = proper_rotation(&h)?;
+    let translation = to_mean - rotation * from_mean;
+    let residual: f64 = from
+        .iter()
+        .zip(to)
+        .zip(weights)
+        .map(|((f, t), w)| (rotation * f + translation - t).norm_squared() * w)
+        .sum();
+    let from_variance = covariance.trace() * total;
+    // Umeyama: s = tr(Rᵀ H) / Σ w |from − f̄|².
+    let scale = (rotation.matrix().transpose() * h).trace() / from_variance;
+    Ok(RigidFit {
+        to_from_from: Isometry3::from_parts(
+            Translation3::from(translation),
+            UnitQuaternion::from_rotation_matrix(&rotation),
+        ),
+        spread_m,
+        rms_residual_m: (residual / total).sqrt(),
+        scale,
+    })
+}
+
+/// The RMS spread (m) of points along the principal axes of their weighted covariance,
+/// largest first: √ of its eigenvalues. [0, 0, 0] for no weight.
+pub fn weighted_spread(points: &[Vector3<f64>], weights: &[f64]) -> [f64; 3] {
+    let total: f64 = weights.iter().sum();
+    if !(total > 0.0) || points.len() != weights.len() {
+        return [0.0; 3];
+    }
+    let mean = points.iter().zip(weights).map(|(p, w)| p * *w).sum::<Vector3<f64>>() / total;
+    let covariance: Matrix3<f64> = points
+        .iter()
+        .zip(weights)
+        .map(|(p, w)| (p - mean) * (p - mean).transpose() * *w)
+        .sum::<Matrix3<f64>>()
+        / total;
+    principal_spread(&covariance)
+}
+
+fn principal_spread(covariance: &Matrix3<f64>) -> [f64; 3] {
+    let mut eigen: Vec<f64> = covariance.symmetric_eigenvalues().iter().map(|e| e.max(0.0).sqrt()).collect();
+    eigen.sort_by(|a, b| b.total_cmp(a));
+    [eigen[0], eigen[1], eigen[2]]
 }
 
 /// The marker pose `base_from_marker` fitted to its four corners measured in the base frame:
@@ -196,6 +308,43 @@ mod tests {
         obs.right[2] = None;
         let err = corners_from_stereo(&rig, &marker, &obs).unwrap_err().to_string();
         assert!(err.contains("2 of 4 corners are seen by both cameras"), "{err}");
+    }
+
+    #[test]
+    fn the_weighted_fit_recovers_a_pose_ignores_unweighted_pairs_and_reports_the_scale() {
+        let pose = Isometry3::from_parts(
+            Translation3::new(0.3, -1.2, 0.8),
+            UnitQuaternion::from_euler_angles(0.4, -0.9, 2.1),
+        );
+        let from: Vec<Vector3<f64>> = (0..10)
+            .map(|i| {
+                let s = i as f64;
+                Vector3::new((0.7 * s).sin(), 0.3 * s - 1.0, (1.3 * s).cos() * 0.5)
+            })
+            .collect();
+        let mut to: Vec<Vector3<f64>> = from.iter().map(|p| (pose * Point3::from(*p)).coords).collect();
+        let mut weights = vec![1.0; 10];
+        // A wild pair with no weight changes nothing.
+        to[3] += Vector3::new(5.0, -3.0, 2.0);
+        weights[3] = 0.0;
+        let fit = weighted_rigid_fit(&from, &to, &weights).unwrap();
+        assert!(fit.to_from_from.rotation.angle_to(&pose.rotation) < 1e-12);
+        assert!((fit.to_from_from.translation.vector - pose.translation.vector).norm() < 1e-12);
+        assert!(fit.rms_residual_m < 1e-12 && (fit.scale - 1.0).abs() < 1e-12);
+        assert!(
+            fit.spread_m[0] >= fit.spread_m[1] && fit.spread_m[1] >= fit.spread_m[2] && fit.spread_m[2] > 0.1
+        );
+        // Umeyama's scale sees a uniformly stretched target; the rotation stays.
+        let stretched: Vec<Vector3<f64>> =
+            from.iter().map(|p| (pose * Point3::from(*p * 1.1)).coords).collect();
+        let fit = weighted_rigid_fit(&from, &stretched, &[1.0; 10]).unwrap();
+        assert!((fit.scale - 1.1).abs() < 1e-12, "{}", fit.scale);
+        assert!(fit.to_from_from.rotation.angle_to(&pose.rotation) < 1e-12);
+        assert!(weighted_rigid_fit(&from, &to, &[0.0; 10]).is_err());
+        assert!(matches!(weighted_rigid_fit(&from, &to[..9], &weights), Err(Error::SizeMismatch { .. })));
+        let line: Vec<Vector3<f64>> = (0..5).map(|i| Vector3::x() * i as f64).collect();
+        assert!(weighted_rigid_fit(&line, &line, &[1.0; 5]).is_err());
+        assert!(weighted_spread(&line, &[1.0; 5])[1] < 1e-12);
     }
 
     #[test]

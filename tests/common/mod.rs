@@ -84,6 +84,8 @@ pub fn run_spec(law: &str, duration_s: f64) -> RunSetup {
         duration_s,
         stale_frames: 3,
         early_stop: None,
+        calibration: None,
+        rig_move: None,
     }
 }
 

@@ -1,0 +1,122 @@
+//! The estimate as the trajectory records it, and the run metrics drawn from it.
+
+use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion};
+use serde::Serialize;
+
+use super::estimator::{Condition, FitState};
+use super::pose::left_camera_error;
+use crate::vision::StereoRig;
+
+/// The estimate counts as settled while it is within both of these of the true (current) left
+/// camera: 1° of rotation and 10 mm of optical-centre position.
+pub const SETTLE_DEG: f64 = 1.0;
+/// See [`SETTLE_DEG`] (mm).
+pub const SETTLE_MM: f64 = 10.0;
+
+/// One recorded instant of the online estimate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EstimateSample {
+    /// Simulated time (s).
+    pub t: f64,
+    /// The estimated T_c^b (`left_from_base`); a model rotation that is not orthonormal (Test
+    /// 2's literal guess) is stored as its nearest rotation.
+    pub left_from_base: Isometry3<f64>,
+    /// The estimator's state and the window's spread.
+    pub state: FitState,
+    /// RMS spread of the window's base points along their principal axes, largest first (m).
+    pub spread_m: [f64; 3],
+    /// Pairs in the window.
+    pub pairs: usize,
+    /// Weighted RMS residual of the last fit (m).
+    pub rms_residual_m: f64,
+    /// Umeyama's scale of the last fit.
+    pub scale: f64,
+    /// Rotation error from the true left camera at this instant (deg).
+    pub error_deg: f64,
+    /// Optical-centre distance from the true left camera at this instant (mm).
+    pub error_mm: f64,
+}
+
+impl EstimateSample {
+    /// The sample at `t` of the estimate `estimate` (with its `condition`) against the true rig
+    /// `truth` in force at `t`.
+    pub fn new(t: f64, estimate: &StereoRig, condition: &Condition, truth: &StereoRig) -> EstimateSample {
+        let (error_deg, error_mm) = left_camera_error(estimate, truth);
+        let svd = estimate.left.rotation.svd(true, true);
+        let polar = svd.u.expect("SVD was asked for U") * svd.v_t.expect("SVD was asked for V");
+        let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(polar));
+        EstimateSample {
+            t,
+            left_from_base: Isometry3::from_parts(Translation3::from(estimate.left.translation), rotation),
+            state: condition.state,
+            spread_m: condition.spread_m,
+            pairs: condition.pairs,
+            rms_residual_m: condition.rms_residual_m,
+            scale: condition.scale,
+            error_deg,
+            error_mm,
+        }
+    }
+}
+
+/// The summary fields of the online estimate (all `null` when it is off).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct EstimateMetrics {
+    /// Rotation error of the estimate from the true left camera at the end (deg).
+    pub extrinsic_estimate_error_deg: Option<f64>,
+    /// Optical-centre error of the estimate at the end (mm).
+    pub extrinsic_estimate_error_mm: Option<f64>,
+    /// The time from which the estimate stays within [`SETTLE_DEG`] and [`SETTLE_MM`] of the
+    /// truth to the end (s); null if it is not within them at the end.
+    pub extrinsic_estimate_settle_s: Option<f64>,
+}
+
+/// The estimate's summary fields from its recorded samples (all None for none).
+pub fn estimate_metrics(samples: &[EstimateSample]) -> EstimateMetrics {
+    let Some(last) = samples.last() else {
+        return EstimateMetrics::default();
+    };
+    let within = |s: &EstimateSample| s.error_deg < SETTLE_DEG && s.error_mm < SETTLE_MM;
+    let settled_from = samples.iter().rev().take_while(|s| within(s)).last().map(|s| s.t);
+    EstimateMetrics {
+        extrinsic_estimate_error_deg: Some(last.error_deg),
+        extrinsic_estimate_error_mm: Some(last.error_mm),
+        extrinsic_estimate_settle_s: settled_from,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample(t: f64, error_deg: f64, error_mm: f64) -> EstimateSample {
+        EstimateSample {
+            t,
+            left_from_base: Isometry3::identity(),
+            state: FitState::Fitted,
+            spread_m: [0.1; 3],
+            pairs: 10,
+            rms_residual_m: 0.0,
+            scale: 1.0,
+            error_deg,
+            error_mm,
+        }
+    }
+
+    #[test]
+    fn settling_is_the_start_of_the_last_stretch_within_both_bounds() {
+        assert_eq!(estimate_metrics(&[]), EstimateMetrics::default());
+        let s = [
+            sample(0.0, 20.0, 200.0),
+            sample(1.0, 0.5, 5.0),
+            sample(2.0, 0.5, 12.0),
+            sample(3.0, 0.2, 3.0),
+            sample(4.0, 0.1, 2.0),
+        ];
+        let m = estimate_metrics(&s);
+        assert_eq!(m.extrinsic_estimate_settle_s, Some(3.0));
+        assert_eq!(m.extrinsic_estimate_error_deg, Some(0.1));
+        assert_eq!(m.extrinsic_estimate_error_mm, Some(2.0));
+        assert_eq!(estimate_metrics(&s[..3]).extrinsic_estimate_settle_s, None);
+    }
+}
