@@ -7,12 +7,6 @@ use super::estimator::{Condition, FitState};
 use super::pose::left_camera_error;
 use crate::vision::StereoRig;
 
-/// The estimate counts as settled while it is within both of these of the true (current) left
-/// camera: 1° of rotation and 10 mm of optical-centre position.
-pub const SETTLE_DEG: f64 = 1.0;
-/// See [`SETTLE_DEG`] (mm).
-pub const SETTLE_MM: f64 = 10.0;
-
 /// One recorded instant of the online estimate.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EstimateSample {
@@ -66,17 +60,23 @@ pub struct EstimateMetrics {
     pub extrinsic_estimate_error_deg: Option<f64>,
     /// Optical-centre error of the estimate at the end (mm).
     pub extrinsic_estimate_error_mm: Option<f64>,
-    /// The time from which the estimate stays within [`SETTLE_DEG`] and [`SETTLE_MM`] of the
-    /// truth to the end (s); null if it is not within them at the end.
+    /// The time from which the estimate stays within the scenario's `convergence` bounds
+    /// (`estimate_tolerance_deg`, `estimate_tolerance_mm`) of the true left camera to the end
+    /// (s); null if it is not within them at the end.
     pub extrinsic_estimate_settle_s: Option<f64>,
 }
 
-/// The estimate's summary fields from its recorded samples (all None for none).
-pub fn estimate_metrics(samples: &[EstimateSample]) -> EstimateMetrics {
+/// The estimate's summary fields from its recorded samples (all None for none): settled while
+/// within `tolerance_deg` of rotation and `tolerance_mm` of optical-centre position.
+pub fn estimate_metrics(
+    samples: &[EstimateSample],
+    tolerance_deg: f64,
+    tolerance_mm: f64,
+) -> EstimateMetrics {
     let Some(last) = samples.last() else {
         return EstimateMetrics::default();
     };
-    let within = |s: &EstimateSample| s.error_deg < SETTLE_DEG && s.error_mm < SETTLE_MM;
+    let within = |s: &EstimateSample| s.error_deg < tolerance_deg && s.error_mm < tolerance_mm;
     let settled_from = samples.iter().rev().take_while(|s| within(s)).last().map(|s| s.t);
     EstimateMetrics {
         extrinsic_estimate_error_deg: Some(last.error_deg),
@@ -105,7 +105,7 @@ mod tests {
 
     #[test]
     fn settling_is_the_start_of_the_last_stretch_within_both_bounds() {
-        assert_eq!(estimate_metrics(&[]), EstimateMetrics::default());
+        assert_eq!(estimate_metrics(&[], 1.0, 10.0), EstimateMetrics::default());
         let s = [
             sample(0.0, 20.0, 200.0),
             sample(1.0, 0.5, 5.0),
@@ -113,10 +113,10 @@ mod tests {
             sample(3.0, 0.2, 3.0),
             sample(4.0, 0.1, 2.0),
         ];
-        let m = estimate_metrics(&s);
+        let m = estimate_metrics(&s, 1.0, 10.0);
         assert_eq!(m.extrinsic_estimate_settle_s, Some(3.0));
         assert_eq!(m.extrinsic_estimate_error_deg, Some(0.1));
         assert_eq!(m.extrinsic_estimate_error_mm, Some(2.0));
-        assert_eq!(estimate_metrics(&s[..3]).extrinsic_estimate_settle_s, None);
+        assert_eq!(estimate_metrics(&s[..3], 1.0, 10.0).extrinsic_estimate_settle_s, None);
     }
 }

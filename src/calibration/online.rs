@@ -5,7 +5,7 @@
 use std::collections::VecDeque;
 
 use super::estimate::EstimateSample;
-use super::estimator::OnlineEstimator;
+use super::estimator::{FitState, OnlineEstimator};
 use super::setup::CalibrationSetup;
 use crate::robot::kinematics::{frame_pose, link_poses};
 use crate::robot::model::FixedFrame;
@@ -21,6 +21,8 @@ pub struct OnlineCalibration {
     estimator: OnlineEstimator,
     /// (exposure time, joint angles) of the frames not yet delivered, oldest first.
     exposures: VecDeque<(f64, JointVector)>,
+    /// Whether the first fit (the end of the guess) is yet to be reported.
+    first_fit_pending: bool,
 }
 
 impl OnlineCalibration {
@@ -29,6 +31,7 @@ impl OnlineCalibration {
         OnlineCalibration {
             estimator: OnlineEstimator::new(&setup.spec, model_rig, setup.guess),
             exposures: VecDeque::new(),
+            first_fit_pending: true,
         }
     }
 
@@ -63,6 +66,15 @@ impl OnlineCalibration {
             changed |= self.estimator.add_frame(*exposed_t, &base_from_marker, marker, observation);
         }
         changed
+    }
+
+    /// True once: at the first call after the first fit replaced the initial guess.
+    pub fn take_first_fit(&mut self) -> bool {
+        let first = self.first_fit_pending && self.estimator.condition().state == FitState::Fitted;
+        if first {
+            self.first_fit_pending = false;
+        }
+        first
     }
 
     /// The estimate at `t` against the true rig in force then.

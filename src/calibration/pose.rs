@@ -43,13 +43,17 @@ pub fn moved_rig(rig: &StereoRig, g: &BaseMotion) -> StereoRig {
 
 /// `model`'s intrinsics and stereo calibration with its left camera at X_cam = R·X_b + t: the
 /// right camera follows through the model's right-from-left transform x_r = R_rl·x_l + t_rl
-/// (R_rl = R_r·R_lᵀ, t_rl = t_r − R_rl·t_l, as [`crate::scenario::solve::model_rig`] builds it).
+/// (R_rl = R_r·R_l⁻¹, t_rl = t_r − R_rl·t_l, as [`crate::scenario::solve::model_rig`] builds
+/// it; R_l⁻¹ and not R_lᵀ, since Test 2's literal model R̂_l = 1.1·R_l is not a rotation).
+///
+/// Panics if the model's left R is singular (a camera model always has an invertible R).
 pub fn rig_with_left_extrinsics(
     model: &StereoRig,
     rotation: &Matrix3<f64>,
     translation: &Vector3<f64>,
 ) -> StereoRig {
-    let r_rl = model.right.rotation * model.left.rotation.transpose();
+    let r_l_inv = model.left.rotation.try_inverse().expect("a model camera with an invertible R");
+    let r_rl = model.right.rotation * r_l_inv;
     let t_rl = model.right.translation - r_rl * model.left.translation;
     let left = Camera { rotation: *rotation, translation: *translation, ..model.left };
     let right = Camera { rotation: r_rl * rotation, translation: r_rl * translation + t_rl, ..model.right };
@@ -116,8 +120,15 @@ mod tests {
         let p = Vector3::new(0.1, -0.05, 0.2);
         let in_left = rig.left.to_camera(&p);
         assert!((local.right.to_camera(&in_left) - rig.right.to_camera(&p)).norm() < 1e-12);
-        let scaled = Camera { rotation: rig.left.rotation * 1.1, ..rig.left };
-        let (deg, _) = left_camera_error(&StereoRig { left: scaled, ..rig }, &rig);
-        assert!(deg < 1e-6, "{deg}");
+        let scale =
+            |c: &Camera| Camera { rotation: c.rotation * 1.1, translation: c.translation * 1.1, ..*c };
+        let literal = StereoRig { left: scale(&rig.left), right: scale(&rig.right) };
+        let (deg, mm) = left_camera_error(&literal, &rig);
+        assert!(deg < 1e-6 && mm < 1e-9, "{deg}° {mm} mm");
+        // A scaled (literal) model keeps its stereo calibration: the right camera relative to
+        // the left is the true one.
+        let local = stereo_in_left(&literal);
+        assert!((local.right.rotation - rig.right.rotation * rig.left.rotation.transpose()).amax() < 1e-12);
+        assert!((local.right.to_camera(&in_left) - rig.right.to_camera(&p)).norm() < 1e-12);
     }
 }

@@ -60,7 +60,14 @@ pub fn wants(scenario_name: &str, law: &str, variant: &str) -> bool {
 
 /// Draw the figure of `scenario_name` (see [`figure_of`]) from its runs into `out_dir`
 /// (created if missing); returns the files written.
+///
+/// Runs that estimated their cameras online also get [`super::calibration::FILE`]; a scenario
+/// without a paper figure draws only that.
 pub fn draw_all(scenario_name: &str, runs: &[Recording], out_dir: &Path) -> Result<Vec<PathBuf>> {
+    if figure_of(scenario_name).is_none() && super::calibration::has_estimates(runs) {
+        std::fs::create_dir_all(out_dir).map_err(|e| Error::Io { path: out_dir.to_path_buf(), cause: e })?;
+        return super::calibration::draw_calibration(scenario_name, runs, out_dir);
+    }
     let figure = figure_of(scenario_name).ok_or_else(|| Error::Plot {
         what: scenario_name.into(),
         reason: "no paper figure for this scenario (known: test1_large_motion, test2_calibration_error, \
@@ -68,12 +75,15 @@ pub fn draw_all(scenario_name: &str, runs: &[Recording], out_dir: &Path) -> Resu
             .into(),
     })?;
     std::fs::create_dir_all(out_dir).map_err(|e| Error::Io { path: out_dir.to_path_buf(), cause: e })?;
+    let estimates = super::calibration::draw_calibration(scenario_name, runs, out_dir)?;
     let runs: Vec<PlotRun> = runs.iter().map(PlotRun::new).collect();
     let runs = &runs[..];
-    match figure {
+    let mut files = match figure {
         3 => draw_fig3(runs, out_dir),
         4 => draw_fig4(runs, out_dir),
         5 => draw_fig5(runs, out_dir),
         _ => draw_fig6(runs, out_dir),
-    }
+    }?;
+    files.extend(estimates);
+    Ok(files)
 }

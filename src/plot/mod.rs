@@ -3,6 +3,7 @@
 //! metadata, read from a file or just simulated); output is files in a directory, nothing
 //! printed.
 
+pub mod calibration;
 pub(crate) mod fig3;
 pub(crate) mod fig4;
 pub(crate) mod fig5;

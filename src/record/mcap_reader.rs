@@ -88,6 +88,7 @@ pub fn read_run_bytes(bytes: &[u8], path: &Path) -> Result<Recording> {
     let mut controller: Vec<ControllerMsg> = Vec::new();
     let mut goals = Vec::new();
     let mut events = Vec::new();
+    let mut estimates = Vec::new();
     for message in mcap::MessageStream::new(bytes).map_err(|e| err(format!("cannot read messages: {e}")))? {
         let message = message.map_err(|e| err(format!("cannot read a message: {e}")))?;
         let topic = message.channel.topic.as_str();
@@ -114,6 +115,12 @@ pub fn read_run_bytes(bytes: &[u8], path: &Path) -> Result<Recording> {
             t if t == schemas::LEFT_CALIBRATION.topic => {
                 let c: super::foxglove::CameraCalibration = decode(path, topic, data)?;
                 metadata.image_size_px = Some([f64::from(c.width), f64::from(c.height)]);
+            }
+            t if t == super::calibration::CONDITION.topic => {
+                let m: super::calibration::CalibrationConditionMsg = decode(path, topic, data)?;
+                let sample = super::calibration::sample_of(&m, pose(&m.left_from_base))
+                    .ok_or_else(|| err(format!("{topic}: unknown state {:?}", m.state)))?;
+                estimates.push(sample);
             }
             t if t == schemas::EVENTS.topic => {
                 let m: EventMsg = decode(path, topic, data)?;
@@ -177,7 +184,7 @@ pub fn read_run_bytes(bytes: &[u8], path: &Path) -> Result<Recording> {
         stop,
         hold_s: 0.0,
         theta_hat: Vec::new(),
-        calibration: Vec::new(),
+        calibration: estimates,
     };
     Ok(Recording { trajectory, metadata })
 }

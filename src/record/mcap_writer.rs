@@ -14,6 +14,7 @@ use mcap::records::{MessageHeader, Metadata};
 use mcap::{Attachment, Compression, WriteOptions, Writer};
 use serde::Serialize;
 
+use super::calibration::{self, CALIBRATION_CHANNELS};
 use super::foxglove::{
     annotations, calibration, camera_transforms, robot_transforms, scene, FrameTransforms, Time,
     LEFT_CAMERA_FRAME, RIGHT_CAMERA_FRAME,
@@ -93,13 +94,15 @@ pub fn nanoseconds(t: f64) -> u64 {
 
 struct Recorder {
     writer: Writer<Cursor<Vec<u8>>>,
+    /// The channels registered, in order ([`CHANNELS`], then the calibration ones if any).
+    channels: Vec<ChannelDef>,
     ids: Vec<u16>,
     sequence: Vec<u32>,
 }
 
 impl Recorder {
     fn put<T: Serialize>(&mut self, channel: ChannelDef, ns: u64, message: &T) -> Result<()> {
-        let i = CHANNELS.iter().position(|c| *c == channel).expect("every channel is in CHANNELS");
+        let i = self.channels.iter().position(|c| *c == channel).expect("every channel put is registered");
         let data = serde_json::to_vec(message).map_err(|e| record_error(Path::new(MEMORY), e))?;
         let header = MessageHeader {
             channel_id: self.ids[i],
@@ -150,8 +153,12 @@ pub fn encode_run(input: &RunRecordInput) -> Result<Vec<u8>> {
         })
         .map_err(err)?;
     let mut schema_ids: BTreeMap<&str, u16> = BTreeMap::new();
-    let mut ids = Vec::with_capacity(CHANNELS.len());
-    for c in CHANNELS {
+    let mut channels = CHANNELS.to_vec();
+    if !input.trajectory.calibration.is_empty() {
+        channels.extend(CALIBRATION_CHANNELS);
+    }
+    let mut ids = Vec::with_capacity(channels.len());
+    for c in channels.iter().copied() {
         let id = match schema_ids.get(c.schema) {
             Some(id) => *id,
             None => {
@@ -164,7 +171,7 @@ pub fn encode_run(input: &RunRecordInput) -> Result<Vec<u8>> {
         };
         ids.push(writer.add_channel(id, c.topic, "json", &BTreeMap::new()).map_err(err)?);
     }
-    let mut rec = Recorder { writer, sequence: vec![0; ids.len()], ids };
+    let mut rec = Recorder { writer, sequence: vec![0; ids.len()], ids, channels };
     write_messages(&mut rec, input)?;
     let Recorder { mut writer, .. } = rec;
     writer.finish().map_err(err)?;
@@ -198,6 +205,10 @@ fn write_messages(rec: &mut Recorder, input: &RunRecordInput) -> Result<()> {
         rec.put(schemas::LAW_ERROR, ns, &messages::law_error(s))?;
         rec.put(schemas::LAW_OUTPUT, ns, &messages::law_output(s))?;
         rec.put(schemas::CONTROLLER, ns, &messages::controller(s))?;
+        if let Some(c) = traj.calibration.get(i) {
+            rec.put(calibration::ESTIMATE, ns, &calibration::estimate_msg(stamp, c))?;
+            rec.put(calibration::CONDITION, ns, &calibration::condition_msg(c))?;
+        }
         if i % fixed == 0 {
             rec.put(schemas::LEFT_CALIBRATION, ns, &calibration(stamp, &input.rig.left, LEFT_CAMERA_FRAME))?;
             rec.put(

@@ -5,6 +5,7 @@
 //! Everything here turns a [`Trajectory`](crate::sim::Trajectory) into bytes or back; the
 //! same trajectory always gives the same message payloads.
 
+pub mod calibration;
 pub mod files;
 pub mod foxglove;
 pub mod golden;

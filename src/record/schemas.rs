@@ -117,6 +117,8 @@ pub fn schema_document(name: &str) -> Option<Value> {
         "foxglove.CameraCalibration" => document::<CameraCalibration>(),
         "foxglove.ImageAnnotations" => document::<ImageAnnotations>(),
         "foxglove.SceneUpdate" => document::<SceneUpdate>(),
+        "foxglove.PoseInFrame" => document::<super::calibration::PoseInFrame>(),
+        "vs6d.CalibrationCondition" => document::<super::calibration::CalibrationConditionMsg>(),
         _ => return None,
     };
     Some(schema)

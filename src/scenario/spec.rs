@@ -453,10 +453,21 @@ pub struct ConvergenceSpec {
     pub still_rad_s: f64,
     /// Window over which stillness is judged (s).
     pub settle_s: f64,
+    /// The online camera estimate counts as settled while its rotation error stays below this
+    /// (deg; with `estimate_tolerance_mm`).
+    pub estimate_tolerance_deg: f64,
+    /// …and its optical-centre error below this (mm).
+    pub estimate_tolerance_mm: f64,
 }
 
 impl Default for ConvergenceSpec {
     fn default() -> Self {
-        Self { tolerance_px: 1.0, still_rad_s: 2e-3, settle_s: 2.0 }
+        Self {
+            tolerance_px: 1.0,
+            still_rad_s: 2e-3,
+            settle_s: 2.0,
+            estimate_tolerance_deg: 1.0,
+            estimate_tolerance_mm: 10.0,
+        }
     }
 }

@@ -102,6 +102,8 @@ pub fn validate(s: &Scenario) -> Result<()> {
     positive(s, "convergence.tolerance_px", spec.convergence.tolerance_px)?;
     positive(s, "convergence.still_rad_s", spec.convergence.still_rad_s)?;
     positive(s, "convergence.settle_s", spec.convergence.settle_s)?;
+    positive(s, "convergence.estimate_tolerance_deg", spec.convergence.estimate_tolerance_deg)?;
+    positive(s, "convergence.estimate_tolerance_mm", spec.convergence.estimate_tolerance_mm)?;
     if spec.plant.solver_iterations == 0 || spec.plant.solver_iterations > 64 {
         return Err(s.error("plant.solver_iterations", "must be between 1 and 64"));
     }

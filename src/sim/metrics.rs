@@ -269,6 +269,10 @@ pub fn evaluate(traj: &Trajectory, spec: &ConvergenceSpec, width: f64, height: f
         max_image_line_deviation_px: img_dev,
         estimate_rms_error_px: rms(traj.samples.iter().map(|s| s.estimate_error_px)),
         joint_tracking_rms_rad_s: rms(traj.samples.iter().map(|s| s.s_q_norm)),
-        estimate: estimate_metrics(&traj.calibration),
+        estimate: estimate_metrics(
+            &traj.calibration,
+            spec.estimate_tolerance_deg,
+            spec.estimate_tolerance_mm,
+        ),
     }
 }

@@ -330,7 +330,9 @@ impl<'a> Simulation<'a> {
     /// The online estimate refitted with the frames just delivered; when it changes, the law's
     /// goal is set afresh through it (its desired pixels are fixed, the features they give
     /// depend on the rig), and the law sees it from now on. A goal the new rig cannot express
-    /// keeps the previous rig.
+    /// keeps the previous rig. The first fit also restarts the sliding reference, as a setpoint
+    /// change does: S_d = S(t0)·e^(−κt) would otherwise carry the error measured through the
+    /// guess (in the guess's frame) and steer the whole approach by it.
     fn update_calibration(&mut self) {
         let Some(online) = &mut self.online else { return };
         let model = &self.run.controller_model;
@@ -341,6 +343,9 @@ impl<'a> Simulation<'a> {
         let ctx = LawContext { rig: &rig, marker: &self.run.marker };
         if self.law.set_goal(&ctx, &goal_observation(&self.run.goals[self.goal])).is_ok() {
             self.model_rig = rig;
+            if online.take_first_fit() {
+                self.servo.reference.restart();
+            }
         }
     }
 
