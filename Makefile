@@ -4,7 +4,7 @@ CARGO ?= cargo
 # workspace) and is rebuilt when the sources changed.
 VS6D  := $(CARGO) run --release --quiet --
 
-.PHONY: help build run test bench lint fmt figures golden all-scenarios
+.PHONY: help build run test bench lint fmt figures golden all-scenarios calibration-figures
 
 help:
 	@echo "make run     - build (release) and run the main job"
@@ -14,6 +14,7 @@ help:
 	@echo "make figures - the four paper tests as Figs. 3-6, results/figures/fig3_*.png ... fig6_*.png"
 	@echo "make golden  - rewrite the golden trajectories in tests/golden on purpose (--bless)"
 	@echo "make all-scenarios - run every scenario in scenarios/ into results/"
+	@echo "make calibration-figures - the online camera estimate of the uncalibrated scenarios, assets/readme/calibration_*.png"
 
 build:
 	$(CARGO) build --release
@@ -39,6 +40,15 @@ figures:
 
 golden:
 	$(VS6D) golden --bless
+
+# The scenarios whose cameras are estimated online (issue 14): the README's figures.
+CALIBRATION := uncalibrated_start uncalibrated_camera_moved test2_online_calibration
+
+calibration-figures:
+	@for s in $(CALIBRATION); do \
+		$(VS6D) run scenarios/$$s.toml || exit 1; \
+		$(VS6D) plot results/$$s --out assets/readme || exit 1; \
+	done
 
 # Every scenario file in scenarios/ (`vs6d-sim scenarios` lists them).
 all-scenarios:

@@ -8,8 +8,10 @@ use super::style::{law_colour, run_label};
 use crate::error::Result;
 use crate::record::Recording;
 
-/// The file the figure is written to, in the output directory.
-pub const FILE: &str = "calibration_estimate_error.png";
+/// The file the figure of `scenario_name` is written to, in the output directory.
+pub fn file_name(scenario_name: &str) -> String {
+    format!("calibration_{scenario_name}.png")
+}
 
 /// Whether any run recorded an online estimate.
 pub fn has_estimates(runs: &[Recording]) -> bool {
@@ -47,7 +49,7 @@ pub fn draw_calibration(scenario_name: &str, runs: &[Recording], out_dir: &Path)
         TimeChart { y_axis: "rotation error (deg)".into(), curves: deg, marks_s: Vec::new() },
         TimeChart { y_axis: "camera position error (mm)".into(), curves: mm, marks_s: Vec::new() },
     ];
-    let file = out_dir.join(FILE);
+    let file = out_dir.join(file_name(scenario_name));
     let title = format!("{scenario_name}: online estimate of the left camera vs the true one");
     draw_time_panel(&file, &title, (0.0, t_end.max(1e-3)), &charts)?;
     Ok(vec![file])

@@ -61,7 +61,7 @@ pub fn wants(scenario_name: &str, law: &str, variant: &str) -> bool {
 /// Draw the figure of `scenario_name` (see [`figure_of`]) from its runs into `out_dir`
 /// (created if missing); returns the files written.
 ///
-/// Runs that estimated their cameras online also get [`super::calibration::FILE`]; a scenario
+/// Runs that estimated their cameras online also get [`super::calibration::file_name`]; a scenario
 /// without a paper figure draws only that.
 pub fn draw_all(scenario_name: &str, runs: &[Recording], out_dir: &Path) -> Result<Vec<PathBuf>> {
     if figure_of(scenario_name).is_none() && super::calibration::has_estimates(runs) {
