@@ -144,7 +144,7 @@ pub fn weighted_rigid_fit(from: &[Vector3<f64>], to: &[Vector3<f64>], weights: &
 /// largest first: √ of its eigenvalues. [0, 0, 0] for no weight.
 pub fn weighted_spread(points: &[Vector3<f64>], weights: &[f64]) -> [f64; 3] {
     let total: f64 = weights.iter().sum();
-    if !(total > 0.0) || points.len() != weights.len() {
+    if total.is_nan() || total <= 0.0 || points.len() != weights.len() {
         return [0.0; 3];
     }
     let mean = points.iter().zip(weights).map(|(p, w)| p * *w).sum::<Vector3<f64>>() / total;
