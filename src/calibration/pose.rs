@@ -90,6 +90,8 @@ pub fn left_camera_error(estimate: &StereoRig, truth: &StereoRig) -> (f64, f64) 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scenario::solve::model_rig;
+    use crate::scenario::spec::{CameraErrorSpec, CameraModelVariant};
     use crate::vision::rig::tests::test_rig;
 
     #[test]
@@ -120,13 +122,13 @@ mod tests {
         let p = Vector3::new(0.1, -0.05, 0.2);
         let in_left = rig.left.to_camera(&p);
         assert!((local.right.to_camera(&in_left) - rig.right.to_camera(&p)).norm() < 1e-12);
-        let scale =
-            |c: &Camera| Camera { rotation: c.rotation * 1.1, translation: c.translation * 1.1, ..*c };
-        let literal = StereoRig { left: scale(&rig.left), right: scale(&rig.right) };
+        // Test 2's literal model (every entry of [R|t] × 1.1, the stereo calibration kept):
+        // unrotated, the same optical centre, and the same stereo geometry.
+        let error = CameraErrorSpec { focal_scale: 1.0, extrinsic_scale: 1.1, variants: Vec::new() };
+        let literal = model_rig(&rig, Some(&error), CameraModelVariant::Literal);
+        assert!((literal.left.rotation - rig.left.rotation * 1.1).amax() < 1e-15);
         let (deg, mm) = left_camera_error(&literal, &rig);
         assert!(deg < 1e-6 && mm < 1e-9, "{deg}° {mm} mm");
-        // A scaled (literal) model keeps its stereo calibration: the right camera relative to
-        // the left is the true one.
         let local = stereo_in_left(&literal);
         assert!((local.right.rotation - rig.right.rotation * rig.left.rotation.transpose()).amax() < 1e-12);
         assert!((local.right.to_camera(&in_left) - rig.right.to_camera(&p)).norm() < 1e-12);
