@@ -4,7 +4,7 @@ CARGO ?= cargo
 # workspace) and is rebuilt when the sources changed.
 VS6D  := $(CARGO) run --release --quiet --
 
-.PHONY: help build run test bench lint fmt figures golden all-scenarios report
+.PHONY: help build run test bench lint fmt figures golden all-scenarios report calibration-figures
 
 help:
 	@echo "make run     - build (release) and run the main job"
@@ -15,6 +15,7 @@ help:
 	@echo "make report  - results/report.html: claims, runs, figures, sweeps, provenance (runs make figures first)"
 	@echo "make golden  - rewrite the golden trajectories in tests/golden on purpose (--bless)"
 	@echo "make all-scenarios - run every scenario in scenarios/ into results/"
+	@echo "make calibration-figures - the online camera estimate of the uncalibrated scenarios, assets/readme/calibration_*.png"
 
 build:
 	$(CARGO) build --release
@@ -45,6 +46,15 @@ report: figures
 
 golden:
 	$(VS6D) golden --bless
+
+# The scenarios whose cameras are estimated online (issue 14): the README's figures.
+CALIBRATION := uncalibrated_start uncalibrated_camera_moved test2_online_calibration
+
+calibration-figures:
+	@for s in $(CALIBRATION); do \
+		$(VS6D) run scenarios/$$s.toml || exit 1; \
+		$(VS6D) plot results/$$s --out assets/readme || exit 1; \
+	done
 
 # Every scenario file in scenarios/ (`vs6d-sim scenarios` lists them).
 all-scenarios:

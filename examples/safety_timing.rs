@@ -24,6 +24,7 @@ fn main() -> anyhow::Result<()> {
                 ..Default::default()
             },
         ],
+        compare_fields_off: false,
     };
     let safety = Safety::new(&spec, &model)?;
     let n = 20_000;

@@ -37,6 +37,7 @@ fn everything() -> SafetySpec {
                 ..Default::default()
             },
         ],
+        ..Default::default()
     }
 }
 

@@ -14,6 +14,7 @@ use mcap::records::{MessageHeader, Metadata};
 use mcap::{Attachment, Compression, WriteOptions, Writer};
 use serde::Serialize;
 
+use super::calibration::{self, CALIBRATION_CHANNELS};
 use super::foxglove::{
     annotations, calibration, camera_transforms, robot_transforms, scene, FrameTransforms, Time,
     LEFT_CAMERA_FRAME, RIGHT_CAMERA_FRAME,
@@ -94,15 +95,20 @@ pub fn nanoseconds(t: f64) -> u64 {
 
 struct Recorder {
     writer: Writer<Cursor<Vec<u8>>>,
+    /// The channels registered, in order ([`CHANNELS`], then the calibration ones if any).
     channels: Vec<ChannelDef>,
     ids: Vec<u16>,
     sequence: Vec<u32>,
 }
 
-/// The channels of a recording: [`CHANNELS`], then [`TARGET_CHANNELS`] for a run with a
-/// moving target (a channel is registered only when it will carry messages).
+/// The channels of a recording: [`CHANNELS`], then the calibration ones for a run that
+/// estimates its camera, then [`TARGET_CHANNELS`] for a run with a moving target (a channel
+/// is registered only when it will carry messages).
 pub fn channels_of(trajectory: &Trajectory) -> Vec<ChannelDef> {
     let mut channels = CHANNELS.to_vec();
+    if !trajectory.calibration.is_empty() {
+        channels.extend(CALIBRATION_CHANNELS);
+    }
     if !trajectory.target.is_empty() {
         channels.extend(TARGET_CHANNELS);
     }
@@ -164,7 +170,7 @@ pub fn encode_run(input: &RunRecordInput) -> Result<Vec<u8>> {
     let mut schema_ids: BTreeMap<&str, u16> = BTreeMap::new();
     let channels = channels_of(input.trajectory);
     let mut ids = Vec::with_capacity(channels.len());
-    for c in &channels {
+    for c in channels.iter().copied() {
         let id = match schema_ids.get(c.schema) {
             Some(id) => *id,
             None => {
@@ -215,6 +221,10 @@ fn write_messages(rec: &mut Recorder, input: &RunRecordInput) -> Result<()> {
             rec.put(schemas::TARGET_POSE, ns, &target_messages::held_pose(stamp, target))?;
             rec.put(schemas::TARGET_INTENDED_POSE, ns, &target_messages::intended_pose(stamp, target))?;
             rec.put(schemas::TARGET_FEATURES, ns, &target_messages::target_features(s.t, target))?;
+        }
+        if let Some(c) = traj.calibration.get(i) {
+            rec.put(calibration::ESTIMATE, ns, &calibration::estimate_msg(stamp, c))?;
+            rec.put(calibration::CONDITION, ns, &calibration::condition_msg(c))?;
         }
         if i % fixed == 0 {
             rec.put(schemas::LEFT_CALIBRATION, ns, &calibration(stamp, &input.rig.left, LEFT_CAMERA_FRAME))?;

@@ -19,7 +19,7 @@ use super::foxglove::{CameraCalibration, FrameTransforms, ImageAnnotations, Scen
 use super::messages::{
     ControllerMsg, EventMsg, FeaturesMsg, GoalMsg, JointStateMsg, LawErrorMsg, LawOutputMsg, MarkerPoseMsg,
 };
-use super::target_messages::{PoseInFrame, TargetFeaturesMsg};
+use super::target_messages::TargetFeaturesMsg;
 
 /// One channel: its topic and the name of its schema.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -130,8 +130,9 @@ pub fn schema_document(name: &str) -> Option<Value> {
         "foxglove.CameraCalibration" => document::<CameraCalibration>(),
         "foxglove.ImageAnnotations" => document::<ImageAnnotations>(),
         "foxglove.SceneUpdate" => document::<SceneUpdate>(),
-        "foxglove.PoseInFrame" => document::<PoseInFrame>(),
+        "foxglove.PoseInFrame" => document::<super::calibration::PoseInFrame>(),
         "vs6d.TargetFeatures" => document::<TargetFeaturesMsg>(),
+        "vs6d.CalibrationCondition" => document::<super::calibration::CalibrationConditionMsg>(),
         _ => return None,
     };
     Some(schema)

@@ -7,21 +7,10 @@ use serde::{Deserialize, Serialize};
 
 use nalgebra::Isometry3;
 
-use super::foxglove::{Color, LinePrimitive, SceneEntity, Time, BASE_FRAME, FOXGLOVE_SUBSET};
+pub use super::calibration::PoseInFrame;
+use super::foxglove::{Color, LinePrimitive, SceneEntity, Time, BASE_FRAME};
 use super::messages::{features, FeaturePointMsg, PoseMsg, Vector3Msg};
 use crate::sim::trajectory::TargetSample;
-
-/// A pose in a named frame (foxglove.PoseInFrame).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[schemars(title = "foxglove.PoseInFrame", extend("$comment" = FOXGLOVE_SUBSET))]
-pub struct PoseInFrame {
-    /// Time stamp.
-    pub timestamp: Time,
-    /// The frame the pose is in.
-    pub frame_id: String,
-    /// The pose.
-    pub pose: PoseMsg,
-}
 
 /// `/target/features`: the target's pixels, corners 1–4 per camera.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]

@@ -262,6 +262,7 @@ mod tests {
             table: Some(TableSpec { enabled, ..Default::default() }),
             self_collision: Some(SelfCollisionSpec { enabled, ..Default::default() }),
             obstacle: vec![ObstacleSpec { enabled, ..Default::default() }],
+            compare_fields_off: false,
         }
     }
 

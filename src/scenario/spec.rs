@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
+use crate::calibration::{CalibrationSpec, RigMoveSpec};
 use crate::control::feature_filter::FeatureFilterSpec;
 use crate::control::ControllerSpec;
 use crate::laws::dvs25::ReferencePoint;
@@ -72,6 +73,10 @@ pub struct ScenarioFileSpec {
     pub target: Option<crate::target::TargetSpec>,
     /// Safety fields after the law (Sec. V).
     pub safety: Option<crate::safety::SafetySpec>,
+    /// Online estimation of the left camera → base transform (issue 14).
+    pub calibration: Option<CalibrationSpec>,
+    /// The true rig moved during the run (issue 14).
+    pub rig_move: Option<RigMoveSpec>,
 }
 
 /// A scenario with the include merged and the defaults filled in.
@@ -139,6 +144,11 @@ pub struct ScenarioSpec {
     pub target: Option<crate::target::TargetSpec>,
     /// Safety fields, if any.
     pub safety: Option<crate::safety::SafetySpec>,
+    /// Online camera calibration (off by default).
+    #[serde(default)]
+    pub calibration: CalibrationSpec,
+    /// A move of the true rig, if any.
+    pub rig_move: Option<RigMoveSpec>,
 }
 
 /// The controller's nominal dynamic model (scenario `[model]` table): the plant's URDF with
@@ -451,10 +461,21 @@ pub struct ConvergenceSpec {
     pub still_rad_s: f64,
     /// Window over which stillness is judged (s).
     pub settle_s: f64,
+    /// The online camera estimate counts as settled while its rotation error stays below this
+    /// (deg; with `estimate_tolerance_mm`).
+    pub estimate_tolerance_deg: f64,
+    /// …and its optical-centre error below this (mm).
+    pub estimate_tolerance_mm: f64,
 }
 
 impl Default for ConvergenceSpec {
     fn default() -> Self {
-        Self { tolerance_px: 1.0, still_rad_s: 2e-3, settle_s: 2.0 }
+        Self {
+            tolerance_px: 1.0,
+            still_rad_s: 2e-3,
+            settle_s: 2.0,
+            estimate_tolerance_deg: 1.0,
+            estimate_tolerance_mm: 10.0,
+        }
     }
 }

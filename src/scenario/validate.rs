@@ -108,6 +108,8 @@ pub fn validate(s: &Scenario) -> Result<()> {
     positive(s, "convergence.tolerance_px", spec.convergence.tolerance_px)?;
     positive(s, "convergence.still_rad_s", spec.convergence.still_rad_s)?;
     positive(s, "convergence.settle_s", spec.convergence.settle_s)?;
+    positive(s, "convergence.estimate_tolerance_deg", spec.convergence.estimate_tolerance_deg)?;
+    positive(s, "convergence.estimate_tolerance_mm", spec.convergence.estimate_tolerance_mm)?;
     if spec.plant.solver_iterations == 0 || spec.plant.solver_iterations > 64 {
         return Err(s.error("plant.solver_iterations", "must be between 1 and 64"));
     }
@@ -174,6 +176,11 @@ pub fn validate(s: &Scenario) -> Result<()> {
                 ));
             }
         }
+    }
+    if let Err((field, reason)) =
+        crate::calibration::spec::check(&spec.calibration, spec.rig_move.as_ref(), spec.duration_s)
+    {
+        return Err(s.error(&field, reason));
     }
     if let Some(c) = &spec.setpoint_change {
         if !(c.at_s.is_finite() && c.at_s > 0.0 && c.at_s < spec.duration_s) {

@@ -8,6 +8,7 @@ use std::collections::BTreeMap;
 use super::constraint_metrics::{constraint_metrics, ConstraintMetrics};
 use super::tracking::{tracking_metrics, TrackingMetrics};
 use super::trajectory::{Status, Trajectory};
+use crate::calibration::{estimate_metrics, EstimateMetrics};
 use crate::scenario::spec::ConvergenceSpec;
 use crate::vision::border_margin;
 
@@ -60,6 +61,9 @@ pub struct Metrics {
     pub tracking: TrackingMetrics,
     /// With safety fields: each constraint by name (empty otherwise).
     pub constraints: BTreeMap<String, ConstraintMetrics>,
+    /// The online camera estimate's final errors and settling time (null when it is off).
+    #[serde(flatten)]
+    pub estimate: EstimateMetrics,
 }
 
 fn segment_distance(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
@@ -114,6 +118,7 @@ impl Metrics {
             joint_tracking_rms_rad_s: f64::NAN,
             tracking: TrackingMetrics::default(),
             constraints: BTreeMap::new(),
+            estimate: EstimateMetrics::default(),
         }
     }
 }
@@ -277,5 +282,10 @@ pub fn evaluate(traj: &Trajectory, spec: &ConvergenceSpec, width: f64, height: f
         joint_tracking_rms_rad_s: rms(traj.samples.iter().map(|s| s.s_q_norm)),
         tracking: tracking_metrics(traj),
         constraints: constraint_metrics(traj),
+        estimate: estimate_metrics(
+            &traj.calibration,
+            spec.estimate_tolerance_deg,
+            spec.estimate_tolerance_mm,
+        ),
     }
 }

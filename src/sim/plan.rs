@@ -4,6 +4,7 @@ use super::setup::{RunSetup, TargetSetup};
 use super::trajectory::Goal;
 use nalgebra::Vector2;
 
+use crate::calibration::{CalibrationSetup, RigMove};
 use crate::error::{Error, Result};
 use crate::laws::registry::LawSettings;
 use crate::safety::{Safety, SafetySpec};
@@ -108,7 +109,7 @@ pub fn plan_laws(scenario: &Scenario, solved: &Solved, laws: &[String]) -> Resul
     let spec = &scenario.spec;
     let initial = solved.endpoint("initial").expect("solve gives an initial endpoint");
     let desired = solved.endpoint("desired").expect("solve gives a desired endpoint");
-    let goals = match (&spec.target, &spec.setpoint_change, solved.endpoint("intermediate")) {
+    let mut goals = match (&spec.target, &spec.setpoint_change, solved.endpoint("intermediate")) {
         (Some(target), _, _) => vec![target_goal(scenario, target, desired, &solved.rig, &solved.marker)?],
         (None, Some(change), Some(mid)) => vec![goal(0.0, mid), goal(change.at_s, desired)],
         _ => vec![goal(0.0, desired)],
@@ -136,6 +137,12 @@ pub fn plan_laws(scenario: &Scenario, solved: &Solved, laws: &[String]) -> Resul
             v
         }
     };
+    let rig_move = spec.rig_move.as_ref().map(|m| RigMove::plan(m, &solved.rig));
+    if let Some(m) = &rig_move {
+        // The goal is its pixels: after the move they are seen with the marker where the
+        // moved cameras see it there, so the metrics measure against that pose.
+        move_goals(&mut goals, &solved.rig, &m.rig);
+    }
     let camera_variants: Vec<Option<CameraModelVariant>> = match &spec.camera_error {
         Some(e) => e.variants.iter().copied().map(Some).collect(),
         None => vec![None],
@@ -174,6 +181,11 @@ pub fn plan_laws(scenario: &Scenario, solved: &Solved, laws: &[String]) -> Resul
                         .into_iter()
                         .flatten()
                         .collect();
+                let model_rig = model_rig(
+                    &solved.rig,
+                    spec.camera_error.as_ref(),
+                    cam.unwrap_or(CameraModelVariant::Nominal),
+                );
                 let variant = if names.is_empty() { "nominal".to_string() } else { names.join("-") };
                 runs.push(RunSetup {
                     law: law.clone(),
@@ -187,11 +199,7 @@ pub fn plan_laws(scenario: &Scenario, solved: &Solved, laws: &[String]) -> Resul
                     ),
                     plant: spec.plant,
                     true_rig: solved.rig,
-                    model_rig: model_rig(
-                        &solved.rig,
-                        spec.camera_error.as_ref(),
-                        cam.unwrap_or(CameraModelVariant::Nominal),
-                    ),
+                    model_rig,
                     marker: solved.marker,
                     q0: initial.q,
                     goals: goals.clone(),
@@ -207,11 +215,30 @@ pub fn plan_laws(scenario: &Scenario, solved: &Solved, laws: &[String]) -> Resul
                         .clone()
                         .map(|spec| TargetSetup { spec, base_from_start: desired.base_from_marker }),
                     safety: safety.clone(),
+                    calibration: CalibrationSetup::plan(&spec.calibration, &model_rig),
+                    rig_move,
                 });
             }
         }
     }
     Ok(runs)
+}
+
+/// Each goal's marker pose carried with the rig from `before` to `after` (the pose at which the
+/// moved rig sees the goal's pixels): base_from_marker' = G·base_from_marker, G the rig's
+/// motion in the base frame (base_from_left' · left_from_base).
+fn move_goals(goals: &mut [Goal], before: &crate::vision::StereoRig, after: &crate::vision::StereoRig) {
+    let pose = |c: &crate::vision::Camera| {
+        let r = nalgebra::Rotation3::from_matrix_unchecked(c.rotation);
+        nalgebra::Isometry3::from_parts(
+            c.translation.into(),
+            nalgebra::UnitQuaternion::from_rotation_matrix(&r),
+        )
+    };
+    let g = pose(&after.left).inverse() * pose(&before.left);
+    for goal in goals {
+        goal.base_from_marker = g * goal.base_from_marker;
+    }
 }
 
 /// For each run, the run it differs from only by the controller's camera error: the run of

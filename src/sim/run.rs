@@ -15,6 +15,7 @@ use super::setup::RunSetup;
 use super::stop::Stop;
 use super::target_servo::TargetServo;
 use super::trajectory::{ConstraintSample, Event, EventKind, Goal, Sample, TargetSample, Trajectory};
+use crate::calibration::OnlineCalibration;
 use crate::control::feature_filter::FeatureFilter;
 use crate::control::{JointController, SlidingReference};
 use crate::error::{Error, Result};
@@ -27,7 +28,7 @@ use crate::robot::regressor::ParameterVector;
 use crate::robot::{JointVector, RobotModel};
 use crate::safety::Safety;
 use crate::target::{TargetPath, TargetStream};
-use crate::vision::{observe, PixelNoise, StereoObservation};
+use crate::vision::{observe, PixelNoise, StereoObservation, StereoRig};
 
 /// Run one simulation with the law the setup names.
 pub fn simulate(run: &RunSetup) -> Result<Trajectory> {
@@ -174,7 +175,11 @@ struct Simulation<'a> {
     pixel_motion: PixelMotion,
     q_prev: JointVector,
     law: Box<dyn Law>,
-    ctx: LawContext<'a>,
+    /// The rig the law sees (`run.model_rig`, or the online estimate) and the rig that makes
+    /// the images (`run.true_rig`, until a rig move).
+    model_rig: StereoRig,
+    true_rig: StereoRig,
+    online: Option<OnlineCalibration>,
     units: DVector<f64>,
     /// The marker frame in the controller's model and in the plant's.
     model_marker: FixedFrame,
@@ -211,8 +216,9 @@ impl<'a> Simulation<'a> {
         plant.set_state(&run.q0, &JointVector::zeros())?;
         let model_marker = marker_frame(&run.controller_model, "controller model")?;
         let plant_marker = marker_frame(&run.plant_model, "plant model")?;
-        let ctx = LawContext { rig: &run.model_rig, marker: &run.marker };
-        law.set_goal(&ctx, &goal_observation(&run.goals[0]))?;
+        let online = run.calibration.as_ref().map(|c| OnlineCalibration::new(c, &run.model_rig));
+        let model_rig = online.as_ref().map_or(run.model_rig, |o| *o.rig());
+        law.set_goal(&LawContext { rig: &model_rig, marker: &run.marker }, &goal_observation(&run.goals[0]))?;
         let start_pose = frame_pose(&link_poses(&run.plant_model, &run.q0), &plant_marker);
         let (camera, first) = CameraPath::start(
             &run.true_rig,
@@ -227,7 +233,7 @@ impl<'a> Simulation<'a> {
         let model = &run.controller_model;
         let start_jacobian = frame_jacobian(model, &link_poses(model, &run.q0), &model_marker);
         // Without triangulated corners the filter predicts with its residual rate alone.
-        let pixel_motion = pixel_motion(&run.model_rig, &first, &start_jacobian).unwrap_or_default();
+        let pixel_motion = pixel_motion(&model_rig, &first, &start_jacobian).unwrap_or_default();
         let target = match &run.target {
             Some(target) => {
                 let spec = &target.spec;
@@ -252,7 +258,9 @@ impl<'a> Simulation<'a> {
             q_prev: run.q0,
             units: law.units(),
             law,
-            ctx,
+            model_rig,
+            true_rig: run.true_rig,
+            online,
             model_marker,
             plant_marker,
             max_speeds: run.controller_model.max_speeds(),
@@ -281,6 +289,7 @@ impl<'a> Simulation<'a> {
                 target: Vec::new(),
                 constraint_names,
                 constraints: Vec::new(),
+                calibration: Vec::new(),
             },
         })
     }
@@ -297,17 +306,22 @@ impl<'a> Simulation<'a> {
             }
         }
         self.change_setpoint(t)?;
+        self.move_rig(t);
         if self.rates.camera_tick(k) {
             let pose = self.true_marker_pose(&q);
             self.camera.expose(k, t, &pose, &mut self.traj.events);
             if let Some(target) = &mut self.target {
                 target.stream.expose(k, t);
             }
+            if let Some(online) = &mut self.online {
+                online.exposed(t, &q);
+            }
         }
         self.camera.deliver(k, t, &mut self.filter, &mut self.traj.events);
         if let Some(target) = &mut self.target {
             target.stream.deliver(k);
         }
+        self.update_calibration();
         if self.rates.estimate_tick(k) {
             self.update_law(k, t, &q, &qd)?;
         }
@@ -335,6 +349,38 @@ impl<'a> Simulation<'a> {
         frame_pose(&link_poses(&self.run.plant_model, q), &self.plant_marker)
     }
 
+    /// The true rig moves when the scenario's time for it has come (the controller is not told).
+    fn move_rig(&mut self, t: f64) {
+        if let Some(m) = &self.run.rig_move {
+            if t + 1e-12 >= m.at_s && self.true_rig != m.rig {
+                self.true_rig = m.rig;
+                self.camera.move_rig(&m.rig);
+            }
+        }
+    }
+
+    /// The online estimate refitted with the frames just delivered; when it changes, the law's
+    /// goal is set afresh through it (its desired pixels are fixed, the features they give
+    /// depend on the rig), and the law sees it from now on. A goal the new rig cannot express
+    /// keeps the previous rig. The first fit also restarts the sliding reference, as a setpoint
+    /// change does: S_d = S(t0)·e^(−κt) would otherwise carry the error measured through the
+    /// guess (in the guess's frame) and steer the whole approach by it.
+    fn update_calibration(&mut self) {
+        let Some(online) = &mut self.online else { return };
+        let model = &self.run.controller_model;
+        if !online.delivered(self.camera.delivered(), model, &self.model_marker, &self.run.marker) {
+            return;
+        }
+        let rig = *online.rig();
+        let ctx = LawContext { rig: &rig, marker: &self.run.marker };
+        if self.law.set_goal(&ctx, &goal_observation(&self.run.goals[self.goal])).is_ok() {
+            self.model_rig = rig;
+            if online.take_first_fit() {
+                self.servo.reference.restart();
+            }
+        }
+    }
+
     /// Move to the next goal when its time has come (Test 4's setpoint change).
     fn change_setpoint(&mut self, t: f64) -> std::result::Result<(), Stop> {
         let goals = &self.run.goals;
@@ -343,7 +389,8 @@ impl<'a> Simulation<'a> {
         }
         self.goal += 1;
         let next = &goals[self.goal];
-        self.law.set_goal(&self.ctx, &goal_observation(next)).map_err(|e| Stop::SetpointChange {
+        let ctx = LawContext { rig: &self.model_rig, marker: &self.run.marker };
+        self.law.set_goal(&ctx, &goal_observation(next)).map_err(|e| Stop::SetpointChange {
             t,
             goal: next.name.clone(),
             error: e.to_string(),
@@ -369,17 +416,18 @@ impl<'a> Simulation<'a> {
         let dt = self.rates.estimate_dt_s();
         let values = self.filter.values();
         let truth =
-            observe(&self.run.true_rig, &self.run.marker, &self.true_marker_pose(q), &mut PixelNoise::none());
+            observe(&self.true_rig, &self.run.marker, &self.true_marker_pose(q), &mut PixelNoise::none());
         self.servo.estimate_error_px = rms_error_px(&values, &truth);
         let current = self.camera.observation(&values);
         let model = &self.run.controller_model;
         self.drive.controller.update_gains(model, q);
         let robot_jacobian = frame_jacobian(model, &link_poses(model, q), &self.model_marker);
-        if let Ok(m) = pixel_motion(&self.run.model_rig, &values, &robot_jacobian) {
+        if let Ok(m) = pixel_motion(&self.model_rig, &values, &robot_jacobian) {
             self.pixel_motion = m;
         }
+        let ctx = LawContext { rig: &self.model_rig, marker: &self.run.marker };
         let goal_rate = match &mut self.target {
-            Some(target) => target.update_goal(self.law.as_mut(), &self.ctx, &current),
+            Some(target) => target.update_goal(self.law.as_mut(), &ctx, &current),
             None => Ok(None),
         };
         let qd_field = self.safety.as_ref().map(|s| s.evaluate(model, q, t).qd_apf);
@@ -395,7 +443,7 @@ impl<'a> Simulation<'a> {
                 goal_rate: goal_rate.as_ref(),
                 qd_field: qd_field.as_ref(),
             };
-            law_step(self.law.as_ref(), &self.ctx, &current, &self.servo.reference, &input)
+            law_step(self.law.as_ref(), &ctx, &current, &self.servo.reference, &input)
         });
         match step {
             Ok(step) => self.servo.accept(step, t, dt),
@@ -438,7 +486,10 @@ impl<'a> Simulation<'a> {
         let model = &self.run.plant_model;
         let poses = link_poses(model, &q);
         let pose = frame_pose(&poses, &self.plant_marker);
-        let clean = observe(&self.run.true_rig, &self.run.marker, &pose, &mut PixelNoise::none());
+        let clean = observe(&self.true_rig, &self.run.marker, &pose, &mut PixelNoise::none());
+        if let Some(online) = &self.online {
+            self.traj.calibration.push(online.sample(t, &self.true_rig));
+        }
         let twist: Vector6<f64> = frame_jacobian(model, &poses, &self.plant_marker) * qd;
         let theta0 = &self.drive.theta0;
         self.traj.samples.push(Sample {

@@ -4,6 +4,7 @@
 use nalgebra::Isometry3;
 
 use super::trajectory::Goal;
+use crate::calibration::{CalibrationSetup, RigMove};
 use crate::control::feature_filter::FeatureFilterSpec;
 use crate::control::ControllerSpec;
 use crate::laws::registry::LawSettings;
@@ -55,6 +56,11 @@ pub struct RunSetup {
     pub stale_frames: usize,
     /// End the run early once its outcome is decided (sweeps); None runs the full duration.
     pub early_stop: Option<EarlyStop>,
+    /// Online estimation of the left camera's pose: the laws then see the estimate instead of
+    /// `model_rig` (whose intrinsics and stereo calibration it keeps). None: off.
+    pub calibration: Option<CalibrationSetup>,
+    /// A move of the true rig during the run; None: it stays put.
+    pub rig_move: Option<RigMove>,
     /// A moving target whose features are the law's goal (Sec. V); None: the fixed goals.
     pub target: Option<TargetSetup>,
     /// Safety fields after the law, and the constraints they measure; None: none.

@@ -86,6 +86,8 @@ pub fn run_spec(law: &str, duration_s: f64) -> RunSetup {
         early_stop: None,
         target: None,
         safety: None,
+        calibration: None,
+        rig_move: None,
     }
 }
 
