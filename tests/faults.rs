@@ -127,6 +127,7 @@ fn recorded_events(run: &RunSetup, traj: &Trajectory) -> Vec<(String, String)> {
         include_toml: None,
         urdf_text: &urdf,
         git_revision: "test",
+        safety: None,
     };
     let bytes = encode_run(&input).expect("the recording encodes");
     let rec = read_run_bytes(&bytes, Path::new("faults.mcap")).expect("the recording reads back");

@@ -22,8 +22,12 @@ fn every_run_of_every_scenario_follows_its_golden_trajectory() {
     for (job, table) in jobs.iter().zip(&tables) {
         let rows = table.rows.len();
         let duration_rows = (job.run.duration_s / vs6d_sim::record::golden::GOLDEN_PERIOD_S).round() as usize;
+        // A run with its safety fields off is made to break its constraint, which may end it
+        // early (straightened at the elbow singularity, the arm overspeeds): its golden file
+        // pins that end instead.
+        let may_end_early = job.run.variant.ends_with("fields_off");
         assert!(
-            rows > duration_rows / 2,
+            rows > duration_rows / 2 || may_end_early,
             "{}: {rows} rows for a {} s run",
             job.path.display(),
             job.run.duration_s

@@ -46,6 +46,7 @@ fn input<'a>(f: &'a Fixture, run: &'a RunSetup, traj: &'a Trajectory) -> RunReco
         include_toml: Some(&f.include_text),
         urdf_text: &f.urdf_text,
         git_revision: "test",
+        safety: None,
     }
 }
 

@@ -120,6 +120,7 @@ fn the_estimate_is_recorded_and_reads_back() {
         include_toml: None,
         urdf_text: &urdf,
         git_revision: "test",
+        safety: None,
     };
     let bytes = encode_run(&input).unwrap();
     let summary = mcap::Summary::read(&bytes).unwrap().unwrap();

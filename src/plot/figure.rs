@@ -7,6 +7,7 @@ use super::fig4::{self, draw_fig4};
 use super::fig5::{self, draw_fig5};
 use super::fig6::{self, draw_fig6};
 use super::fig8::{self, draw_fig8};
+use super::fig9::{self, draw_fig9};
 use super::run::PlotRun;
 use crate::error::{Error, Result};
 use crate::record::Recording;
@@ -44,6 +45,7 @@ pub fn figure_of(scenario_name: &str) -> Option<u32> {
         "test3_local_minima" => Some(5),
         "test4_decoupling" => Some(6),
         "exp1_teach_execute" => Some(8),
+        s if fig9::PANELS.iter().any(|(name, _, _)| *name == s) => Some(9),
         _ => None,
     }
 }
@@ -57,6 +59,7 @@ pub fn wants(scenario_name: &str, law: &str, variant: &str) -> bool {
         Some(5) => fig5::LAWS.contains(&law) && variant == "nominal",
         Some(6) => fig6::LAWS.contains(&law) && variant == "nominal",
         Some(8) => law == fig8::LAW && fig8::VARIANTS.contains(&variant),
+        Some(9) => law == fig9::LAW && fig9::VARIANTS.contains(&variant),
         _ => true,
     }
 }
@@ -74,7 +77,7 @@ pub fn draw_all(scenario_name: &str, runs: &[Recording], out_dir: &Path) -> Resu
     let figure = figure_of(scenario_name).ok_or_else(|| Error::Plot {
         what: scenario_name.into(),
         reason: "no paper figure for this scenario (known: test1_large_motion, test2_calibration_error, \
-                 test3_local_minima, test4_decoupling, exp1_teach_execute)"
+                 test3_local_minima, test4_decoupling, exp1_teach_execute, exp2_*)"
             .into(),
     })?;
     std::fs::create_dir_all(out_dir).map_err(|e| Error::Io { path: out_dir.to_path_buf(), cause: e })?;
@@ -86,7 +89,8 @@ pub fn draw_all(scenario_name: &str, runs: &[Recording], out_dir: &Path) -> Resu
         4 => draw_fig4(runs, out_dir),
         5 => draw_fig5(runs, out_dir),
         6 => draw_fig6(runs, out_dir),
-        _ => draw_fig8(runs, out_dir),
+        8 => draw_fig8(runs, out_dir),
+        _ => draw_fig9(scenario_name, runs, out_dir),
     }?;
     files.extend(estimates);
     Ok(files)

@@ -1,4 +1,4 @@
-//! Figures 3–6 and 8 of the paper as PNG files, one per panel, drawn with plotters and a bundled
+//! Figures 3–6, 8 and 9 of the paper as PNG files, one per panel, drawn with plotters and a bundled
 //! font. Input is one [`Recording`](crate::record::Recording) per run (a trajectory and its
 //! metadata, read from a file or just simulated); output is files in a directory, nothing
 //! printed.
@@ -9,6 +9,7 @@ pub(crate) mod fig4;
 pub(crate) mod fig5;
 pub(crate) mod fig6;
 pub(crate) mod fig8;
+pub(crate) mod fig9;
 pub mod figure;
 pub mod image;
 pub(crate) mod panels;

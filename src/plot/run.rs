@@ -53,6 +53,9 @@ pub struct PlotRun {
     pub features: Vec<Vec<f64>>,
     /// A moving target, when the run tracked one.
     pub target: Option<PlotTarget>,
+    /// Each safety constraint's name and margin at every sample (m; rad for the
+    /// singularity); empty without safety fields.
+    pub constraints: Vec<(String, Vec<f64>)>,
 }
 
 /// A moving target as the figures draw it, sample by sample.
@@ -142,6 +145,15 @@ impl PlotRun {
             twist: s.iter().map(|x| x.twist).collect(),
             features: s.iter().map(|x| x.s.iter().copied().collect()).collect(),
             target,
+            constraints: if traj.constraints.len() == s.len() {
+                traj.constraint_names
+                    .iter()
+                    .enumerate()
+                    .map(|(k, n)| (n.clone(), traj.constraints.iter().map(|c| c.margins[k]).collect()))
+                    .collect()
+            } else {
+                Vec::new()
+            },
             goals,
         }
     }

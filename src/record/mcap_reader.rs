@@ -12,11 +12,12 @@ use super::messages::{
     PoseMsg,
 };
 use super::recording::{Recording, RunMetadata};
+use super::safety_messages::ConstraintsMsg;
 use super::schemas;
 use super::target_messages::{PoseInFrame, TargetFeaturesMsg};
 use crate::error::{Error, Result};
 use crate::robot::JointVector;
-use crate::sim::trajectory::TargetSample;
+use crate::sim::trajectory::{ConstraintSample, TargetSample};
 use crate::sim::{Event, EventKind, Goal, Sample, Stop, Trajectory};
 
 fn decode<T: DeserializeOwned>(path: &Path, topic: &str, data: &[u8]) -> Result<T> {
@@ -145,6 +146,7 @@ pub fn read_run_bytes(bytes: &[u8], path: &Path) -> Result<Recording> {
         Vec<TargetFeaturesMsg>,
     ) = (Vec::new(), Vec::new(), Vec::new());
     let mut estimates = Vec::new();
+    let mut constraints: Vec<ConstraintsMsg> = Vec::new();
     for message in mcap::MessageStream::new(bytes).map_err(|e| err(format!("cannot read messages: {e}")))? {
         let message = message.map_err(|e| err(format!("cannot read a message: {e}")))?;
         let topic = message.channel.topic.as_str();
@@ -158,6 +160,7 @@ pub fn read_run_bytes(bytes: &[u8], path: &Path) -> Result<Recording> {
             t if t == schemas::LAW_OUTPUT.topic => outputs.push(decode(path, topic, data)?),
             t if t == schemas::CONTROLLER.topic => controller.push(decode(path, topic, data)?),
             t if t == schemas::TARGET_POSE.topic => held.push(decode(path, topic, data)?),
+            t if t == schemas::CONSTRAINTS.topic => constraints.push(decode(path, topic, data)?),
             t if t == schemas::TARGET_INTENDED_POSE.topic => intended.push(decode(path, topic, data)?),
             t if t == schemas::TARGET_FEATURES.topic => target_px.push(decode(path, topic, data)?),
             t if t == schemas::GOAL.topic => {
@@ -245,8 +248,17 @@ pub fn read_run_bytes(bytes: &[u8], path: &Path) -> Result<Recording> {
         hold_s: 0.0,
         theta_hat: Vec::new(),
         target,
-        constraint_names: Vec::new(),
-        constraints: Vec::new(),
+        constraint_names: constraints
+            .first()
+            .map(|c| c.constraints.iter().map(|x| x.name.clone()).collect())
+            .unwrap_or_default(),
+        constraints: constraints
+            .iter()
+            .map(|c| ConstraintSample {
+                margins: c.constraints.iter().map(|x| x.margin).collect(),
+                active: c.constraints.iter().map(|x| x.active).collect(),
+            })
+            .collect(),
         calibration: estimates,
     };
     Ok(Recording { trajectory, metadata })

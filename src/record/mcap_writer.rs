@@ -15,15 +15,18 @@ use mcap::{Attachment, Compression, WriteOptions, Writer};
 use serde::Serialize;
 
 use super::calibration::{self, CALIBRATION_CHANNELS};
+use super::foxglove::SceneUpdate;
 use super::foxglove::{
     annotations, calibration, camera_transforms, robot_transforms, scene, FrameTransforms, Time,
     LEFT_CAMERA_FRAME, RIGHT_CAMERA_FRAME,
 };
 use super::messages::{self, EventMsg};
+use super::safety_messages;
 use super::schemas::{self, schema_document, ChannelDef, CHANNELS, TARGET_CHANNELS};
 use super::target_messages::{self, taught_path};
 use crate::error::{Error, Result};
 use crate::robot::RobotModel;
+use crate::safety::{Safety, SafetySpec};
 use crate::scenario::Scenario;
 use crate::sim::{EventKind, RunSetup, Trajectory};
 use crate::vision::{Marker, StereoRig};
@@ -57,6 +60,8 @@ pub struct RunRecordInput<'a> {
     pub urdf_text: &'a str,
     /// The source revision the program was built from (`git rev-parse HEAD`, or `unknown`).
     pub git_revision: &'a str,
+    /// The run's safety fields, whose geometry `/scene` shows; None without.
+    pub safety: Option<&'a SafetySpec>,
 }
 
 impl<'a> RunRecordInput<'a> {
@@ -78,6 +83,7 @@ impl<'a> RunRecordInput<'a> {
             include_toml: scenario.include.as_ref().map(|i| i.text.as_str()),
             urdf_text,
             git_revision,
+            safety: run.safety.as_ref(),
         }
     }
 }
@@ -111,6 +117,9 @@ pub fn channels_of(trajectory: &Trajectory) -> Vec<ChannelDef> {
     }
     if !trajectory.target.is_empty() {
         channels.extend(TARGET_CHANNELS);
+    }
+    if !trajectory.constraints.is_empty() {
+        channels.push(schemas::CONSTRAINTS);
     }
     channels
 }
@@ -197,6 +206,8 @@ fn write_messages(rec: &mut Recorder, input: &RunRecordInput) -> Result<()> {
     let stride = |period: f64| ((period / record_dt).round() as usize).max(1);
     let (display, fixed) = (stride(DISPLAY_PERIOD_S), stride(STATIC_PERIOD_S));
     let mut events = traj.events.iter().peekable();
+    // Safety specs were checked when the run was planned.
+    let safety = input.safety.and_then(|spec| Safety::new(spec, input.robot).ok());
     let mut next_goal = 0;
     for (i, s) in samples.iter().enumerate() {
         let ns = nanoseconds(s.t);
@@ -217,6 +228,13 @@ fn write_messages(rec: &mut Recorder, input: &RunRecordInput) -> Result<()> {
         rec.put(schemas::LAW_ERROR, ns, &messages::law_error(s))?;
         rec.put(schemas::LAW_OUTPUT, ns, &messages::law_output(s))?;
         rec.put(schemas::CONTROLLER, ns, &messages::controller(s))?;
+        if let Some(c) = traj.constraints.get(i) {
+            rec.put(
+                schemas::CONSTRAINTS,
+                ns,
+                &safety_messages::constraints_msg(s.t, &traj.constraint_names, c),
+            )?;
+        }
         if let Some(target) = traj.target.get(i) {
             rec.put(schemas::TARGET_POSE, ns, &target_messages::held_pose(stamp, target))?;
             rec.put(schemas::TARGET_INTENDED_POSE, ns, &target_messages::intended_pose(stamp, target))?;
@@ -245,6 +263,16 @@ fn write_messages(rec: &mut Recorder, input: &RunRecordInput) -> Result<()> {
                 transforms.extend(camera_transforms(stamp, input.rig));
             }
             rec.put(schemas::TF, ns, &FrameTransforms { transforms })?;
+            if let Some(safety) = &safety {
+                let update = SceneUpdate {
+                    deletions: Vec::new(),
+                    entities: vec![safety_messages::safety_scene(
+                        stamp,
+                        &safety.scene(input.robot, &s.q, s.t),
+                    )],
+                };
+                rec.put(schemas::SCENE, ns, &update)?;
+            }
             if let Some(goal) = traj.goals.get(s.goal) {
                 rec.put(schemas::LEFT_ANNOTATIONS, ns, &annotations(stamp, &s.left_px, &goal.left_px))?;
                 rec.put(schemas::RIGHT_ANNOTATIONS, ns, &annotations(stamp, &s.right_px, &goal.right_px))?;

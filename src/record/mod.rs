@@ -13,6 +13,7 @@ pub mod mcap_reader;
 pub mod mcap_writer;
 pub mod messages;
 pub mod recording;
+pub mod safety_messages;
 pub mod schemas;
 pub mod target_messages;
 

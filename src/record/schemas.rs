@@ -75,6 +75,9 @@ pub const TARGET_INTENDED_POSE: ChannelDef =
 pub const TARGET_FEATURES: ChannelDef =
     ChannelDef { topic: "/target/features", schema: "vs6d.TargetFeatures" };
 
+/// `/constraints`: each safety constraint's margin and whether its field acts.
+pub const CONSTRAINTS: ChannelDef = ChannelDef { topic: "/constraints", schema: "vs6d.Constraints" };
+
 /// The channels a run with a moving target adds, after [`CHANNELS`].
 pub const TARGET_CHANNELS: [ChannelDef; 3] = [TARGET_POSE, TARGET_INTENDED_POSE, TARGET_FEATURES];
 
@@ -132,6 +135,7 @@ pub fn schema_document(name: &str) -> Option<Value> {
         "foxglove.SceneUpdate" => document::<SceneUpdate>(),
         "foxglove.PoseInFrame" => document::<super::calibration::PoseInFrame>(),
         "vs6d.TargetFeatures" => document::<TargetFeaturesMsg>(),
+        "vs6d.Constraints" => document::<super::safety_messages::ConstraintsMsg>(),
         "vs6d.CalibrationCondition" => document::<super::calibration::CalibrationConditionMsg>(),
         _ => return None,
     };
@@ -145,7 +149,7 @@ mod tests {
 
     #[test]
     fn every_channel_schema_is_titled_by_its_name() {
-        for c in CHANNELS.iter().chain(&TARGET_CHANNELS) {
+        for c in CHANNELS.iter().chain(&TARGET_CHANNELS).chain(&[CONSTRAINTS]) {
             let doc = schema_document(c.schema).expect("every channel's schema is defined");
             assert_eq!(doc["title"], c.schema, "{}", c.topic);
             assert_eq!(doc["type"], "object", "{}", c.topic);

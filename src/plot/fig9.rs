@@ -1,0 +1,123 @@
+//! Fig. 9 (Sec. V, Experiment 2, a moving target around a person), one panel per scenario:
+//! (a) live tracking and (b) the target lost — the marker position, the hand's against the
+//! robot's, with the lost stretches marked; (c)–(f) the singularity, the table,
+//! self-collision and the obstacle — the constraint's margin against time with its field on
+//! and off (below zero a violation).
+
+use std::path::{Path, PathBuf};
+
+use plotters::style::RGBColor;
+
+use super::figure::require;
+use super::run::PlotRun;
+use super::series::{draw_time_panel, Curve, TimeChart};
+use super::style::{component_colour, law_colour, law_label};
+use crate::error::{Error, Result};
+
+/// The law Fig. 9 shows.
+pub const LAW: &str = "6dvs";
+/// The runs it draws: with the fields, and with them off.
+pub const VARIANTS: [&str; 2] = ["nominal", "fields_off"];
+
+/// The panel letter and name of each Experiment 2 scenario.
+pub const PANELS: [(&str, &str, &str); 6] = [
+    ("exp2_tracking", "a", "live tracking"),
+    ("exp2_target_lost", "b", "target lost and re-acquired"),
+    ("exp2_singularity", "c", "elbow singularity"),
+    ("exp2_table", "d", "table"),
+    ("exp2_self_collision", "e", "self-collision"),
+    ("exp2_obstacle", "f", "obstacle"),
+];
+
+const HAND: RGBColor = RGBColor(150, 150, 150);
+const FIELD_OFF: RGBColor = RGBColor(214, 39, 40);
+
+fn t_range(run: &PlotRun) -> (f64, f64) {
+    match (run.t.first(), run.t.last()) {
+        (Some(a), Some(b)) if b > a => (*a, *b),
+        _ => (0.0, 1.0),
+    }
+}
+
+/// Times the target's detection is lost or found again.
+fn detection_changes(run: &PlotRun) -> Vec<f64> {
+    let Some(target) = &run.target else { return Vec::new() };
+    (1..run.t.len()).filter(|&i| target.detected[i] != target.detected[i - 1]).map(|i| run.t[i]).collect()
+}
+
+/// Draw the Fig. 9 panel of `scenario` from its runs into `out_dir`.
+pub fn draw_fig9(scenario: &str, runs: &[PlotRun], out_dir: &Path) -> Result<Vec<PathBuf>> {
+    let (_, letter, what) = PANELS.iter().find(|(s, _, _)| *s == scenario).copied().ok_or_else(|| {
+        Error::Plot { what: "fig9".into(), reason: format!("{scenario} is not an Experiment 2 scenario") }
+    })?;
+    let pick = |v: &str| runs.iter().find(|r| r.law == LAW && r.variant == v);
+    let run = pick(VARIANTS[0]).ok_or_else(|| Error::Plot {
+        what: "fig9".into(),
+        reason: format!("no {LAW} nominal run among the runs"),
+    })?;
+    require("fig9", &[run])?;
+    let law = law_label(LAW);
+    let title = format!("Fig. 9({letter}) Exp. 2: {law}, {what}");
+    let file = out_dir.join(format!("fig9_{letter}_{}_6dvs.png", scenario.trim_start_matches("exp2_")));
+    let charts: Vec<TimeChart> = if run.constraints.is_empty() {
+        let target = run.target.as_ref().ok_or_else(|| Error::Plot {
+            what: "fig9".into(),
+            reason: "the run tracked no moving target and measured no constraint".into(),
+        })?;
+        let marks = detection_changes(run);
+        ["x", "y", "z"]
+            .iter()
+            .enumerate()
+            .map(|(k, axis)| TimeChart {
+                y_axis: format!("{axis} (m)"),
+                curves: vec![
+                    Curve::from_samples(
+                        format!("{axis} hand"),
+                        HAND,
+                        &run.t,
+                        target.held_position_m.iter().map(|p| Some(p[k])),
+                    ),
+                    Curve::from_samples(
+                        format!("{axis} robot"),
+                        component_colour(k),
+                        &run.t,
+                        run.position_m.iter().map(|p| Some(p[k])),
+                    ),
+                ],
+                marks_s: marks.clone(),
+            })
+            .collect()
+    } else {
+        let off = pick(VARIANTS[1]);
+        run.constraints
+            .iter()
+            .map(|(name, margins)| {
+                let unit = if name == "singularity" { "rad" } else { "m" };
+                let mut curves = vec![
+                    Curve::from_samples(
+                        format!("{name}, field on"),
+                        law_colour(LAW),
+                        &run.t,
+                        margins.iter().map(|m| Some(*m)),
+                    ),
+                    Curve::from_samples("violation below 0", HAND, &run.t, run.t.iter().map(|_| Some(0.0)))
+                        .dashed(),
+                ];
+                if let Some((_, m)) =
+                    off.and_then(|o| o.constraints.iter().find(|(n, _)| n == name).map(|c| (o, c)))
+                {
+                    let o = off.expect("found above");
+                    curves.push(Curve::from_samples(
+                        format!("{name}, field off"),
+                        FIELD_OFF,
+                        &o.t,
+                        m.1.iter().map(|v| Some(*v)),
+                    ));
+                }
+                TimeChart { y_axis: format!("{name} margin ({unit})"), curves, marks_s: Vec::new() }
+            })
+            .collect()
+    };
+    draw_time_panel(&file, &title, t_range(run), &charts)?;
+    Ok(vec![file])
+}
