@@ -11,7 +11,7 @@ use plotters::style::RGBColor;
 use super::figure::require;
 use super::run::PlotRun;
 use super::series::{draw_time_panel, Curve, TimeChart};
-use super::style::{component_colour, law_colour, law_label};
+use super::style::{component_colour, law_label};
 use crate::error::{Error, Result};
 
 /// The law Fig. 9 shows.
@@ -30,6 +30,7 @@ pub const PANELS: [(&str, &str, &str); 6] = [
 ];
 
 const HAND: RGBColor = RGBColor(150, 150, 150);
+const FIELD_ON: RGBColor = RGBColor(31, 119, 180);
 const FIELD_OFF: RGBColor = RGBColor(214, 39, 40);
 
 fn t_range(run: &PlotRun) -> (f64, f64) {
@@ -96,7 +97,7 @@ pub fn draw_fig9(scenario: &str, runs: &[PlotRun], out_dir: &Path) -> Result<Vec
                 let mut curves = vec![
                     Curve::from_samples(
                         format!("{name}, field on"),
-                        law_colour(LAW),
+                        FIELD_ON,
                         &run.t,
                         margins.iter().map(|m| Some(*m)),
                     ),
