@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use plotters::style::RGBColor;
 
 use super::figure::require;
-use super::run::PlotRun;
+use super::run::{PlotRun, PlotTarget};
 use super::series::{draw_time_panel, Curve, TimeChart};
 use super::style::{component_colour, feature_layout, law_colour, law_label};
 use crate::error::{Error, Result};
@@ -20,13 +20,41 @@ pub const LAW: &str = "6dvs";
 pub const VARIANTS: [&str; 2] = ["nominal", "no_feed_forward"];
 
 /// The hand's colour (the taught, noisy target).
-const HAND: RGBColor = RGBColor(150, 150, 150);
+pub(crate) const HAND: RGBColor = RGBColor(150, 150, 150);
 
 fn t_range(run: &PlotRun) -> (f64, f64) {
     match (run.t.first(), run.t.last()) {
         (Some(a), Some(b)) if b > a => (*a, *b),
         _ => (0.0, 1.0),
     }
+}
+
+/// The marker-centre position of `run` against the hand's (`target`), x, y and z stacked, with
+/// `contrast`'s dashed (the run without feed-forward) and vertical lines at `marks_s`.
+pub(crate) fn hand_and_robot_positions(
+    run: &PlotRun,
+    target: &PlotTarget,
+    contrast: Option<&PlotRun>,
+    marks_s: Vec<f64>,
+) -> Vec<TimeChart> {
+    ["x", "y", "z"]
+        .iter()
+        .enumerate()
+        .map(|(k, axis)| {
+            let hand = target.held_position_m.iter().map(|p| Some(p[k]));
+            let robot = run.position_m.iter().map(|p| Some(p[k]));
+            let mut curves = vec![
+                Curve::from_samples(format!("{axis} hand"), HAND, &run.t, hand),
+                Curve::from_samples(format!("{axis} robot"), component_colour(k), &run.t, robot),
+            ];
+            if let Some(c) = contrast {
+                let values = c.position_m.iter().map(|p| Some(p[k]));
+                let label = format!("{axis} robot, no feed-forward");
+                curves.push(Curve::from_samples(label, component_colour(k), &c.t, values).dashed());
+            }
+            TimeChart { y_axis: format!("{axis} (m)"), curves, marks_s: marks_s.clone() }
+        })
+        .collect()
 }
 
 /// Draw Fig. 8 from the Experiment 1 runs into `out_dir`; returns the files written.
@@ -80,39 +108,7 @@ pub fn draw_fig8(runs: &[PlotRun], out_dir: &Path) -> Result<Vec<PathBuf>> {
     )?;
     files.push(file);
 
-    let position: Vec<TimeChart> = ["x", "y", "z"]
-        .iter()
-        .enumerate()
-        .map(|(k, axis)| {
-            let mut curves = vec![
-                Curve::from_samples(
-                    format!("{axis} hand"),
-                    HAND,
-                    &run.t,
-                    target.held_position_m.iter().map(|p| Some(p[k])),
-                ),
-                Curve::from_samples(
-                    format!("{axis} robot"),
-                    component_colour(k),
-                    &run.t,
-                    run.position_m.iter().map(|p| Some(p[k])),
-                ),
-            ];
-            if let Some(c) = contrast {
-                let values = c.position_m.iter().map(|p| Some(p[k]));
-                curves.push(
-                    Curve::from_samples(
-                        format!("{axis} robot, no feed-forward"),
-                        component_colour(k),
-                        &c.t,
-                        values,
-                    )
-                    .dashed(),
-                );
-            }
-            TimeChart { y_axis: format!("{axis} (m)"), curves, marks_s: Vec::new() }
-        })
-        .collect();
+    let position = hand_and_robot_positions(run, target, contrast, Vec::new());
     let file = out_dir.join("fig8_2_cartesian_position_6dvs.png");
     draw_time_panel(
         &file,

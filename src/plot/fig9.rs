@@ -8,10 +8,11 @@ use std::path::{Path, PathBuf};
 
 use plotters::style::RGBColor;
 
+use super::fig8::{hand_and_robot_positions, HAND};
 use super::figure::require;
 use super::run::PlotRun;
 use super::series::{draw_time_panel, Curve, TimeChart};
-use super::style::{component_colour, law_label};
+use super::style::law_label;
 use crate::error::{Error, Result};
 
 /// The law Fig. 9 shows.
@@ -29,7 +30,6 @@ pub const PANELS: [(&str, &str, &str); 6] = [
     ("exp2_obstacle", "f", "obstacle"),
 ];
 
-const HAND: RGBColor = RGBColor(150, 150, 150);
 const FIELD_ON: RGBColor = RGBColor(31, 119, 180);
 const FIELD_OFF: RGBColor = RGBColor(214, 39, 40);
 
@@ -65,29 +65,7 @@ pub fn draw_fig9(scenario: &str, runs: &[PlotRun], out_dir: &Path) -> Result<Vec
             what: "fig9".into(),
             reason: "the run tracked no moving target and measured no constraint".into(),
         })?;
-        let marks = detection_changes(run);
-        ["x", "y", "z"]
-            .iter()
-            .enumerate()
-            .map(|(k, axis)| TimeChart {
-                y_axis: format!("{axis} (m)"),
-                curves: vec![
-                    Curve::from_samples(
-                        format!("{axis} hand"),
-                        HAND,
-                        &run.t,
-                        target.held_position_m.iter().map(|p| Some(p[k])),
-                    ),
-                    Curve::from_samples(
-                        format!("{axis} robot"),
-                        component_colour(k),
-                        &run.t,
-                        run.position_m.iter().map(|p| Some(p[k])),
-                    ),
-                ],
-                marks_s: marks.clone(),
-            })
-            .collect()
+        hand_and_robot_positions(run, target, None, detection_changes(run))
     } else {
         let off = pick(VARIANTS[1]);
         run.constraints
