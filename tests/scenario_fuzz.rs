@@ -15,6 +15,8 @@ use vs6d_sim::sim::plan::plan;
 const BASE: &str = include_str!("../scenarios/test4_decoupling.toml");
 /// A tracking scenario: its `[target]` and segments get mutated too.
 const TRACKING: &str = include_str!("../scenarios/exp1_teach_execute.toml");
+/// A scenario with a safety field and an obstacle: `[safety]` gets mutated too.
+const SAFETY: &str = include_str!("../scenarios/exp2_obstacle.toml");
 
 fn setup() -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();
@@ -79,6 +81,13 @@ proptest! {
     fn mutated_tracking_scenarios_fail_cleanly(m1 in mutation(TRACKING.len()), m2 in mutation(TRACKING.len()), solve_too in prop::bool::weighted(0.05)) {
         thread_local!(static DIR: tempfile::TempDir = setup());
         let text = apply(&apply(TRACKING, &m1), &m2);
+        DIR.with(|d| check_one(d.path(), &text, solve_too))?;
+    }
+
+    #[test]
+    fn mutated_safety_scenarios_fail_cleanly(m1 in mutation(SAFETY.len()), m2 in mutation(SAFETY.len()), solve_too in prop::bool::weighted(0.05)) {
+        thread_local!(static DIR: tempfile::TempDir = setup());
+        let text = apply(&apply(SAFETY, &m1), &m2);
         DIR.with(|d| check_one(d.path(), &text, solve_too))?;
     }
 }

@@ -2,6 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::scenario::validate::MAX_DURATION_S;
+
 /// When the desired features are made.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -168,6 +170,17 @@ impl TargetSpec {
         for (i, s) in self.segments.iter().enumerate() {
             check_segment(s).map_err(|(f, why)| (format!("target.segment.{i}.{f}"), why))?;
         }
+        // The path is checked to stay in view every 50 ms: a path longer than any run may
+        // last would be a time bomb for that check and means nothing to a run.
+        if self.end_s() > MAX_DURATION_S {
+            return Err((
+                "target.segment".into(),
+                format!(
+                    "the path ends at {} s, later than the {MAX_DURATION_S} s a run may last",
+                    self.end_s()
+                ),
+            ));
+        }
         Ok(())
     }
 }
@@ -215,5 +228,40 @@ fn check_segment(s: &TargetSegmentSpec) -> Result<(), (String, String)> {
             }
         }
         _ => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pause(duration_s: f64) -> TargetSegmentSpec {
+        TargetSegmentSpec {
+            kind: SegmentKind::Pause,
+            duration_s,
+            move_mm: None,
+            turn_deg: None,
+            center_mm: None,
+            axis: None,
+            angle_deg: None,
+        }
+    }
+
+    #[test]
+    fn a_path_longer_than_any_run_is_refused_by_field() {
+        // Found by the fuzz: a 4e300 s segment made the in-view check loop for ever.
+        let spec = TargetSpec { segments: vec![pause(1.0), pause(4e300)], ..TargetSpec::default() };
+        let (field, why) = spec.check().unwrap_err();
+        assert_eq!(field, "target.segment");
+        assert!(why.contains("later than"), "{why}");
+        assert!(TargetSpec { segments: vec![pause(1.0)], ..TargetSpec::default() }.check().is_ok());
+    }
+
+    #[test]
+    fn a_field_of_another_kind_of_segment_is_named() {
+        let mut seg = pause(1.0);
+        seg.axis = Some([0.0, 0.0, 1.0]);
+        let spec = TargetSpec { segments: vec![pause(1.0), seg], ..TargetSpec::default() };
+        assert_eq!(spec.check().unwrap_err().0, "target.segment.1.axis");
     }
 }
