@@ -82,16 +82,11 @@ pub fn draw_fig9(scenario: &str, runs: &[PlotRun], out_dir: &Path) -> Result<Vec
                     Curve::from_samples("violation below 0", HAND, &run.t, run.t.iter().map(|_| Some(0.0)))
                         .dashed(),
                 ];
-                if let Some((_, m)) =
-                    off.and_then(|o| o.constraints.iter().find(|(n, _)| n == name).map(|c| (o, c)))
-                {
-                    let o = off.expect("found above");
-                    curves.push(Curve::from_samples(
-                        format!("{name}, field off"),
-                        FIELD_OFF,
-                        &o.t,
-                        m.1.iter().map(|v| Some(*v)),
-                    ));
+                let off_margins =
+                    off.and_then(|o| Some((o, &o.constraints.iter().find(|(n, _)| n == name)?.1)));
+                if let Some((o, m)) = off_margins {
+                    let values = m.iter().map(|v| Some(*v));
+                    curves.push(Curve::from_samples(format!("{name}, field off"), FIELD_OFF, &o.t, values));
                 }
                 TimeChart { y_axis: format!("{name} margin ({unit})"), curves, marks_s: Vec::new() }
             })

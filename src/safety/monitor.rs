@@ -209,6 +209,20 @@ impl Safety {
         *fields.chain(obstacles).nth(constraint).expect("every pair's constraint is measured")
     }
 
+    /// q̇_apf = −Σ ∇_q U over the active pairs at `q` and `t` alone, as the loop needs it every
+    /// law update: the same sum, in the same order, as [`Safety::evaluate`]'s, without the
+    /// readings (their names are strings, built anew each call).
+    pub fn field(&self, model: &RobotModel, q: &JointVector, t: f64) -> JointVector {
+        let mut qd_apf = JointVector::zeros();
+        for pair in self.pairs(model, q, t) {
+            let g = self.gains(pair.constraint);
+            if g.active(pair.margin) {
+                qd_apf += pair.gradient * g.push(pair.margin);
+            }
+        }
+        qd_apf
+    }
+
     /// The constraints at configuration `q` and time `t` (s), and q̇_apf = −Σ ∇_q U over the
     /// active pairs (each pair its own Khatib potential on its margin).
     pub fn evaluate(&self, model: &RobotModel, q: &JointVector, t: f64) -> SafetyState {

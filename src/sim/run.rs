@@ -430,7 +430,7 @@ impl<'a> Simulation<'a> {
             Some(target) => target.update_goal(self.law.as_mut(), &ctx, &current),
             None => Ok(None),
         };
-        let qd_field = self.safety.as_ref().map(|s| s.evaluate(model, q, t).qd_apf);
+        let qd_field = self.safety.as_ref().map(|s| s.field(model, q, t));
         let step = goal_rate.and_then(|goal_rate| {
             let input = LawStepInput {
                 robot_jacobian: &robot_jacobian,
@@ -528,7 +528,7 @@ impl<'a> Simulation<'a> {
                 held: path.held_pose(t),
                 intended_left_px: seen.left,
                 intended_right_px: seen.right,
-                desired_px: target.stream.desired().0,
+                desired_px: target.stream.desired_px(),
                 detected: target.stream.detected(),
                 in_window: t >= target.track_from_s,
             });

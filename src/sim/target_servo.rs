@@ -30,6 +30,8 @@ pub struct TargetServo {
     pub stream: TargetStream,
     /// The law at the goal a moment earlier (None without feed-forward).
     earlier: Option<Box<dyn Law>>,
+    /// The law's angle components, whose difference wraps (its layout, taken once).
+    angles: Vec<usize>,
     /// Start of the tracking-error window (s).
     pub track_from_s: f64,
 }
@@ -40,6 +42,7 @@ impl TargetServo {
         TargetServo {
             stream,
             earlier: spec.feed_forward.then(|| law.clone_law()),
+            angles: angle_components(law),
             track_from_s: spec.track_from(),
         }
     }
@@ -57,8 +60,13 @@ impl TargetServo {
         let Some(earlier) = self.earlier.as_mut() else {
             return Ok(None);
         };
-        goal_rate(law, earlier.as_mut(), ctx, current, &desired, &rate).map(Some)
+        goal_rate_wrapped(law, earlier.as_mut(), ctx, current, &desired, &rate, &self.angles).map(Some)
     }
+}
+
+/// The components of `law`'s error that are angles (blocks drawn in degrees).
+fn angle_components(law: &dyn Law) -> Vec<usize> {
+    law.feature_layout().into_iter().filter(|b| b.scale == DEG).flat_map(|b| b.indices).collect()
 }
 
 /// ∂e/∂t at `current` for a goal at the pixels `desired` moving at `rate` (px/s): `law`
@@ -71,6 +79,19 @@ pub fn goal_rate(
     desired: &[f64],
     rate: &[f64],
 ) -> Result<DVector<f64>> {
+    goal_rate_wrapped(law, earlier, ctx, current, desired, rate, &angle_components(law))
+}
+
+/// [`goal_rate`] with the law's angle components given (`angles`).
+fn goal_rate_wrapped(
+    law: &dyn Law,
+    earlier: &mut dyn Law,
+    ctx: &LawContext,
+    current: &StereoObservation,
+    desired: &[f64],
+    rate: &[f64],
+    angles: &[usize],
+) -> Result<DVector<f64>> {
     let h = GOAL_RATE_STEP_S;
     let before: Vec<f64> = desired.iter().zip(rate).map(|(s, r)| s - r * h).collect();
     earlier.set_goal(ctx, &observation_of(&before))?;
@@ -78,10 +99,8 @@ pub fn goal_rate(
     let e_before = earlier.evaluate(ctx, current)?.e;
     let mut de = e_now - e_before;
     // An angle error that wraps at ±π between the two goals moved by 2π less than it seems.
-    for block in law.feature_layout().iter().filter(|b| b.scale == DEG) {
-        for &i in &block.indices {
-            de[i] = wrap_angle(de[i]);
-        }
+    for &i in angles {
+        de[i] = wrap_angle(de[i]);
     }
     Ok(de / h)
 }

@@ -134,15 +134,7 @@ mod tests {
     use crate::target::spec::SegmentKind;
 
     fn seg(kind: SegmentKind, duration_s: f64) -> TargetSegmentSpec {
-        TargetSegmentSpec {
-            kind,
-            duration_s,
-            move_mm: None,
-            turn_deg: None,
-            center_mm: None,
-            axis: None,
-            angle_deg: None,
-        }
+        TargetSegmentSpec::new(kind, duration_s)
     }
 
     #[test]

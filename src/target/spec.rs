@@ -53,6 +53,13 @@ pub struct TargetSegmentSpec {
     pub angle_deg: Option<f64>,
 }
 
+impl TargetSegmentSpec {
+    /// A segment of `kind` lasting `duration_s`, with none of its optional fields set.
+    pub fn new(kind: SegmentKind, duration_s: f64) -> Self {
+        Self { kind, duration_s, move_mm: None, turn_deg: None, center_mm: None, axis: None, angle_deg: None }
+    }
+}
+
 /// A moving target (scenario `[target]` table). Its path starts at the scenario's desired
 /// endpoint (Table I's desired pixels), rests there until `start_s`, then runs its segments
 /// in order and rests at the last pose. The run's goal is that last pose.
@@ -236,15 +243,7 @@ mod tests {
     use super::*;
 
     fn pause(duration_s: f64) -> TargetSegmentSpec {
-        TargetSegmentSpec {
-            kind: SegmentKind::Pause,
-            duration_s,
-            move_mm: None,
-            turn_deg: None,
-            center_mm: None,
-            axis: None,
-            angle_deg: None,
-        }
+        TargetSegmentSpec::new(SegmentKind::Pause, duration_s)
     }
 
     #[test]

@@ -137,6 +137,11 @@ impl TargetStream {
         }
     }
 
+    /// The desired pixels now (16 coordinates, left then right).
+    pub fn desired_px(&self) -> Vec<f64> {
+        self.filter.values()
+    }
+
     /// The desired pixels now (16 coordinates, left then right) and their rate (px/s).
     pub fn desired(&self) -> (Vec<f64>, Vec<f64>) {
         (self.filter.values(), self.filter.rates())
