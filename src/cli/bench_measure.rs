@@ -45,7 +45,7 @@ fn sweep_rate(threads: usize) -> anyhow::Result<f64> {
     let prepared = vs6d_sim::sweep::runs::Prepared::new(sweep)?;
     let (pool, _) = super::args::thread_pool(Some(threads))?;
     let start = Instant::now();
-    let (rows, _) = pool.install(|| prepared.run_samples(&samples, &|_| false, &|| {}))?;
+    let rows = pool.install(|| prepared.run_samples(&samples, &|_| false, &|| {}))?.rows;
     Ok(rows.len() as f64 / start.elapsed().as_secs_f64())
 }
 

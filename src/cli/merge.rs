@@ -37,6 +37,17 @@ pub fn run(args: &MergeArgs) -> anyhow::Result<()> {
             f(l.max_line_deviation_mm.p50)
         );
     }
+    let c = &s.coverage;
+    for (class, pairs) in &c.pairs {
+        let cells: Vec<String> = pairs.iter().map(|n| n.to_string()).collect();
+        println!("coverage {class:<14} (pairs per 10° bin, 0–180°): {}", cells.join(" "));
+    }
+    if c.undrawn > 0 {
+        eprintln!("merge: {} samples could not be drawn (see each shard's stderr)", c.undrawn);
+    }
+    for bin in &c.empty_requested {
+        eprintln!("merge: the sweep asks for {bin} and no pair was drawn there");
+    }
     for f in &merged.files {
         println!("wrote {}", f.display());
     }

@@ -9,7 +9,7 @@ use clap::Args;
 use vs6d_sim::record::{write_run, RunRecordInput};
 use vs6d_sim::sim::Status;
 use vs6d_sim::sweep::load_sweep;
-use vs6d_sim::sweep::merge::{read_shard, shard_samples, write_shard, ShardInfo};
+use vs6d_sim::sweep::merge::{read_shard, shard_samples, write_shard, Requested, ShardInfo};
 use vs6d_sim::sweep::runs::Prepared;
 
 use super::run::git_revision;
@@ -108,8 +108,12 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         bar.inc(1);
     };
     let started = std::time::Instant::now();
-    let (rows, kept) = pool.install(|| prepared.run_samples(&samples, &keep, &progress))?;
+    let ran = pool.install(|| prepared.run_samples(&samples, &keep, &progress))?;
     bar.finish_and_clear();
+    for u in &ran.undrawn {
+        eprintln!("sweep {}: {u}; the sample has no rows", prepared.sweep.name);
+    }
+    let (rows, kept) = (ran.rows, ran.kept);
     let revision = git_revision();
     if !kept.is_empty() {
         let dir = out.join("recordings");
@@ -132,6 +136,8 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         samples_total: prepared.sweep.spec.samples,
         samples,
         runs: rows.len(),
+        undrawn: ran.undrawn.iter().map(|u| u.index).collect(),
+        requested: Requested::of(&prepared.sweep.spec.poses),
     };
     write_shard(&out, &info, &rows)?;
     let secs = started.elapsed().as_secs_f64();

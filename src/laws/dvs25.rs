@@ -134,6 +134,10 @@ impl Law for Dvs25 {
     fn units(&self) -> DVector<f64> {
         DVector::from_vec(vec![10.0, 10.0, 0.01, 0.05, 0.05, 0.05])
     }
+    fn euler_pitch_index(&self) -> Option<usize> {
+        Some(4)
+    }
+
     fn feature_layout(&self) -> Vec<FeatureBlock> {
         vec![
             FeatureBlock::new("image error (px)", 0, &["u", "v"], 1.0),

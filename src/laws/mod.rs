@@ -93,6 +93,12 @@ pub trait Law: LawClone + Send + Sync {
     fn feature_layout(&self) -> Vec<FeatureBlock> {
         vec![FeatureBlock::unitless(self.dim())]
     }
+    /// The index in s of the pitch β of a ZYX Euler-angle orientation feature, whose
+    /// cos β = 0 is a singularity of the representation (not of the task); None for a law
+    /// without Euler angles.
+    fn euler_pitch_index(&self) -> Option<usize> {
+        None
+    }
     /// How J_s is inverted: exactly for 6 features, damped otherwise, unless the law says
     /// else.
     fn inverse(&self) -> Inverse {

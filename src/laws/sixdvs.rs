@@ -100,6 +100,10 @@ impl Law for SixDvs {
     fn units(&self) -> DVector<f64> {
         DVector::from_vec(vec![10.0, 10.0, 10.0, 0.05, 0.05, 0.05])
     }
+    fn euler_pitch_index(&self) -> Option<usize> {
+        Some(4)
+    }
+
     fn feature_layout(&self) -> Vec<FeatureBlock> {
         vec![
             FeatureBlock::new("X_s error (px)", 0, &["u_v1", "u_v2", "v_v2"], 1.0),

@@ -231,6 +231,7 @@ pub fn read_run_bytes(bytes: &[u8], path: &Path) -> Result<Recording> {
                 xdot_r: DVector::from_vec(lo.xdot_r),
                 twist: Vector6::from(lo.twist),
                 s_norm: c.s_norm,
+                command_ratio: lo.command_ratio,
                 s_q_norm: c.s_q_norm,
                 theta_drift: c.theta_drift,
                 goal: c.goal,

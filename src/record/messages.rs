@@ -140,6 +140,14 @@ pub struct LawOutputMsg {
     pub xdot_r: Vec<f64>,
     /// True marker twist [v; ω] in the base frame (m/s, rad/s).
     pub twist: [f64; 6],
+    /// ρ = ‖J_s J_s⁺ e‖ / ‖e‖ at the last law update (1 in recordings made before the field
+    /// existed): the share of its error the law still commands away.
+    #[serde(default = "one")]
+    pub command_ratio: f64,
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 /// `/controller`: the sliding-mode controller's state.
@@ -256,6 +264,7 @@ pub fn law_output(s: &Sample) -> LawOutputMsg {
         qd_r: arr6(&s.qd_r),
         xdot_r: s.xdot_r.iter().copied().collect(),
         twist: std::array::from_fn(|i| s.twist[i]),
+        command_ratio: s.command_ratio,
     }
 }
 

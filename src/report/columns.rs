@@ -51,6 +51,8 @@ pub const COLUMNS: &[Column] = &[
     col("peak_torque_nm", "peak τ (N·m)", P(0), true),
     col("limit_hits", "limit hits", D(0), true),
     col("position_disturbance_mm", "disturbance (mm)", D(1), false),
+    col("error_decay_per_s", "error decay (1/s)", D(3), false),
+    col("final_command_ratio", "command ratio", D(3), false),
     col("path_shift_mm", "path shift (mm)", D(1), false),
     col("image_path_shift_px", "image path shift (px)", D(1), false),
     col("estimate_rms_error_px", "estimate RMS (px)", D(2), false),

@@ -456,11 +456,16 @@ pub enum SetpointChangeKind {
 pub struct ConvergenceSpec {
     /// Converged when the max pixel error over both images stays below this (px).
     pub tolerance_px: f64,
-    /// A local minimum: the joints are still (‖q̇‖ below this, rad/s) over the last
-    /// `settle_s` while the error stays above tolerance.
+    /// Joints slower than this (max |q̇|, rad/s) count as still: a sweep's run may end early
+    /// once they have been still for `settle_s` and the window shows a local minimum.
     pub still_rad_s: f64,
-    /// Window over which stillness is judged (s).
+    /// Window over which convergence, stillness and a local minimum are judged (s).
     pub settle_s: f64,
+    /// A local minimum needs the command ratio ρ = ‖J_s J_s⁺ e‖ / ‖e‖ (the share of its error
+    /// the law still commands away) below this over the last `settle_s`.
+    pub local_minimum_command_ratio: f64,
+    /// …and the pixel error's decay rate −d ln(err)/dt over that window below this (1/s).
+    pub local_minimum_decay_per_s: f64,
     /// The online camera estimate counts as settled while its rotation error stays below this
     /// (deg; with `estimate_tolerance_mm`).
     pub estimate_tolerance_deg: f64,
@@ -474,6 +479,8 @@ impl Default for ConvergenceSpec {
             tolerance_px: 1.0,
             still_rad_s: 2e-3,
             settle_s: 2.0,
+            local_minimum_command_ratio: 0.1,
+            local_minimum_decay_per_s: 0.01,
             estimate_tolerance_deg: 1.0,
             estimate_tolerance_mm: 10.0,
         }

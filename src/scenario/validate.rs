@@ -108,6 +108,8 @@ pub fn validate(s: &Scenario) -> Result<()> {
     positive(s, "convergence.tolerance_px", spec.convergence.tolerance_px)?;
     positive(s, "convergence.still_rad_s", spec.convergence.still_rad_s)?;
     positive(s, "convergence.settle_s", spec.convergence.settle_s)?;
+    positive(s, "convergence.local_minimum_command_ratio", spec.convergence.local_minimum_command_ratio)?;
+    positive(s, "convergence.local_minimum_decay_per_s", spec.convergence.local_minimum_decay_per_s)?;
     positive(s, "convergence.estimate_tolerance_deg", spec.convergence.estimate_tolerance_deg)?;
     positive(s, "convergence.estimate_tolerance_mm", spec.convergence.estimate_tolerance_mm)?;
     if spec.plant.solver_iterations == 0 || spec.plant.solver_iterations > 64 {

@@ -60,7 +60,7 @@ type Reader = fn(&RunSummary) -> Value;
 /// Every metric a claim may test (the §11 run fields, a ratio, and the path shifts) and how to
 /// read it: the one list that both validation and evaluation use, so a name is known to both
 /// or neither.
-const METRICS: [(&str, Reader); 26] = [
+const METRICS: [(&str, Reader); 28] = [
     ("status", |r| Value::Text(r.metrics.status.as_str().to_string())),
     ("convergence_time_s", |r| Value::Number(r.metrics.convergence_time_s)),
     ("final_error_px", |r| Value::Number(Some(r.metrics.final_error_px))),
@@ -75,6 +75,8 @@ const METRICS: [(&str, Reader); 26] = [
     ("max_image_line_deviation_px", |r| Value::Number(Some(r.metrics.max_image_line_deviation_px))),
     ("min_border_margin_px", |r| Value::Number(Some(r.metrics.min_border_margin_px))),
     ("position_disturbance_mm", |r| Value::Number(r.metrics.position_disturbance_mm)),
+    ("error_decay_per_s", |r| Value::Number(r.metrics.error_decay_per_s)),
+    ("final_command_ratio", |r| Value::Number(Some(r.metrics.final_command_ratio))),
     ("estimate_rms_error_px", |r| Value::Number(Some(r.metrics.estimate_rms_error_px))),
     ("joint_tracking_rms_rad_s", |r| Value::Number(Some(r.metrics.joint_tracking_rms_rad_s))),
     ("path_shift_mm", |r| Value::Number(r.shift.path_shift_mm)),

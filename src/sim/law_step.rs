@@ -22,6 +22,10 @@ pub struct LawStep {
     pub next_reference: SlidingReference,
     /// q̇_r, scaled down to the speed limit (rad/s).
     pub qd_r: JointVector,
+    /// ρ = ‖J_s J_s⁺ e‖ / ‖e‖ (unit-scaled e): the share of the error the law's own command
+    /// would remove at unit gain. 1 for a square law with an exact inverse; near 0 when the
+    /// law has stopped commanding motion although e ≠ 0 (a local minimum: J_s⁺ e ≈ 0).
+    pub command_ratio: f64,
 }
 
 /// The inputs of one law update that come from the robot and the controller.
@@ -82,7 +86,30 @@ pub fn law_step(
         qd += field;
     }
     let qd_r = limit_speed(&qd, input.max_speeds, input.controller.max_speed_fraction);
-    Ok(LawStep { eval, reference: out, next_reference, qd_r })
+    let command_ratio = command_ratio(&j_s, &eval.e, input.units, damping);
+    Ok(LawStep { eval, reference: out, next_reference, qd_r, command_ratio })
+}
+
+/// ρ = ‖Ĵ Ĵ⁺ ê‖ / ‖ê‖ with ê = e/units and Ĵ = J_s/units (rows), Ĵ⁺ the same (damped)
+/// inverse the loop uses. An exact inverse gives 1; an error of zero gives 1 (nothing is left
+/// to command); a singular J_s gives 0 (nothing can be commanded).
+pub fn command_ratio(j_s: &DMatrix<f64>, e: &DVector<f64>, units: &DVector<f64>, damping: f64) -> f64 {
+    if damping == 0.0 && j_s.nrows() == 6 {
+        return 1.0;
+    }
+    let e_hat = e.component_div(units);
+    let norm = e_hat.norm();
+    if norm == 0.0 {
+        return 1.0;
+    }
+    let mut j_hat = j_s.clone();
+    for (mut row, u) in j_hat.row_iter_mut().zip(units.iter()) {
+        row /= *u;
+    }
+    match joint_reference(&j_hat, &e_hat, damping) {
+        Ok(q) => (&j_hat * DVector::from_column_slice(q.as_slice())).norm() / norm,
+        Err(_) => 0.0,
+    }
 }
 
 /// An error unless the law's features, error, J_s and Δẋ are all finite.

@@ -7,6 +7,8 @@ use std::collections::BTreeMap;
 
 use super::constraint_metrics::{constraint_metrics, ConstraintMetrics};
 use super::tracking::{tracking_metrics, TrackingMetrics};
+use super::mechanism::{failure, Failure};
+use super::stall::{stalled, window_stats, WindowStats};
 use super::trajectory::{Status, Trajectory};
 use crate::calibration::{estimate_metrics, EstimateMetrics};
 use crate::scenario::spec::ConvergenceSpec;
@@ -19,6 +21,8 @@ pub struct Metrics {
     pub status: Status,
     /// Why, in words.
     pub reason: String,
+    /// The mechanism of a run that did not converge (null when it did).
+    pub failure: Option<Failure>,
     /// First time after which the pixel error stays below tolerance (s).
     pub convergence_time_s: Option<f64>,
     /// Max |e| over both images at the end (px).
@@ -46,6 +50,12 @@ pub struct Metrics {
     /// With a setpoint change: largest displacement of the marker centre after the change
     /// from where it was at the change (mm).
     pub position_disturbance_mm: Option<f64>,
+    /// −d ln(err)/dt of the pixel error over the last `settle_s` (1/s, least squares;
+    /// positive while it shrinks): how fast a run that ran out of time was still converging.
+    pub error_decay_per_s: Option<f64>,
+    /// The largest command ratio ρ = ‖J_s J_s⁺ e‖ / ‖e‖ over the last `settle_s`: near 0 when
+    /// the law has stopped commanding motion with error left (1 for square laws).
+    pub final_command_ratio: f64,
     /// Largest deviation of each corner's left-image path from its straight start–goal
     /// segment (px), the IBVS "straight image lines" measure.
     pub max_image_line_deviation_px: f64,
@@ -101,6 +111,7 @@ impl Metrics {
         Self {
             status: Status::Diverged,
             reason,
+            failure: Some(Failure::Numerical),
             convergence_time_s: None,
             final_error_px: f64::NAN,
             final_position_error_mm: f64::NAN,
@@ -113,6 +124,8 @@ impl Metrics {
             peak_torque_nm: [f64::NAN; 6],
             limit_hits: 0,
             position_disturbance_mm: None,
+            error_decay_per_s: None,
+            final_command_ratio: f64::NAN,
             max_image_line_deviation_px: f64::NAN,
             estimate_rms_error_px: f64::NAN,
             joint_tracking_rms_rad_s: f64::NAN,
@@ -186,13 +199,14 @@ fn path_figures(traj: &Trajectory, width: f64, height: f64) -> PathFigures {
 }
 
 /// The status of a run and the words for it: diverged (it stopped early), converged,
-/// a local minimum (joints still with error left), or not converged.
+/// a local minimum (the law stopped commanding motion with error left, and the error no
+/// longer decreases: [`super::stall`]), or not converged.
 fn outcome(
     traj: &Trajectory,
     spec: &ConvergenceSpec,
     convergence_time_s: Option<f64>,
     final_error_px: f64,
-    still: bool,
+    window: &WindowStats,
 ) -> (Status, String) {
     if let Some(stop) = &traj.stop {
         (Status::Diverged, stop.to_string())
@@ -205,19 +219,27 @@ fn outcome(
                 convergence_time_s.unwrap_or(0.0)
             ),
         )
-    } else if still && final_error_px.is_finite() && final_error_px >= spec.tolerance_px {
+    } else if stalled(window, spec) && final_error_px.is_finite() && final_error_px >= spec.tolerance_px {
         (
             Status::LocalMinimum,
             format!(
-                "joints still (‖q̇‖ < {} rad/s over the last {} s) with {:.2} px error left",
-                spec.still_rad_s, spec.settle_s, final_error_px
+                "the law stopped commanding motion (‖J_s J_s⁺ e‖/‖e‖ ≤ {:.3} < {} over the last {} s) \
+                 with {:.2} px error left, decaying at {:.4}/s",
+                window.max_command_ratio,
+                spec.local_minimum_command_ratio,
+                spec.settle_s,
+                final_error_px,
+                window.decay_per_s.unwrap_or(f64::NAN)
             ),
         )
     } else {
         let settling = if final_error_px < spec.tolerance_px {
-            " (below tolerance, but for less than settle_s)"
+            " (below tolerance, but for less than settle_s)".to_string()
         } else {
-            ""
+            match window.decay_per_s {
+                Some(d) if d > 0.0 => format!(", still decreasing at {d:.3}/s"),
+                _ => String::new(),
+            }
         };
         (Status::NotConverged, format!("time ran out with {final_error_px:.2} px error{settling}"))
     }
@@ -259,10 +281,10 @@ pub fn evaluate(traj: &Trajectory, spec: &ConvergenceSpec, width: f64, height: f
             .fold(0.0, f64::max)
             * 1e3
     });
-    let window_start = last.t - spec.settle_s;
-    let still = traj.samples.iter().filter(|s| s.t >= window_start).all(|s| s.qd.norm() < spec.still_rad_s);
-    let (status, reason) = outcome(traj, spec, convergence_time_s, final_error_px, still);
+    let window = window_stats(traj, spec.settle_s);
+    let (status, reason) = outcome(traj, spec, convergence_time_s, final_error_px, &window);
     Metrics {
+        failure: failure(traj, status),
         status,
         reason,
         convergence_time_s,
@@ -277,6 +299,8 @@ pub fn evaluate(traj: &Trajectory, spec: &ConvergenceSpec, width: f64, height: f
         peak_torque_nm: peak_tau,
         limit_hits,
         position_disturbance_mm,
+        error_decay_per_s: window.decay_per_s,
+        final_command_ratio: window.max_command_ratio,
         max_image_line_deviation_px: img_dev,
         estimate_rms_error_px: rms(traj.samples.iter().map(|s| s.estimate_error_px)),
         joint_tracking_rms_rad_s: rms(traj.samples.iter().map(|s| s.s_q_norm)),

@@ -52,7 +52,9 @@ pub fn simulate_with(run: &RunSetup, law: Box<dyn Law>) -> Result<Trajectory> {
 
 /// Whether a run's outcome is decided (for [`super::setup::EarlyStop`]): since
 /// `since` (the first sample of the current streak) the error has stayed below the tolerance,
-/// or the joints still with the error above it, for `settle_s`, after the last goal is in force.
+/// or the joints still with the error above it, for `settle_s`, after the last goal is in
+/// force; a still arm also needs the window to show a stalled law ([`super::stall`]), so a
+/// slow approach runs on.
 fn decided(traj: &Trajectory, rule: &super::setup::EarlyStop, since: &mut Option<(f64, bool)>) -> bool {
     let (Some(s), Some(last_goal)) = (traj.samples.last(), traj.goals.len().checked_sub(1)) else {
         return false;
@@ -74,7 +76,17 @@ fn decided(traj: &Trajectory, rule: &super::setup::EarlyStop, since: &mut Option
         (Some(c), Some((_, prev))) if c == prev => {}
         (Some(c), _) => *since = Some((s.t, c)),
     }
-    since.is_some_and(|(t0, _)| s.t - t0 >= rule.settle_s)
+    match *since {
+        Some((t0, converged)) if s.t - t0 >= rule.settle_s => {
+            converged
+                || super::stall::stalled_under(
+                    &super::stall::window_stats(traj, rule.settle_s),
+                    rule.local_minimum_command_ratio,
+                    rule.local_minimum_decay_per_s,
+                )
+        }
+        _ => false,
+    }
 }
 
 fn simulate_inner(run: &RunSetup, law: Box<dyn Law>, progress: &(dyn Fn(f64) + Sync)) -> Result<Trajectory> {
@@ -108,6 +120,8 @@ struct Servo {
     e: DVector<f64>,
     xdot_r: DVector<f64>,
     s_norm: f64,
+    /// ρ of the last usable update ([`LawStep::command_ratio`]).
+    command_ratio: f64,
     /// RMS error of the law's input pixels against the true pixels at the last update.
     estimate_error_px: f64,
     /// The step at which the current hold began.
@@ -123,6 +137,7 @@ impl Servo {
             e: DVector::zeros(n),
             xdot_r: DVector::zeros(n),
             s_norm: 0.0,
+            command_ratio: 1.0,
             estimate_error_px: 0.0,
             hold_since: None,
         }
@@ -136,6 +151,7 @@ impl Servo {
         self.e = step.eval.e;
         self.xdot_r = step.reference.xdot_r;
         self.s_norm = step.reference.s_norm;
+        self.command_ratio = step.command_ratio;
         self.hold_since = None;
     }
 
@@ -508,6 +524,7 @@ impl<'a> Simulation<'a> {
             xdot_r: self.servo.xdot_r.clone(),
             twist,
             s_norm: self.servo.s_norm,
+            command_ratio: self.servo.command_ratio,
             s_q_norm: self.drive.s_q_norm,
             theta_drift: (self.drive.controller.theta_hat() - theta0).norm() / theta0.norm(),
             goal: self.goal,

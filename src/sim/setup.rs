@@ -87,4 +87,9 @@ pub struct EarlyStop {
     pub settle_s: f64,
     /// Joint speed below which the arm counts as still (rad/s).
     pub still_rad_s: f64,
+    /// A still arm ends the run only if the law's command ratio stayed below this over the
+    /// window ([`super::stall`])…
+    pub local_minimum_command_ratio: f64,
+    /// …and the pixel error's decay rate is below this (1/s).
+    pub local_minimum_decay_per_s: f64,
 }

@@ -42,6 +42,9 @@ pub struct Sample {
     pub twist: Vector6<f64>,
     /// ‖S‖ of the sliding surface (unit-scaled).
     pub s_norm: f64,
+    /// ρ = ‖J_s J_s⁺ e‖ / ‖e‖ at the last law update: how much of the error the law still
+    /// commands away (1 for square laws; near 0 at a local minimum).
+    pub command_ratio: f64,
     /// ‖S_q‖ = ‖q̇ − q̇_r‖ (rad/s).
     pub s_q_norm: f64,
     /// ‖θ̂ − θ̂(0)‖ / ‖θ̂(0)‖, how far adaptation moved the parameters.

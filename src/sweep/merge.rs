@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use super::axes::{bin_of, bins_of_range, AxisClass, BINS, BIN_DEG};
 use super::stats::{percentile, wilson95};
 use super::table::{csv_text, header, Row};
 use crate::error::{Error, Result};
@@ -34,6 +35,70 @@ pub struct ShardInfo {
     pub samples: Vec<usize>,
     /// Rows written (runs).
     pub runs: usize,
+    /// Samples no draw could make (they have no rows), by index.
+    #[serde(default)]
+    pub undrawn: Vec<usize>,
+    /// What the sweep file asks its sampler to cover (rotation-group mode), for the coverage
+    /// check; None in the optical-axis mode.
+    #[serde(default)]
+    pub requested: Option<Requested>,
+}
+
+/// The classes and rotation range a rotation-group sweep asks for.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Requested {
+    /// Axis classes.
+    pub axes: Vec<AxisClass>,
+    /// Relative rotation range (deg).
+    pub rotation_deg: [f64; 2],
+}
+
+impl Requested {
+    /// What a sampler asks for (None in the optical-axis mode).
+    pub fn of(p: &super::spec::PoseSampler) -> Option<Requested> {
+        p.rotation_deg.map(|r| Requested { axes: p.axes.clone(), rotation_deg: r })
+    }
+}
+
+/// `sweep_summary.json`'s `coverage`: accepted start/goal pairs per 10° bin of the relative
+/// rotation angle, per axis class.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Coverage {
+    /// Bin width (deg); bin k is [10k, 10k + 10), the last one closed at 180.
+    pub bin_deg: f64,
+    /// Pairs per bin, by class (`marker_normal`, `optical_axis`, `other`).
+    pub pairs: BTreeMap<String, Vec<usize>>,
+    /// Samples no draw could make.
+    pub undrawn: usize,
+    /// Bins the sweep file asks for that hold no pair, e.g. `other 170–180°`.
+    pub empty_requested: Vec<String>,
+}
+
+/// Count the distinct samples per class and bin, and name the requested bins left empty.
+pub fn coverage(rows: &[Row], undrawn: usize, requested: Option<&Requested>) -> Coverage {
+    let mut seen = std::collections::BTreeSet::new();
+    let mut pairs: BTreeMap<String, Vec<usize>> =
+        AxisClass::ALL.iter().map(|c| (c.as_str().to_string(), vec![0; BINS])).collect();
+    for r in rows {
+        let (Some(bin), Some(class)) = (r.number("rotation_deg").and_then(bin_of), AxisClass::from_name(r.get("axis_class")))
+        else {
+            continue;
+        };
+        if seen.insert(r.get("sample").to_string()) {
+            pairs.get_mut(class.as_str()).expect("every class has a row")[bin] += 1;
+        }
+    }
+    let mut empty_requested = Vec::new();
+    if let Some(req) = requested {
+        for class in &req.axes {
+            for b in bins_of_range(req.rotation_deg) {
+                if pairs[class.as_str()][b] == 0 {
+                    empty_requested.push(format!("{} {}–{}°", class.as_str(), b as f64 * BIN_DEG, (b + 1) as f64 * BIN_DEG));
+                }
+            }
+        }
+    }
+    Coverage { bin_deg: BIN_DEG, pairs, undrawn, empty_requested }
 }
 
 /// The sample indices of shard `k` of `n`: a contiguous block.
@@ -129,6 +194,8 @@ pub struct LawSummary {
     pub convergence_time_s: Spread,
     /// Max Cartesian line deviation of the converged runs (mm).
     pub max_line_deviation_mm: Spread,
+    /// Failed runs by mechanism (`joint_limit`, `over_speed`, …; see the CSV's `failure`).
+    pub failures: BTreeMap<String, usize>,
 }
 
 /// `sweep_summary.json`.
@@ -142,6 +209,8 @@ pub struct SweepSummary {
     pub shards: usize,
     /// Per `law` or `law-variant`.
     pub laws: BTreeMap<String, LawSummary>,
+    /// Which rotations the accepted pairs cover.
+    pub coverage: Coverage,
 }
 
 /// The key of a row in the summary: `law`, or `law-variant` for a non-nominal variant.
@@ -152,8 +221,16 @@ pub fn run_key(row: &Row) -> String {
     }
 }
 
-/// Sum the rows up.
-pub fn summarise(sweep: &str, samples: usize, shards: usize, rows: &[Row]) -> SweepSummary {
+fn failure_counts(rows: &[&Row]) -> BTreeMap<String, usize> {
+    let mut out = BTreeMap::new();
+    for r in rows.iter().filter(|r| !r.get("failure").is_empty()) {
+        *out.entry(r.get("failure").to_string()).or_insert(0) += 1;
+    }
+    out
+}
+
+/// Sum the rows up (the coverage is the caller's: it needs the shard records).
+pub fn summarise(sweep: &str, samples: usize, shards: usize, rows: &[Row], coverage: Coverage) -> SweepSummary {
     let mut groups: BTreeMap<String, Vec<&Row>> = BTreeMap::new();
     for r in rows {
         groups.entry(run_key(r)).or_default().push(r);
@@ -178,11 +255,12 @@ pub fn summarise(sweep: &str, samples: usize, shards: usize, rows: &[Row]) -> Sw
                 success_ci95: wilson95(converged.len(), n),
                 convergence_time_s: spread("convergence_time_s"),
                 max_line_deviation_mm: spread("max_line_deviation_mm"),
+                failures: failure_counts(&rs),
             };
             (key, summary)
         })
         .collect();
-    SweepSummary { sweep: sweep.to_string(), samples, shards, laws }
+    SweepSummary { sweep: sweep.to_string(), samples, shards, laws, coverage }
 }
 
 /// What `merge` wrote.
@@ -216,6 +294,7 @@ pub fn merge(dir: &Path) -> Result<Merged> {
     let mut rows = Vec::new();
     let mut missing = Vec::new();
     let mut first: Option<ShardInfo> = None;
+    let mut undrawn = 0;
     for k in 0..n {
         match read_shard(dir, k, n)? {
             None => missing.push(format!("shard-{k}-of-{n}")),
@@ -228,6 +307,7 @@ pub fn merge(dir: &Path) -> Result<Merged> {
                         ));
                     }
                 }
+                undrawn += info.undrawn.len();
                 first.get_or_insert(info);
                 rows.extend(r);
             }
@@ -241,7 +321,8 @@ pub fn merge(dir: &Path) -> Result<Merged> {
     }
     let info = first.expect("n ≥ 1 shards read");
     rows.sort_by(Row::order);
-    let summary = summarise(&info.sweep, info.samples_total, n, &rows);
+    let covered = coverage(&rows, undrawn, info.requested.as_ref());
+    let summary = summarise(&info.sweep, info.samples_total, n, &rows, covered);
     let csv = dir.join("sweep.csv");
     write_atomically(&csv, csv_text(&rows).as_bytes()).map_err(io(&csv))?;
     let json = dir.join("sweep_summary.json");

@@ -5,6 +5,7 @@
 //! Sample i is a pure function of (sweep seed, i), so shards are independent and the merged
 //! result does not depend on how the samples were split.
 
+pub mod axes;
 pub mod merge;
 pub mod runs;
 pub mod sample;

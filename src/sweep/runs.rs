@@ -3,7 +3,7 @@
 
 use rayon::prelude::*;
 
-use super::sample::{draw, PoseWorld, SamplePoses};
+use super::sample::{draw, PoseWorld, SamplePoses, Undrawn};
 use super::spec::SweepFile;
 use super::table::Row;
 use crate::error::Result;
@@ -24,8 +24,18 @@ pub struct Kept {
     pub trajectory: Trajectory,
 }
 
-/// One sample's rows, each with its run when kept.
-type SampleRuns = Vec<(Row, Option<Kept>)>;
+/// One sample's rows, each with its run when kept; or the sample no draw could make.
+type SampleRuns = std::result::Result<Vec<(Row, Option<Kept>)>, Undrawn>;
+
+/// What a block of samples gave.
+pub struct Ran {
+    /// Every row, in order: sample, law, variant.
+    pub rows: Vec<Row>,
+    /// The runs `keep` selected, with their trajectories.
+    pub kept: Vec<Kept>,
+    /// The samples no draw could make (no rows), in index order.
+    pub undrawn: Vec<Undrawn>,
+}
 
 /// One variant of every sample: the values of the swept parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -110,8 +120,8 @@ impl Prepared {
         Ok(Prepared { sweep, templates, solved })
     }
 
-    /// Draw sample `index`.
-    pub fn sample(&self, index: usize) -> Result<SamplePoses> {
+    /// Draw sample `index` ([`Undrawn`] when no pair meets the sampler's conditions).
+    pub fn sample(&self, index: usize) -> std::result::Result<SamplePoses, Undrawn> {
         let initial = self.solved.endpoint("initial").expect("solve gives an initial endpoint");
         let world = PoseWorld {
             model: &self.solved.model,
@@ -158,6 +168,8 @@ impl Prepared {
             tolerance_px: c.tolerance_px,
             settle_s: c.settle_s,
             still_rad_s: c.still_rad_s,
+            local_minimum_command_ratio: c.local_minimum_command_ratio,
+            local_minimum_decay_per_s: c.local_minimum_decay_per_s,
         });
         r
     }
@@ -167,20 +179,27 @@ impl Prepared {
         self.solved.rig.common_image_size_px()
     }
 
-    /// Every row of the samples `indices` (in order: sample, law, variant), and the
-    /// trajectories of the runs `keep` selects (for recording failures).
+    /// Every row of the samples `indices` (in order: sample, law, variant), the
+    /// trajectories of the runs `keep` selects (for recording failures), and the samples that
+    /// could not be drawn.
     pub fn run_samples(
         &self,
         indices: &[usize],
         keep: &(dyn Fn(&Metrics) -> bool + Sync),
         progress: &(dyn Fn() + Sync),
-    ) -> Result<(Vec<Row>, Vec<Kept>)> {
+    ) -> Result<Ran> {
         let variants = variants(&self.sweep);
         let [w, h] = self.image_size();
         let per_sample: Vec<Result<SampleRuns>> = indices
             .par_iter()
             .map(|&i| {
-                let s = self.sample(i)?;
+                let s = match self.sample(i) {
+                    Ok(s) => s,
+                    Err(undrawn) => {
+                        progress();
+                        return Ok(Err(undrawn));
+                    }
+                };
                 let mut out = Vec::new();
                 for t in &self.templates {
                     for v in &variants {
@@ -193,18 +212,24 @@ impl Prepared {
                     }
                 }
                 progress();
-                Ok(out)
+                Ok(Ok(out))
             })
             .collect();
         let mut rows = Vec::new();
         let mut kept = Vec::new();
+        let mut undrawn = Vec::new();
         for r in per_sample {
-            for (row, k) in r? {
-                rows.push(row);
-                kept.extend(k);
+            match r? {
+                Ok(runs) => {
+                    for (row, k) in runs {
+                        rows.push(row);
+                        kept.extend(k);
+                    }
+                }
+                Err(u) => undrawn.push(u),
             }
         }
         rows.sort_by(Row::order);
-        Ok((rows, kept))
+        Ok(Ran { rows, kept, undrawn })
     }
 }

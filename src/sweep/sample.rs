@@ -4,10 +4,10 @@
 
 use nalgebra::{Isometry3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
 
+use super::axes::{bins_of_range, classify, twist_about_deg, AxisClass, BIN_DEG};
 use super::spec::PoseSampler;
-use crate::error::{Error, Result};
 use crate::rng::Rng;
-use crate::robot::ik::{solve_branch, IkBranch};
+use crate::robot::ik::{solve_all, IkBranch};
 use crate::robot::{JointVector, RobotModel};
 use crate::vision::{border_margin, observe, Marker, PixelNoise, StereoRig};
 
@@ -29,8 +29,33 @@ pub struct SamplePoses {
     pub translation_m: f64,
     /// Angle of the relative rotation (deg).
     pub rotation_deg: f64,
-    /// The drawn rotation about the left camera's optical axis (deg).
+    /// The relative rotation's turn about the left camera's optical axis (deg; drawn in the
+    /// optical-axis mode, its swing–twist part in the rotation-group mode).
     pub optical_axis_rotation_deg: f64,
+    /// The class of the relative rotation's axis.
+    pub axis_class: AxisClass,
+}
+
+/// A sample that no draw could make: its index and what it asked for.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Undrawn {
+    /// Sample index.
+    pub index: usize,
+    /// The axis class it asked for (rotation-group mode).
+    pub axis_class: Option<AxisClass>,
+    /// The range of the relative rotation it asked for (deg).
+    pub rotation_deg: [f64; 2],
+}
+
+impl std::fmt::Display for Undrawn {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let class = self.axis_class.map_or(String::new(), |c| format!(" about the {} class", c.as_str()));
+        write!(
+            f,
+            "sample {}: no start/goal pair turned {}–{}°{class} is seen by both cameras and reachable in {MAX_TRIES} draws",
+            self.index, self.rotation_deg[0], self.rotation_deg[1]
+        )
+    }
 }
 
 /// What drawing needs of the base scenario.
@@ -41,7 +66,7 @@ pub struct PoseWorld<'a> {
     pub rig: &'a StereoRig,
     /// The marker.
     pub marker: &'a Marker,
-    /// IK branch of every configuration.
+    /// The preferred IK branch (another is taken when it has no solution inside the limits).
     pub branch: IkBranch,
     /// Reference configuration for IK (the base's initial one).
     pub reference: JointVector,
@@ -83,38 +108,116 @@ fn seen(w: &PoseWorld, pose: &Isometry3<f64>, margin: f64, max_angle_deg: f64) -
     true
 }
 
+/// A configuration placing the marker at `pose` `margin` inside every joint limit: the
+/// preferred branch's nearest the reference if it has one, else any branch's nearest it.
+/// Reachability is the sampler's question; the path there is the law's business.
 fn reachable(w: &PoseWorld, pose: &Isometry3<f64>, margin: f64) -> Option<JointVector> {
     let frame = w.model.frame("marker")?;
-    let q = solve_branch(w.model, frame, pose, w.branch, &w.reference).ok()?;
     let inside =
-        w.model.joints.iter().enumerate().all(|(k, j)| q[k] > j.lower + margin && q[k] < j.upper - margin);
-    inside.then_some(q)
+        |q: &JointVector| w.model.joints.iter().enumerate().all(|(k, j)| q[k] > j.lower + margin && q[k] < j.upper - margin);
+    let all = solve_all(w.model, frame, pose).ok()?;
+    let nearest = |preferred: bool| {
+        all.iter()
+            .filter(|s| !preferred || s.branch == w.branch)
+            .filter(|s| inside(&s.q))
+            .min_by(|a, b| (a.q - w.reference).norm().total_cmp(&(b.q - w.reference).norm()))
+            .map(|s| s.q)
+    };
+    nearest(true).or_else(|| nearest(false))
 }
 
 fn position(rng: &mut Rng, s: &PoseSampler) -> Vector3<f64> {
     Vector3::from_fn(|k, _| s.box_min_m[k] + (s.box_max_m[k] - s.box_min_m[k]) * rng.uniform())
 }
 
-/// Draw sample `index`; an error if no acceptable pair is found in [`MAX_TRIES`] draws.
-pub fn draw(w: &PoseWorld, s: &PoseSampler, sweep_seed: u64, index: usize) -> Result<SamplePoses> {
+/// A unit vector across `axis`, at a uniform angle about it.
+fn across(rng: &mut Rng, axis: &Unit<Vector3<f64>>) -> Unit<Vector3<f64>> {
+    let base = axis.cross(&Vector3::x()).try_normalize(1e-9).unwrap_or_else(|| axis.cross(&Vector3::y()).normalize());
+    let phi = 2.0 * std::f64::consts::PI * rng.uniform();
+    Unit::new_normalize(Rotation3::from_axis_angle(axis, phi) * base)
+}
+
+/// `axis` tilted by an angle uniform over the spherical cap of half-angle `cone_deg`.
+fn in_cone(rng: &mut Rng, axis: &Unit<Vector3<f64>>, cone_deg: f64) -> Unit<Vector3<f64>> {
+    let cos_max = cone_deg.to_radians().cos();
+    let tilt = (1.0 - rng.uniform() * (1.0 - cos_max)).clamp(-1.0, 1.0).acos();
+    let side = across(rng, axis);
+    Unit::new_normalize(UnitQuaternion::from_axis_angle(&side, tilt) * axis.into_inner())
+}
+
+/// A uniform direction on the sphere.
+fn uniform_axis(rng: &mut Rng) -> Unit<Vector3<f64>> {
+    let z = 2.0 * rng.uniform() - 1.0;
+    let phi = 2.0 * std::f64::consts::PI * rng.uniform();
+    let r = (1.0 - z * z).max(0.0).sqrt();
+    Unit::new_normalize(Vector3::new(r * phi.cos(), r * phi.sin(), z))
+}
+
+/// The start orientation: the base's, tilted across the optical axis and spun about it.
+fn start_orientation(rng: &mut Rng, w: &PoseWorld, s: &PoseSampler, axis: &Unit<Vector3<f64>>) -> UnitQuaternion<f64> {
+    let spin = s.start_spin_deg * (2.0 * rng.uniform() - 1.0);
+    let tilt = if s.start_tilt_deg > 0.0 {
+        let side = across(rng, axis);
+        UnitQuaternion::from_axis_angle(&side, (s.start_tilt_deg * rng.uniform()).to_radians())
+    } else {
+        UnitQuaternion::identity()
+    };
+    UnitQuaternion::from_axis_angle(axis, spin.to_radians()) * tilt * w.orientation
+}
+
+/// What sample `index` asks for in the rotation-group mode: its class and angle range.
+pub fn stratum(s: &PoseSampler, index: usize) -> Option<(AxisClass, [f64; 2])> {
+    let range = s.rotation_deg?;
+    let class = s.axes[index % s.axes.len()];
+    let bins = bins_of_range(range);
+    let b = bins[(index / s.axes.len()) % bins.len()];
+    let lo = (b as f64 * BIN_DEG).max(range[0]);
+    let hi = ((b + 1) as f64 * BIN_DEG).min(range[1]);
+    Some((class, [lo, hi]))
+}
+
+/// One try of the relative rotation: (rotation, its axis) in the sampler's mode, or None when
+/// the drawn axis fell outside the class asked for.
+fn relative_rotation(
+    rng: &mut Rng,
+    s: &PoseSampler,
+    index: usize,
+    start_rot: &UnitQuaternion<f64>,
+    optical: &Unit<Vector3<f64>>,
+) -> Option<(UnitQuaternion<f64>, f64)> {
+    let normal = Unit::new_normalize(start_rot * Vector3::z());
+    if let Some((class, range)) = stratum(s, index) {
+        let angle = in_range(rng, range);
+        let axis = match class {
+            AxisClass::MarkerNormal => in_cone(rng, &normal, s.axis_jitter_deg),
+            AxisClass::OpticalAxis => in_cone(rng, optical, s.axis_jitter_deg),
+            AxisClass::Other => uniform_axis(rng),
+        };
+        // A random direction of turn: −θ about a is θ about −a.
+        let axis = if rng.uniform() < 0.5 { -axis } else { axis };
+        let drawn = classify(&axis, &normal, optical);
+        return (drawn == class).then(|| (UnitQuaternion::from_axis_angle(&axis, angle.to_radians()), f64::NAN));
+    }
+    let range = s.optical_axis_rotation_deg.expect("the spec has one rotation mode");
+    let oa = in_range(rng, range);
+    let tilt = in_range(rng, s.tilt_deg);
+    let tilt_axis = across(rng, optical);
+    let relative = UnitQuaternion::from_axis_angle(optical, oa.to_radians())
+        * UnitQuaternion::from_axis_angle(&tilt_axis, tilt.to_radians());
+    Some((relative, oa))
+}
+
+/// Draw sample `index`; [`Undrawn`] if no acceptable pair is found in [`MAX_TRIES`] draws.
+pub fn draw(w: &PoseWorld, s: &PoseSampler, sweep_seed: u64, index: usize) -> std::result::Result<SamplePoses, Undrawn> {
     let seed = sample_seed(sweep_seed, index);
     let mut rng = Rng::seeded(seed);
     let axis = optical_axis(w.rig);
     for _ in 0..MAX_TRIES {
-        let spin = s.start_spin_deg * (2.0 * rng.uniform() - 1.0);
-        let start_rot = UnitQuaternion::from_axis_angle(&axis, spin.to_radians()) * w.orientation;
+        let start_rot = start_orientation(&mut rng, w, s, &axis);
         let start = Isometry3::from_parts(Translation3::from(position(&mut rng, s)), start_rot);
-        let oa = in_range(&mut rng, s.optical_axis_rotation_deg);
-        let tilt = in_range(&mut rng, s.tilt_deg);
-        // A tilt axis across the optical axis, at a random angle about it.
-        let across = axis
-            .cross(&Vector3::x())
-            .try_normalize(1e-9)
-            .unwrap_or_else(|| axis.cross(&Vector3::y()).normalize());
-        let phi = 2.0 * std::f64::consts::PI * rng.uniform();
-        let tilt_axis = Unit::new_normalize(Rotation3::from_axis_angle(&axis, phi) * across);
-        let relative = UnitQuaternion::from_axis_angle(&axis, oa.to_radians())
-            * UnitQuaternion::from_axis_angle(&tilt_axis, tilt.to_radians());
+        let Some((relative, oa)) = relative_rotation(&mut rng, s, index, &start_rot, &axis) else {
+            continue;
+        };
         let goal = Isometry3::from_parts(Translation3::from(position(&mut rng, s)), relative * start_rot);
         if !(seen(w, &start, s.border_margin_px, s.max_view_angle_deg)
             && seen(w, &goal, s.border_margin_px, s.max_view_angle_deg))
@@ -126,22 +229,24 @@ pub fn draw(w: &PoseWorld, s: &PoseSampler, sweep_seed: u64, index: usize) -> Re
         else {
             continue;
         };
+        let normal = start_rot * Vector3::z();
+        let axis_class = relative.axis().map_or(AxisClass::Other, |a| classify(&a, &normal, &axis));
         return Ok(SamplePoses {
             index,
             seed,
             translation_m: (goal.translation.vector - start.translation.vector).norm(),
             rotation_deg: relative.angle().to_degrees(),
-            optical_axis_rotation_deg: oa,
+            optical_axis_rotation_deg: if oa.is_nan() { twist_about_deg(&relative, &axis) } else { oa },
+            axis_class,
             start: (start, q_start),
             goal: (goal, q_goal),
         });
     }
-    Err(Error::Numerical {
-        what: format!("sweep sample {index}"),
-        reason: format!(
-            "no start/goal pair seen by both cameras and reachable in {MAX_TRIES} draws: widen [poses]"
-        ),
-    })
+    let (axis_class, rotation_deg) = match stratum(s, index) {
+        Some((c, r)) => (Some(c), r),
+        None => (None, [0.0, 180.0]),
+    };
+    Err(Undrawn { index, axis_class, rotation_deg })
 }
 
 #[cfg(test)]

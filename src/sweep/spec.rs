@@ -4,6 +4,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
+use super::axes::AxisClass;
 use crate::error::{Error, Result};
 use crate::scenario::{load, Scenario};
 
@@ -15,17 +16,37 @@ pub struct PoseSampler {
     pub box_min_m: [f64; 3],
     /// Upper corner of that box (m).
     pub box_max_m: [f64; 3],
-    /// Range of the goal's rotation about the left camera's optical axis relative to the
-    /// start, [lo, hi] (deg): the classic case where IBVS retreats or stalls.
-    pub optical_axis_rotation_deg: [f64; 2],
-    /// Range of the goal's tilt relative to the start, about a random axis across the
-    /// optical axis, [lo, hi] (deg). The total relative rotation is reported per sample.
+    /// Optical-axis mode: range of the goal's rotation about the left camera's optical axis
+    /// relative to the start, [lo, hi] (deg): the classic case where IBVS retreats or stalls.
+    /// Give this or `rotation_deg`, not both.
+    #[serde(default)]
+    pub optical_axis_rotation_deg: Option<[f64; 2]>,
+    /// Optical-axis mode: range of the goal's tilt relative to the start, about a random axis
+    /// across the optical axis, [lo, hi] (deg). The total relative rotation is reported per
+    /// sample.
     #[serde(default = "no_range")]
     pub tilt_deg: [f64; 2],
+    /// Rotation-group mode: range of the relative rotation angle, [lo, hi] within [0, 180]
+    /// (deg). Sample i takes axis class `axes[i mod len]` and a 10° bin of this range in turn,
+    /// so every (class, bin) gets the same share of the samples.
+    #[serde(default)]
+    pub rotation_deg: Option<[f64; 2]>,
+    /// Rotation-group mode: the axis classes drawn (default all three): `marker_normal` (the
+    /// start's normal), `optical_axis` (the left camera's), `other` (a uniform axis outside
+    /// both 30° cones).
+    #[serde(default = "all_axes")]
+    pub axes: Vec<AxisClass>,
+    /// Rotation-group mode: a class axis is tilted by up to this (deg, uniform in the cone).
+    #[serde(default = "default_jitter")]
+    pub axis_jitter_deg: f64,
     /// The start's own turn about the optical axis from the base scenario's initial
     /// orientation is drawn in ±this (deg).
     #[serde(default)]
     pub start_spin_deg: f64,
+    /// The start is also tilted from the base's initial orientation by up to this (deg),
+    /// about a random axis across the optical axis, so its normal is not always near it.
+    #[serde(default)]
+    pub start_tilt_deg: f64,
     /// Every corner of both poses at least this far inside both images (px).
     #[serde(default = "default_margin")]
     pub border_margin_px: f64,
@@ -39,6 +60,12 @@ pub struct PoseSampler {
 
 fn no_range() -> [f64; 2] {
     [0.0, 0.0]
+}
+fn all_axes() -> Vec<AxisClass> {
+    AxisClass::ALL.to_vec()
+}
+fn default_jitter() -> f64 {
+    10.0
 }
 fn default_margin() -> f64 {
     20.0
@@ -124,6 +151,38 @@ fn invalid(path: &Path, field: &str, reason: String) -> Error {
     Error::Scenario { file: path.to_path_buf(), line: None, field: field.to_string(), reason }
 }
 
+/// The `[poses]` rotation fields: one mode, each range ordered and within its bounds.
+fn check_rotations(path: &Path, p: &PoseSampler) -> Result<()> {
+    let ranges = match (p.optical_axis_rotation_deg, p.rotation_deg) {
+        (Some(oa), None) => vec![("poses.optical_axis_rotation_deg", oa, -180.0), ("poses.tilt_deg", p.tilt_deg, -180.0)],
+        (None, Some(r)) => vec![("poses.rotation_deg", r, 0.0)],
+        (Some(_), Some(_)) => {
+            return Err(invalid(path, "poses.rotation_deg", "give optical_axis_rotation_deg or rotation_deg, not both".into()))
+        }
+        (None, None) => {
+            return Err(invalid(path, "poses", "needs optical_axis_rotation_deg (with tilt_deg) or rotation_deg".into()))
+        }
+    };
+    for (field, r, lowest) in ranges {
+        if !(r[0].is_finite() && r[1].is_finite() && r[0] <= r[1] && r[0] >= lowest && r[1] <= 180.0) {
+            return Err(invalid(path, field, format!("{r:?}: needs lo ≤ hi within [{lowest}, 180]")));
+        }
+    }
+    if p.rotation_deg.is_some() && p.axes.is_empty() {
+        return Err(invalid(path, "poses.axes", "needs at least one axis class".into()));
+    }
+    for (field, v, max) in [
+        ("poses.axis_jitter_deg", p.axis_jitter_deg, 30.0),
+        ("poses.start_spin_deg", p.start_spin_deg, 180.0),
+        ("poses.start_tilt_deg", p.start_tilt_deg, 90.0),
+    ] {
+        if !(v.is_finite() && (0.0..=max).contains(&v)) {
+            return Err(invalid(path, field, format!("{v}: needs 0 ≤ value ≤ {max}")));
+        }
+    }
+    Ok(())
+}
+
 /// Read, parse and check a sweep file; errors name the file, the field and why.
 pub fn load_sweep(path: &Path) -> Result<SweepFile> {
     let text =
@@ -150,13 +209,7 @@ pub fn load_sweep(path: &Path) -> Result<SweepFile> {
             return Err(invalid(path, "poses.box_min_m", format!("must not exceed box_max_m (axis {k})")));
         }
     }
-    for (field, r) in
-        [("poses.optical_axis_rotation_deg", p.optical_axis_rotation_deg), ("poses.tilt_deg", p.tilt_deg)]
-    {
-        if !(r[0].is_finite() && r[1].is_finite() && r[0] <= r[1] && r[0] >= -180.0 && r[1] <= 180.0) {
-            return Err(invalid(path, field, format!("{r:?}: needs lo ≤ hi within [-180, 180]")));
-        }
-    }
+    check_rotations(path, p)?;
     if spec.samples == 0 {
         return Err(invalid(path, "samples", "must be at least 1".into()));
     }

@@ -8,7 +8,7 @@ use super::sample::SamplePoses;
 use crate::sim::metrics::Metrics;
 
 /// The columns, in order (the swept parameters last).
-pub const COLUMNS: [&str; 19] = [
+pub const COLUMNS: [&str; 23] = [
     "sample",
     "law",
     "variant",
@@ -16,14 +16,18 @@ pub const COLUMNS: [&str; 19] = [
     "translation_m",
     "rotation_deg",
     "optical_axis_rotation_deg",
+    "axis_class",
     "status",
     "reason",
+    "failure",
     "convergence_time_s",
     "final_error_px",
     "final_position_error_mm",
     "final_orientation_error_deg",
     "max_line_deviation_mm",
     "min_border_margin_px",
+    "error_decay_per_s",
+    "final_command_ratio",
     "camera_error_scale",
     "noise_px",
     "lambda_m",
@@ -68,14 +72,18 @@ impl Row {
             num(s.translation_m),
             num(s.rotation_deg),
             num(s.optical_axis_rotation_deg),
+            s.axis_class.as_str().to_string(),
             m.status.as_str().to_string(),
             quote(&m.reason),
+            m.failure.map(|f| f.as_str()).unwrap_or_default().to_string(),
             m.convergence_time_s.map(num).unwrap_or_default(),
             num(m.final_error_px),
             num(m.final_position_error_mm),
             num(m.final_orientation_error_deg),
             num(m.max_line_deviation_mm),
             num(m.min_border_margin_px),
+            m.error_decay_per_s.map(num).unwrap_or_default(),
+            num(m.final_command_ratio),
             num(v.camera_error_scale),
             num(v.noise_px),
             v.lambda_m.map(num).unwrap_or_default(),
@@ -161,7 +169,7 @@ mod tests {
     #[test]
     fn quoted_reasons_round_trip() {
         let mut cells: Vec<String> = COLUMNS.iter().map(|c| c.to_string()).collect();
-        cells[8] = quote("time ran out, with \"2 px\" error");
+        cells[9] = quote("time ran out, with \"2 px\" error");
         let row = Row { cells };
         assert_eq!(Row::parse(&row.line()), Some(row.clone()));
         assert_eq!(row.get("reason"), "\"time ran out, with \"\"2 px\"\" error\"");
