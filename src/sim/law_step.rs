@@ -129,3 +129,27 @@ fn usable_law_output(
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_command_ratio_is_the_share_of_the_error_in_the_range_of_j_s() {
+        // A 3 × 6 J_s cannot be square; a 16 × 6 one is redundant: its range is 6 of 16 axes.
+        let j = DMatrix::from_fn(16, 6, |i, k| if i == k { 1.0 + k as f64 } else { 0.0 });
+        let units = DVector::from_element(16, 2.0);
+        let in_range = DVector::from_fn(16, |i, _| if i < 6 { 1.0 } else { 0.0 });
+        let out_of_range = DVector::from_fn(16, |i, _| if i >= 6 { 1.0 } else { 0.0 });
+        let rho_in = command_ratio(&j, &in_range, &units, 1e-3);
+        let rho_out = command_ratio(&j, &out_of_range, &units, 1e-3);
+        assert!((rho_in - 1.0).abs() < 1e-4, "{rho_in}");
+        assert!(rho_out < 1e-12, "an error J_s⁺ maps to zero is not commanded: {rho_out}");
+        let half = &in_range + &out_of_range;
+        let rho_half = command_ratio(&j, &half, &units, 1e-3);
+        assert!((rho_half - (6.0f64 / 16.0).sqrt()).abs() < 1e-4, "{rho_half}");
+        let square = DMatrix::<f64>::identity(6, 6);
+        assert_eq!(command_ratio(&square, &DVector::from_element(6, 1.0), &DVector::from_element(6, 1.0), 0.0), 1.0);
+        assert_eq!(command_ratio(&j, &DVector::zeros(16), &units, 1e-3), 1.0, "nothing left to command");
+    }
+}

@@ -18,6 +18,7 @@ pub mod stop;
 pub mod target_servo;
 pub mod tracking;
 pub mod trajectory;
+pub mod turned_goal;
 
 pub use rates::Rates;
 pub use run::{simulate, simulate_observed, simulate_with};

@@ -444,5 +444,23 @@ pub fn figures(dir: &Path, rows: &[Row]) -> Result<Vec<PathBuf>> {
     )?;
     let c = dir.join("failures.png");
     failure_map(&c, rows)?;
-    Ok(vec![a, b, c])
+    let mut files = vec![a, b, c];
+    // Per axis class, in 10° bins (only the classes the sweep drew).
+    let bins: Vec<f64> = (0..=BINS).map(|i| BIN_DEG * i as f64).collect();
+    for class in AxisClass::ALL {
+        let of_class: Vec<Row> = rows.iter().filter(|r| r.get("axis_class") == class.as_str()).cloned().collect();
+        if of_class.is_empty() {
+            continue;
+        }
+        let file = dir.join(format!("success_vs_rotation_{}.png", class.as_str()));
+        rate_chart(
+            &file,
+            &format!("Success rate vs relative rotation, axis class {}", class.as_str()),
+            "relative rotation (deg)",
+            &bins,
+            &success_by(&of_class, "rotation_deg", &bins),
+        )?;
+        files.push(file);
+    }
+    Ok(files)
 }
