@@ -76,6 +76,29 @@ fn explain(run: &RunSetup, traj: &Trajectory) {
             hi.to_degrees()
         );
     }
+    if traj.samples[0].e.len() == 6 {
+        // A wrapped Euler error component that jumps by ≈ 360° flips the commanded rotation.
+        let jump = traj
+            .samples
+            .windows(2)
+            .flat_map(|w| (3..6).map(move |k| ((w[1].e[k] - w[0].e[k]).abs(), k, w[1].t)))
+            .fold((0.0, 0, 0.0), |a, b| if b.0 > a.0 { b } else { a });
+        println!(
+            "    largest jump of an orientation error component between samples: e[{}] by {:.1}° at t = {:.2} s",
+            jump.1,
+            jump.0.to_degrees(),
+            jump.2
+        );
+    }
+    let last = traj.samples.last().expect("samples");
+    let q: Vec<String> = last.q.iter().map(|v| format!("{:.0}", v.to_degrees())).collect();
+    let q5 = traj.samples.iter().map(|s| s.q[4].abs()).fold(f64::MAX, f64::min);
+    println!(
+        "    q at the end (deg): [{}]; smallest |q5| on the way {:.1}° (wrist singularity at 0); peak q̇_r {:.2} rad/s",
+        q.join(", "),
+        q5.to_degrees(),
+        traj.samples.iter().map(|s| s.qd_r.amax()).fold(0.0, f64::max)
+    );
     let max_speeds = model.max_speeds();
     let worst = traj
         .samples
