@@ -23,7 +23,8 @@ fn sweep_and_merge(file: &Path, out: &Path) -> (serde_json::Value, String) {
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     let merge = common::vs6d(&["merge", out.to_str().unwrap()]);
     assert!(merge.status.success(), "{}", String::from_utf8_lossy(&merge.stderr));
-    let summary = serde_json::from_str(&std::fs::read_to_string(out.join("sweep_summary.json")).unwrap()).unwrap();
+    let summary =
+        serde_json::from_str(&std::fs::read_to_string(out.join("sweep_summary.json")).unwrap()).unwrap();
     let stderr = String::from_utf8_lossy(&run.stderr).into_owned() + &String::from_utf8_lossy(&merge.stderr);
     (summary, stderr)
 }
@@ -73,7 +74,10 @@ fn the_optical_axis_mode_reaches_half_turns_too() {
     );
     let (summary, stderr) = sweep_and_merge(&file, &tmp.path().join("out"));
     assert_eq!(summary["coverage"]["undrawn"], 0, "{stderr}");
-    let drawn: u64 = ["marker_normal", "optical_axis", "other"].iter().map(|c| pairs(&summary, c).iter().sum::<u64>()).sum();
+    let drawn: u64 = ["marker_normal", "optical_axis", "other"]
+        .iter()
+        .map(|c| pairs(&summary, c).iter().sum::<u64>())
+        .sum();
     assert_eq!(drawn, 12);
 }
 
@@ -88,7 +92,10 @@ fn a_range_that_draws_nothing_is_named_on_stderr() {
     );
     let (summary, stderr) = sweep_and_merge(&file, &tmp.path().join("out"));
     assert_eq!(summary["coverage"]["undrawn"], 12);
-    assert!(stderr.contains("sample 0: no start/goal pair turned 170–180° about the other class"), "{stderr}");
+    assert!(
+        stderr.contains("sample 0: no start/goal pair turned 170–180° about the other class"),
+        "{stderr}"
+    );
     assert!(stderr.contains("the sweep asks for other 170–180° and no pair was drawn there"), "{stderr}");
     assert_eq!(summary["coverage"]["empty_requested"], serde_json::json!(["other 170–180°"]));
 }

@@ -20,8 +20,18 @@ use vs6d_sim::sim::{RunSetup, Trajectory};
 
 /// Arguments of `vs6d-sim run`.
 #[derive(Debug, Args)]
-#[command(after_help = "Examples:\n  vs6d-sim run scenarios/test3_local_minima.toml\n  \
-                        vs6d-sim run scenarios/test1_large_motion.toml --laws 6dvs,ibvs -j 2 --out /tmp/t1")]
+#[command(
+    after_help = "A run's status (summary.json `status`, thresholds in the scenario's [convergence]):\n  \
+converged      the max pixel error over both images stays below tolerance_px (1) for settle_s (2 s)\n  \
+local_minimum  the law has stopped commanding motion with error left: its command ratio\n                 \
+ρ = ‖J_s J_s⁺ e‖/‖e‖ (the share of its error its own inverse would remove) stayed below\n                 \
+local_minimum_command_ratio (0.1) over the last settle_s, and the pixel error's decay rate\n                 \
+−d ln(err)/dt there (error_decay_per_s) is below local_minimum_decay_per_s (0.01/s)\n  \
+not_converged  time ran out otherwise (a still-decreasing error says so, with its decay rate)\n  \
+diverged       the run stopped early: joint limit, over speed, torque saturation, no usable law output\n\n\
+Examples:\n  vs6d-sim run scenarios/test3_local_minima.toml\n  \
+                        vs6d-sim run scenarios/test1_large_motion.toml --laws 6dvs,ibvs -j 2 --out /tmp/t1"
+)]
 pub struct RunArgs {
     /// The scenario file.
     pub scenario: PathBuf,

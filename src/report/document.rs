@@ -278,6 +278,25 @@ fn flatten(prefix: &str, v: &Value, out: &mut Vec<(String, Value)>) {
     }
 }
 
+/// A sweep's coverage: one row per axis class, one column per 10° bin.
+pub fn coverage_table(c: &Map<String, Value>) -> Table {
+    let pairs = c.get("pairs").and_then(Value::as_object);
+    let bins = pairs.and_then(|p| p.values().next()).and_then(Value::as_array).map_or(0, Vec::len);
+    let width = c.get("bin_deg").and_then(Value::as_f64).unwrap_or(10.0);
+    let mut headers = vec!["axis class".to_string()];
+    headers.extend((0..bins).map(|b| format!("{}–{}°", b as f64 * width, (b + 1) as f64 * width)));
+    let rows = pairs
+        .into_iter()
+        .flatten()
+        .map(|(class, counts)| {
+            let mut cells = vec![class.clone()];
+            cells.extend(counts.as_array().into_iter().flatten().map(|v| cell(v, 0)));
+            Row { class: "sweep-coverage".into(), cells }
+        })
+        .collect();
+    Table { class: "sweep", headers, rows }
+}
+
 /// A sweep's table: one row per law (or law-variant), one column per field.
 pub fn sweep_table(s: &SweepResult) -> Table {
     let flat: Vec<(String, Vec<(String, Value)>)> = s
@@ -458,6 +477,14 @@ pub fn build(input: &ReportInput, page_dir: &Path) -> Document {
             )));
         }
         b.push(Block::Table(sweep_table(s)));
+        if let Some(c) = &s.coverage {
+            b.push(Block::Paragraph(
+                "What the sampler covered: accepted start/goal pairs per 10° bin of the relative rotation angle, \
+                 by the class of its axis (within 30° of the start's marker normal, of the left optical axis, or other)."
+                    .into(),
+            ));
+            b.push(Block::Table(coverage_table(c)));
+        }
         let figs: Vec<Figure> = s
             .figures
             .iter()

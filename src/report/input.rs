@@ -114,6 +114,9 @@ pub struct SweepResult {
     /// The first shard record (`shard-K-of-N.json`: crate version, git revision, sweep file
     /// hash), when the directory still has one.
     pub shard_record: Option<Map<String, Value>>,
+    /// `coverage`: accepted pairs per 10° bin of relative rotation, per axis class (None in
+    /// summaries made before it existed).
+    pub coverage: Option<Map<String, Value>>,
 }
 
 /// A figure file found under the results directory.
@@ -255,6 +258,7 @@ pub fn parse_sweep(path: &Path, dir: &Path, text: &str, figures: Vec<FigureFile>
         laws,
         figures,
         shard_record: None,
+        coverage: top.get("coverage").and_then(Value::as_object).cloned(),
     })
 }
 

@@ -149,7 +149,10 @@ mod tests {
         let rho_half = command_ratio(&j, &half, &units, 1e-3);
         assert!((rho_half - (6.0f64 / 16.0).sqrt()).abs() < 1e-4, "{rho_half}");
         let square = DMatrix::<f64>::identity(6, 6);
-        assert_eq!(command_ratio(&square, &DVector::from_element(6, 1.0), &DVector::from_element(6, 1.0), 0.0), 1.0);
+        assert_eq!(
+            command_ratio(&square, &DVector::from_element(6, 1.0), &DVector::from_element(6, 1.0), 0.0),
+            1.0
+        );
         assert_eq!(command_ratio(&j, &DVector::zeros(16), &units, 1e-3), 1.0, "nothing left to command");
     }
 }

@@ -6,9 +6,9 @@ use serde::Serialize;
 use std::collections::BTreeMap;
 
 use super::constraint_metrics::{constraint_metrics, ConstraintMetrics};
-use super::tracking::{tracking_metrics, TrackingMetrics};
 use super::mechanism::{failure, Failure};
 use super::stall::{stalled, window_stats, WindowStats};
+use super::tracking::{tracking_metrics, TrackingMetrics};
 use super::trajectory::{Status, Trajectory};
 use crate::calibration::{estimate_metrics, EstimateMetrics};
 use crate::scenario::spec::ConvergenceSpec;

@@ -33,7 +33,12 @@ pub fn turn_about_normal(
         });
     };
     run.q0 = q_start;
-    run.goals =
-        vec![Goal { from_t: 0.0, name: format!("turned {angle_deg}°"), base_from_marker: pose, left_px, right_px }];
+    run.goals = vec![Goal {
+        from_t: 0.0,
+        name: format!("turned {angle_deg}°"),
+        base_from_marker: pose,
+        left_px,
+        right_px,
+    }];
     Ok(())
 }

@@ -74,7 +74,8 @@ pub fn twist_about_deg(r: &UnitQuaternion<f64>, axis: &Unit<Vector3<f64>>) -> f6
     let q = r.quaternion();
     let along = axis.dot(&q.imag());
     let angle = 2.0 * along.atan2(q.w);
-    let wrapped = (angle + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI;
+    let wrapped =
+        (angle + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI;
     wrapped.to_degrees()
 }
 

@@ -80,7 +80,8 @@ pub fn coverage(rows: &[Row], undrawn: usize, requested: Option<&Requested>) -> 
     let mut pairs: BTreeMap<String, Vec<usize>> =
         AxisClass::ALL.iter().map(|c| (c.as_str().to_string(), vec![0; BINS])).collect();
     for r in rows {
-        let (Some(bin), Some(class)) = (r.number("rotation_deg").and_then(bin_of), AxisClass::from_name(r.get("axis_class")))
+        let (Some(bin), Some(class)) =
+            (r.number("rotation_deg").and_then(bin_of), AxisClass::from_name(r.get("axis_class")))
         else {
             continue;
         };
@@ -93,7 +94,12 @@ pub fn coverage(rows: &[Row], undrawn: usize, requested: Option<&Requested>) -> 
         for class in &req.axes {
             for b in bins_of_range(req.rotation_deg) {
                 if pairs[class.as_str()][b] == 0 {
-                    empty_requested.push(format!("{} {}–{}°", class.as_str(), b as f64 * BIN_DEG, (b + 1) as f64 * BIN_DEG));
+                    empty_requested.push(format!(
+                        "{} {}–{}°",
+                        class.as_str(),
+                        b as f64 * BIN_DEG,
+                        (b + 1) as f64 * BIN_DEG
+                    ));
                 }
             }
         }
@@ -230,7 +236,13 @@ fn failure_counts(rows: &[&Row]) -> BTreeMap<String, usize> {
 }
 
 /// Sum the rows up (the coverage is the caller's: it needs the shard records).
-pub fn summarise(sweep: &str, samples: usize, shards: usize, rows: &[Row], coverage: Coverage) -> SweepSummary {
+pub fn summarise(
+    sweep: &str,
+    samples: usize,
+    shards: usize,
+    rows: &[Row],
+    coverage: Coverage,
+) -> SweepSummary {
     let mut groups: BTreeMap<String, Vec<&Row>> = BTreeMap::new();
     for r in rows {
         groups.entry(run_key(r)).or_default().push(r);
@@ -448,7 +460,8 @@ pub fn figures(dir: &Path, rows: &[Row]) -> Result<Vec<PathBuf>> {
     // Per axis class, in 10° bins (only the classes the sweep drew).
     let bins: Vec<f64> = (0..=BINS).map(|i| BIN_DEG * i as f64).collect();
     for class in AxisClass::ALL {
-        let of_class: Vec<Row> = rows.iter().filter(|r| r.get("axis_class") == class.as_str()).cloned().collect();
+        let of_class: Vec<Row> =
+            rows.iter().filter(|r| r.get("axis_class") == class.as_str()).cloned().collect();
         if of_class.is_empty() {
             continue;
         }

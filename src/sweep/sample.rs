@@ -113,8 +113,9 @@ fn seen(w: &PoseWorld, pose: &Isometry3<f64>, margin: f64, max_angle_deg: f64) -
 /// Reachability is the sampler's question; the path there is the law's business.
 fn reachable(w: &PoseWorld, pose: &Isometry3<f64>, margin: f64) -> Option<JointVector> {
     let frame = w.model.frame("marker")?;
-    let inside =
-        |q: &JointVector| w.model.joints.iter().enumerate().all(|(k, j)| q[k] > j.lower + margin && q[k] < j.upper - margin);
+    let inside = |q: &JointVector| {
+        w.model.joints.iter().enumerate().all(|(k, j)| q[k] > j.lower + margin && q[k] < j.upper - margin)
+    };
     let all = solve_all(w.model, frame, pose).ok()?;
     let nearest = |preferred: bool| {
         all.iter()
@@ -132,7 +133,10 @@ fn position(rng: &mut Rng, s: &PoseSampler) -> Vector3<f64> {
 
 /// A unit vector across `axis`, at a uniform angle about it.
 fn across(rng: &mut Rng, axis: &Unit<Vector3<f64>>) -> Unit<Vector3<f64>> {
-    let base = axis.cross(&Vector3::x()).try_normalize(1e-9).unwrap_or_else(|| axis.cross(&Vector3::y()).normalize());
+    let base = axis
+        .cross(&Vector3::x())
+        .try_normalize(1e-9)
+        .unwrap_or_else(|| axis.cross(&Vector3::y()).normalize());
     let phi = 2.0 * std::f64::consts::PI * rng.uniform();
     Unit::new_normalize(Rotation3::from_axis_angle(axis, phi) * base)
 }
@@ -154,7 +158,12 @@ fn uniform_axis(rng: &mut Rng) -> Unit<Vector3<f64>> {
 }
 
 /// The start orientation: the base's, tilted across the optical axis and spun about it.
-fn start_orientation(rng: &mut Rng, w: &PoseWorld, s: &PoseSampler, axis: &Unit<Vector3<f64>>) -> UnitQuaternion<f64> {
+fn start_orientation(
+    rng: &mut Rng,
+    w: &PoseWorld,
+    s: &PoseSampler,
+    axis: &Unit<Vector3<f64>>,
+) -> UnitQuaternion<f64> {
     let spin = s.start_spin_deg * (2.0 * rng.uniform() - 1.0);
     let tilt = if s.start_tilt_deg > 0.0 {
         let side = across(rng, axis);
@@ -196,7 +205,8 @@ fn relative_rotation(
         // A random direction of turn: −θ about a is θ about −a.
         let axis = if rng.uniform() < 0.5 { -axis } else { axis };
         let drawn = classify(&axis, &normal, optical);
-        return (drawn == class).then(|| (UnitQuaternion::from_axis_angle(&axis, angle.to_radians()), f64::NAN));
+        return (drawn == class)
+            .then(|| (UnitQuaternion::from_axis_angle(&axis, angle.to_radians()), f64::NAN));
     }
     let range = s.optical_axis_rotation_deg.expect("the spec has one rotation mode");
     let oa = in_range(rng, range);
@@ -208,7 +218,12 @@ fn relative_rotation(
 }
 
 /// Draw sample `index`; [`Undrawn`] if no acceptable pair is found in [`MAX_TRIES`] draws.
-pub fn draw(w: &PoseWorld, s: &PoseSampler, sweep_seed: u64, index: usize) -> std::result::Result<SamplePoses, Undrawn> {
+pub fn draw(
+    w: &PoseWorld,
+    s: &PoseSampler,
+    sweep_seed: u64,
+    index: usize,
+) -> std::result::Result<SamplePoses, Undrawn> {
     let seed = sample_seed(sweep_seed, index);
     let mut rng = Rng::seeded(seed);
     let axis = optical_axis(w.rig);

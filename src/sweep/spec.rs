@@ -154,13 +154,23 @@ fn invalid(path: &Path, field: &str, reason: String) -> Error {
 /// The `[poses]` rotation fields: one mode, each range ordered and within its bounds.
 fn check_rotations(path: &Path, p: &PoseSampler) -> Result<()> {
     let ranges = match (p.optical_axis_rotation_deg, p.rotation_deg) {
-        (Some(oa), None) => vec![("poses.optical_axis_rotation_deg", oa, -180.0), ("poses.tilt_deg", p.tilt_deg, -180.0)],
+        (Some(oa), None) => {
+            vec![("poses.optical_axis_rotation_deg", oa, -180.0), ("poses.tilt_deg", p.tilt_deg, -180.0)]
+        }
         (None, Some(r)) => vec![("poses.rotation_deg", r, 0.0)],
         (Some(_), Some(_)) => {
-            return Err(invalid(path, "poses.rotation_deg", "give optical_axis_rotation_deg or rotation_deg, not both".into()))
+            return Err(invalid(
+                path,
+                "poses.rotation_deg",
+                "give optical_axis_rotation_deg or rotation_deg, not both".into(),
+            ))
         }
         (None, None) => {
-            return Err(invalid(path, "poses", "needs optical_axis_rotation_deg (with tilt_deg) or rotation_deg".into()))
+            return Err(invalid(
+                path,
+                "poses",
+                "needs optical_axis_rotation_deg (with tilt_deg) or rotation_deg".into(),
+            ))
         }
     };
     for (field, r, lowest) in ranges {
