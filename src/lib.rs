@@ -7,6 +7,7 @@
 pub mod batch;
 pub mod calibration;
 pub mod control;
+pub mod equilibria;
 pub mod error;
 pub mod laws;
 pub mod physics;

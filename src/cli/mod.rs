@@ -5,6 +5,7 @@ pub mod bench;
 pub mod bench_measure;
 pub mod bench_memory;
 pub mod check;
+pub mod equilibria;
 pub mod golden;
 pub mod merge;
 pub mod plot;
@@ -48,6 +49,10 @@ pub enum Command {
     /// Compare every run of every scenario with its golden trajectory (tests/golden) over
     /// the whole run, or rewrite the changed ones with --bless.
     Golden(golden::GoldenArgs),
+    /// Find the equilibria of a law's kinematic flow around a scenario's goal (attractive,
+    /// saddle), with their residual, offset, visibility and reachability; optionally write
+    /// a scenario starting near each attractive one.
+    Equilibria(equilibria::EquilibriaArgs),
     /// Run one shard of a sweep file (many start/goal pairs × laws × camera errors) into
     /// DIR/shard-K-of-N.csv; resumable.
     Sweep(sweep::SweepArgs),
@@ -79,6 +84,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Plot(a) => plot::run(&a),
         Command::Golden(a) => golden::run(&a),
         Command::Scenarios(a) => scenarios::run(&a),
+        Command::Equilibria(a) => equilibria::run(&a),
         Command::Sweep(a) => sweep::run(&a),
         Command::Merge(a) => merge::run(&a),
         Command::Report(a) => report::run(&a),
