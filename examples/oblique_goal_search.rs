@@ -41,7 +41,9 @@ fn main() -> anyhow::Result<()> {
                 scenario.spec.controller.pinv_damping,
             )?;
             let found = find(&flow, reach, &goal, SearchSettings { random_seeds: 10, rng_seed: 1 });
-            for e in found.iter().filter(|e| e.kind == Kind::Attractive && !e.is_goal && e.visible && e.reachable) {
+            for e in
+                found.iter().filter(|e| e.kind == Kind::Attractive && !e.is_goal && e.visible && e.reachable)
+            {
                 let facing = vs6d_sim::equilibria::report::Equilibrium::clone(e).facing_deg;
                 println!(
                     "azimuth {az:3}° tilt {tilt:2}°: minimum {:6.1} mm {:6.1}°, residual {:.2} max {:.2} rms px, margin {:.0} px, facing {:.0}/{:.0}°, branch ok {}",

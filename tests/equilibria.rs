@@ -62,7 +62,8 @@ fn the_flow_moves_every_law_toward_its_goal() {
         let v = f.velocity(&x).unwrap();
         let after = retract(&x, &(v * 0.05));
         let dist = |p: &Isometry3<f64>| {
-            (p.translation.vector - goal.translation.vector).norm() + p.rotation.angle_to(&goal.rotation) * 0.1
+            (p.translation.vector - goal.translation.vector).norm()
+                + p.rotation.angle_to(&goal.rotation) * 0.1
         };
         assert!(dist(&after) < dist(&x), "{name}: a step along V moved away from the goal");
     }

@@ -87,7 +87,11 @@ fn interaction(name: &str) -> Interaction {
 }
 
 /// The equilibria of the law's flow for a loaded, solved scenario.
-pub fn analyse(scenario: &Scenario, solved: &Solved, args: &EquilibriaArgs) -> anyhow::Result<Vec<Equilibrium>> {
+pub fn analyse(
+    scenario: &Scenario,
+    solved: &Solved,
+    args: &EquilibriaArgs,
+) -> anyhow::Result<Vec<Equilibrium>> {
     let mut settings = scenario.spec.law_settings.clone();
     settings.ibvs_interaction = interaction(&args.interaction);
     let law = registry::build(&args.law, &settings).with_context(|| {
@@ -125,7 +129,18 @@ fn verdict(law: &str, found: &[Equilibrium]) -> String {
 fn print_table(found: &[Equilibrium]) {
     println!(
         "{:>2} {:<10} {:>4} {:>8} {:>8} {:>8} {:>7} {:>7} {:>7} {:>12} {:>5}  {:<40} seeds",
-        "#", "type", "goal", "res max", "res rms", "offset", "offset", "margin", "in", "facing L/R", "reach", "Re(eigenvalues) 1/s"
+        "#",
+        "type",
+        "goal",
+        "res max",
+        "res rms",
+        "offset",
+        "offset",
+        "margin",
+        "in",
+        "facing L/R",
+        "reach",
+        "Re(eigenvalues) 1/s"
     );
     println!(
         "{:>2} {:<10} {:>4} {:>8} {:>8} {:>8} {:>7} {:>7} {:>7} {:>12} {:>5}",
@@ -170,7 +185,8 @@ pub fn run(args: &EquilibriaArgs) -> anyhow::Result<()> {
         let out = json!({
             "scenario": scenario.spec.name,
             "law": args.law,
-            "interaction": args.interaction,
+            // Only IBVS has a choice of interaction matrix.
+            "interaction": (args.law == "ibvs").then_some(&args.interaction),
             "goal_base_from_marker": found.iter().find(|e| e.is_goal).map(|e| e.base_from_marker),
             "equilibria": found,
             "summary": summary,
@@ -229,7 +245,9 @@ fn write_scenarios(
         let Some((start, branch)) =
             start_near(&solved.rig, &solved.marker, reach, &e.pose, &goal, scenario.spec.robot.ik_branch)
         else {
-            eprintln!("equilibrium #{i}: no start 10 mm / 10° from it in view and reachable with the goal; skipped");
+            eprintln!(
+                "equilibrium #{i}: no start 10 mm / 10° from it in view and reachable with the goal; skipped"
+            );
             continue;
         };
         let name = format!("{}_{}_minimum_{i}", scenario.spec.name, args.law.replace('.', ""));

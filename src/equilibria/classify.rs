@@ -55,7 +55,7 @@ mod tests {
     /// and has exactly D's eigenvalues.
     fn similar(d: Matrix6<f64>) -> Matrix6<f64> {
         let mut s = Matrix6::identity();
-        let r = Rotation3::from_axis_angle(&Vector3::new(1.0, 2.0, 3.0).normalize().into(), 0.7);
+        let r = Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(Vector3::new(1.0, 2.0, 3.0)), 0.7);
         s.fixed_view_mut::<3, 3>(0, 0).copy_from(r.matrix());
         s[(0, 5)] = 0.4;
         s[(4, 1)] = -0.3;

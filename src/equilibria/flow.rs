@@ -131,3 +131,43 @@ impl<'a> Flow<'a> {
         Some(a)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::laws::ibvs::{Ibvs, Interaction};
+    use crate::vision::rig::tests::test_rig;
+
+    fn goal() -> Isometry3<f64> {
+        // 0.1 m square at the rig's target, turned to face both cameras (+x).
+        let r = UnitQuaternion::rotation_between(&Vector3::z(), &Vector3::x()).unwrap();
+        Isometry3::from_parts(Translation3::new(0.0, 0.0, 0.0), r)
+    }
+
+    #[test]
+    fn retract_and_twist_between_are_inverse() {
+        let x = goal();
+        let d = Vector6::new(0.01, -0.02, 0.03, 0.2, -0.1, 0.3);
+        let back = twist_between(&x, &retract(&x, &d));
+        assert!((back - d).norm() < 1e-12, "{back}");
+    }
+
+    #[test]
+    fn ibvs_flow_vanishes_at_the_goal_and_its_jacobian_there_is_minus_identity() {
+        let rig = test_rig();
+        let marker = Marker::square(0.1);
+        let flow = Flow::new(Box::new(Ibvs::new(Interaction::Current)), &rig, &marker, &goal(), 0.0).unwrap();
+        assert!(flow.velocity(&goal()).unwrap().norm() < 1e-12);
+        let a = flow.jacobian(&goal()).unwrap();
+        assert!((a + Matrix6::identity()).norm() < 1e-6, "{a}");
+        // Off the goal the flow is the law's own command: J_img V = −e in the least-squares
+        // sense, so the error's first-order change along V is −(projected) e.
+        let x = retract(&goal(), &Vector6::new(0.01, 0.0, -0.01, 0.05, 0.0, 0.02));
+        let v = flow.velocity(&x).unwrap();
+        let e =
+            |p: &Isometry3<f64>| stacked(&unbounded_pixels(&rig, &marker, p).unwrap()) - flow.goal_pixels();
+        let h = 1e-6;
+        let de = (e(&retract(&x, &(v * h))) - e(&x)) / h;
+        assert!(de.dot(&e(&x)) < 0.0, "the error grows along V");
+    }
+}

@@ -80,14 +80,22 @@ fn facing_deg(cam: &Camera, x: &Isometry3<f64>) -> f64 {
 
 /// Describe the equilibrium at `x` (found from `seed`) of `flow` toward `goal`; None if the
 /// flow's Jacobian cannot be taken there.
-pub fn describe(flow: &Flow, reach: Reach, goal: &Isometry3<f64>, x: &Isometry3<f64>, seed: &str) -> Option<Equilibrium> {
+pub fn describe(
+    flow: &Flow,
+    reach: Reach,
+    goal: &Isometry3<f64>,
+    x: &Isometry3<f64>,
+    seed: &str,
+) -> Option<Equilibrium> {
     let re = real_parts(&flow.jacobian(x)?);
     let obs = unbounded_pixels(flow.rig(), flow.marker(), x)?;
     let r = stacked(&obs) - flow.goal_pixels();
     let offset_mm = (x.translation.vector - goal.translation.vector).norm() * 1e3;
     let offset_deg = x.rotation.angle_to(&goal.rotation).to_degrees();
     let branches: Vec<IkBranch> = solve_all(reach.model, reach.frame, x)
-        .map(|s| s.into_iter().map(|s| s.branch).collect::<std::collections::BTreeSet<_>>().into_iter().collect())
+        .map(|s| {
+            s.into_iter().map(|s| s.branch).collect::<std::collections::BTreeSet<_>>().into_iter().collect()
+        })
         .unwrap_or_default();
     let rig = flow.rig();
     let m = x.to_homogeneous();

@@ -38,7 +38,9 @@ pub fn find(flow: &Flow, reach: Reach, goal: &Isometry3<f64>, settings: SearchSe
         }
     }
     found.sort_by(|a, b| {
-        (!a.is_goal, a.kind as u8, a.offset_deg).partial_cmp(&(!b.is_goal, b.kind as u8, b.offset_deg)).expect("finite")
+        (!a.is_goal, a.kind as u8, a.offset_deg)
+            .partial_cmp(&(!b.is_goal, b.kind as u8, b.offset_deg))
+            .expect("finite")
     });
     found
 }

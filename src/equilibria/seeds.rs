@@ -108,3 +108,24 @@ pub fn seeds(rig: &StereoRig, marker: &Marker, goal: &Isometry3<f64>, random: us
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_planar_flip_mirrors_the_normal_about_the_line_of_sight_and_keeps_the_position() {
+        let eye = Vector3::new(1.5, 0.25, 0.2);
+        let tilt = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), 1.2);
+        let goal = Isometry3::from_parts(Translation3::new(0.1, -0.05, 0.02), tilt);
+        let flip = planar_flip(&goal, &eye);
+        assert_eq!(flip.translation, goal.translation);
+        let d = (goal.translation.vector - eye).normalize();
+        let (n, n2) = (goal.rotation * Vector3::z(), flip.rotation * Vector3::z());
+        // Same angle to the ray, on the other side of it, in the plane of n and the ray.
+        assert!((n.dot(&d) - n2.dot(&d)).abs() < 1e-12);
+        assert!((n + n2 - 2.0 * n.dot(&d) * d).norm() < 1e-12);
+        // Flipping twice gives the goal back.
+        assert!(planar_flip(&flip, &eye).rotation.angle_to(&goal.rotation) < 1e-9);
+    }
+}

@@ -6,8 +6,8 @@ use nalgebra::{Isometry3, Vector3, Vector6};
 use super::flow::{retract, unbounded_pixels};
 use super::report::Reach;
 use super::seeds::in_view;
-use crate::robot::ik::{solve_all, IkBranch};
 use crate::laws::ibvs::Interaction;
+use crate::robot::ik::{solve_all, IkBranch};
 use crate::scenario::spec::{DesiredPoseChoice, Quad, ScenarioSpec};
 use crate::vision::{Marker, StereoRig};
 
@@ -18,7 +18,9 @@ pub const START_OFFSET_DEG: f64 = 10.0;
 
 /// The IK branches that reach `x`.
 fn branches(reach: Reach, x: &Isometry3<f64>) -> Vec<IkBranch> {
-    solve_all(reach.model, reach.frame, x).map(|s| s.into_iter().map(|s| s.branch).collect()).unwrap_or_default()
+    solve_all(reach.model, reach.frame, x)
+        .map(|s| s.into_iter().map(|s| s.branch).collect())
+        .unwrap_or_default()
 }
 
 /// A start [`START_OFFSET_M`] / [`START_OFFSET_DEG`] from `x`, in view, in an IK branch that
