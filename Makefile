@@ -29,8 +29,8 @@ test:
 bench:
 	$(VS6D) bench
 
-# The paper's tests, the ones with a figure (Figs. 3-6), and the Sec. V experiments (Figs. 8-9).
-PAPER := test1_large_motion test2_calibration_error test3_local_minima test4_decoupling
+# The paper's tests, the ones with a figure (Figs. 3-6; Fig. 5 also from the found IBVS minimum), and the Sec. V experiments (Figs. 8-9).
+PAPER := test1_large_motion test2_calibration_error test3_local_minima test3_found_local_minimum test4_decoupling
 SEC5  := exp1_teach_execute exp2_tracking exp2_target_lost exp2_singularity exp2_table exp2_self_collision exp2_obstacle
 
 # Runs a scenario only when its recordings are missing, then draws from the MCAP files.

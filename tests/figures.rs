@@ -107,6 +107,18 @@ fn fig5_draws_both_rows_of_test3() {
 }
 
 #[test]
+fn fig5_draws_both_rows_of_the_found_minimum_under_its_own_names() {
+    let mut expected = Vec::new();
+    for law in ["6dvs", "ibvs"] {
+        for panel in ["1_image", "2_feature_errors", "3_velocity", "4_cartesian_3d"] {
+            expected.push(format!("fig5_found_{panel}_{law}.png"));
+        }
+    }
+    let expected: Vec<&str> = expected.iter().map(String::as_str).collect();
+    check_figure("scenarios/test3_found_local_minimum.toml", "fig5_found_", &expected);
+}
+
+#[test]
 fn fig6_draws_both_rows_of_test4() {
     let mut expected = Vec::new();
     for law in ["6dvs", "2.5dvs"] {

@@ -37,12 +37,13 @@ pub(crate) fn require(figure: &str, runs: &[&PlotRun]) -> Result<()> {
 }
 
 /// The figure of a scenario: `test1_large_motion` → Fig. 3, `test2_calibration_error` →
-/// Fig. 4, `test3_local_minima` → Fig. 5, `test4_decoupling` → Fig. 6.
+/// Fig. 4, `test3_local_minima` and `test3_found_local_minimum` → Fig. 5,
+/// `test4_decoupling` → Fig. 6.
 pub fn figure_of(scenario_name: &str) -> Option<u32> {
     match scenario_name {
         "test1_large_motion" => Some(3),
         "test2_calibration_error" => Some(4),
-        "test3_local_minima" => Some(5),
+        s if fig5::SCENARIOS.iter().any(|(name, _, _)| *name == s) => Some(5),
         "test4_decoupling" => Some(6),
         "exp1_teach_execute" => Some(8),
         s if fig9::PANELS.iter().any(|(name, _, _)| *name == s) => Some(9),
@@ -76,9 +77,10 @@ pub fn draw_all(scenario_name: &str, runs: &[Recording], out_dir: &Path) -> Resu
     }
     let figure = figure_of(scenario_name).ok_or_else(|| Error::Plot {
         what: scenario_name.into(),
-        reason: "no paper figure for this scenario (known: test1_large_motion, test2_calibration_error, \
-                 test3_local_minima, test4_decoupling, exp1_teach_execute, exp2_*)"
-            .into(),
+        reason:
+            "no paper figure for this scenario (known: test1_large_motion, test2_calibration_error, \
+                 test3_local_minima, test3_found_local_minimum, test4_decoupling, exp1_teach_execute, exp2_*)"
+                .into(),
     })?;
     std::fs::create_dir_all(out_dir).map_err(|e| Error::Io { path: out_dir.to_path_buf(), cause: e })?;
     let estimates = super::calibration::draw_calibration(scenario_name, runs, out_dir)?;
@@ -87,7 +89,7 @@ pub fn draw_all(scenario_name: &str, runs: &[Recording], out_dir: &Path) -> Resu
     let mut files = match figure {
         3 => draw_fig3(runs, out_dir),
         4 => draw_fig4(runs, out_dir),
-        5 => draw_fig5(runs, out_dir),
+        5 => draw_fig5(scenario_name, runs, out_dir),
         6 => draw_fig6(runs, out_dir),
         8 => draw_fig8(runs, out_dir),
         _ => draw_fig9(scenario_name, runs, out_dir),

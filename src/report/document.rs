@@ -248,7 +248,8 @@ fn scenario_figures(input: &ReportInput, page_dir: &Path, s: &ScenarioResult) ->
         .iter()
         .filter(|f| {
             let name = file_name(&f.path);
-            name.starts_with(source.prefix) && !shown.contains(&name)
+            // A file of another figure whose prefix extends this one's is not this one's.
+            source_of_file(&name) == Some(source) && !shown.contains(&name)
         })
         .map(|f| figure(page_dir, &file_name(&f.path), Some(f)))
         .collect();

@@ -93,6 +93,35 @@ pub const FIGURES: &[FigureSource] = &[
             ),
         ],
     },
+    // Before Test 3's entry: its files also start with `fig5_`, and a file belongs to the
+    // first entry whose prefix it has.
+    FigureSource {
+        figure: "Fig. 5 (found minimum)",
+        prefix: "fig5_found_",
+        scenario: "test3_found_local_minimum",
+        panels: &[
+            panel(
+                "fig5_found_1_",
+                "(1) image trajectories",
+                &["fig5_found_1_image_6dvs.png", "fig5_found_1_image_ibvs.png"],
+            ),
+            panel(
+                "fig5_found_2_",
+                "(2) feature errors",
+                &["fig5_found_2_feature_errors_6dvs.png", "fig5_found_2_feature_errors_ibvs.png"],
+            ),
+            panel(
+                "fig5_found_3_",
+                "(3) velocity components",
+                &["fig5_found_3_velocity_6dvs.png", "fig5_found_3_velocity_ibvs.png"],
+            ),
+            panel(
+                "fig5_found_4_",
+                "(4) 3D trajectory",
+                &["fig5_found_4_cartesian_3d_6dvs.png", "fig5_found_4_cartesian_3d_ibvs.png"],
+            ),
+        ],
+    },
     FigureSource {
         figure: "Fig. 5",
         prefix: "fig5_",
@@ -212,6 +241,13 @@ mod tests {
     fn each_paper_test_has_its_figure() {
         assert_eq!(figure_of("test1_large_motion").unwrap().figure, "Fig. 3");
         assert_eq!(figure_of("test4_decoupling").unwrap().figure, "Fig. 6");
+        assert_eq!(figure_of("test3_local_minima").unwrap().figure, "Fig. 5");
+        assert_eq!(figure_of("test3_found_local_minimum").unwrap().figure, "Fig. 5 (found minimum)");
+        assert_eq!(
+            source_of_file("fig5_found_1_image_ibvs.png").unwrap().scenario,
+            "test3_found_local_minimum"
+        );
+        assert_eq!(source_of_file("fig5_1_image_ibvs.png").unwrap().scenario, "test3_local_minima");
         assert_eq!(figure_of("exp2_constraints").unwrap().figure, "Fig. 9");
         assert_eq!(figure_of("test1_realistic_camera"), None);
         assert_eq!(figure_of("uncalibrated_rig"), None);
