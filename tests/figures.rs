@@ -11,10 +11,10 @@ use vs6d_sim::scenario::solve::solve;
 use vs6d_sim::sim::plan::plan;
 use vs6d_sim::sim::simulate;
 
-/// The runs a figure draws, simulated for 2 s (a setpoint change moved to 1 s).
-fn short_runs(file: &str) -> (String, Vec<Recording>) {
+/// The runs a figure draws, simulated for `duration_s` (a setpoint change moved to 1 s).
+fn short_runs(file: &str, duration_s: f64) -> (String, Vec<Recording>) {
     let mut scenario = load(Path::new(file)).expect("the shipped scenario loads");
-    scenario.spec.duration_s = 2.0;
+    scenario.spec.duration_s = duration_s;
     if let Some(change) = scenario.spec.setpoint_change.as_mut() {
         change.at_s = 1.0;
     }
@@ -53,7 +53,12 @@ fn inspect(file: &Path) -> (u32, u32, usize) {
 }
 
 fn check_figure(file: &str, prefix: &str, expected: &[&str]) {
-    let (name, runs) = short_runs(file);
+    check_figure_after(file, 2.0, prefix, expected);
+}
+
+/// [`check_figure`] from runs of `duration_s`.
+fn check_figure_after(file: &str, duration_s: f64, prefix: &str, expected: &[&str]) {
+    let (name, runs) = short_runs(file, duration_s);
     let dir = tempfile::tempdir().expect("temp dir");
     let files: Vec<PathBuf> = draw_all(&name, &runs, dir.path()).expect("the figure draws");
     let names: Vec<String> =
@@ -115,7 +120,9 @@ fn fig5_draws_both_rows_of_the_found_minimum_under_its_own_names() {
         }
     }
     let expected: Vec<&str> = expected.iter().map(String::as_str).collect();
-    check_figure("scenarios/test3_found_local_minimum.toml", "fig5_found_", &expected);
+    // Its motion is nearly all rotation (the marker centre moves 16 mm in the whole run):
+    // 2 s draw too short a 3D path to tell from blank, 6 s draw most of it.
+    check_figure_after("scenarios/test3_found_local_minimum.toml", 6.0, "fig5_found_", &expected);
 }
 
 #[test]
