@@ -175,3 +175,13 @@ fn an_unknown_law_is_a_one_line_error() {
     assert_eq!(err.trim().lines().count(), 1, "{err}");
     assert!(err.contains("nope") && err.contains("ibvs"), "{err}");
 }
+
+#[test]
+fn the_help_says_what_an_equilibrium_attractive_and_saddle_mean() {
+    let out = common::vs6d(&["equilibria", "--help"]);
+    assert!(out.status.success());
+    let help = String::from_utf8_lossy(&out.stdout);
+    for word in ["EQUILIBRIUM", "attractive", "saddle", "V(x) = -J_img(x)+ e(x)"] {
+        assert!(help.contains(word), "{word} not in:\n{help}");
+    }
+}

@@ -13,7 +13,8 @@ use vs6d_sim::scenario::solve::{solve, Solved};
 use vs6d_sim::scenario::spec::DesiredPoseChoice;
 use vs6d_sim::scenario::{load, Scenario};
 
-const LONG_ABOUT: &str = "\
+/// What `vs6d-sim equilibria --help` teaches.
+pub const LONG_ABOUT: &str = "\
 Find the equilibria of a law's kinematic flow around a scenario's goal.
 
 The flow is the motion the law commands at unit gain if the robot followed exactly: with
@@ -48,12 +49,9 @@ solution inside the joint limits in any branch).";
 
 /// Arguments of `vs6d-sim equilibria`.
 #[derive(Debug, Args)]
-#[command(
-    long_about = LONG_ABOUT,
-    after_help = "Examples:\n  vs6d-sim equilibria scenarios/test3_local_minima.toml\n  \
+#[command(after_help = "Examples:\n  vs6d-sim equilibria scenarios/test3_local_minima.toml\n  \
                   vs6d-sim equilibria scenarios/test3_found_local_minimum.toml --law ibvs --json\n  \
-                  vs6d-sim equilibria scenarios/test3_found_local_minimum.toml --write-scenarios /tmp/minima"
-)]
+                  vs6d-sim equilibria scenarios/test3_found_local_minimum.toml --write-scenarios /tmp/minima")]
 pub struct EquilibriaArgs {
     /// The scenario file (its desired endpoint is the goal).
     pub scenario: PathBuf,

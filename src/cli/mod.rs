@@ -52,6 +52,7 @@ pub enum Command {
     /// Find the equilibria of a law's kinematic flow around a scenario's goal (attractive,
     /// saddle), with their residual, offset, visibility and reachability; optionally write
     /// a scenario starting near each attractive one.
+    #[command(long_about = equilibria::LONG_ABOUT)]
     Equilibria(equilibria::EquilibriaArgs),
     /// Run one shard of a sweep file (many start/goal pairs × laws × camera errors) into
     /// DIR/shard-K-of-N.csv; resumable.
