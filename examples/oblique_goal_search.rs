@@ -44,7 +44,7 @@ fn main() -> anyhow::Result<()> {
             for e in
                 found.iter().filter(|e| e.kind == Kind::Attractive && !e.is_goal && e.visible && e.reachable)
             {
-                let facing = vs6d_sim::equilibria::report::Equilibrium::clone(e).facing_deg;
+                let facing = e.facing_deg;
                 println!(
                     "azimuth {az:3}° tilt {tilt:2}°: minimum {:6.1} mm {:6.1}°, residual {:.2} max {:.2} rms px, margin {:.0} px, facing {:.0}/{:.0}°, branch ok {}",
                     e.offset_mm, e.offset_deg, e.residual_max_px, e.residual_rms_px, e.margin_px, facing[0], facing[1],

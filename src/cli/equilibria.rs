@@ -168,9 +168,6 @@ fn print_table(found: &[Equilibrium]) {
 
 /// Run the subcommand.
 pub fn run(args: &EquilibriaArgs) -> anyhow::Result<()> {
-    if registry::entry(&args.law).is_none() {
-        bail!("--law {}: no such law (registered: {})", args.law, registry::names().join(", "));
-    }
     let scenario = load(&args.scenario)?;
     let solved = solve(&scenario)?;
     let found = analyse(&scenario, &solved, args)?;
