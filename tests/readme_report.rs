@@ -1,6 +1,6 @@
 //! README.md's table of claims and results is the report's: the block between
 //! `<!-- report:begin -->` and `<!-- report:end -->` must equal what `vs6d-sim report
-//! --format markdown` writes for the four paper scenarios (what `make report` shows on a
+//! --format markdown` writes for the paper's scenarios (what `make report` shows on a
 //! fresh clone), recomputed here, so README cannot drift from what the program computes.
 //!
 //! After a change that moves the numbers on purpose:
@@ -13,9 +13,15 @@ use vs6d_sim::report::document::{README_BEGIN, README_END};
 use vs6d_sim::report::{self, Format};
 use vs6d_sim::scenario::load;
 
-/// The paper's tests, as the Makefile's PAPER lists them.
-const PAPER: [&str; 4] =
-    ["test1_large_motion", "test2_calibration_error", "test3_local_minima", "test4_decoupling"];
+/// The paper's tests, as the Makefile's PAPER lists them (Test 3 twice: Table I's start, and
+/// the start near a found IBVS minimum).
+const PAPER: [&str; 5] = [
+    "test1_large_motion",
+    "test2_calibration_error",
+    "test3_local_minima",
+    "test3_found_local_minimum",
+    "test4_decoupling",
+];
 
 /// The text from `README_BEGIN` to `README_END` (both included), and where it starts.
 fn block(text: &str) -> Option<(usize, &str)> {
