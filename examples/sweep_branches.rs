@@ -1,0 +1,91 @@
+//! For each sample of a sweep file: the IK branches of its start and goal configurations (a
+//! sample is a pure function of the file's seed and its index). Given the merged sweep's
+//! directory too, each law's success and failure mechanisms split by whether the goal's
+//! configuration is in the start's branch (shoulder, elbow, wrist flip) or not; without it,
+//! one CSV line per sample (`sample,start_branch,goal_branch,same_branch,start_q5_deg,goal_q5_deg`).
+//!
+//!     cargo run --release --example sweep_branches -- scenarios/sweeps/rotation_group.toml results/sweeps/rotation_group
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use vs6d_sim::robot::ik::{solve_all, IkBranch};
+use vs6d_sim::robot::{JointVector, RobotModel};
+use vs6d_sim::sweep::load_sweep;
+use vs6d_sim::sweep::runs::Prepared;
+use vs6d_sim::sweep::table::Row;
+
+fn branch_of(model: &RobotModel, q: &JointVector) -> Option<IkBranch> {
+    let frame = model.frame("marker")?;
+    let pose = vs6d_sim::robot::kinematics::frame_pose(&vs6d_sim::robot::kinematics::link_poses(model, q), frame);
+    solve_all(model, frame, &pose).ok()?.into_iter().find(|s| (s.q - q).norm() < 1e-6).map(|s| s.branch)
+}
+
+fn name(b: Option<IkBranch>) -> String {
+    b.map_or("?".into(), |b| {
+        format!(
+            "{}{}{}",
+            if b.shoulder_front { "F" } else { "B" },
+            if b.elbow_up { "U" } else { "D" },
+            if b.wrist_positive { "+" } else { "-" }
+        )
+    })
+}
+
+/// Success and failure mechanisms per law, for the samples whose branch change is `change`.
+fn split(rows: &[Row], same: &BTreeMap<usize, bool>, change: bool) {
+    let mut laws: BTreeMap<String, (usize, usize, BTreeMap<String, usize>)> = BTreeMap::new();
+    for r in rows {
+        let Some(&s) = r.get("sample").parse().ok().and_then(|i: usize| same.get(&i)) else { continue };
+        if s == change {
+            continue;
+        }
+        let e = laws.entry(r.get("law").to_string()).or_default();
+        e.1 += 1;
+        if r.get("status") == "converged" {
+            e.0 += 1;
+        } else {
+            *e.2.entry(r.get("failure").to_string()).or_default() += 1;
+        }
+    }
+    println!("{}:", if change { "goal in another IK branch" } else { "goal in the start's IK branch" });
+    for (law, (ok, n, failures)) in laws {
+        let f: Vec<String> = failures.iter().map(|(k, v)| format!("{k} {v}")).collect();
+        println!("  {law:<8} {ok:>5}/{n:<5} {:>5.1} %  {}", 100.0 * ok as f64 / n.max(1) as f64, f.join(", "));
+    }
+}
+
+fn main() -> anyhow::Result<()> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let file = args.first().cloned().unwrap_or_else(|| "scenarios/sweeps/rotation_group.toml".into());
+    let sweep = load_sweep(Path::new(&file))?;
+    let model = RobotModel::from_urdf_file(&sweep.base.urdf_path)?;
+    let n = sweep.spec.samples;
+    let prepared = Prepared::new(sweep)?;
+    let mut same = BTreeMap::new();
+    let mut lines = vec!["sample,start_branch,goal_branch,same_branch,start_q5_deg,goal_q5_deg".to_string()];
+    for i in 0..n {
+        let Ok(s) = prepared.sample(i) else { continue };
+        let (a, b) = (branch_of(&model, &s.start.1), branch_of(&model, &s.goal.1));
+        same.insert(i, a == b);
+        lines.push(format!(
+            "{i},{},{},{},{:.1},{:.1}",
+            name(a),
+            name(b),
+            a == b,
+            s.start.1[4].to_degrees(),
+            s.goal.1[4].to_degrees()
+        ));
+    }
+    let Some(dir) = args.get(1) else {
+        println!("{}", lines.join("\n"));
+        return Ok(());
+    };
+    let csv = std::fs::read_to_string(Path::new(dir).join("sweep.csv"))?;
+    let rows: Vec<Row> = csv.lines().skip(1).filter_map(Row::parse).collect();
+    let changed = same.values().filter(|s| !**s).count();
+    println!("{} samples, {changed} with the goal in another IK branch than the start", same.len());
+    split(&rows, &same, false);
+    split(&rows, &same, true);
+    Ok(())
+}
