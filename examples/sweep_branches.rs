@@ -17,7 +17,8 @@ use vs6d_sim::sweep::table::Row;
 
 fn branch_of(model: &RobotModel, q: &JointVector) -> Option<IkBranch> {
     let frame = model.frame("marker")?;
-    let pose = vs6d_sim::robot::kinematics::frame_pose(&vs6d_sim::robot::kinematics::link_poses(model, q), frame);
+    let pose =
+        vs6d_sim::robot::kinematics::frame_pose(&vs6d_sim::robot::kinematics::link_poses(model, q), frame);
     solve_all(model, frame, &pose).ok()?.into_iter().find(|s| (s.q - q).norm() < 1e-6).map(|s| s.branch)
 }
 
@@ -51,7 +52,11 @@ fn split(rows: &[Row], same: &BTreeMap<usize, bool>, change: bool) {
     println!("{}:", if change { "goal in another IK branch" } else { "goal in the start's IK branch" });
     for (law, (ok, n, failures)) in laws {
         let f: Vec<String> = failures.iter().map(|(k, v)| format!("{k} {v}")).collect();
-        println!("  {law:<8} {ok:>5}/{n:<5} {:>5.1} %  {}", 100.0 * ok as f64 / n.max(1) as f64, f.join(", "));
+        println!(
+            "  {law:<8} {ok:>5}/{n:<5} {:>5.1} %  {}",
+            100.0 * ok as f64 / n.max(1) as f64,
+            f.join(", ")
+        );
     }
 }
 

@@ -19,7 +19,8 @@ fn main() -> anyhow::Result<()> {
     let convergence = sweep.base.spec.convergence;
     let prepared = Prepared::new(sweep)?;
     let s = prepared.sample(index).map_err(|u| anyhow::anyhow!("{u}"))?;
-    let template = prepared.templates.iter().find(|t| &t.law == law).ok_or_else(|| anyhow::anyhow!("no law {law}"))?;
+    let template =
+        prepared.templates.iter().find(|t| &t.law == law).ok_or_else(|| anyhow::anyhow!("no law {law}"))?;
     let mut run = prepared.setup(template, &s, &variants(&prepared.sweep)[0]);
     run.early_stop = None;
     run.duration_s = duration;
@@ -27,7 +28,13 @@ fn main() -> anyhow::Result<()> {
     let step = (traj.samples.len() / 24).max(1);
     println!("{:>7} {:>9} {:>7} {:>10}", "t s", "err px", "ρ", "max|q̇|");
     for (i, x) in traj.samples.iter().enumerate().step_by(step) {
-        println!("{:>7.1} {:>9.3} {:>7.3} {:>10.2e}", x.t, pixel_error(&traj, i, 0), x.command_ratio, x.qd.amax());
+        println!(
+            "{:>7.1} {:>9.3} {:>7.3} {:>10.2e}",
+            x.t,
+            pixel_error(&traj, i, 0),
+            x.command_ratio,
+            x.qd.amax()
+        );
     }
     let [w, h] = prepared.image_size();
     let m = evaluate(&traj, &convergence, w, h);
