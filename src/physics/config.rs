@@ -44,6 +44,43 @@ pub struct PlantConfig {
     /// the run as diverged (s) (default: `1.0`). The plant only reports saturation; the loop
     /// applies this limit.
     pub saturation_limit_s: f64,
+    /// How the Coriolis, centrifugal and gyroscopic terms enter the step (default:
+    /// `"implicit"`, rapier's own). See [`Coriolis`].
+    pub coriolis: Coriolis,
+    /// Which code advances the multibody (default: `"direct"`). See [`PlantRoute`].
+    pub route: PlantRoute,
+}
+
+/// How the plant's step treats the velocity-product terms C(q, q̇)q̇ (Coriolis, centrifugal,
+/// gyroscopic).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Coriolis {
+    /// rapier's linearised-implicit term: the step solves with M + armature + h·damping plus
+    /// the derivative of the gyroscopic and Coriolis forces times h (a second matrix and a
+    /// second LU per substep), with a fall-back to the plain matrix when that would inject
+    /// energy.
+    #[default]
+    Implicit,
+    /// An explicit term, as MuJoCo's Euler integrator: q̈ = (M + armature + h·damping)⁻¹
+    /// (τ − C(q, q̇)q̇ − g(q) − damping·q̇) with M, C q̇ and g from the plant model's RNEA
+    /// and one LU. Only on the direct route.
+    Explicit,
+}
+
+/// Which code advances the multibody each step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PlantRoute {
+    /// The plant drives rapier's multibody stages itself: forward kinematics once per substep,
+    /// limit rows only for joints past a limit, no colliders, CCD, islands or events. With
+    /// `coriolis = "implicit"` its q and q̇ are bit-identical to the pipeline's.
+    #[default]
+    Direct,
+    /// rapier's whole `PhysicsWorld::step` (the route before issue 22), kept to measure the
+    /// direct route against, and for a future table that needs colliders (contact with the table
+    /// top): contacts go through the pipeline.
+    Pipeline,
 }
 
 impl Default for PlantConfig {
@@ -57,6 +94,8 @@ impl Default for PlantConfig {
             joint_limits: true,
             payload_kg: 0.0,
             saturation_limit_s: 1.0,
+            coriolis: Coriolis::Implicit,
+            route: PlantRoute::Direct,
         }
     }
 }

@@ -5,9 +5,10 @@
 
 mod config;
 mod friction;
+mod limit_rows;
 mod plant;
 mod probe;
 
-pub use config::{PlantConfig, DEFAULT_DT_S};
+pub use config::{Coriolis, PlantConfig, PlantRoute, DEFAULT_DT_S};
 pub use plant::{Plant, StepReport, LIMIT_BAND_RAD};
 pub use probe::acceleration_under;

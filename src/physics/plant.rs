@@ -5,6 +5,14 @@
 //! i's torque τᵢ is applied as the pure-torque pair +τᵢ·aᵢ on link i and −τᵢ·aᵢ on its parent
 //! (aᵢ the joint axis in world coordinates). The pair cancels in every upstream joint and gives
 //! exactly τᵢ on joint i.
+//!
+//! [`Plant::step`] drives the multibody's own stages (`PlantRoute::Direct`, the default) in
+//! the order rapier's pipeline runs them for a multibody without contacts, skipping what a
+//! world with no colliders does not need (collision detection, CCD, islands, events, the staged
+//! solver, the second forward kinematics per step, and a limit row for every limited joint
+//! whether or not it is at its limit); q and q̇ come out bit-identical to
+//! `PlantRoute::Pipeline`, which is kept to measure against. Contact with the scene (a table
+//! top, say) would need colliders and goes back through the pipeline.
 
 // Per-joint arrays (bodies, axes, ids, limits) are walked together by joint index.
 #![allow(clippy::needless_range_loop)]
@@ -17,9 +25,11 @@ use rapier3d_f64::dynamics::{
 use rapier3d_f64::math::{Pose, Rotation, Vector};
 use rapier3d_f64::pipeline::PhysicsWorld;
 
-use super::config::PlantConfig;
+use super::config::{Coriolis, PlantConfig, PlantRoute};
 use super::friction::JointFriction;
+use super::limit_rows::{JointLimit, LimitRows};
 use crate::error::{Error, Result};
+use crate::robot::dynamics::{bias_torque, mass_matrix};
 use crate::robot::{Inertial, JointVector, RobotModel, DOF};
 
 /// A joint counts as "at its limit" within this distance of it (rad). rapier's limit is a
@@ -73,6 +83,12 @@ pub struct Plant {
     friction: [JointFriction; DOF],
     config: PlantConfig,
     applied: JointVector,
+    /// The plant's own model (with its payload): M, C q̇ and g of the explicit Coriolis step.
+    model: RobotModel,
+    /// The joints' position limits as rapier holds them, base to tip (empty when limits are off).
+    limits: Vec<JointLimit>,
+    /// Scratch of the direct step's limit rows.
+    rows: LimitRows,
 }
 
 impl Plant {
@@ -164,6 +180,9 @@ impl Plant {
             friction,
             config: *config,
             applied: JointVector::zeros(),
+            model: model.clone(),
+            limits: Vec::with_capacity(DOF),
+            rows: LimitRows::default(),
         };
 
         // Until forward kinematics runs, rapier counts the fixed root as a free joint (6 extra
@@ -213,7 +232,25 @@ impl Plant {
         let mb = plant.multibody();
         let dofs =
             plant.link_ids.map(|id| mb.link(id).expect("link id read from the multibody").assembly_id());
+        // The direct step indexes q, q̇ and τ in one order: the model's joints are the
+        // multibody's generalized coordinates, in order.
+        if dofs != [0, 1, 2, 3, 4, 5] {
+            return Err(Error::Physics {
+                what: "multibody".into(),
+                reason: format!("generalized coordinates {dofs:?} are not the joints in order"),
+            });
+        }
+        let mut limits = Vec::with_capacity(DOF);
+        if config.joint_limits {
+            let substep_dt = dt / config.solver_iterations as f64;
+            for k in 0..DOF {
+                let data = &mb.link(plant.link_ids[k]).expect("link id read from the multibody").joint().data;
+                let bounds = [data.limits[ANG_X].min, data.limits[ANG_X].max];
+                limits.push(JointLimit::new(dofs[k], bounds, &data.softness, substep_dt));
+            }
+        }
         plant.dofs = dofs;
+        plant.limits = limits;
         // The drives' reflected rotor inertia (the model's `armature`) on each joint's DoF:
         // rapier adds it to the augmented mass's diagonal, as the model adds it to M(q).
         let mb_index = plant.multibody_index();
@@ -313,35 +350,11 @@ impl Plant {
         }
         let tau = tau_sat - explicit;
 
-        let dofs = self.dofs;
-        let mb_index = self.multibody_index();
-        let PhysicsWorld { bodies, multibody_joints, .. } = &mut self.world;
-        let mb = multibody_joints.get_multibody_mut(mb_index).expect("the plant's multibody exists");
-        {
-            let d = mb.damping_mut();
-            for k in 0..DOF {
-                d[dofs[k]] = damping[k];
-            }
+        match (self.config.route, self.config.coriolis) {
+            (PlantRoute::Pipeline, _) => self.step_pipeline(&tau, &damping),
+            (PlantRoute::Direct, Coriolis::Implicit) => self.step_direct_implicit(&tau, &damping),
+            (PlantRoute::Direct, Coriolis::Explicit) => self.step_direct_explicit(&tau, &damping),
         }
-        let mut axes = [Vector::ZERO; DOF];
-        for k in 0..DOF {
-            let rot =
-                mb.link(self.link_ids[k]).expect("link id read from the multibody").local_to_world().rotation;
-            axes[k] = rot * self.axes_in_link[k];
-        }
-        for k in 0..DOF {
-            let mut torque = tau[k] * axes[k];
-            if k + 1 < DOF {
-                torque -= tau[k + 1] * axes[k + 1];
-            }
-            // The fixed base would take −τ₁·a₁; a fixed body ignores it, so it is skipped.
-            let rb = bodies.get_mut(self.links[k]).expect("the plant's link bodies exist");
-            // User torques persist across steps: replace, do not accumulate.
-            rb.reset_torques(false);
-            rb.add_torque(torque, false);
-        }
-
-        self.world.step();
 
         let q1 = self.q();
         let qd1 = self.qd();
@@ -351,6 +364,152 @@ impl Plant {
                 && (q1[k] <= self.lower[k] + LIMIT_BAND_RAD || q1[k] >= self.upper[k] - LIMIT_BAND_RAD);
         }
         report
+    }
+
+    /// The joint axes in world coordinates, from the links' current poses.
+    fn joint_axes(&self) -> [Vector; DOF] {
+        let mb = self.multibody();
+        let mut axes = [Vector::ZERO; DOF];
+        for k in 0..DOF {
+            let rot =
+                mb.link(self.link_ids[k]).expect("link id read from the multibody").local_to_world().rotation;
+            axes[k] = rot * self.axes_in_link[k];
+        }
+        axes
+    }
+
+    /// The pure torque on link k that, with its opposite on the parent, gives τₖ on joint k:
+    /// τₖ·aₖ − τₖ₊₁·aₖ₊₁ (the fixed base would take −τ₁·a₁ and ignores it).
+    fn link_torques(tau: &JointVector, axes: &[Vector; DOF]) -> [Vector; DOF] {
+        let mut torques = [Vector::ZERO; DOF];
+        for k in 0..DOF {
+            torques[k] = tau[k] * axes[k];
+            if k + 1 < DOF {
+                torques[k] -= tau[k + 1] * axes[k + 1];
+            }
+        }
+        torques
+    }
+
+    /// The step through rapier's whole pipeline (the route before issue 22).
+    fn step_pipeline(&mut self, tau: &JointVector, damping: &JointVector) {
+        let torques = Self::link_torques(tau, &self.joint_axes());
+        let mb_index = self.multibody_index();
+        let mb = self.world.multibody_joints.get_multibody_mut(mb_index).expect("the plant's multibody exists");
+        mb.damping_mut().copy_from(damping);
+        for k in 0..DOF {
+            let rb = self.world.bodies.get_mut(self.links[k]).expect("the plant's link bodies exist");
+            // User torques persist across steps: replace, do not accumulate.
+            rb.reset_torques(false);
+            rb.add_torque(torques[k], false);
+        }
+        self.world.step();
+    }
+
+    /// The step through the multibody's own stages, in the pipeline's order (rapier 0.36.1,
+    /// `init_solver_buffers_and_multibodies`, the staged solver's substep loop and
+    /// `integrate_multibody_positions`), with the implicit Coriolis term: bit-identical q and q̇.
+    fn step_direct_implicit(&mut self, tau: &JointVector, damping: &JointVector) {
+        let torques = Self::link_torques(tau, &self.joint_axes());
+        let substeps = self.config.solver_iterations;
+        let params = self.world.integration_parameters;
+        let h = params.dt / substeps as f64;
+        let gravity = self.world.gravity;
+        let mb_index = self.multibody_index();
+        let PhysicsWorld { bodies, multibody_joints, .. } = &mut self.world;
+        for k in 0..DOF {
+            let rb = bodies.get_mut(self.links[k]).expect("the plant's link bodies exist");
+            // What a pipeline step makes of a user torque added to a zero one and of gravity
+            // (`add_torque`, `compute_effective_force_and_torque`), operation for operation.
+            let torque = if torques[k] != Vector::ZERO { Vector::ZERO + torques[k] } else { Vector::ZERO };
+            let force = Vector::ZERO + gravity * rb.mass_properties().effective_mass() * rb.gravity_scale();
+            rb.set_effective_force_and_torque(force, torque);
+        }
+        let mb = multibody_joints.get_multibody_mut(mb_index).expect("the plant's multibody exists");
+        mb.damping_mut().copy_from(damping);
+        mb.update_velocities(bodies);
+        mb.update_mass_matrix(h, bodies);
+        mb.update_acceleration(h, bodies);
+        let mut increment = JointVector::zeros();
+        increment.axpy(h, &mb.generalized_acceleration(), 0.0);
+        let mut v = JointVector::zeros();
+        v.copy_from(&mb.generalized_velocity());
+        for substep in 0..substeps {
+            let last = substep + 1 == substeps;
+            v += increment;
+            let q = coordinates(mb, &self.link_ids);
+            self.rows.build(&self.limits, &q, |e| {
+                mb.inv_augmented_mass().solve_mut(e);
+            });
+            if !self.rows.is_empty() {
+                for _ in 0..params.num_internal_pgs_iterations {
+                    self.rows.solve(&mut v, false);
+                }
+            }
+            mb.generalized_velocity_mut().copy_from(&v);
+            mb.integrate(h);
+            mb.forward_kinematics(bodies, false);
+            // The pipeline writes the next positions between substeps and the positions after
+            // the last; the world mass properties follow the links each time.
+            mb.update_rigid_bodies_internal(bodies, true, !last, false);
+            if !last {
+                mb.update_velocities(bodies);
+                mb.update_mass_matrix(h, bodies);
+                mb.update_acceleration(h, bodies);
+                increment.axpy(h, &mb.generalized_acceleration(), 0.0);
+            }
+            if !self.rows.is_empty() {
+                for _ in 0..params.num_internal_stabilization_iterations {
+                    self.rows.solve(&mut v, true);
+                }
+            }
+        }
+        mb.generalized_velocity_mut().copy_from(&v);
+    }
+
+    /// The step with the explicit Coriolis term: per substep of length h,
+    /// q̈ = (M + armature + h·D)⁻¹(τ − C(q, q̇)q̇ − g(q) − D q̇) from the plant model's RNEA
+    /// (one LU of a 6×6), the limit rows on that matrix, and rapier's semi-implicit Euler
+    /// update of the joint coordinates; forward kinematics once, at the end.
+    fn step_direct_explicit(&mut self, tau: &JointVector, damping: &JointVector) {
+        let substeps = self.config.solver_iterations;
+        let params = self.world.integration_parameters;
+        let h = params.dt / substeps as f64;
+        let mb_index = self.multibody_index();
+        let PhysicsWorld { bodies, multibody_joints, .. } = &mut self.world;
+        let mb = multibody_joints.get_multibody_mut(mb_index).expect("the plant's multibody exists");
+        mb.damping_mut().copy_from(damping);
+        let mut v = JointVector::zeros();
+        v.copy_from(&mb.generalized_velocity());
+        for _ in 0..substeps {
+            let q = coordinates(mb, &self.link_ids);
+            let mut m = mass_matrix(&self.model, &q);
+            for k in 0..DOF {
+                m[(k, k)] += h * damping[k];
+            }
+            let lu = m.lu();
+            let mut qdd = tau - bias_torque(&self.model, &q, &v) - damping.component_mul(&v);
+            lu.solve_mut(&mut qdd);
+            v += h * qdd;
+            self.rows.build(&self.limits, &q, |e| {
+                lu.solve_mut(e);
+            });
+            if !self.rows.is_empty() {
+                for _ in 0..params.num_internal_pgs_iterations {
+                    self.rows.solve(&mut v, false);
+                }
+            }
+            mb.generalized_velocity_mut().copy_from(&v);
+            mb.integrate(h);
+            if !self.rows.is_empty() {
+                for _ in 0..params.num_internal_stabilization_iterations {
+                    self.rows.solve(&mut v, true);
+                }
+            }
+        }
+        mb.generalized_velocity_mut().copy_from(&v);
+        mb.forward_kinematics(bodies, false);
+        mb.update_rigid_bodies_internal(bodies, true, false, false);
     }
 
     fn multibody_index(&self) -> rapier3d_f64::dynamics::MultibodyIndex {
@@ -369,10 +528,20 @@ impl Plant {
     }
 }
 
+/// The joint coordinates (rad), generalized order, read from the links' joints.
+fn coordinates(mb: &Multibody, link_ids: &[usize; DOF]) -> JointVector {
+    JointVector::from_fn(|k, _| {
+        mb.link(link_ids[k]).expect("link id read from the multibody").joint().coords()[ANG_X]
+    })
+}
+
 fn check_config(config: &PlantConfig, dt: f64) -> Result<()> {
     let bad = |field: &str, reason: String| {
         Err(Error::Config { what: "plant config".into(), field: field.into(), reason })
     };
+    if config.coriolis == Coriolis::Explicit && config.route == PlantRoute::Pipeline {
+        return bad("coriolis", "\"explicit\" needs route = \"direct\" (the pipeline has only rapier's implicit term)".into());
+    }
     if !(dt.is_finite() && dt > 0.0) {
         return bad("dt", format!("must be a positive time step (s), got {dt}"));
     }
