@@ -6,7 +6,7 @@ use std::hint::black_box;
 use std::path::Path;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use vs6d_sim::physics::Plant;
+use vs6d_sim::physics::{Coriolis, Plant, PlantConfig, PlantRoute};
 use vs6d_sim::robot::JointVector;
 
 struct Counting;
@@ -48,7 +48,7 @@ fn per_call(calls: u64, mut f: impl FnMut()) -> (f64, f64) {
 }
 
 fn row(what: &str, (allocs, bytes): (f64, f64)) {
-    println!("{what:<40} {allocs:8.2} allocations {bytes:10.0} bytes");
+    println!("{what:<48} {allocs:8.2} allocations {bytes:10.0} bytes");
 }
 
 fn main() -> anyhow::Result<()> {
@@ -61,15 +61,28 @@ fn main() -> anyhow::Result<()> {
     let (qd, qdd) = (JointVector::repeat(0.1), JointVector::repeat(0.2));
     println!("per call, after a warm-up call (Test 1's start state)");
 
-    let mut plant = Plant::new(&run.plant_model, &run.plant, run.timing.physics_dt_s)?;
-    plant.set_state(&q, &JointVector::zeros())?;
     let tau = vs6d_sim::robot::dynamics::gravity_torque(model, &q);
-    row(
-        "physics step (rapier)",
-        per_call(2_000, || {
-            black_box(plant.step(&tau));
-        }),
-    );
+    // At rest, and moving at 1.5 rad/s (where rapier's implicit Coriolis solve checks itself
+    // for energy injection), on each route and Coriolis term.
+    let routes = [
+        ("direct, implicit", PlantRoute::Direct, Coriolis::Implicit),
+        ("direct, explicit", PlantRoute::Direct, Coriolis::Explicit),
+        ("pipeline", PlantRoute::Pipeline, Coriolis::Implicit),
+    ];
+    for (what, route, coriolis) in routes {
+        for (state, qd0) in [("at rest", JointVector::zeros()), ("1.5 rad/s", JointVector::repeat(1.5))] {
+            let config = PlantConfig { route, coriolis, ..run.plant };
+            let mut plant = Plant::new(&run.plant_model, &config, run.timing.physics_dt_s)?;
+            plant.set_state(&q, &qd0)?;
+            // Short enough that the moving arm stays near 1.5 rad/s and inside its limits.
+            row(
+                &format!("physics step ({what}, {state})"),
+                per_call(100, || {
+                    black_box(plant.step(&tau));
+                }),
+            );
+        }
+    }
 
     let mut controller = vs6d_sim::control::JointController::new(&run.controller, model);
     row(

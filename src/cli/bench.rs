@@ -47,6 +47,11 @@ fn print_text(r: &BenchReport) {
     println!("median of {} repeats, {} cores", r.repeats, r.cores);
     let default_iterations = PlantConfig::default().solver_iterations;
     println!("physics step ({default_iterations} iteration, default)   {:9.2} µs", r.physics_step_us);
+    println!(
+        "physics step, rapier pipeline route  {:9.2} µs (default route: {:.2}× of it)",
+        r.physics_step_us_pipeline, r.physics_step_ratio_to_pipeline
+    );
+    println!("physics step, explicit Coriolis      {:9.2} µs", r.physics_step_us_explicit);
     println!("physics step (4, rapier's default)    {:9.2} µs", r.physics_step_us_4_iterations);
     println!("RNEA inverse dynamics                {:9.2} µs", r.rnea_us);
     println!("mass matrix M(q)                     {:9.2} µs", r.mass_matrix_us);
@@ -63,9 +68,15 @@ fn print_text(r: &BenchReport) {
             60.0 / rt
         );
     }
+    for (law, us) in &r.loop_us_per_sim_ms {
+        println!("whole loop {law:<8} (Test 1)          {us:9.2} µs per simulated ms");
+    }
     print_memory(&r.memory);
     if let (Some(j1), Some(j2)) = (r.sweep_runs_per_s_j1, r.sweep_runs_per_s_j2) {
         println!("sweep runs per second (smoke sweep, early stop)  {j1:.1} at -j 1, {j2:.1} at -j 2");
+    }
+    if let (Some(j1), Some(j2)) = (r.regions_runs_per_s_j1, r.regions_runs_per_s_j2) {
+        println!("convergence_regions runs per second (first 100 samples × 4 laws)  {j1:.1} at -j 1, {j2:.1} at -j 2");
     }
     if let (Some(j1), Some(j2)) = (r.batch_wall_s_j1, r.batch_wall_s_j2) {
         println!(

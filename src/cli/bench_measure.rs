@@ -8,7 +8,7 @@ use std::time::Instant;
 use std::collections::BTreeMap;
 
 use serde::Serialize;
-use vs6d_sim::physics::{Plant, PlantConfig};
+use vs6d_sim::physics::{Coriolis, Plant, PlantConfig, PlantRoute};
 use vs6d_sim::robot::dynamics::{inverse_dynamics, mass_matrix};
 use vs6d_sim::robot::regressor::{regressor, regressor_products, ParameterVector};
 use vs6d_sim::robot::{JointVector, RobotModel};
@@ -38,10 +38,15 @@ fn batch_runs() -> anyhow::Result<Vec<BatchRun>> {
     Ok(all)
 }
 
-/// Runs per second of the smoke sweep on `threads` threads (rows only, as a shard computes them).
-fn sweep_rate(threads: usize) -> anyhow::Result<f64> {
-    let sweep = vs6d_sim::sweep::load_sweep(std::path::Path::new("scenarios/sweeps/smoke.toml"))?;
-    let samples: Vec<usize> = (0..sweep.spec.samples).collect();
+/// The sweep of the regions study; `bench` times its first [`REGIONS_SAMPLES`] samples.
+const REGIONS_SWEEP: &str = "scenarios/sweeps/convergence_regions.toml";
+const REGIONS_SAMPLES: usize = 100;
+
+/// Runs per second of the first `max_samples` samples of a sweep on `threads` threads (rows
+/// only, as a shard computes them).
+fn sweep_rate(path: &str, max_samples: usize, threads: usize) -> anyhow::Result<f64> {
+    let sweep = vs6d_sim::sweep::load_sweep(std::path::Path::new(path))?;
+    let samples: Vec<usize> = (0..sweep.spec.samples.min(max_samples)).collect();
     let prepared = vs6d_sim::sweep::runs::Prepared::new(sweep)?;
     let (pool, _) = super::args::thread_pool(Some(threads))?;
     let start = Instant::now();
@@ -131,8 +136,23 @@ fn median_us(repeats: usize, calls: usize, mut f: impl FnMut(usize)) -> f64 {
 /// Every figure `vs6d-sim bench` reports (DESIGN §11 keys; µs are medians of `repeats`).
 #[derive(Debug, Clone, Serialize)]
 pub struct BenchReport {
-    /// One physics step at the default solver iterations (µs).
+    /// One physics step at the default solver iterations, route and Coriolis term (µs).
     pub physics_step_us: f64,
+    /// The same through rapier's whole pipeline (`PlantRoute::Pipeline`, the route before
+    /// issue 22), measured in the same run (µs).
+    pub physics_step_us_pipeline: f64,
+    /// The same on the direct route with the explicit Coriolis term (µs).
+    pub physics_step_us_explicit: f64,
+    /// `physics_step_us / physics_step_us_pipeline`.
+    pub physics_step_ratio_to_pipeline: f64,
+    /// The whole loop per simulated millisecond of one Test 1 run on one thread, by law (µs;
+    /// empty with `--quick`).
+    pub loop_us_per_sim_ms: BTreeMap<String, f64>,
+    /// Runs per second of the first 100 samples of `convergence_regions` (× 4 laws, early
+    /// stop, no recordings) on one thread; None with --quick.
+    pub regions_runs_per_s_j1: Option<f64>,
+    /// The same on two threads.
+    pub regions_runs_per_s_j2: Option<f64>,
     /// One torque-control step: gains every 4th, regressor products, adaptation (µs).
     pub control_step_us: f64,
     /// One camera frame: project, triangulate, fit the pose (µs).
@@ -217,8 +237,8 @@ pub fn measure(args: &BenchArgs) -> anyhow::Result<BenchReport> {
     let regressor_products_us = median_us(args.repeats, 20_000, |_| {
         black_box(regressor_products(&model, black_box(&q), &qd, &qd, &qdd, &theta, &qd));
     });
-    let physics = |iterations: usize| -> anyhow::Result<f64> {
-        let config = PlantConfig { solver_iterations: iterations, ..PlantConfig::default() };
+    let physics_with = |iterations: usize, route: PlantRoute, coriolis: Coriolis| -> anyhow::Result<f64> {
+        let config = PlantConfig { solver_iterations: iterations, route, coriolis, ..PlantConfig::default() };
         let mut plant = Plant::new(&model, &config, vs6d_sim::physics::DEFAULT_DT_S)?;
         plant.set_state(&q, &JointVector::zeros())?;
         let tau = vs6d_sim::robot::dynamics::gravity_torque(&model, &q);
@@ -226,7 +246,21 @@ pub fn measure(args: &BenchArgs) -> anyhow::Result<BenchReport> {
             black_box(plant.step(&tau));
         }))
     };
-    let physics_step_us = physics(PlantConfig::default().solver_iterations)?;
+    let defaults = PlantConfig::default();
+    let physics = |iterations: usize| physics_with(iterations, defaults.route, defaults.coriolis);
+    // Both routes in one run, alternating so that a change in machine load hits both alike.
+    let (mut direct, mut pipeline) = (Vec::new(), Vec::new());
+    for _ in 0..3 {
+        direct.push(physics(defaults.solver_iterations)?);
+        pipeline.push(physics_with(defaults.solver_iterations, PlantRoute::Pipeline, Coriolis::Implicit)?);
+    }
+    let median3 = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[1]
+    };
+    let physics_step_us = median3(direct);
+    let physics_step_us_pipeline = median3(pipeline);
+    let physics_step_us_explicit = physics_with(defaults.solver_iterations, PlantRoute::Direct, Coriolis::Explicit)?;
     // One torque-control step: gains, regressor, feed-forward and adaptation.
     let spec = vs6d_sim::control::ControllerSpec::default();
     let mut controller = vs6d_sim::control::JointController::new(&spec, &model);
@@ -312,8 +346,12 @@ pub fn measure(args: &BenchArgs) -> anyhow::Result<BenchReport> {
         let j2 = batch_wall_s(&all, &urdf_text, 2, args.batch_repeats)?;
         (Some(j1), Some(j2), all.len())
     };
-    let (sweep_j1, sweep_j2) =
-        if args.quick { (None, None) } else { (Some(sweep_rate(1)?), Some(sweep_rate(2)?)) };
+    let smoke = |threads| sweep_rate("scenarios/sweeps/smoke.toml", usize::MAX, threads);
+    let (sweep_j1, sweep_j2) = if args.quick { (None, None) } else { (Some(smoke(1)?), Some(smoke(2)?)) };
+    let regions = |threads| sweep_rate(REGIONS_SWEEP, REGIONS_SAMPLES, threads);
+    let (regions_j1, regions_j2) =
+        if args.quick { (None, None) } else { (Some(regions(1)?), Some(regions(2)?)) };
+    let loop_us_per_sim_ms = realtime_factor.iter().map(|(law, rt)| (law.clone(), 1000.0 / rt)).collect();
     let physics_step_us_1_iteration =
         if PlantConfig::default().solver_iterations == 1 { physics_step_us } else { physics(1)? };
     let physics_step_us_4_iterations = physics(4)?;
@@ -321,6 +359,12 @@ pub fn measure(args: &BenchArgs) -> anyhow::Result<BenchReport> {
     let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     Ok(BenchReport {
         physics_step_us,
+        physics_step_us_pipeline,
+        physics_step_us_explicit,
+        physics_step_ratio_to_pipeline: physics_step_us / physics_step_us_pipeline,
+        loop_us_per_sim_ms,
+        regions_runs_per_s_j1: regions_j1,
+        regions_runs_per_s_j2: regions_j2,
         control_step_us,
         camera_frame_us,
         law_update_us,
