@@ -4,6 +4,7 @@
 //! torque command each step and exposes only q, q̇ and the applied torque.
 
 mod config;
+mod crba;
 mod friction;
 mod limit_rows;
 mod plant;

@@ -26,10 +26,12 @@ use rapier3d_f64::math::{Pose, Rotation, Vector};
 use rapier3d_f64::pipeline::PhysicsWorld;
 
 use super::config::{Coriolis, PlantConfig, PlantRoute};
+use super::crba;
 use super::friction::JointFriction;
 use super::limit_rows::{JointLimit, LimitRows};
 use crate::error::{Error, Result};
-use crate::robot::dynamics::{bias_torque, mass_matrix};
+use crate::robot::dynamics::bias_torque;
+use crate::robot::spatial::SpatialInertia;
 use crate::robot::{Inertial, JointVector, RobotModel, DOF};
 
 /// A joint counts as "at its limit" within this distance of it (rad). rapier's limit is a
@@ -85,6 +87,8 @@ pub struct Plant {
     applied: JointVector,
     /// The plant's own model (with its payload): M, C q̇ and g of the explicit Coriolis step.
     model: RobotModel,
+    /// Its links' spatial inertias, for M(q).
+    inertias: [SpatialInertia; DOF],
     /// The joints' position limits as rapier holds them, base to tip (empty when limits are off).
     limits: Vec<JointLimit>,
     /// Scratch of the direct step's limit rows.
@@ -181,6 +185,7 @@ impl Plant {
             config: *config,
             applied: JointVector::zeros(),
             model: model.clone(),
+            inertias: crba::link_inertias(model),
             limits: Vec::with_capacity(DOF),
             rows: LimitRows::default(),
         };
@@ -469,21 +474,22 @@ impl Plant {
 
     /// The step with the explicit Coriolis term: per substep of length h,
     /// q̈ = (M + armature + h·D)⁻¹(τ − C(q, q̇)q̇ − g(q) − D q̇) from the plant model's RNEA
-    /// (one LU of a 6×6), the limit rows on that matrix, and rapier's semi-implicit Euler
-    /// update of the joint coordinates; forward kinematics once, at the end.
+    /// (M by the composite-rigid-body algorithm, one LU of a 6×6), the limit rows on that
+    /// matrix, and rapier's semi-implicit Euler update of the joint coordinates. No forward
+    /// kinematics: nothing here reads the link poses (q and q̇ are the joint coordinates, and
+    /// `set_state` runs it), so the rapier bodies keep the pose of the last `set_state`.
     fn step_direct_explicit(&mut self, tau: &JointVector, damping: &JointVector) {
         let substeps = self.config.solver_iterations;
         let params = self.world.integration_parameters;
         let h = params.dt / substeps as f64;
         let mb_index = self.multibody_index();
-        let PhysicsWorld { bodies, multibody_joints, .. } = &mut self.world;
-        let mb = multibody_joints.get_multibody_mut(mb_index).expect("the plant's multibody exists");
+        let mb = self.world.multibody_joints.get_multibody_mut(mb_index).expect("the plant's multibody exists");
         mb.damping_mut().copy_from(damping);
         let mut v = JointVector::zeros();
         v.copy_from(&mb.generalized_velocity());
         for _ in 0..substeps {
             let q = coordinates(mb, &self.link_ids);
-            let mut m = mass_matrix(&self.model, &q);
+            let mut m = crba::mass_matrix(&self.model, &self.inertias, &q);
             for k in 0..DOF {
                 m[(k, k)] += h * damping[k];
             }
@@ -508,8 +514,6 @@ impl Plant {
             }
         }
         mb.generalized_velocity_mut().copy_from(&v);
-        mb.forward_kinematics(bodies, false);
-        mb.update_rigid_bodies_internal(bodies, true, false, false);
     }
 
     fn multibody_index(&self) -> rapier3d_f64::dynamics::MultibodyIndex {

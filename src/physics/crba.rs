@@ -1,0 +1,59 @@
+//! The joint-space mass matrix by the composite-rigid-body algorithm, for the plant's explicit
+//! Coriolis step: O(n²) where [`crate::robot::dynamics::mass_matrix`] runs one RNEA per column.
+
+use nalgebra::Isometry3;
+
+use crate::robot::kinematics::parent_from_link;
+use crate::robot::spatial::{Motion, SpatialInertia};
+use crate::robot::{JointMatrix, JointVector, RobotModel, DOF};
+
+/// Each link's spatial inertia about its own frame origin (the model's 10 parameters).
+pub(super) fn link_inertias(model: &RobotModel) -> [SpatialInertia; DOF] {
+    std::array::from_fn(|i| SpatialInertia::from_parameters(&model.joints[i].inertial.parameters()))
+}
+
+/// M(q) + diag(armature): with Iᶜᵢ the composite inertia of links i..n about joint i's frame,
+/// M_ii = sᵢᵀ Iᶜᵢ sᵢ + armatureᵢ and M_ji = s_jᵀ (Iᶜᵢ sᵢ carried to link j's frame), j < i
+/// (Featherstone, Rigid Body Dynamics Algorithms, Sec. 6.2, for a serial chain).
+pub(super) fn mass_matrix(model: &RobotModel, inertias: &[SpatialInertia; DOF], q: &JointVector) -> JointMatrix {
+    let parent_from: [Isometry3<f64>; DOF] = std::array::from_fn(|i| parent_from_link(model, i, q[i]));
+    let mut m = JointMatrix::zeros();
+    let mut composite = inertias[DOF - 1];
+    for i in (0..DOF).rev() {
+        if i + 1 < DOF {
+            composite = inertias[i] + composite.to_parent(&parent_from[i + 1]);
+        }
+        let s_i = model.joints[i].axis.into_inner();
+        let mut force = composite.apply(&Motion::angular(&s_i, 1.0));
+        m[(i, i)] = s_i.dot(&force.n) + model.joints[i].armature;
+        for j in (0..i).rev() {
+            force = force.to_parent(&parent_from[j + 1]);
+            let m_ji = model.joints[j].axis.dot(&force.n);
+            m[(j, i)] = m_ji;
+            m[(i, j)] = m_ji;
+        }
+    }
+    m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn crba_is_the_rnea_mass_matrix() {
+        let model = RobotModel::from_urdf_file(std::path::Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/urdf/tx90.urdf"
+        )))
+        .unwrap();
+        let inertias = link_inertias(&model);
+        for q in [
+            JointVector::from([0.3, -0.5, 1.2, 0.4, -0.7, 0.2]),
+            JointVector::from([2.0, -1.2, 2.0, -2.5, 0.5, 1.0]),
+        ] {
+            let (crba, rnea) = (mass_matrix(&model, &inertias, &q), crate::robot::dynamics::mass_matrix(&model, &q));
+            assert!((crba - rnea).norm() < 1e-12 * rnea.norm(), "{crba} vs {rnea}");
+        }
+    }
+}
