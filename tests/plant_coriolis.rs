@@ -29,9 +29,11 @@ fn explicit_and_implicit_coriolis_give_closer_closed_loop_runs_than_one_and_four
         let solved = vs6d_sim::scenario::solve::solve(&scenario).unwrap();
         for mut run in vs6d_sim::sim::plan::plan(&scenario, &solved).unwrap() {
             run.duration_s = run.duration_s.min(12.0);
-            let explicit = RunSetup { plant: PlantConfig { coriolis: Coriolis::Explicit, ..run.plant }, ..run.clone() };
+            let explicit =
+                RunSetup { plant: PlantConfig { coriolis: Coriolis::Explicit, ..run.plant }, ..run.clone() };
             let four = RunSetup { plant: PlantConfig { solver_iterations: 4, ..run.plant }, ..run.clone() };
-            let (coriolis_mm, iterations_mm) = (worst_marker_mm(&run, &explicit), worst_marker_mm(&run, &four));
+            let (coriolis_mm, iterations_mm) =
+                (worst_marker_mm(&run, &explicit), worst_marker_mm(&run, &four));
             println!(
                 "{path} {} {}: marker paths explicit vs implicit within {coriolis_mm:.5} mm, 1 vs 4 iterations {iterations_mm:.5} mm",
                 run.law, run.variant
@@ -46,7 +48,8 @@ fn explicit_and_implicit_coriolis_give_closer_closed_loop_runs_than_one_and_four
 
 #[test]
 fn a_fast_wrist_motion_moves_alike_with_either_coriolis_term() {
-    let model = RobotModel::from_urdf_file(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/tx90.urdf"))).unwrap();
+    let model = RobotModel::from_urdf_file(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/tx90.urdf")))
+        .unwrap();
     let rated = model.max_speeds();
     let q0 = JointVector::from([0.3, -0.5, 1.2, 0.0, 0.9, 0.0]);
     // A bang-bang wrist torque that swings joints 4–6 to about their rated speeds; the arm
@@ -72,8 +75,13 @@ fn a_fast_wrist_motion_moves_alike_with_either_coriolis_term() {
     for k in 3..DOF {
         println!("joint {}: peak {:.2} rad/s, rated {:.2} rad/s", k + 1, peak[k], rated[k]);
     }
-    assert!((3..DOF).all(|k| peak[k] > 0.5 * rated[k] && peak[k] < 1.5 * rated[k]), "not near the rated speeds: {peak}");
-    let worst = |a: &[JointVector], b: &[JointVector]| a.iter().zip(b).map(|(x, y)| (x - y).amax()).fold(0.0, f64::max);
+    assert!(
+        (3..DOF).all(|k| peak[k] > 0.5 * rated[k] && peak[k] < 1.5 * rated[k]),
+        "not near the rated speeds: {peak}"
+    );
+    let worst = |a: &[JointVector], b: &[JointVector]| {
+        a.iter().zip(b).map(|(x, y)| (x - y).amax()).fold(0.0, f64::max)
+    };
     let (coriolis_rad, iterations_rad) = (worst(&implicit, &explicit), worst(&implicit, &four));
     println!("fast wrist, 3 s: q explicit vs implicit within {coriolis_rad:.3e} rad, 1 vs 4 iterations {iterations_rad:.3e} rad");
     assert!(coriolis_rad < iterations_rad, "{coriolis_rad} rad vs {iterations_rad} rad");

@@ -41,7 +41,12 @@ fn bits(v: &JointVector) -> [u64; DOF] {
 }
 
 /// Steps both routes and asserts every step's q and q̇ agree to the bit.
-fn assert_routes_agree(what: &str, iterations: usize, seconds: f64, tau: impl Fn(f64, &JointVector) -> JointVector) -> [bool; DOF] {
+fn assert_routes_agree(
+    what: &str,
+    iterations: usize,
+    seconds: f64,
+    tau: impl Fn(f64, &JointVector) -> JointVector,
+) -> [bool; DOF] {
     let model = model();
     let config = |route| PlantConfig { solver_iterations: iterations, route, ..PlantConfig::default() };
     let (pipeline, at_limit) = trajectory(&model, config(PlantRoute::Pipeline), seconds, &tau);
@@ -123,6 +128,7 @@ fn the_explicit_step_has_the_models_acceleration() {
 
 #[test]
 fn explicit_coriolis_is_refused_on_the_pipeline_route() {
-    let config = PlantConfig { coriolis: Coriolis::Explicit, route: PlantRoute::Pipeline, ..PlantConfig::default() };
+    let config =
+        PlantConfig { coriolis: Coriolis::Explicit, route: PlantRoute::Pipeline, ..PlantConfig::default() };
     assert!(Plant::new(&model(), &config, DEFAULT_DT_S).is_err());
 }

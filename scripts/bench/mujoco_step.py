@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """MuJoCo's mj_step on the project's TX90, for comparison with `vs6d-sim bench`'s physics_step_us.
 
-Loads urdf/tx90.urdf with MuJoCo's URDF importer, disables contacts (the plant has no colliders),
-sets a 1 ms Euler step, places the arm at the bench's configuration and applies the gravity and
+Loads urdf/tx90.urdf with MuJoCo's URDF importer, disables contacts (the plant has no colliders)
+and the URDF friction's constraint rows (the plant's friction is a torque), sets a 1 ms Euler step, places the arm at the bench's configuration and applies the gravity and
 Coriolis torques through qfrc_applied (the bench's plant holds the same pose under its gravity
 torque). Prints microseconds per step, the median of --repeats:
 
@@ -33,6 +33,10 @@ def load(urdf):
     model.opt.timestep = 0.001
     model.opt.integrator = mujoco.mjtIntegrator.mjINT_EULER
     model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT
+    # MuJoCo reads the URDF's <dynamics friction> as frictionloss, one dry-friction constraint
+    # row per joint; the plant's friction is a smoothed torque, not a constraint, so none here
+    # (the viscous <dynamics damping> stays, as the plant's).
+    model.dof_frictionloss[:] = 0.0
     return model
 
 
@@ -80,6 +84,7 @@ def main():
         "mujoco_version": mujoco.__version__,
         "nq": model.nq,
         "nv": model.nv,
+        "nefc_at_rest": hold(model).nefc,
         "steps": args.steps,
         "repeats": args.repeats,
         "mj_step_us": c_us,

@@ -260,7 +260,8 @@ pub fn measure(args: &BenchArgs) -> anyhow::Result<BenchReport> {
     };
     let physics_step_us = median3(direct);
     let physics_step_us_pipeline = median3(pipeline);
-    let physics_step_us_explicit = physics_with(defaults.solver_iterations, PlantRoute::Direct, Coriolis::Explicit)?;
+    let physics_step_us_explicit =
+        physics_with(defaults.solver_iterations, PlantRoute::Direct, Coriolis::Explicit)?;
     // One torque-control step: gains, regressor, feed-forward and adaptation.
     let spec = vs6d_sim::control::ControllerSpec::default();
     let mut controller = vs6d_sim::control::JointController::new(&spec, &model);

@@ -15,7 +15,11 @@ pub(super) fn link_inertias(model: &RobotModel) -> [SpatialInertia; DOF] {
 /// M(q) + diag(armature): with Iᶜᵢ the composite inertia of links i..n about joint i's frame,
 /// M_ii = sᵢᵀ Iᶜᵢ sᵢ + armatureᵢ and M_ji = s_jᵀ (Iᶜᵢ sᵢ carried to link j's frame), j < i
 /// (Featherstone, Rigid Body Dynamics Algorithms, Sec. 6.2, for a serial chain).
-pub(super) fn mass_matrix(model: &RobotModel, inertias: &[SpatialInertia; DOF], q: &JointVector) -> JointMatrix {
+pub(super) fn mass_matrix(
+    model: &RobotModel,
+    inertias: &[SpatialInertia; DOF],
+    q: &JointVector,
+) -> JointMatrix {
     let parent_from: [Isometry3<f64>; DOF] = std::array::from_fn(|i| parent_from_link(model, i, q[i]));
     let mut m = JointMatrix::zeros();
     let mut composite = inertias[DOF - 1];
@@ -52,7 +56,8 @@ mod tests {
             JointVector::from([0.3, -0.5, 1.2, 0.4, -0.7, 0.2]),
             JointVector::from([2.0, -1.2, 2.0, -2.5, 0.5, 1.0]),
         ] {
-            let (crba, rnea) = (mass_matrix(&model, &inertias, &q), crate::robot::dynamics::mass_matrix(&model, &q));
+            let (crba, rnea) =
+                (mass_matrix(&model, &inertias, &q), crate::robot::dynamics::mass_matrix(&model, &q));
             assert!((crba - rnea).norm() < 1e-12 * rnea.norm(), "{crba} vs {rnea}");
         }
     }

@@ -92,7 +92,12 @@ impl LimitRows {
     /// Rebuild the rows for coordinates `q` (generalized order): one for each joint of `limits`
     /// past its lower or upper limit, in the order of `limits` (the order rapier's solver builds
     /// and solves them in). `solve_unit(v)` overwrites `v = eᵢ` with M⁻¹eᵢ.
-    pub fn build(&mut self, limits: &[JointLimit], q: &JointVector, mut solve_unit: impl FnMut(&mut JointVector)) {
+    pub fn build(
+        &mut self,
+        limits: &[JointLimit],
+        q: &JointVector,
+        mut solve_unit: impl FnMut(&mut JointVector),
+    ) {
         self.len = 0;
         for limit in limits {
             let curr_pos = q[limit.dof];

@@ -400,7 +400,8 @@ impl Plant {
     fn step_pipeline(&mut self, tau: &JointVector, damping: &JointVector) {
         let torques = Self::link_torques(tau, &self.joint_axes());
         let mb_index = self.multibody_index();
-        let mb = self.world.multibody_joints.get_multibody_mut(mb_index).expect("the plant's multibody exists");
+        let mb =
+            self.world.multibody_joints.get_multibody_mut(mb_index).expect("the plant's multibody exists");
         mb.damping_mut().copy_from(damping);
         for k in 0..DOF {
             let rb = self.world.bodies.get_mut(self.links[k]).expect("the plant's link bodies exist");
@@ -483,7 +484,8 @@ impl Plant {
         let params = self.world.integration_parameters;
         let h = params.dt / substeps as f64;
         let mb_index = self.multibody_index();
-        let mb = self.world.multibody_joints.get_multibody_mut(mb_index).expect("the plant's multibody exists");
+        let mb =
+            self.world.multibody_joints.get_multibody_mut(mb_index).expect("the plant's multibody exists");
         mb.damping_mut().copy_from(damping);
         let mut v = JointVector::zeros();
         v.copy_from(&mb.generalized_velocity());
@@ -544,7 +546,10 @@ fn check_config(config: &PlantConfig, dt: f64) -> Result<()> {
         Err(Error::Config { what: "plant config".into(), field: field.into(), reason })
     };
     if config.coriolis == Coriolis::Explicit && config.route == PlantRoute::Pipeline {
-        return bad("coriolis", "\"explicit\" needs route = \"direct\" (the pipeline has only rapier's implicit term)".into());
+        return bad(
+            "coriolis",
+            "\"explicit\" needs route = \"direct\" (the pipeline has only rapier's implicit term)".into(),
+        );
     }
     if !(dt.is_finite() && dt > 0.0) {
         return bad("dt", format!("must be a positive time step (s), got {dt}"));

@@ -117,6 +117,14 @@ pub fn validate(s: &Scenario) -> Result<()> {
         return Err(s.error("plant.friction_scale", "must be zero or positive"));
     }
     positive(s, "plant.saturation_limit_s", spec.plant.saturation_limit_s)?;
+    if spec.plant.coriolis == crate::physics::Coriolis::Explicit
+        && spec.plant.route == crate::physics::PlantRoute::Pipeline
+    {
+        return Err(s.error(
+            "plant.coriolis",
+            "\"explicit\" needs route = \"direct\" (the pipeline has only rapier's implicit term)",
+        ));
+    }
     positive(s, "plant.coulomb_smoothing_rad_s", spec.plant.coulomb_smoothing_rad_s)?;
     if !(spec.plant.payload_kg.is_finite() && spec.plant.payload_kg >= 0.0) {
         return Err(
