@@ -135,5 +135,12 @@ fn main() -> anyhow::Result<()> {
         let steps = seconds * 1000.0;
         row(&format!("whole {seconds:.0} s run of 6dvs, per 1 ms step"), (allocs / steps, bytes / steps));
     }
+    let mut explicit = run.clone();
+    explicit.duration_s = 8.0;
+    explicit.plant.coriolis = Coriolis::Explicit;
+    let (allocs, bytes) = per_call(1, || {
+        black_box(vs6d_sim::sim::simulate(&explicit).ok());
+    });
+    row("whole 8 s run of 6dvs, explicit Coriolis, per 1 ms", (allocs / 8000.0, bytes / 8000.0));
     Ok(())
 }
