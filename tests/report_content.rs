@@ -129,6 +129,9 @@ fn every_scenario_claim_and_run_field_appears() {
         "{md}"
     );
     assert!(md.contains("git revision feedc0de; sweep file hash (fnv1a) 0123456789abcdef"), "{md}");
+    // The sweep's coverage: a row per axis class, a column per 10° bin.
+    assert!(md.contains("| axis class | 0–10° | 10–20° |") && md.contains("| 170–180° |"), "{md}");
+    assert!(md.contains("| marker_normal | 3 | 0 | 0 |") && md.contains("| 0 | 5 |"), "{md}");
     // Summaries without provenance say so.
     assert!(md.contains("not recorded"), "{md}");
 }

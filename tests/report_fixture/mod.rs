@@ -143,7 +143,11 @@ pub fn write_results(dir: &Path) {
             "6dvs": {"runs": 8, "converged": 7, "local_minimum": 1, "not_converged": 0, "diverged": 0,
                      "success_rate": 0.875, "success_ci95": [0.53, 0.98],
                      "convergence_time_s": {"p50": 14.5, "p90": 16.0},
-                     "max_line_deviation_mm": {"p50": 12.0, "p90": null}}}}"#,
+                     "max_line_deviation_mm": {"p50": 12.0, "p90": null}}},
+            "coverage": {"bin_deg": 10.0, "undrawn": 0, "empty_requested": [], "pairs": {
+                "marker_normal": [3, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 5],
+                "optical_axis": [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+                "other": [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]}}}"#,
     );
     write(
         &sweep.join("shard-0-of-2.json"),
