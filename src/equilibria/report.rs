@@ -9,14 +9,17 @@ use super::flow::{stacked, unbounded_pixels, Flow};
 use super::seeds::in_view;
 use crate::robot::ik::{solve_all, IkBranch};
 use crate::robot::model::{FixedFrame, RobotModel};
-use crate::vision::Camera;
+use crate::vision::{border_margin, Camera};
 
 /// Two equilibria closer than this in position (mm) and rotation (deg) are one.
 pub const SAME_MM: f64 = 1.0;
 /// See [`SAME_MM`].
 pub const SAME_DEG: f64 = 1.0;
-/// An equilibrium this close to the goal (mm and deg) is the goal.
+/// An equilibrium this close to the goal in position (mm) and rotation ([`GOAL_DEG`]) is the
+/// goal.
 pub const GOAL_MM: f64 = 0.01;
+/// See [`GOAL_MM`] (deg).
+pub const GOAL_DEG: f64 = 0.01;
 
 /// One equilibrium of a law's flow, described.
 #[derive(Debug, Clone, Serialize)]
@@ -68,8 +71,7 @@ pub struct Reach<'a> {
 
 /// The smallest distance of `px` to the border of `cam`'s image (negative outside).
 fn margin(cam: &Camera, px: &[Option<nalgebra::Vector2<f64>>; 4]) -> f64 {
-    let (w, h) = (f64::from(cam.width), f64::from(cam.height));
-    px.iter().flatten().map(|p| p.x.min(w - p.x).min(p.y).min(h - p.y)).fold(f64::INFINITY, f64::min)
+    border_margin(f64::from(cam.width), f64::from(cam.height), px)
 }
 
 /// The angle between the marker normal at `x` and the line from its centre to `cam` (deg).
@@ -101,7 +103,7 @@ pub fn describe(
     let m = x.to_homogeneous();
     Some(Equilibrium {
         kind: classify(&re),
-        is_goal: offset_mm < GOAL_MM && offset_deg < GOAL_MM,
+        is_goal: offset_mm < GOAL_MM && offset_deg < GOAL_DEG,
         base_from_marker: std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)])),
         eigenvalue_real_parts: re,
         flow_norm: flow.velocity(x).map_or(f64::NAN, |v| v.norm()),

@@ -1,7 +1,7 @@
 //! One law update, the same in the loop and in `bench`: law → J_s → sliding reference →
 //! (damped) inverse → speed limit.
 
-use nalgebra::{DMatrix, DVector, Matrix6};
+use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
 
 use crate::control::sliding_mode::ReferenceOutput;
 use crate::control::{ControllerSpec, SlidingReference};
@@ -90,26 +90,39 @@ pub fn law_step(
     Ok(LawStep { eval, reference: out, next_reference, qd_r, command_ratio })
 }
 
-/// ρ = ‖Ĵ Ĵ⁺ ê‖ / ‖ê‖ with ê = e/units and Ĵ = J_s/units (rows), Ĵ⁺ the same (damped)
-/// inverse the loop uses. An exact inverse gives 1; an error of zero gives 1 (nothing is left
-/// to command); a singular J_s gives 0 (nothing can be commanded).
+/// ρ = ‖Ĵ Ĵ⁺ ê‖ / ‖ê‖ with ê = e/units and Ĵ = J_s/units (rows), Ĵ⁺ the same damped inverse
+/// the loop uses ([`joint_reference`]). An exact inverse gives 1; an error of zero gives 1
+/// (nothing is left to command); a singular J_s gives 0 (nothing can be commanded). Built
+/// from 6 × 6 sums over the rows, so it allocates nothing at the law's rate.
 pub fn command_ratio(j_s: &DMatrix<f64>, e: &DVector<f64>, units: &DVector<f64>, damping: f64) -> f64 {
     if damping == 0.0 && j_s.nrows() == 6 {
         return 1.0;
     }
-    let e_hat = e.component_div(units);
-    let norm = e_hat.norm();
-    if norm == 0.0 {
+    let mut jtj = Matrix6::<f64>::zeros();
+    let mut jte = Vector6::<f64>::zeros();
+    let mut e_norm2 = 0.0;
+    for i in 0..j_s.nrows() {
+        let row: Vector6<f64> = Vector6::from_fn(|k, _| j_s[(i, k)] / units[i]);
+        let e_i = e[i] / units[i];
+        jtj += row * row.transpose();
+        jte += row * e_i;
+        e_norm2 += e_i * e_i;
+    }
+    if e_norm2 == 0.0 {
         return 1.0;
     }
-    let mut j_hat = j_s.clone();
-    for (mut row, u) in j_hat.row_iter_mut().zip(units.iter()) {
-        row /= *u;
+    let scale = jtj.diagonal().max().max(1e-300);
+    for k in 0..6 {
+        jtj[(k, k)] += damping * damping * scale;
     }
-    match joint_reference(&j_hat, &e_hat, damping) {
-        Ok(q) => (&j_hat * DVector::from_column_slice(q.as_slice())).norm() / norm,
-        Err(_) => 0.0,
+    let Some(q) = jtj.cholesky().map(|c| c.solve(&jte)) else { return 0.0 };
+    // ‖Ĵ q‖² = qᵀ (ĴᵀĴ) q, with the undamped ĴᵀĴ.
+    let mut fitted2 = 0.0;
+    for i in 0..j_s.nrows() {
+        let row: Vector6<f64> = Vector6::from_fn(|k, _| j_s[(i, k)] / units[i]);
+        fitted2 += row.dot(&q).powi(2);
     }
+    (fitted2 / e_norm2).sqrt()
 }
 
 /// An error unless the law's features, error, J_s and Δẋ are all finite.

@@ -27,18 +27,20 @@ pub struct WindowStats {
 }
 
 /// The least-squares slope of ln(err) against t, negated; None for fewer than two usable
-/// points or no spread in t.
+/// points or no spread in t. One pass over running sums: no allocation (the sweep's early
+/// stop asks at every record tick while the arm is still).
 pub fn decay_rate(points: impl Iterator<Item = (f64, f64)>) -> Option<f64> {
-    let pts: Vec<(f64, f64)> =
-        points.filter(|(_, e)| e.is_finite() && *e > 0.0).map(|(t, e)| (t, e.ln())).collect();
-    if pts.len() < 2 {
-        return None;
+    let (mut n, mut st, mut sy, mut stt, mut sty) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for (t, e) in points.filter(|(_, e)| e.is_finite() && *e > 0.0) {
+        let y = e.ln();
+        n += 1.0;
+        st += t;
+        sy += y;
+        stt += t * t;
+        sty += t * y;
     }
-    let n = pts.len() as f64;
-    let (mt, my) = pts.iter().fold((0.0, 0.0), |(a, b), (t, y)| (a + t / n, b + y / n));
-    let (sty, stt) =
-        pts.iter().fold((0.0, 0.0), |(a, b), (t, y)| (a + (t - mt) * (y - my), b + (t - mt) * (t - mt)));
-    (stt > 0.0).then(|| -sty / stt)
+    let spread = n * stt - st * st;
+    (n >= 2.0 && spread > 0.0).then(|| -(n * sty - st * sy) / spread)
 }
 
 /// The window [t_end − `window_s`, t_end] of `traj` against its last goal (only samples

@@ -10,6 +10,8 @@
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
+use crate::robot::wrap_angle;
+
 /// How near (deg) an axis line must be to the normal or the optical axis to be in its class.
 pub const CLASS_CONE_DEG: f64 = 30.0;
 
@@ -73,10 +75,7 @@ pub fn classify(axis: &Vector3<f64>, normal: &Vector3<f64>, optical: &Vector3<f6
 pub fn twist_about_deg(r: &UnitQuaternion<f64>, axis: &Unit<Vector3<f64>>) -> f64 {
     let q = r.quaternion();
     let along = axis.dot(&q.imag());
-    let angle = 2.0 * along.atan2(q.w);
-    let wrapped =
-        (angle + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI;
-    wrapped.to_degrees()
+    wrap_angle(2.0 * along.atan2(q.w)).to_degrees()
 }
 
 /// The coverage bin of a rotation angle (deg): 10° bins, 180° in the last.
