@@ -29,11 +29,15 @@ fn explicit_and_implicit_coriolis_give_closer_closed_loop_runs_than_one_and_four
         let solved = vs6d_sim::scenario::solve::solve(&scenario).unwrap();
         for mut run in vs6d_sim::sim::plan::plan(&scenario, &solved).unwrap() {
             run.duration_s = run.duration_s.min(12.0);
-            let explicit =
-                RunSetup { plant: PlantConfig { coriolis: Coriolis::Explicit, ..run.plant }, ..run.clone() };
-            let four = RunSetup { plant: PlantConfig { solver_iterations: 4, ..run.plant }, ..run.clone() };
-            let (coriolis_mm, iterations_mm) =
-                (worst_marker_mm(&run, &explicit), worst_marker_mm(&run, &four));
+            let with = |coriolis, solver_iterations| RunSetup {
+                plant: PlantConfig { coriolis, solver_iterations, ..run.plant },
+                ..run.clone()
+            };
+            let implicit = with(Coriolis::Implicit, 1);
+            let (coriolis_mm, iterations_mm) = (
+                worst_marker_mm(&implicit, &with(Coriolis::Explicit, 1)),
+                worst_marker_mm(&implicit, &with(Coriolis::Implicit, 4)),
+            );
             println!(
                 "{path} {} {}: marker paths explicit vs implicit within {coriolis_mm:.5} mm, 1 vs 4 iterations {iterations_mm:.5} mm",
                 run.law, run.variant
@@ -69,9 +73,14 @@ fn a_fast_wrist_motion_moves_alike_with_either_coriolis_term() {
         }
         (path, peak)
     };
-    let (implicit, peak) = run(PlantConfig::default());
+    let implicit_with = |solver_iterations| PlantConfig {
+        coriolis: Coriolis::Implicit,
+        solver_iterations,
+        ..PlantConfig::default()
+    };
+    let (implicit, peak) = run(implicit_with(1));
     let (explicit, _) = run(PlantConfig { coriolis: Coriolis::Explicit, ..PlantConfig::default() });
-    let (four, _) = run(PlantConfig { solver_iterations: 4, ..PlantConfig::default() });
+    let (four, _) = run(implicit_with(4));
     for k in 3..DOF {
         println!("joint {}: peak {:.2} rad/s, rated {:.2} rad/s", k + 1, peak[k], rated[k]);
     }

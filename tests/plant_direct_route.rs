@@ -48,7 +48,12 @@ fn assert_routes_agree(
     tau: impl Fn(f64, &JointVector) -> JointVector,
 ) -> [bool; DOF] {
     let model = model();
-    let config = |route| PlantConfig { solver_iterations: iterations, route, ..PlantConfig::default() };
+    let config = |route| PlantConfig {
+        solver_iterations: iterations,
+        route,
+        coriolis: Coriolis::Implicit,
+        ..PlantConfig::default()
+    };
     let (pipeline, at_limit) = trajectory(&model, config(PlantRoute::Pipeline), seconds, &tau);
     let (direct, _) = trajectory(&model, config(PlantRoute::Direct), seconds, &tau);
     for (i, ((qp, qdp), (qd_, qdd))) in pipeline.iter().zip(&direct).enumerate() {
@@ -99,6 +104,7 @@ fn closed_loop_runs_are_the_same_on_both_routes() {
     let solved = vs6d_sim::scenario::solve::solve(&scenario).unwrap();
     for mut run in vs6d_sim::sim::plan::plan(&scenario, &solved).unwrap() {
         run.duration_s = 2.0;
+        run.plant.coriolis = Coriolis::Implicit;
         run.plant.route = PlantRoute::Pipeline;
         let pipeline = vs6d_sim::sim::simulate(&run).unwrap();
         run.plant.route = PlantRoute::Direct;

@@ -52,6 +52,7 @@ fn print_text(r: &BenchReport) {
         r.physics_step_us_pipeline, r.physics_step_ratio_to_pipeline
     );
     println!("physics step, explicit Coriolis      {:9.2} µs", r.physics_step_us_explicit);
+    println!("physics step, implicit Coriolis      {:9.2} µs (direct route)", r.physics_step_us_implicit);
     println!("physics step (4, rapier's default)    {:9.2} µs", r.physics_step_us_4_iterations);
     println!("RNEA inverse dynamics                {:9.2} µs", r.rnea_us);
     println!("mass matrix M(q)                     {:9.2} µs", r.mass_matrix_us);

@@ -141,8 +141,12 @@ pub struct BenchReport {
     /// The same through rapier's whole pipeline (`PlantRoute::Pipeline`, the route before
     /// issue 22), measured in the same run (µs).
     pub physics_step_us_pipeline: f64,
-    /// The same on the direct route with the explicit Coriolis term (µs).
+    /// The same on the direct route with the explicit Coriolis term (µs; the default since
+    /// issue 22).
     pub physics_step_us_explicit: f64,
+    /// The same on the direct route with rapier's implicit Coriolis term (µs; bit-identical to
+    /// the pipeline).
+    pub physics_step_us_implicit: f64,
     /// `physics_step_us / physics_step_us_pipeline`.
     pub physics_step_ratio_to_pipeline: f64,
     /// The whole loop per simulated millisecond of one Test 1 run on one thread, by law (µs;
@@ -248,11 +252,12 @@ pub fn measure(args: &BenchArgs) -> anyhow::Result<BenchReport> {
     };
     let defaults = PlantConfig::default();
     let physics = |iterations: usize| physics_with(iterations, defaults.route, defaults.coriolis);
-    // Both routes in one run, alternating so that a change in machine load hits both alike.
-    let (mut direct, mut pipeline) = (Vec::new(), Vec::new());
+    // Every route in one run, alternating so that a change in machine load hits all alike.
+    let (mut direct, mut pipeline, mut implicit) = (Vec::new(), Vec::new(), Vec::new());
     for _ in 0..3 {
         direct.push(physics(defaults.solver_iterations)?);
         pipeline.push(physics_with(defaults.solver_iterations, PlantRoute::Pipeline, Coriolis::Implicit)?);
+        implicit.push(physics_with(defaults.solver_iterations, PlantRoute::Direct, Coriolis::Implicit)?);
     }
     let median3 = |mut v: Vec<f64>| {
         v.sort_by(f64::total_cmp);
@@ -260,6 +265,7 @@ pub fn measure(args: &BenchArgs) -> anyhow::Result<BenchReport> {
     };
     let physics_step_us = median3(direct);
     let physics_step_us_pipeline = median3(pipeline);
+    let physics_step_us_implicit = median3(implicit);
     let physics_step_us_explicit =
         physics_with(defaults.solver_iterations, PlantRoute::Direct, Coriolis::Explicit)?;
     // One torque-control step: gains, regressor, feed-forward and adaptation.
@@ -362,6 +368,7 @@ pub fn measure(args: &BenchArgs) -> anyhow::Result<BenchReport> {
         physics_step_us,
         physics_step_us_pipeline,
         physics_step_us_explicit,
+        physics_step_us_implicit,
         physics_step_ratio_to_pipeline: physics_step_us / physics_step_us_pipeline,
         loop_us_per_sim_ms,
         regions_runs_per_s_j1: regions_j1,

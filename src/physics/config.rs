@@ -45,7 +45,7 @@ pub struct PlantConfig {
     /// applies this limit.
     pub saturation_limit_s: f64,
     /// How the Coriolis, centrifugal and gyroscopic terms enter the step (default:
-    /// `"implicit"`, rapier's own). See [`Coriolis`].
+    /// `"explicit"`, the model's RNEA; `"implicit"` is rapier's own). See [`Coriolis`].
     pub coriolis: Coriolis,
     /// Which code advances the multibody (default: `"direct"`). See [`PlantRoute`].
     pub route: PlantRoute,
@@ -59,12 +59,16 @@ pub enum Coriolis {
     /// rapier's linearised-implicit term: the step solves with M + armature + h·damping plus
     /// the derivative of the gyroscopic and Coriolis forces times h (a second matrix and a
     /// second LU per substep), with a fall-back to the plain matrix when that would inject
-    /// energy.
-    #[default]
+    /// energy. Bit-identical to rapier's pipeline; the only choice on the pipeline route.
     Implicit,
     /// An explicit term, as MuJoCo's Euler integrator: q̈ = (M + armature + h·damping)⁻¹
     /// (τ − C(q, q̇)q̇ − g(q) − damping·q̇) with M, C q̇ and g from the plant model's RNEA
-    /// and one LU. Only on the direct route.
+    /// and one LU. Only on the direct route. The default since issue 22: its q̈ is the model's
+    /// (to 4e-15, against 3–4e-4 for the implicit term at q̇ ≈ 1 rad/s), it costs about a third
+    /// of the implicit step and allocates nothing, and its closed-loop runs stay closer to the
+    /// implicit ones than 1 and 4 implicit iterations do to each other
+    /// (`tests/plant_coriolis.rs`).
+    #[default]
     Explicit,
 }
 
@@ -94,7 +98,7 @@ impl Default for PlantConfig {
             joint_limits: true,
             payload_kg: 0.0,
             saturation_limit_s: 1.0,
-            coriolis: Coriolis::Implicit,
+            coriolis: Coriolis::Explicit,
             route: PlantRoute::Direct,
         }
     }
