@@ -125,7 +125,8 @@ fn main() -> anyhow::Result<()> {
         );
     }
 
-    // A whole run: allocations per simulated millisecond, and how much of that is the log.
+    // A whole run: allocations per simulated millisecond (setup included: the plant, the
+    // camera path, the trajectory's buffers), for every law and both Coriolis terms.
     for seconds in [2.0, 8.0] {
         let mut short = run.clone();
         short.duration_s = seconds;
@@ -133,14 +134,28 @@ fn main() -> anyhow::Result<()> {
             black_box(vs6d_sim::sim::simulate(&short).ok());
         });
         let steps = seconds * 1000.0;
-        row(&format!("whole {seconds:.0} s run of 6dvs, per 1 ms step"), (allocs / steps, bytes / steps));
+        row(
+            &format!("whole {seconds:.0} s run of {}, per 1 ms step", run.law),
+            (allocs / steps, bytes / steps),
+        );
     }
-    let mut explicit = run.clone();
-    explicit.duration_s = 8.0;
-    explicit.plant.coriolis = Coriolis::Explicit;
+    for r in &runs[1..] {
+        let mut whole = r.clone();
+        whole.duration_s = 8.0;
+        let (allocs, bytes) = per_call(1, || {
+            black_box(vs6d_sim::sim::simulate(&whole).ok());
+        });
+        row(&format!("whole 8 s run of {}, per 1 ms step", r.law), (allocs / 8000.0, bytes / 8000.0));
+    }
+    let mut implicit = run.clone();
+    implicit.duration_s = 8.0;
+    implicit.plant.coriolis = Coriolis::Implicit;
     let (allocs, bytes) = per_call(1, || {
-        black_box(vs6d_sim::sim::simulate(&explicit).ok());
+        black_box(vs6d_sim::sim::simulate(&implicit).ok());
     });
-    row("whole 8 s run of 6dvs, explicit Coriolis, per 1 ms", (allocs / 8000.0, bytes / 8000.0));
+    row(
+        &format!("whole 8 s run of {}, implicit Coriolis, per 1 ms", run.law),
+        (allocs / 8000.0, bytes / 8000.0),
+    );
     Ok(())
 }

@@ -311,6 +311,7 @@ pub fn measure(args: &BenchArgs) -> anyhow::Result<BenchReport> {
         let units = law.units();
         let max_speeds = run.controller_model.max_speeds();
         let reference = vs6d_sim::control::SlidingReference::new(law.dim());
+        let mut scratch = vs6d_sim::sim::law_step::LawScratch::new(law.dim());
         let dt = run.timing.estimate_dt_s;
         let us = median_us(args.repeats, 2_000, |_| {
             let poses = vs6d_sim::robot::kinematics::link_poses(&run.controller_model, &run.q0);
@@ -326,7 +327,9 @@ pub fn measure(args: &BenchArgs) -> anyhow::Result<BenchReport> {
                 goal_rate: None,
                 qd_field: None,
             };
-            black_box(law_step(law.as_ref(), &ctx, black_box(&start_obs), &reference, &input).ok());
+            black_box(
+                law_step(law.as_ref(), &ctx, black_box(&start_obs), &reference, &input, &mut scratch).ok(),
+            );
         });
         law_update_us.insert(run.law.clone(), us);
         if !args.quick {

@@ -224,6 +224,13 @@ impl FeatureFilter {
         self.now().coords.iter().map(|c| c.s).collect()
     }
 
+    /// [`FeatureFilter::values`] into `out` (its allocation reused: the loop reads the
+    /// estimates at every law update).
+    pub fn values_into(&self, out: &mut Vec<f64>) {
+        out.clear();
+        out.extend(self.now().coords.iter().map(|c| c.s));
+    }
+
     /// Current rate estimates (px/s): the residual rate with [`FilterMode::RobotMotion`].
     pub fn rates(&self) -> Vec<f64> {
         self.now().coords.iter().map(|c| c.rate).collect()

@@ -122,6 +122,9 @@ pub struct SlidingReference {
     s0: DVector<f64>,
     integral: DVector<f64>,
     started: bool,
+    /// Buffers of one update (S, S_d, the unit-scaled S_δ), kept so that an update allocates
+    /// only its output ẋ_r.
+    scratch: [DVector<f64>; 3],
 }
 
 /// One evaluation of the sliding reference, for recording.
@@ -138,12 +141,32 @@ pub struct ReferenceOutput {
 impl SlidingReference {
     /// A reference for `n` features, started on the first call.
     pub fn new(n: usize) -> Self {
-        Self { t0: 0.0, s0: DVector::zeros(n), integral: DVector::zeros(n), started: false }
+        Self {
+            t0: 0.0,
+            s0: DVector::zeros(n),
+            integral: DVector::zeros(n),
+            started: false,
+            scratch: std::array::from_fn(|_| DVector::zeros(n)),
+        }
     }
 
     /// Restart S_d and the integral at the next call (a new setpoint).
     pub fn restart(&mut self) {
         self.started = false;
+    }
+
+    /// Become a copy of `other`, reusing this one's buffers when the sizes agree (the loop
+    /// copies the reference at every law update).
+    pub fn copy_from(&mut self, other: &SlidingReference) {
+        self.t0 = other.t0;
+        self.started = other.started;
+        for (mine, theirs) in [(&mut self.s0, &other.s0), (&mut self.integral, &other.integral)] {
+            if mine.len() == theirs.len() {
+                mine.copy_from(theirs);
+            } else {
+                *mine = theirs.clone();
+            }
+        }
     }
 
     /// ẋ_r at time `t` from the error Δx and its rate Δẋ (ẋ_d = 0: a fixed goal).
@@ -162,6 +185,9 @@ impl SlidingReference {
     /// ẋ_r for a moving goal: with `goal_rate` = ∂e/∂t, the part of the error's rate due to
     /// the goal's own motion, Δẋ = J_s q̇ + ∂e/∂t and ẋ_d = −∂e/∂t, so that J_s q̇ = ẋ_r gives
     /// the error the surface's dynamics whatever the goal does. `dx_dot` is J_s q̇.
+    ///
+    /// Element by element in place (the same arithmetic, in the same order, as the vector
+    /// expressions in the comments).
     #[allow(clippy::too_many_arguments)]
     pub fn update_tracking(
         &mut self,
@@ -173,30 +199,69 @@ impl SlidingReference {
         units: &DVector<f64>,
         goal_rate: Option<&DVector<f64>>,
     ) -> ReferenceOutput {
-        let with_goal;
-        let dx_dot = match goal_rate {
-            Some(r) => {
-                with_goal = dx_dot + r;
-                &with_goal
-            }
-            None => dx_dot,
-        };
-        let s = dx_dot + dx * spec.alpha_per_s;
-        if !self.started || self.s0.len() != s.len() {
+        let mut xdot_r = DVector::zeros(dx.len());
+        let (s_norm, s_delta_norm) =
+            self.update_tracking_into(spec, t, dt, dx, dx_dot, units, goal_rate, &mut xdot_r);
+        ReferenceOutput { xdot_r, s_norm, s_delta_norm }
+    }
+
+    /// [`SlidingReference::update_tracking`] with ẋ_r written into `xdot_r` (resized only if
+    /// its length differs), returning ‖S‖ and ‖S_δ‖: the loop recycles ẋ_r's buffer, so an
+    /// update allocates nothing.
+    #[allow(clippy::too_many_arguments)]
+    pub fn update_tracking_into(
+        &mut self,
+        spec: &ControllerSpec,
+        t: f64,
+        dt: f64,
+        dx: &DVector<f64>,
+        dx_dot: &DVector<f64>,
+        units: &DVector<f64>,
+        goal_rate: Option<&DVector<f64>>,
+        xdot_r: &mut DVector<f64>,
+    ) -> (f64, f64) {
+        let n = dx.len();
+        if xdot_r.len() != n {
+            *xdot_r = DVector::zeros(n);
+        }
+        if self.scratch.iter().any(|b| b.len() != n) {
+            self.scratch = std::array::from_fn(|_| DVector::zeros(n));
+        }
+        let [s, s_d, scaled_delta] = &mut self.scratch;
+        // S = Δẋ + α Δx, with Δẋ = J_s q̇ + ∂e/∂t.
+        for i in 0..n {
+            let rate = match goal_rate {
+                Some(r) => dx_dot[i] + r[i],
+                None => dx_dot[i],
+            };
+            s[i] = rate + dx[i] * spec.alpha_per_s;
+        }
+        if !self.started || self.s0.len() != n {
             self.t0 = t;
             self.s0 = s.clone();
-            self.integral = DVector::zeros(s.len());
+            self.integral = DVector::zeros(n);
             self.started = true;
         }
-        let s_d = &self.s0 * (-spec.kappa_per_s * (t - self.t0)).exp();
-        let s_delta = &s - &s_d;
-        let scaled_delta = s_delta.component_div(units);
-        self.integral += scaled_delta.map(|x| (spec.beta_s * x).tanh()).component_mul(units) * dt;
-        let mut xdot_r = -dx * spec.alpha_per_s + &s_d - &self.integral * spec.gamma_per_s2;
-        if let Some(r) = goal_rate {
-            xdot_r -= r;
+        // S_d = S(t0) e^(−κ(t − t0)); S_δ = S − S_d; ∫ += tanh(β S_δ/units)·units·dt.
+        let decay = (-spec.kappa_per_s * (t - self.t0)).exp();
+        for i in 0..n {
+            s_d[i] = self.s0[i] * decay;
+            scaled_delta[i] = (s[i] - s_d[i]) / units[i];
+            self.integral[i] += (spec.beta_s * scaled_delta[i]).tanh() * units[i] * dt;
         }
-        ReferenceOutput { xdot_r, s_norm: s.component_div(units).norm(), s_delta_norm: scaled_delta.norm() }
+        // ẋ_r = −α Δx + S_d − γ ∫ (− ∂e/∂t).
+        for i in 0..n {
+            let x = -dx[i] * spec.alpha_per_s + s_d[i] - self.integral[i] * spec.gamma_per_s2;
+            xdot_r[i] = match goal_rate {
+                Some(r) => x - r[i],
+                None => x,
+            };
+        }
+        let s_delta_norm = scaled_delta.norm();
+        for i in 0..n {
+            scaled_delta[i] = s[i] / units[i];
+        }
+        (scaled_delta.norm(), s_delta_norm)
     }
 }
 

@@ -39,9 +39,9 @@ pub struct Ibvs {
 pub const MIN_IMAGE_POINTS: usize = 3;
 
 /// The 16 features of an observation, in the order left u1 v1 … u4 v4, right u1 v1 … v4.
-pub fn stacked_pixels(obs: &StereoObservation) -> (DVector<f64>, Vec<bool>) {
+pub fn stacked_pixels(obs: &StereoObservation) -> (DVector<f64>, [bool; 8]) {
     let mut s = DVector::zeros(16);
-    let mut seen = vec![false; 8];
+    let mut seen = [false; 8];
     for (c, side) in [&obs.left, &obs.right].iter().enumerate() {
         for (i, p) in side.iter().enumerate() {
             if let Some(p) = p {
@@ -56,8 +56,17 @@ pub fn stacked_pixels(obs: &StereoObservation) -> (DVector<f64>, Vec<bool>) {
 
 /// The 16 × 6 image Jacobian at triangulated corner positions `points` (base frame).
 pub fn interaction(left: &Camera, right: &Camera, points: &[Vector3<f64>; 4]) -> DMatrix<f64> {
-    let centre = points.iter().sum::<Vector3<f64>>() / 4.0;
     let mut j = DMatrix::zeros(16, 6);
+    interaction_into(left, right, points, &mut j);
+    j
+}
+
+/// [`interaction`] into `j` (16 × 6; resized only if its shape differs).
+pub fn interaction_into(left: &Camera, right: &Camera, points: &[Vector3<f64>; 4], j: &mut DMatrix<f64>) {
+    if j.shape() != (16, 6) {
+        *j = DMatrix::zeros(16, 6);
+    }
+    let centre = points.iter().sum::<Vector3<f64>>() / 4.0;
     for (c, cam) in [left, right].iter().enumerate() {
         for (i, p) in points.iter().enumerate() {
             let mut lever = Matrix3x6::zeros();
@@ -67,7 +76,6 @@ pub fn interaction(left: &Camera, right: &Camera, points: &[Vector3<f64>; 4]) ->
             j.view_mut((8 * c + 2 * i, 0), (2, 6)).copy_from(&rows);
         }
     }
-    j
 }
 
 impl Ibvs {

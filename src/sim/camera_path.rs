@@ -6,12 +6,12 @@
 
 use std::collections::VecDeque;
 
-use nalgebra::{Isometry3, Matrix6, SMatrix, Vector2};
+use nalgebra::{DMatrix, Isometry3, Matrix6, SMatrix, Vector2};
 
 use super::trajectory::{Event, EventKind};
 use crate::control::feature_filter::FeatureFilter;
 use crate::error::{Error, Result};
-use crate::laws::ibvs::interaction;
+use crate::laws::ibvs::interaction_into;
 use crate::rng::Rng;
 use crate::scenario::spec::{FaultSpec, NoiseSpec};
 use crate::vision::{observe, triangulate_corners, Marker, PixelNoise, StereoObservation, StereoRig};
@@ -60,14 +60,36 @@ pub type PixelMotion = SMatrix<f64, 16, 6>;
 /// times the marker Jacobian `robot_jacobian` ([v; ω] of the marker centre, base frame). An
 /// error when the points do not triangulate.
 pub fn pixel_motion(rig: &StereoRig, values: &[f64], robot_jacobian: &Matrix6<f64>) -> Result<PixelMotion> {
+    pixel_motion_with(rig, values, robot_jacobian, &mut PixelMotionScratch::default())
+}
+
+/// The buffers of [`pixel_motion`], kept by the loop so that it allocates nothing at the
+/// law's rate.
+#[derive(Debug, Clone, Default)]
+pub struct PixelMotionScratch {
+    interaction: DMatrix<f64>,
+    product: DMatrix<f64>,
+}
+
+/// [`pixel_motion`] with its buffers in `scratch` (the same products, so the same bits).
+pub fn pixel_motion_with(
+    rig: &StereoRig,
+    values: &[f64],
+    robot_jacobian: &Matrix6<f64>,
+    scratch: &mut PixelMotionScratch,
+) -> Result<PixelMotion> {
     let px = |cam: usize, i: usize| Some(Vector2::new(values[8 * cam + 2 * i], values[8 * cam + 2 * i + 1]));
     let obs = StereoObservation {
         left: std::array::from_fn(|i| px(0, i)),
         right: std::array::from_fn(|i| px(1, i)),
     };
     let points = triangulate_corners(rig, &obs)?;
-    let j = interaction(&rig.left, &rig.right, &points) * robot_jacobian;
-    Ok(PixelMotion::from_column_slice(j.as_slice()))
+    interaction_into(&rig.left, &rig.right, &points, &mut scratch.interaction);
+    if scratch.product.shape() != (16, 6) {
+        scratch.product = DMatrix::zeros(16, 6);
+    }
+    scratch.interaction.mul_to(robot_jacobian, &mut scratch.product);
+    Ok(PixelMotion::from_column_slice(scratch.product.as_slice()))
 }
 
 /// RMS over the corner pixel coordinates of `estimate` (`[u, v]` per corner, left then

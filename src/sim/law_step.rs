@@ -6,7 +6,7 @@ use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
 use crate::control::sliding_mode::ReferenceOutput;
 use crate::control::{ControllerSpec, SlidingReference};
 use crate::error::{Error, Result};
-use crate::laws::joint_path::{joint_reference, limit_speed, visual_jacobian};
+use crate::laws::joint_path::{joint_reference_with, limit_speed, visual_jacobian_into, InverseScratch};
 use crate::laws::{Inverse, Law, LawContext, LawEval};
 use crate::robot::JointVector;
 use crate::vision::StereoObservation;
@@ -18,8 +18,6 @@ pub struct LawStep {
     pub eval: LawEval,
     /// ẋ_r and the sliding-surface norms.
     pub reference: ReferenceOutput,
-    /// The sliding reference after this update (the loop keeps it only if the step is used).
-    pub next_reference: SlidingReference,
     /// q̇_r, scaled down to the speed limit (rad/s).
     pub qd_r: JointVector,
     /// ρ = ‖J_s J_s⁺ e‖ / ‖e‖ (unit-scaled e): the share of the error the law's own command
@@ -51,43 +49,89 @@ pub struct LawStepInput<'a> {
     pub qd_field: Option<&'a JointVector>,
 }
 
+/// The buffers of one law update, kept by the loop between updates so that the update
+/// allocates nothing beyond its outputs (the law's s, e and J_img, and ẋ_r).
+#[derive(Debug, Clone)]
+pub struct LawScratch {
+    /// The sliding reference after the last update (the loop swaps it in only if the step is
+    /// used: a held step must not advance the integral).
+    pub next_reference: SlidingReference,
+    j_s: DMatrix<f64>,
+    qd: DVector<f64>,
+    dx_dot: DVector<f64>,
+    /// ẋ_r's buffer: handed out in [`LawStep::reference`], handed back by [`LawScratch::recycle`].
+    xdot_r: DVector<f64>,
+    inverse: InverseScratch,
+}
+
+impl LawScratch {
+    /// Buffers for a law of `n` features.
+    pub fn new(n: usize) -> Self {
+        Self {
+            next_reference: SlidingReference::new(n),
+            j_s: DMatrix::zeros(n, 6),
+            qd: DVector::zeros(6),
+            dx_dot: DVector::zeros(n),
+            xdot_r: DVector::zeros(n),
+            inverse: InverseScratch::default(),
+        }
+    }
+
+    /// Take back a vector of ẋ_r's length (the previous step's ẋ_r, no longer needed) as the
+    /// next update's buffer.
+    pub fn recycle(&mut self, xdot_r: DVector<f64>) {
+        self.xdot_r = xdot_r;
+    }
+}
+
 /// Evaluate `law` at `current` and turn its error into q̇_r (eqs. 20–21 with the sliding
 /// reference of §7). `reference` is not changed: a held step (an error) must not advance
-/// its integral, so the caller takes [`LawStep::next_reference`] when it uses the step.
+/// its integral, so the update goes to `scratch.next_reference`, which the caller swaps in
+/// when it uses the step.
 pub fn law_step(
     law: &dyn Law,
     ctx: &LawContext,
     current: &StereoObservation,
     reference: &SlidingReference,
     input: &LawStepInput,
+    scratch: &mut LawScratch,
 ) -> Result<LawStep> {
     let eval = law.evaluate(ctx, current)?;
-    let j_s = visual_jacobian(&eval.j_img, input.robot_jacobian);
-    let dx_dot = &j_s * DVector::from_column_slice(input.qd.as_slice());
+    visual_jacobian_into(&eval.j_img, input.robot_jacobian, &mut scratch.j_s);
+    let j_s = &scratch.j_s;
+    scratch.qd.copy_from_slice(input.qd.as_slice());
+    if scratch.dx_dot.len() != j_s.nrows() {
+        scratch.dx_dot = DVector::zeros(j_s.nrows());
+    }
+    j_s.mul_to(&scratch.qd, &mut scratch.dx_dot);
+    let dx_dot = &scratch.dx_dot;
     // A non-finite law output must not reach the sliding reference: its integral would
     // carry the NaN into every later step.
-    usable_law_output(&eval.s, &eval.e, &j_s, &dx_dot)?;
-    let mut next_reference = reference.clone();
-    let out = next_reference.update_tracking(
+    usable_law_output(&eval.s, &eval.e, j_s, dx_dot)?;
+    let next_reference = &mut scratch.next_reference;
+    next_reference.copy_from(reference);
+    let (s_norm, s_delta_norm) = next_reference.update_tracking_into(
         input.controller,
         input.t,
         input.dt,
         &eval.e,
-        &dx_dot,
+        dx_dot,
         input.units,
         input.goal_rate,
+        &mut scratch.xdot_r,
     );
+    let out = ReferenceOutput { xdot_r: std::mem::take(&mut scratch.xdot_r), s_norm, s_delta_norm };
     let damping = match law.inverse() {
         Inverse::Exact => 0.0,
         Inverse::Damped => input.controller.pinv_damping,
     };
-    let mut qd = joint_reference(&j_s, &out.xdot_r, damping)?;
+    let mut qd = joint_reference_with(j_s, &out.xdot_r, damping, &mut scratch.inverse)?;
     if let Some(field) = input.qd_field {
         qd += field;
     }
     let qd_r = limit_speed(&qd, input.max_speeds, input.controller.max_speed_fraction);
-    let command_ratio = command_ratio(&j_s, &eval.e, input.units, damping);
-    Ok(LawStep { eval, reference: out, next_reference, qd_r, command_ratio })
+    let command_ratio = command_ratio(j_s, &eval.e, input.units, damping);
+    Ok(LawStep { eval, reference: out, qd_r, command_ratio })
 }
 
 /// ρ = ‖Ĵ Ĵ⁺ ê‖ / ‖ê‖ with ê = e/units and Ĵ = J_s/units (rows), Ĵ⁺ the same damped inverse

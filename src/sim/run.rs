@@ -7,9 +7,11 @@
 
 use nalgebra::{DVector, Isometry3, Vector6};
 
-use super::camera_path::{pixel_motion, rms_error_px, CameraPath, PixelMotion};
+use super::camera_path::{
+    pixel_motion, pixel_motion_with, rms_error_px, CameraPath, PixelMotion, PixelMotionScratch,
+};
 use super::joint_ramp::JointRamp;
-use super::law_step::{law_step, LawStep, LawStepInput};
+use super::law_step::{law_step, LawScratch, LawStep, LawStepInput};
 use super::rates::Rates;
 use super::setup::RunSetup;
 use super::stop::Stop;
@@ -113,6 +115,11 @@ fn simulate_inner(run: &RunSetup, law: Box<dyn Law>, progress: &(dyn Fn(f64) + S
 /// The law's side of the loop: the sliding reference, q̇_r and q̈_r, and the latest output.
 struct Servo {
     reference: SlidingReference,
+    /// The law update's buffers (and the updated reference, swapped in when a step is used).
+    scratch: LawScratch,
+    /// The filtered pixels at the last law update, and the buffers of the pixel motion.
+    pixels: Vec<f64>,
+    pixel_scratch: PixelMotionScratch,
     /// q̇_r between law updates, ramping to each new output over the law period.
     qd_r: JointRamp,
     /// Features, error and ẋ_r of the last usable update, and ‖S‖ (for recording).
@@ -132,6 +139,9 @@ impl Servo {
     fn new(n: usize) -> Servo {
         Servo {
             reference: SlidingReference::new(n),
+            scratch: LawScratch::new(n),
+            pixels: Vec::new(),
+            pixel_scratch: PixelMotionScratch::default(),
             qd_r: JointRamp::at_rest(),
             s: DVector::zeros(n),
             e: DVector::zeros(n),
@@ -145,11 +155,12 @@ impl Servo {
 
     /// Take a usable law step at `t`: q̇_r ramps to its output over the law period `dt`.
     fn accept(&mut self, step: LawStep, t: f64, dt: f64) {
-        self.reference = step.next_reference;
+        std::mem::swap(&mut self.reference, &mut self.scratch.next_reference);
         self.qd_r.retarget(t, step.qd_r, dt);
         self.s = step.eval.s;
         self.e = step.eval.e;
-        self.xdot_r = step.reference.xdot_r;
+        let previous = std::mem::replace(&mut self.xdot_r, step.reference.xdot_r);
+        self.scratch.recycle(previous);
         self.s_norm = step.reference.s_norm;
         self.command_ratio = step.command_ratio;
         self.hold_since = None;
@@ -429,16 +440,33 @@ impl<'a> Simulation<'a> {
         q: &JointVector,
         qd: &JointVector,
     ) -> std::result::Result<(), Stop> {
+        let mut values = std::mem::take(&mut self.servo.pixels);
+        self.filter.values_into(&mut values);
+        let result = self.update_law_at(k, t, q, qd, &values);
+        self.servo.pixels = values;
+        result
+    }
+
+    /// [`Simulation::update_law`] at the filtered pixels `values`.
+    fn update_law_at(
+        &mut self,
+        k: usize,
+        t: f64,
+        q: &JointVector,
+        qd: &JointVector,
+        values: &[f64],
+    ) -> std::result::Result<(), Stop> {
         let dt = self.rates.estimate_dt_s();
-        let values = self.filter.values();
         let truth =
             observe(&self.true_rig, &self.run.marker, &self.true_marker_pose(q), &mut PixelNoise::none());
-        self.servo.estimate_error_px = rms_error_px(&values, &truth);
-        let current = self.camera.observation(&values);
+        self.servo.estimate_error_px = rms_error_px(values, &truth);
+        let current = self.camera.observation(values);
         let model = &self.run.controller_model;
         self.drive.controller.update_gains(model, q);
         let robot_jacobian = frame_jacobian(model, &link_poses(model, q), &self.model_marker);
-        if let Ok(m) = pixel_motion(&self.model_rig, &values, &robot_jacobian) {
+        if let Ok(m) =
+            pixel_motion_with(&self.model_rig, values, &robot_jacobian, &mut self.servo.pixel_scratch)
+        {
             self.pixel_motion = m;
         }
         let ctx = LawContext { rig: &self.model_rig, marker: &self.run.marker };
@@ -459,7 +487,14 @@ impl<'a> Simulation<'a> {
                 goal_rate: goal_rate.as_ref(),
                 qd_field: qd_field.as_ref(),
             };
-            law_step(self.law.as_ref(), &ctx, &current, &self.servo.reference, &input)
+            law_step(
+                self.law.as_ref(),
+                &ctx,
+                &current,
+                &self.servo.reference,
+                &input,
+                &mut self.servo.scratch,
+            )
         });
         match step {
             Ok(step) => self.servo.accept(step, t, dt),

@@ -28,7 +28,7 @@ pub fn triangulate(
     left_px: &Vector2<f64>,
     right_px: &Vector2<f64>,
 ) -> Result<Vector3<f64>> {
-    triangulate_named("triangulation", left, right, left_px, right_px)
+    triangulate_named(|| "triangulation".to_string(), left, right, left_px, right_px)
 }
 
 /// The triangulated point in left-camera coordinates, the paper's X_Cl (input of eq. 3).
@@ -53,22 +53,24 @@ pub fn triangulate_corners(rig: &StereoRig, observation: &StereoObservation) -> 
             })
         };
         let (l, r) = (seen(&observation.left, "left")?, seen(&observation.right, "right")?);
-        let what = format!("triangulation of corner {}", i + 1);
-        *point = triangulate_named(&what, &rig.left, &rig.right, &l, &r)?;
+        let what = || format!("triangulation of corner {}", i + 1);
+        *point = triangulate_named(what, &rig.left, &rig.right, &l, &r)?;
     }
     Ok(points)
 }
 
+/// [`triangulate`], its errors named by `what` (built only on an error: this runs at the
+/// law's rate and must not allocate).
 fn triangulate_named(
-    what: &str,
+    what: impl Fn() -> String,
     left: &Camera,
     right: &Camera,
     left_px: &Vector2<f64>,
     right_px: &Vector2<f64>,
 ) -> Result<Vector3<f64>> {
-    let fail = |reason: String| Error::Estimation { what: what.to_string(), reason };
-    let ray_left = viewing_ray(left, left_px).ok_or_else(|| singular(what, "left"))?;
-    let ray_right = viewing_ray(right, right_px).ok_or_else(|| singular(what, "right"))?;
+    let fail = |reason: String| Error::Estimation { what: what(), reason };
+    let ray_left = viewing_ray(left, left_px).ok_or_else(|| singular(&what(), "left"))?;
+    let ray_right = viewing_ray(right, right_px).ok_or_else(|| singular(&what(), "right"))?;
     let parallax = ray_left.angle(&ray_right);
     if parallax.is_nan() || parallax < MIN_PARALLAX_RAD {
         return Err(fail(format!(
