@@ -3,6 +3,7 @@
 
 use nalgebra::Isometry3;
 
+use crate::robot::dynamics::{backward_pass, forward_pass_with};
 use crate::robot::kinematics::parent_from_link;
 use crate::robot::spatial::{Motion, SpatialInertia};
 use crate::robot::{JointMatrix, JointVector, RobotModel, DOF};
@@ -12,15 +13,35 @@ pub(super) fn link_inertias(model: &RobotModel) -> [SpatialInertia; DOF] {
     std::array::from_fn(|i| SpatialInertia::from_parameters(&model.joints[i].inertial.parameters()))
 }
 
-/// M(q) + diag(armature): with Iᶜᵢ the composite inertia of links i..n about joint i's frame,
-/// M_ii = sᵢᵀ Iᶜᵢ sᵢ + armatureᵢ and M_ji = s_jᵀ (Iᶜᵢ sᵢ carried to link j's frame), j < i
-/// (Featherstone, Rigid Body Dynamics Algorithms, Sec. 6.2, for a serial chain).
-pub(super) fn mass_matrix(
+/// Each link's pose in its parent's frame at `q`.
+pub(super) fn parent_transforms(model: &RobotModel, q: &JointVector) -> [Isometry3<f64>; DOF] {
+    std::array::from_fn(|i| parent_from_link(model, i, q[i]))
+}
+
+/// M(q) + diag(armature) by CRBA and the bias torques C(q, q̇)q̇ + g(q) by the model's RNEA
+/// at one q, sharing the link transforms and inertias: the bias torques are
+/// [`crate::robot::dynamics::bias_torque`]'s to the bit, for half the kinematics.
+pub(super) fn mass_and_bias(
     model: &RobotModel,
     inertias: &[SpatialInertia; DOF],
     q: &JointVector,
+    qd: &JointVector,
+) -> (JointMatrix, JointVector) {
+    let parent_from = parent_transforms(model, q);
+    let zero = JointVector::zeros();
+    let fp = forward_pass_with(model, &parent_from, qd, qd, &zero, true);
+    (mass_matrix_with(model, inertias, &parent_from), backward_pass(model, inertias, &fp, &zero))
+}
+
+/// M(q) + diag(armature): with Iᶜᵢ the composite inertia of links i..n about joint i's frame,
+/// M_ii = sᵢᵀ Iᶜᵢ sᵢ + armatureᵢ and M_ji = s_jᵀ (Iᶜᵢ sᵢ carried to link j's frame), j < i
+/// (Featherstone, Rigid Body Dynamics Algorithms, Sec. 6.2, for a serial chain).
+/// From the link transforms `parent_from`.
+fn mass_matrix_with(
+    model: &RobotModel,
+    inertias: &[SpatialInertia; DOF],
+    parent_from: &[Isometry3<f64>; DOF],
 ) -> JointMatrix {
-    let parent_from: [Isometry3<f64>; DOF] = std::array::from_fn(|i| parent_from_link(model, i, q[i]));
     let mut m = JointMatrix::zeros();
     let mut composite = inertias[DOF - 1];
     for i in (0..DOF).rev() {
@@ -56,9 +77,15 @@ mod tests {
             JointVector::from([0.3, -0.5, 1.2, 0.4, -0.7, 0.2]),
             JointVector::from([2.0, -1.2, 2.0, -2.5, 0.5, 1.0]),
         ] {
-            let (crba, rnea) =
-                (mass_matrix(&model, &inertias, &q), crate::robot::dynamics::mass_matrix(&model, &q));
+            let (crba, rnea) = (
+                mass_matrix_with(&model, &inertias, &parent_transforms(&model, &q)),
+                crate::robot::dynamics::mass_matrix(&model, &q),
+            );
             assert!((crba - rnea).norm() < 1e-12 * rnea.norm(), "{crba} vs {rnea}");
+            let qd = JointVector::from([0.5, -0.4, 0.8, -1.0, 1.2, -1.5]);
+            let (m, bias) = mass_and_bias(&model, &inertias, &q, &qd);
+            assert_eq!(m, crba, "the shared transforms give the same M to the bit");
+            assert_eq!(bias, crate::robot::dynamics::bias_torque(&model, &q, &qd), "and the same C q̇ + g");
         }
     }
 }

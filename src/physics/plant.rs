@@ -30,7 +30,6 @@ use super::crba;
 use super::friction::JointFriction;
 use super::limit_rows::{JointLimit, LimitRows};
 use crate::error::{Error, Result};
-use crate::robot::dynamics::bias_torque;
 use crate::robot::spatial::SpatialInertia;
 use crate::robot::{Inertial, JointVector, RobotModel, DOF};
 
@@ -491,12 +490,12 @@ impl Plant {
         v.copy_from(&mb.generalized_velocity());
         for _ in 0..substeps {
             let q = coordinates(mb, &self.link_ids);
-            let mut m = crba::mass_matrix(&self.model, &self.inertias, &q);
+            let (mut m, bias) = crba::mass_and_bias(&self.model, &self.inertias, &q, &v);
             for k in 0..DOF {
                 m[(k, k)] += h * damping[k];
             }
             let lu = m.lu();
-            let mut qdd = tau - bias_torque(&self.model, &q, &v) - damping.component_mul(&v);
+            let mut qdd = tau - bias - damping.component_mul(&v);
             lu.solve_mut(&mut qdd);
             v += h * qdd;
             self.rows.build(&self.limits, &q, |e| {

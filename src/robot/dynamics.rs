@@ -36,8 +36,22 @@ pub fn forward_pass(
     qdd_ref: &JointVector,
     gravity: bool,
 ) -> ForwardPass {
+    let parent_from = std::array::from_fn(|i| parent_from_link(model, i, q[i]));
+    forward_pass_with(model, &parent_from, qd, qd_ref, qdd_ref, gravity)
+}
+
+/// [`forward_pass`] with each link's `parent_from_link` already computed (the plant shares
+/// them between M(q) and the bias torques).
+pub fn forward_pass_with(
+    model: &RobotModel,
+    parent_from: &[Isometry3<f64>; DOF],
+    qd: &JointVector,
+    qd_ref: &JointVector,
+    qdd_ref: &JointVector,
+    gravity: bool,
+) -> ForwardPass {
     let mut out = ForwardPass {
-        parent_from: [Isometry3::identity(); DOF],
+        parent_from: *parent_from,
         vel: [Motion::default(); DOF],
         vel_ref: [Motion::default(); DOF],
         acc_ref: [Motion::default(); DOF],
@@ -45,13 +59,11 @@ pub fn forward_pass(
     let g = if gravity { -model.gravity } else { Vector3::zeros() };
     let (mut v, mut v_r, mut a_r) =
         (Motion::default(), Motion::default(), Motion { v: g, w: Vector3::zeros() });
-    for i in 0..DOF {
-        let x = parent_from_link(model, i, q[i]);
+    for (i, &x) in parent_from.iter().enumerate() {
         let s = model.joints[i].axis.into_inner();
         v = v.to_child(&x) + Motion::angular(&s, qd[i]);
         v_r = v_r.to_child(&x) + Motion::angular(&s, qd_ref[i]);
         a_r = a_r.to_child(&x) + Motion::angular(&s, qdd_ref[i]) + v_r.cross(&Motion::angular(&s, qd[i]));
-        out.parent_from[i] = x;
         out.vel[i] = v;
         out.vel_ref[i] = v_r;
         out.acc_ref[i] = a_r;
@@ -69,10 +81,23 @@ pub fn rnea_reference(
     gravity: bool,
 ) -> JointVector {
     let fp = forward_pass(model, q, qd, qd_ref, qdd_ref, gravity);
+    let inertias =
+        std::array::from_fn(|i| SpatialInertia::from_parameters(&model.joints[i].inertial.parameters()));
+    backward_pass(model, &inertias, &fp, qdd_ref)
+}
+
+/// The backward (tip → base) pass of [`rnea_reference`] after its forward pass `fp`, with
+/// each link's spatial inertia about its frame origin in `inertias`.
+pub fn backward_pass(
+    model: &RobotModel,
+    inertias: &[SpatialInertia; DOF],
+    fp: &ForwardPass,
+    qdd_ref: &JointVector,
+) -> JointVector {
     let mut tau = JointVector::zeros();
     let mut carried = Force::default();
     for i in (0..DOF).rev() {
-        let g = SpatialInertia::from_parameters(&model.joints[i].inertial.parameters());
+        let g = inertias[i];
         let (v, v_r) = (fp.vel[i], fp.vel_ref[i]);
         let wrench = g.apply(&fp.acc_ref[i]) + g.apply(&v.cross(&v_r)) + v.cross_force(&g.apply(&v_r));
         let total = wrench + carried;
