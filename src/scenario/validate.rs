@@ -124,7 +124,7 @@ pub fn validate(s: &Scenario) -> Result<()> {
     {
         return Err(s.error(
             "plant.coriolis",
-            "\"explicit\" needs route = \"direct\" (the pipeline has only rapier's implicit term)",
+            "\"explicit\" (the default) needs route = \"direct\"; the pipeline has only rapier's implicit term, so with route = \"pipeline\" set coriolis = \"implicit\"",
         ));
     }
     positive(s, "plant.coulomb_smoothing_rad_s", spec.plant.coulomb_smoothing_rad_s)?;
