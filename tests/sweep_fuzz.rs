@@ -40,3 +40,80 @@ proptest! {
         })?;
     }
 }
+
+/// A value of another type than `item`'s: a number for a string, a string for anything else.
+fn wrong_type(item: &toml_edit::Item) -> toml_edit::Item {
+    match item.as_str() {
+        Some(_) => toml_edit::value(7),
+        None => toml_edit::value("not a number"),
+    }
+}
+
+/// The top-level table `name`, or the document's root for None.
+fn table_mut<'a>(d: &'a mut toml_edit::DocumentMut, name: Option<&str>) -> &'a mut toml_edit::Table {
+    match name {
+        None => d.as_table_mut(),
+        Some(t) => d[t].as_table_mut().unwrap(),
+    }
+}
+
+/// Every generic mutation of every landed sweep file (each field of each table given a
+/// value of the wrong type, each table given an unknown key) gets an error naming the
+/// field's full path (`poses.tilt_deg`, `vary.noise_px`) at its line.
+#[test]
+fn errors_name_the_full_path_of_the_field() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scenarios = std::fs::canonicalize("scenarios").unwrap();
+    let mut checked = 0;
+    let mut wrong = Vec::new();
+    for entry in std::fs::read_dir("scenarios/sweeps").unwrap() {
+        let file = entry.unwrap().path();
+        let text =
+            std::fs::read_to_string(&file).unwrap().replace("\"../", &format!("\"{}/", scenarios.display()));
+        let mut doc: toml_edit::DocumentMut = text.parse().unwrap();
+        let tables: Vec<Option<String>> = std::iter::once(None)
+            .chain(doc.iter().filter(|(_, i)| i.is_table()).map(|(k, _)| Some(k.to_string())))
+            .collect();
+        for table in tables {
+            let name = table.as_deref();
+            let keys: Vec<String> = table_mut(&mut doc, name)
+                .iter()
+                .filter(|(_, i)| !i.is_table())
+                .map(|(k, _)| k.to_string())
+                .collect();
+            for key in keys.iter().map(String::as_str).chain(["no_such_field"]) {
+                let mut d = doc.clone();
+                let t = table_mut(&mut d, name);
+                let item = if key == "no_such_field" { toml_edit::value(1) } else { wrong_type(&t[key]) };
+                t.insert(key, item);
+                let expected = name.map_or(key.to_string(), |t| format!("{t}.{key}"));
+                let mutated = d.to_string();
+                let im = toml_edit::ImDocument::parse(mutated.as_str()).unwrap();
+                let parent = match name {
+                    None => im.as_table(),
+                    Some(t) => im[t].as_table().unwrap(),
+                };
+                let pos = parent.key(key).unwrap().span().unwrap().start;
+                let line = mutated[..pos].matches('\n').count() + 1;
+                let case = tmp.path().join("case.toml");
+                std::fs::write(&case, &mutated).unwrap();
+                checked += 1;
+                match load_sweep(&case) {
+                    Err(Error::Scenario { field, line: Some(l), .. }) if field == expected && l == line => {}
+                    other => wrong.push(format!(
+                        "{}: {expected} (line {line}): {}",
+                        file.display(),
+                        other.map_or_else(|e| e.to_string(), |_| "loads".into())
+                    )),
+                }
+            }
+        }
+    }
+    assert!(checked > 30, "{checked} mutations");
+    assert!(
+        wrong.is_empty(),
+        "{} of {checked} mutations not named by their path:\n{}",
+        wrong.len(),
+        wrong.join("\n")
+    );
+}

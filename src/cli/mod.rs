@@ -9,6 +9,7 @@ pub mod equilibria;
 pub mod golden;
 pub mod merge;
 pub mod plot;
+pub mod progress;
 pub mod report;
 pub mod robot;
 pub mod run;

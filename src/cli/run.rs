@@ -214,9 +214,11 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         out: &out,
         recording,
         bars: (!quiet).then(indicatif::MultiProgress::new),
-        style: indicatif::ProgressStyle::with_template("  {prefix:<22} [{bar:30}] {pos:>4}/{len} s  {msg}")
-            .expect("valid template")
-            .progress_chars("=> "),
+        style: indicatif::ProgressStyle::with_template(
+            "  {prefix:<22} [{bar:30}] {pos:>4}/{len} s, ETA {eta}  {msg}",
+        )
+        .expect("valid template")
+        .progress_chars("=> "),
         started: planned.runs.iter().map(|_| OnceLock::new()).collect(),
     };
     let mut summary = pool.install(|| batch::run(&planned, &shell))?;

@@ -1,17 +1,19 @@
 //! `vs6d-sim sweep`: the samples of one shard of a sweep file, into `DIR/shard-K-of-N.csv`
-//! and `.json` (resumable: a complete shard is skipped).
+//! and `.json`. Resumable: each finished sample is checkpointed (`sweep::checkpoint`), a
+//! rerun of the same command goes on after the last one, and a complete shard is skipped.
 
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use anyhow::{bail, Context};
 use clap::Args;
 use vs6d_sim::record::{write_run, RunRecordInput};
 use vs6d_sim::sim::Status;
+use vs6d_sim::sweep::checkpoint::{partial_files, Checkpoint, CheckpointKey};
 use vs6d_sim::sweep::load_sweep;
-use vs6d_sim::sweep::merge::{read_shard, shard_samples, write_shard, Requested, ShardInfo};
+use vs6d_sim::sweep::merge::{read_shard, shard_samples, Requested, ShardInfo};
 use vs6d_sim::sweep::runs::Prepared;
 
+use super::progress::Progress;
 use super::run::git_revision;
 
 /// Which runs `--record` writes as MCAP.
@@ -72,6 +74,10 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     let samples = shard_samples(sweep.spec.samples, k, n);
     if let Some((info, _)) = read_shard(&out, k, n)? {
         if info.sweep_hash == sweep.hash && info.samples == samples {
+            // A kill after the CSV's rename leaves the manifest: the shard is complete.
+            for p in partial_files(&out, k, n) {
+                std::fs::remove_file(&p).with_context(|| format!("{}: cannot remove", p.display()))?;
+            }
             eprintln!(
                 "sweep {}: shard {k}/{n} already complete in {} ({} runs), skipped",
                 sweep.name,
@@ -87,47 +93,68 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     }
     let (pool, threads) = super::args::thread_pool(args.jobs)?;
     let prepared = Prepared::new(sweep)?;
+    let record = args.record == RecordChoice::Failures;
+    let key = CheckpointKey {
+        sweep_hash: prepared.sweep.hash.clone(),
+        samples_total: prepared.sweep.spec.samples,
+        shard: k,
+        shards: n,
+        record_failures: record,
+    };
+    let mut checkpoint = Checkpoint::open(&out, key)?;
     let per_sample = prepared.templates.len() * vs6d_sim::sweep::runs::variants(&prepared.sweep).len();
+    let todo = checkpoint.remaining();
+    let resumed = checkpoint.resumed();
+    let name = prepared.sweep.name.clone();
     eprintln!(
-        "sweep {}: shard {k}/{n}, samples {}..{} ({} runs) on {threads} threads → {}",
-        prepared.sweep.name,
+        "sweep {name}: shard {k}/{n}, samples {}..{} ({} runs) on {threads} threads → {}",
         samples.first().copied().unwrap_or(0),
         samples.last().map_or(0, |s| s + 1),
         samples.len() * per_sample,
         out.display()
     );
-    let bar = indicatif::ProgressBar::new(samples.len() as u64);
-    if !std::io::IsTerminal::is_terminal(&std::io::stderr()) {
-        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    if resumed > 0 {
+        eprintln!(
+            "sweep {name}: resuming after {resumed} of {} samples in the checkpoint; running the other {}",
+            samples.len(),
+            todo.len()
+        );
     }
-    let done = AtomicUsize::new(0);
-    let record = args.record == RecordChoice::Failures;
     let keep = |m: &vs6d_sim::sim::metrics::Metrics| record && m.status != Status::Converged;
-    let progress = || {
-        done.fetch_add(1, Ordering::Relaxed);
-        bar.inc(1);
-    };
-    let started = std::time::Instant::now();
-    let ran = pool.install(|| prepared.run_samples(&samples, &keep, &progress))?;
-    bar.finish_and_clear();
-    for u in &ran.undrawn {
-        eprintln!("sweep {}: {u}; the sample has no rows", prepared.sweep.name);
-    }
-    let (rows, kept) = (ran.rows, ran.kept);
     let revision = git_revision();
-    if !kept.is_empty() {
-        let dir = out.join("recordings");
-        std::fs::create_dir_all(&dir).with_context(|| format!("{}: cannot create", dir.display()))?;
-        let urdf = std::fs::read_to_string(&prepared.sweep.base.urdf_path)
-            .with_context(|| format!("{}: cannot read", prepared.sweep.base.urdf_path.display()))?;
-        for r in &kept {
-            let input =
-                RunRecordInput::for_run(&r.trajectory, &r.setup, &prepared.sweep.base, &urdf, &revision);
-            write_run(&dir.join(format!("{}.mcap", r.name)), &input)?;
+    let urdf = if record {
+        let path = &prepared.sweep.base.urdf_path;
+        Some(std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?)
+    } else {
+        None
+    };
+    let dir = out.join("recordings");
+    let mut progress =
+        Progress::new(&format!("sweep {name}"), "samples", samples.len() as u64, resumed as u64);
+    let started = std::time::Instant::now();
+    let mut ran_now = 0;
+    prepared.run_in_order(&pool, &todo, &keep, &mut |i, ran| {
+        for u in &ran.undrawn {
+            eprintln!("sweep {name}: {u}; the sample has no rows");
         }
-    }
+        if let (false, Some(urdf)) = (ran.kept.is_empty(), &urdf) {
+            std::fs::create_dir_all(&dir)
+                .map_err(|cause| vs6d_sim::Error::Io { path: dir.clone(), cause })?;
+            for r in &ran.kept {
+                let input =
+                    RunRecordInput::for_run(&r.trajectory, &r.setup, &prepared.sweep.base, urdf, &revision);
+                write_run(&dir.join(format!("{}.mcap", r.name)), &input)?;
+            }
+        }
+        checkpoint.append(i, &ran, ran.kept.len())?;
+        ran_now += ran.rows.len();
+        progress.inc();
+        Ok(())
+    })?;
+    progress.finish();
+    let done = checkpoint.done();
     let info = ShardInfo {
-        sweep: prepared.sweep.name.clone(),
+        sweep: name.clone(),
         sweep_hash: prepared.sweep.hash.clone(),
         crate_version: env!("CARGO_PKG_VERSION").to_string(),
         git_revision: revision,
@@ -135,18 +162,21 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         shards: n,
         samples_total: prepared.sweep.spec.samples,
         samples,
-        runs: rows.len(),
-        undrawn: ran.undrawn.iter().map(|u| u.index).collect(),
+        runs: done.iter().map(|d| d.rows).sum(),
+        undrawn: done.iter().filter(|d| d.undrawn).map(|d| d.sample).collect(),
         requested: Requested::of(&prepared.sweep.spec.poses),
     };
-    write_shard(&out, &info, &rows)?;
+    let recordings: usize = done.iter().map(|d| d.recordings).sum();
+    checkpoint.finish(&info)?;
+    let (_, rows) = read_shard(&out, k, n)?.context("the shard just written reads back")?;
     let secs = started.elapsed().as_secs_f64();
     let converged = rows.iter().filter(|r| r.get("status") == "converged").count();
     println!(
-        "shard {k}/{n}: {} runs in {secs:.1} s ({:.1} runs/s), {converged} converged; {} recordings",
+        "shard {k}/{n}: {} runs ({ran_now} run now in {secs:.1} s, {:.1} runs/s; {} samples from the checkpoint), \
+         {converged} converged; {recordings} recordings",
         rows.len(),
-        rows.len() as f64 / secs.max(1e-9),
-        kept.len()
+        ran_now as f64 / secs.max(1e-9),
+        resumed,
     );
     Ok(())
 }

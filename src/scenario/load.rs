@@ -45,49 +45,113 @@ fn parse(source: &Source) -> Result<ImDocument<String>> {
     Ok(doc)
 }
 
-/// The dotted key path (array indices left out) of the innermost entry whose key or value
-/// holds byte `pos`, or of the table whose header holds it.
-fn key_path_at(table: &dyn TableLike, pos: usize) -> Option<String> {
-    fn walk(table: &dyn TableLike, pos: usize, path: &mut Vec<String>) -> bool {
-        let holds = |span: Option<Range<usize>>| span.is_some_and(|s| s.contains(&pos));
-        for (key, item) in table.iter() {
-            path.push(key.to_string());
-            let deeper = match item {
-                Item::Table(t) => walk(t, pos, path),
-                Item::Value(Value::InlineTable(t)) => walk(t, pos, path),
-                Item::ArrayOfTables(a) => a.iter().any(|t| holds(t.span()) || walk(t, pos, path)),
-                _ => false,
-            };
-            if deeper || holds(table.key(key).and_then(|k| k.span())) || holds(item.span()) {
-                return true;
+/// One step of a field's path: a key, or an index into an array (of tables or values).
+enum Step {
+    Key(String),
+    Index(usize),
+}
+
+/// The path as errors write it: `claims[2].below`, `target.segment[1].move_mm`.
+fn dotted(path: &[Step]) -> String {
+    let mut out = String::new();
+    for step in path {
+        match step {
+            Step::Key(k) if out.is_empty() => out.push_str(k),
+            Step::Key(k) => {
+                out.push('.');
+                out.push_str(k);
             }
-            path.pop();
+            Step::Index(i) => out.push_str(&format!("[{i}]")),
         }
-        false
     }
+    out
+}
+
+fn holds(span: Option<Range<usize>>, pos: usize) -> bool {
+    span.is_some_and(|s| s.contains(&pos))
+}
+
+/// The path, array indices included, of the innermost entry whose key or value holds byte
+/// `pos`, or of the table whose header holds it.
+fn key_path_at(table: &dyn TableLike, pos: usize) -> Option<String> {
     let mut path = Vec::new();
-    walk(table, pos, &mut path).then(|| path.join("."))
+    in_table(table, pos, &mut path).then(|| dotted(&path))
+}
+
+/// Push onto `path` the steps from `table` to what holds `pos`; false (path as it was) if
+/// nothing in it does.
+fn in_table(table: &dyn TableLike, pos: usize, path: &mut Vec<Step>) -> bool {
+    for (key, item) in table.iter() {
+        path.push(Step::Key(key.to_string()));
+        let deeper = match item {
+            Item::Table(t) => in_table(t, pos, path),
+            Item::Value(v) => in_value(v, pos, path),
+            Item::ArrayOfTables(a) => a.iter().enumerate().any(|(i, t)| {
+                path.push(Step::Index(i));
+                let found = in_table(t, pos, path) || holds(t.span(), pos);
+                if !found {
+                    path.pop();
+                }
+                found
+            }),
+            Item::None => false,
+        };
+        if deeper || holds(table.key(key).and_then(|k| k.span()), pos) || holds(item.span(), pos) {
+            return true;
+        }
+        path.pop();
+    }
+    false
+}
+
+/// [`in_table`] for a value: into inline tables and array elements.
+fn in_value(value: &Value, pos: usize, path: &mut Vec<Step>) -> bool {
+    match value {
+        Value::InlineTable(t) => in_table(t, pos, path),
+        Value::Array(a) => a.iter().enumerate().any(|(i, v)| {
+            path.push(Step::Index(i));
+            let found = in_value(v, pos, path) || holds(v.span(), pos);
+            if !found {
+                path.pop();
+            }
+            found
+        }),
+        _ => false,
+    }
+}
+
+/// The path of the field at byte `pos` of a TOML `text`: from its document, or, when the
+/// text does not parse, the table in force there ([`table_before`]).
+pub(crate) fn field_at(text: &str, pos: usize) -> Option<String> {
+    match ImDocument::parse(text) {
+        Ok(doc) => key_path_at(doc.as_table(), pos),
+        Err(_) => table_before(text, pos),
+    }
 }
 
 /// For a syntax error at byte `pos`: the table in force there (the last header before the
 /// error's line), from the spans of the longest run of whole lines before it that is still
 /// TOML. A syntax error has no document to name the key on its line from.
 fn table_before(text: &str, pos: usize) -> Option<String> {
-    fn walk(table: &dyn TableLike, path: &mut Vec<String>, best: &mut Option<(usize, String)>) {
+    fn walk(table: &dyn TableLike, path: &mut Vec<Step>, best: &mut Option<(usize, String)>) {
         for (key, item) in table.iter() {
-            path.push(key.to_string());
-            let tables: Vec<&Table> = match item {
-                Item::Table(t) => vec![t],
-                Item::ArrayOfTables(a) => a.iter().collect(),
+            path.push(Step::Key(key.to_string()));
+            let tables: Vec<(Option<usize>, &Table)> = match item {
+                Item::Table(t) => vec![(None, t)],
+                Item::ArrayOfTables(a) => a.iter().enumerate().map(|(i, t)| (Some(i), t)).collect(),
                 _ => Vec::new(),
             };
-            for t in tables {
+            for (index, t) in tables {
+                path.extend(index.map(Step::Index));
                 if let Some(start) = t.span().map(|s| s.start) {
                     if best.as_ref().is_none_or(|(b, _)| start > *b) {
-                        *best = Some((start, path.join(".")));
+                        *best = Some((start, dotted(path)));
                     }
                 }
                 walk(t, path, best);
+                if index.is_some() {
+                    path.pop();
+                }
             }
             path.pop();
         }

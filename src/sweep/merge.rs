@@ -1,5 +1,6 @@
-//! Shard files and their merge: `shard-K-of-N.csv` + `.json` per shard, then `sweep.csv`,
-//! `sweep_summary.json` and figures from all of them.
+//! Shard files and their merge: `shard-K-of-N.csv` + `.json` per shard (written by
+//! `checkpoint`), then `sweep.csv`, `sweep_summary.json` and figures from all of them; a
+//! shard with a `.partial` file left is unfinished and not merged.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -8,6 +9,7 @@ use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::axes::{bin_of, bins_of_range, AxisClass, BINS, BIN_DEG};
+use super::checkpoint::partial_files;
 use super::stats::{percentile, wilson95};
 use super::table::{csv_text, header, Row};
 use crate::error::{Error, Result};
@@ -158,18 +160,6 @@ pub fn read_shard(dir: &Path, k: usize, n: usize) -> Result<Option<(ShardInfo, V
     Ok(Some((info, rows)))
 }
 
-/// Write a shard: the CSV then the record, each as `.partial` renamed when complete, so a
-/// killed shard leaves only `.partial` files.
-pub fn write_shard(dir: &Path, info: &ShardInfo, rows: &[Row]) -> Result<()> {
-    std::fs::create_dir_all(dir).map_err(io(dir))?;
-    let stem = shard_stem(dir, info.shard, info.shards);
-    let csv = stem.with_extension("csv");
-    write_atomically(&csv, csv_text(rows).as_bytes()).map_err(io(&csv))?;
-    let json = stem.with_extension("json");
-    let text = serde_json::to_string_pretty(info).expect("a shard record serialises");
-    write_atomically(&json, text.as_bytes()).map_err(io(&json))
-}
-
 /// Percentiles of one measure.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Spread {
@@ -308,6 +298,21 @@ pub fn merge(dir: &Path) -> Result<Merged> {
     let mut first: Option<ShardInfo> = None;
     let mut undrawn = 0;
     for k in 0..n {
+        // A checkpoint is never a shard's data, even next to a complete one (a kill between
+        // the CSV's rename and the manifest's removal): the rerun of the shard tidies it.
+        let partials = partial_files(dir, k, n);
+        if !partials.is_empty() {
+            let names: Vec<String> = partials
+                .iter()
+                .filter_map(|p| p.file_name())
+                .map(|f| f.to_string_lossy().into_owned())
+                .collect();
+            missing.push(format!(
+                "shard-{k}-of-{n} (unfinished: {}; rerun its `vs6d-sim sweep … --shard {k}/{n}` to resume)",
+                names.join(", ")
+            ));
+            continue;
+        }
         match read_shard(dir, k, n)? {
             None => missing.push(format!("shard-{k}-of-{n}")),
             Some((info, r)) => {

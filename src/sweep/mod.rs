@@ -6,6 +6,7 @@
 //! result does not depend on how the samples were split.
 
 pub mod axes;
+pub mod checkpoint;
 pub mod merge;
 pub mod runs;
 pub mod sample;

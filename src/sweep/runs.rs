@@ -1,6 +1,10 @@
 //! The runs of a sweep: for each sample, every law × variant built from the base scenario's
 //! plan with the sample's poses, run until decided, and summed up as one CSV row each.
 
+use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering as AtomicOrdering};
+use std::sync::mpsc;
+
 use rayon::prelude::*;
 
 use super::sample::{draw, PoseWorld, SamplePoses, Undrawn};
@@ -179,6 +183,34 @@ impl Prepared {
         self.solved.rig.common_image_size_px()
     }
 
+    /// One sample's rows (sorted: law, variant), each with its run when `keep` selects it;
+    /// or the sample no draw could make.
+    fn run_sample(
+        &self,
+        i: usize,
+        variants: &[Variant],
+        keep: &(dyn Fn(&Metrics) -> bool + Sync),
+    ) -> Result<SampleRuns> {
+        let s = match self.sample(i) {
+            Ok(s) => s,
+            Err(undrawn) => return Ok(Err(undrawn)),
+        };
+        let [w, h] = self.image_size();
+        let mut out = Vec::new();
+        for t in &self.templates {
+            for v in variants {
+                let setup = self.setup(t, &s, v);
+                let traj = simulate(&setup)?;
+                let m = evaluate(&traj, &self.sweep.base.spec.convergence, w, h);
+                let row = Row::new(&s, &setup.law, v, &m);
+                let name = format!("sample-{i}-{}-{}", setup.law, setup.variant);
+                out.push((row, keep(&m).then_some(Kept { name, setup, trajectory: traj })));
+            }
+        }
+        out.sort_by(|a, b| Row::order(&a.0, &b.0));
+        Ok(Ok(out))
+    }
+
     /// Every row of the samples `indices` (in order: sample, law, variant), the
     /// trajectories of the runs `keep` selects (for recording failures), and the samples that
     /// could not be drawn.
@@ -189,47 +221,91 @@ impl Prepared {
         progress: &(dyn Fn() + Sync),
     ) -> Result<Ran> {
         let variants = variants(&self.sweep);
-        let [w, h] = self.image_size();
         let per_sample: Vec<Result<SampleRuns>> = indices
             .par_iter()
             .map(|&i| {
-                let s = match self.sample(i) {
-                    Ok(s) => s,
-                    Err(undrawn) => {
-                        progress();
-                        return Ok(Err(undrawn));
-                    }
-                };
-                let mut out = Vec::new();
-                for t in &self.templates {
-                    for v in &variants {
-                        let setup = self.setup(t, &s, v);
-                        let traj = simulate(&setup)?;
-                        let m = evaluate(&traj, &self.sweep.base.spec.convergence, w, h);
-                        let row = Row::new(&s, &setup.law, v, &m);
-                        let name = format!("sample-{i}-{}-{}", setup.law, setup.variant);
-                        out.push((row, keep(&m).then_some(Kept { name, setup, trajectory: traj })));
-                    }
-                }
+                let r = self.run_sample(i, &variants, keep);
                 progress();
-                Ok(Ok(out))
+                r
             })
             .collect();
-        let mut rows = Vec::new();
-        let mut kept = Vec::new();
-        let mut undrawn = Vec::new();
+        let mut ran = Ran { rows: Vec::new(), kept: Vec::new(), undrawn: Vec::new() };
         for r in per_sample {
-            match r? {
-                Ok(runs) => {
-                    for (row, k) in runs {
-                        rows.push(row);
-                        kept.extend(k);
+            ran.add(r?);
+        }
+        ran.rows.sort_by(Row::order);
+        Ok(ran)
+    }
+
+    /// Run the samples `indices` on `pool`'s threads and hand each one's [`Ran`] to `each`
+    /// on the calling thread, in the order of `indices`, as soon as it and every sample
+    /// before it are done: what a checkpoint appends. Workers take the samples in order, so
+    /// at most about one sample per thread waits for an earlier one. The first error, of a
+    /// run or of `each`, stops the workers after their current sample and is returned.
+    pub fn run_in_order(
+        &self,
+        pool: &rayon::ThreadPool,
+        indices: &[usize],
+        keep: &(dyn Fn(&Metrics) -> bool + Sync),
+        each: &mut dyn FnMut(usize, Ran) -> Result<()>,
+    ) -> Result<()> {
+        let variants = variants(&self.sweep);
+        let next = AtomicUsize::new(0);
+        let stop = AtomicBool::new(false);
+        let (tx, rx) = mpsc::channel::<(usize, Result<SampleRuns>)>();
+        std::thread::scope(|scope| {
+            // The pool's threads only simulate; the calling thread appends, so a pool of one
+            // thread cannot wait on itself.
+            let (next, stop, variants) = (&next, &stop, &variants);
+            scope.spawn(move || {
+                pool.scope(|workers| {
+                    for _ in 0..pool.current_num_threads() {
+                        let tx = tx.clone();
+                        workers.spawn(move |_| loop {
+                            let k = next.fetch_add(1, AtomicOrdering::Relaxed);
+                            if k >= indices.len() || stop.load(AtomicOrdering::Relaxed) {
+                                break;
+                            }
+                            let r = self.run_sample(indices[k], variants, keep);
+                            if tx.send((k, r)).is_err() {
+                                break;
+                            }
+                        });
+                    }
+                });
+            });
+            let mut waiting = BTreeMap::new();
+            let mut want = 0;
+            let result = (|| {
+                for (k, r) in rx.iter() {
+                    waiting.insert(k, r);
+                    while let Some(r) = waiting.remove(&want) {
+                        let mut ran = Ran { rows: Vec::new(), kept: Vec::new(), undrawn: Vec::new() };
+                        ran.add(r?);
+                        each(indices[want], ran)?;
+                        want += 1;
                     }
                 }
-                Err(u) => undrawn.push(u),
+                Ok(())
+            })();
+            if result.is_err() {
+                stop.store(true, AtomicOrdering::Relaxed);
             }
+            result
+        })
+    }
+}
+
+impl Ran {
+    fn add(&mut self, runs: SampleRuns) {
+        match runs {
+            Ok(runs) => {
+                for (row, k) in runs {
+                    self.rows.push(row);
+                    self.kept.extend(k);
+                }
+            }
+            Err(u) => self.undrawn.push(u),
         }
-        rows.sort_by(Row::order);
-        Ok(Ran { rows, kept, undrawn })
     }
 }

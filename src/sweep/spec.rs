@@ -6,6 +6,7 @@ use serde::Deserialize;
 
 use super::axes::AxisClass;
 use crate::error::{Error, Result};
+use crate::scenario::load::field_at;
 use crate::scenario::{load, Scenario};
 
 /// How start and goal marker poses are drawn (`[poses]`).
@@ -202,7 +203,7 @@ pub fn load_sweep(path: &Path) -> Result<SweepFile> {
         Error::Scenario {
             file: path.to_path_buf(),
             line,
-            field: "sweep".into(),
+            field: e.span().and_then(|s| field_at(&text, s.start)).unwrap_or_else(|| "sweep".into()),
             // toml's messages can span lines; errors here are one line.
             reason: e
                 .message()
