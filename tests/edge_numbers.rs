@@ -269,7 +269,7 @@ fn gains_that_must_be_positive_name_the_field() {
         assert_rejected(&base, "controller", key, "0.0", "must be a positive number");
     }
     let text = format!("{base}\n[controller]\nkd = [300.0, 300.0, 0.0, 30.0, 30.0, 30.0]\n");
-    assert_error(&text, text.lines().count(), "controller.kd.2", "must be a positive number, got 0");
+    assert_error(&text, text.lines().count(), "controller.kd[2]", "must be a positive number, got 0");
     assert_rejected(&base, "controller", "max_speed_fraction", "0.0", "(0, 1]");
     assert_rejected(&base, "controller", "gamma_per_s2", "-0.02", "zero or positive");
     assert_rejected(&base, "controller", "adaptation_gain", "nan", "zero or positive");
@@ -302,10 +302,10 @@ fn law_lists_in_the_file_are_checked() {
         |l: &str| base.replace("laws = [\"6dvs\", \"ibvs\", \"pbvs\", \"2.5dvs\"]", &format!("laws = {l}"));
     for (list, field, why) in [
         ("[]", "laws", "the list is empty"),
-        ("[\"6dvs\", \"6dvs\"]", "laws.1", "listed twice"),
-        ("[\"\"]", "laws.0", "unknown law"),
-        ("[\"6DVS\"]", "laws.0", "known: 6dvs, ibvs, pbvs, 2.5dvs"),
-        ("[\"6dvs\", \"ibvs2\"]", "laws.1", "unknown law"),
+        ("[\"6dvs\", \"6dvs\"]", "laws[1]", "listed twice"),
+        ("[\"\"]", "laws[0]", "unknown law"),
+        ("[\"6DVS\"]", "laws[0]", "known: 6dvs, ibvs, pbvs, 2.5dvs"),
+        ("[\"6dvs\", \"ibvs2\"]", "laws[1]", "unknown law"),
     ] {
         assert_error(&laws(list), line, field, why);
     }

@@ -154,7 +154,7 @@ fn fault_settings_out_of_range_name_the_field() {
     let msg = error_of(&format!("{SCENARIO}\n[faults]\nframe_drop_probability = 1.5\n"));
     assert_names(&msg, "case.toml", 13, "faults.frame_drop_probability", "[0, 1]");
     let msg = error_of(&format!("{SCENARIO}\n[faults]\nocclusions_s = [[3.0, 2.0]]\n"));
-    assert_names(&msg, "case.toml", 13, "faults.occlusions_s.0", "interval");
+    assert_names(&msg, "case.toml", 13, "faults.occlusions_s[0]", "interval");
 }
 
 #[test]
@@ -162,7 +162,7 @@ fn unknown_claim_metric_is_named() {
     let claim =
         "\n[[claims]]\ntext = \"converges\"\nlaw = \"6dvs\"\nmetric = \"final_eror_px\"\nbelow = 0.5\n";
     let msg = error_of(&format!("{SCENARIO}{claim}"));
-    assert_names(&msg, "case.toml", 12, "claims.0", "unknown metric \"final_eror_px\"");
+    assert_names(&msg, "case.toml", 15, "claims[0].metric", "unknown metric \"final_eror_px\"");
     assert!(msg.contains("final_error_px"), "the known metrics are listed: {msg}");
 }
 
@@ -176,15 +176,15 @@ fn a_factor_criterion_names_its_bad_law_or_factor() {
     };
     let msg =
         error_of(&claim("below_factor_of = { law = \"ibvz\", variant = \"consistent\", factor = 1.5 }"));
-    assert_names(&msg, "case.toml", 12, "claims.0.below_factor_of.law", "unknown law \"ibvz\"");
+    assert_names(&msg, "case.toml", 17, "claims[0].below_factor_of.law", "unknown law \"ibvz\"");
     let msg =
         error_of(&claim("below_factor_of = { law = \"ibvs\", variant = \"consistent\", factor = 0.0 }"));
-    assert_names(&msg, "case.toml", 12, "claims.0.below_factor_of.factor", "positive");
+    assert_names(&msg, "case.toml", 17, "claims[0].below_factor_of.factor", "positive");
     let msg = error_of(&claim("above_factor_of = { law = \"ibvs\", variant = \"nominal\", factor = -2.0 }"));
-    assert_names(&msg, "case.toml", 12, "claims.0.above_factor_of.factor", "positive");
+    assert_names(&msg, "case.toml", 17, "claims[0].above_factor_of.factor", "positive");
     let both = "below = 3.0\nbelow_factor_of = { law = \"ibvs\", variant = \"consistent\", factor = 1.5 }";
     let msg = error_of(&claim(both));
-    assert_names(&msg, "case.toml", 12, "claims.0", "exactly one of");
+    assert_names(&msg, "case.toml", 12, "claims[0]", "exactly one of");
     assert!(msg.contains("below_factor_of"), "{msg}");
     let msg = error_of(&claim("below_factor_of = { law = \"ibvs\", factor = 1.5 }"));
     assert_names(&msg, "case.toml", 17, "claims", "missing field `variant`");

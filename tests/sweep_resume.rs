@@ -43,12 +43,12 @@ fn samples_done(out: &Path) -> usize {
     std::fs::read_to_string(manifest(out)).map_or(0, |t| t.matches('\n').count().saturating_sub(1))
 }
 
-/// Start the shard and SIGKILL it once its checkpoint holds `after` samples (or at once
-/// for 0). Returns the process's stderr.
+/// Start the shard and SIGKILL it once its checkpoint holds `after` samples (0: as soon as
+/// the checkpoint exists). Returns the process's stderr.
 fn kill_after(file: &Path, out: &Path, jobs: &str, after: usize) -> String {
     let mut child: Child = sweep(file, out, jobs).spawn().unwrap();
     let t0 = Instant::now();
-    while samples_done(out) < after {
+    while !manifest(out).exists() || samples_done(out) < after {
         assert!(child.try_wait().unwrap().is_none(), "the shard ended before it had {after} samples");
         assert!(t0.elapsed() < Duration::from_secs(300), "no progress");
         std::thread::sleep(Duration::from_millis(5));
@@ -86,7 +86,7 @@ fn a_killed_shard_resumes_to_the_files_of_an_uninterrupted_one() {
     assert!(stdout.contains("0 samples from the checkpoint"), "{stdout}");
     vs6d_ok(&["merge", whole.to_str().unwrap()]);
 
-    // Killed at once, then after 1, 2 and 4 samples (on one and on two threads); each
+    // Killed as soon as the checkpoint exists, then after 1, 2 and 4 samples (on one and on two threads); each
     // rerun starts after what the one before it left.
     let mut before = 0;
     for (after, jobs) in [(0, "1"), (1, "1"), (2, "2"), (4, "1")] {

@@ -139,11 +139,13 @@ pub fn validate(s: &Scenario) -> Result<()> {
     for (i, c) in spec.claims.iter().enumerate() {
         let field = format!("claims.{i}");
         if c.law != "all" && registry::entry(&c.law).is_none() {
-            return Err(s.error(&field, format!("claim {:?}: unknown law {:?}", c.text, c.law)));
+            return Err(
+                s.error(&format!("{field}.law"), format!("claim {:?}: unknown law {:?}", c.text, c.law))
+            );
         }
         if !is_metric(&c.metric) {
             return Err(s.error(
-                &field,
+                &format!("{field}.metric"),
                 format!(
                     "claim {:?}: unknown metric {:?}; known: {}",
                     c.text,

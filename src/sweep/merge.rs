@@ -280,7 +280,11 @@ pub fn merge(dir: &Path) -> Result<Merged> {
     let mut counts = std::collections::BTreeSet::new();
     for e in std::fs::read_dir(dir).map_err(io(dir))? {
         let name = e.map_err(io(dir))?.file_name().to_string_lossy().into_owned();
-        if let Some(rest) = name.strip_prefix("shard-").and_then(|r| r.strip_suffix(".json")) {
+        // A checkpoint counts here, so that its shard is named as unfinished below.
+        let record = [".json", ".csv.partial", ".manifest.partial", ".json.partial"]
+            .iter()
+            .find_map(|suffix| name.strip_prefix("shard-").and_then(|r| r.strip_suffix(suffix)));
+        if let Some(rest) = record {
             if let Some((_, n)) = rest.split_once("-of-") {
                 counts.insert(
                     n.parse::<usize>().map_err(|_| bad(&dir.join(&name), "not a shard name".into()))?,
@@ -290,7 +294,7 @@ pub fn merge(dir: &Path) -> Result<Merged> {
     }
     let n = match counts.len() {
         1 => *counts.iter().next().expect("one count"),
-        0 => return Err(bad(dir, "no complete shard (shard-K-of-N.json) here".into())),
+        0 => return Err(bad(dir, "no shard (shard-K-of-N.json) here".into())),
         _ => return Err(bad(dir, format!("shards of different splits: of {counts:?}"))),
     };
     let mut rows = Vec::new();
