@@ -86,6 +86,12 @@ struct Coordinate {
 }
 
 impl Coordinate {
+    /// A coordinate first seen at `s`: at rest, with the measurement's variance `r` and a
+    /// rate uncertainty of 100·r per s².
+    fn first_seen(s: f64, r: f64) -> Self {
+        Coordinate { s, rate: 0.0, p: [[r, 0.0], [0.0, 100.0 * r]] }
+    }
+
     /// One prediction step over `dt` with the known motion `ds` (already zero when the mode
     /// ignores it), white acceleration of spectral density `q`.
     fn propagate(&mut self, dt: f64, ds: f64, q: f64) {
@@ -138,8 +144,7 @@ impl FeatureFilter {
     /// prediction steps after its exposure.
     pub fn new(spec: FeatureFilterSpec, first: &[f64], t0: f64, max_lag_steps: usize) -> Self {
         let r = spec.measurement_sigma_px.powi(2);
-        let coords =
-            first.iter().map(|&s| Coordinate { s, rate: 0.0, p: [[r, 0.0], [0.0, 100.0 * r]] }).collect();
+        let coords = first.iter().map(|&s| Coordinate::first_seen(s, r)).collect();
         // The states from the exposure to now, and one spare that the next step reuses.
         let capacity = max_lag_steps + 2;
         let mut history = VecDeque::with_capacity(capacity);
@@ -208,6 +213,34 @@ impl FeatureFilter {
                 c.correct(*z, r);
             }
         }
+        self.repropagate(at);
+    }
+
+    /// Restart the filter from a frame exposed at `exposed_t` (at most the lag given to
+    /// [`Self::new`] back), as [`Self::new`] starts it: every coordinate the frame has is set
+    /// to its value, at rest, with the first measurement's uncertainty, then propagated again
+    /// to now. For a detection that jumps after a loss: corrected like any other frame, the
+    /// jump would become a burst of estimated rate.
+    pub fn restart_at(&mut self, measured: &[Option<f64>], exposed_t: f64) {
+        let r = self.spec.measurement_sigma_px.powi(2);
+        let at = self
+            .history
+            .iter()
+            .rposition(|h| h.t <= exposed_t + SAME_INSTANT_S)
+            .expect("a frame is no older than the filter's history");
+        for (c, m) in self.history.make_contiguous()[at].coords.iter_mut().zip(measured) {
+            if let Some(z) = m {
+                *c = Coordinate::first_seen(*z, r);
+            }
+        }
+        if self.spec.mode != FilterMode::Off {
+            self.repropagate(at);
+        }
+    }
+
+    /// Propagate every snapshot after `at` again from its predecessor, with its own Δs and dt.
+    fn repropagate(&mut self, at: usize) {
+        let history = self.history.make_contiguous();
         let q = self.spec.psd();
         for j in at + 1..history.len() {
             let (before, after) = history.split_at_mut(j);

@@ -3,4 +3,4 @@
 pub mod feature_filter;
 pub mod sliding_mode;
 
-pub use sliding_mode::{ControllerMode, ControllerSpec, JointController, SlidingReference};
+pub use sliding_mode::{ControllerMode, ControllerSpec, FrictionVelocity, JointController, SlidingReference};

@@ -11,7 +11,13 @@
 //! τ    = −K_d S_q + Y_r θ̂ ,   θ̂̇ = −Γ Y_rᵀ S_q
 //! ```
 //!
-//! with Y_r θ = M(q) q̈_r + C(q, q̇) q̇_r + g(q). Features of mixed units (px, rad) are
+//! with Y_r θ = M(q) q̈_r + C(q, q̇) q̇_r + g(q) and, with `friction_adaptation`, also the
+//! joints' friction F(q̇_r) = B q̇_r + F_c tanh(q̇_r/ε) (per-joint viscous and Coulomb columns,
+//! [`crate::robot::friction_regressor`]). The friction columns take the reference velocity
+//! q̇_r by default: friction is monotone in velocity, so the left-over S_qᵀ(F(q̇) − F(q̇_r)) is
+//! ≥ 0 and only adds damping to V̇ = −S_qᵀ K_d S_q, whereas F̂(q̇) at the measured velocity
+//! feeds back −F̂ and an over-estimate F̂_c > F_c is a negative damper of (F̂_c − F_c)/ε near
+//! rest. Features of mixed units (px, rad) are
 //! divided by a per-component unit inside tanh and multiplied back outside, so γ and β_s
 //! read the same for every law.
 
@@ -19,6 +25,7 @@ use nalgebra::{DVector, SVector};
 use serde::{Deserialize, Serialize};
 
 use crate::robot::dynamics::{gravity_torque, mass_matrix_diagonal};
+use crate::robot::friction_regressor::{friction_products, FrictionParameters};
 use crate::robot::regressor::{regressor_products, N_PARAMS};
 use crate::robot::{JointVector, RobotModel};
 
@@ -30,6 +37,18 @@ pub enum ControllerMode {
     AdaptiveSlidingMode,
     /// τ = −K_d (q̇ − q̇_r) + g(q): velocity tracking with gravity compensation only.
     PdGravity,
+}
+
+/// Which joint velocity the friction columns of the regressor are evaluated at.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FrictionVelocity {
+    /// The reference q̇_r (Slotine–Li's form, and what the adaptation law's V̇ ≤ 0 needs
+    /// nothing more for).
+    #[default]
+    Reference,
+    /// The measured q̇: exact cancellation when θ̂_f is right, anti-damping when too large.
+    Measured,
 }
 
 /// Gains of the controller (scenario `[controller]` table).
@@ -59,6 +78,17 @@ pub struct ControllerSpec {
     pub pinv_damping: f64,
     /// q̇_r is scaled down uniformly to stay below this fraction of each joint's max speed.
     pub max_speed_fraction: f64,
+    /// Add per-joint viscous and smoothed-Coulomb friction parameters θ̂_f to the adaptive
+    /// controller's θ̂, starting from zero, and adapt them (default: `false`).
+    pub friction_adaptation: bool,
+X
+    pub friction_adaptation_gain: f64,
+    /// ε of the friction columns' tanh(v/ε) (rad/s) (default: `0.01`, the plant's default
+    /// `coulomb_smoothing_rad_s`).
+    pub friction_smoothing_rad_s: f64,
+    /// The velocity the friction columns take (default: `"reference"`). See
+    /// [`FrictionVelocity`].
+    pub friction_velocity: FrictionVelocity,
 }
 
 impl Default for ControllerSpec {
@@ -74,6 +104,10 @@ impl Default for ControllerSpec {
             adaptation_gain: 20.0,
             pinv_damping: 1e-3,
             max_speed_fraction: 0.5,
+            friction_adaptation: false,
+            friction_adaptation_gain: 20.0,
+            friction_smoothing_rad_s: 0.01,
+            friction_velocity: FrictionVelocity::Reference,
         }
     }
 }
@@ -105,6 +139,8 @@ impl ControllerSpec {
         pos("controller.bandwidth_per_s", self.bandwidth_per_s)?;
         nonneg("controller.adaptation_gain", self.adaptation_gain)?;
         nonneg("controller.pinv_damping", self.pinv_damping)?;
+        nonneg("controller.friction_adaptation_gain", self.friction_adaptation_gain)?;
+        pos("controller.friction_smoothing_rad_s", self.friction_smoothing_rad_s)?;
         if !(self.max_speed_fraction > 0.0 && self.max_speed_fraction <= 1.0) {
             return Err((
                 "controller.max_speed_fraction".into(),
@@ -205,6 +241,9 @@ impl SlidingReference {
 pub struct JointController {
     spec: ControllerSpec,
     theta_hat: SVector<f64, N_PARAMS>,
+    /// θ̂_f: the joints' viscous coefficients then Coulomb levels; zero and unused unless
+    /// `friction_adaptation`.
+    friction_hat: FrictionParameters,
     kd: JointVector,
 }
 
@@ -221,7 +260,12 @@ impl JointController {
     /// A controller whose initial parameter estimate θ̂ is that of `model`.
     pub fn new(spec: &ControllerSpec, model: &RobotModel) -> Self {
         let kd = spec.kd.map(JointVector::from).unwrap_or_else(|| JointVector::repeat(spec.bandwidth_per_s));
-        Self { spec: spec.clone(), theta_hat: SVector::from_iterator(model.parameters().iter().copied()), kd }
+        Self {
+            spec: spec.clone(),
+            theta_hat: SVector::from_iterator(model.parameters().iter().copied()),
+            friction_hat: FrictionParameters::zeros(),
+            kd,
+        }
     }
 
     /// Refresh the configuration-dependent gains K_d = bandwidth · diag M(q) (no-op with fixed
@@ -240,6 +284,12 @@ impl JointController {
     /// The current parameter estimate θ̂.
     pub fn theta_hat(&self) -> &SVector<f64, N_PARAMS> {
         &self.theta_hat
+    }
+
+    /// The current friction estimate θ̂_f (viscous coefficients, then Coulomb levels; all zero
+    /// without `friction_adaptation`).
+    pub fn friction_hat(&self) -> &FrictionParameters {
+        &self.friction_hat
     }
 
     /// Torque for measured (q, q̇) and reference (q̇_r, q̈_r); adapts θ̂ over `dt`.
@@ -262,7 +312,22 @@ impl JointController {
                 if self.spec.adaptation_gain > 0.0 {
                     self.theta_hat -= products.yt_s * (self.spec.adaptation_gain * dt);
                 }
-                damping + products.y_theta
+                let mut tau = damping + products.y_theta;
+                if self.spec.friction_adaptation {
+                    let v = match self.spec.friction_velocity {
+                        FrictionVelocity::Reference => qd_r,
+                        FrictionVelocity::Measured => qd,
+                    };
+                    let eps = self.spec.friction_smoothing_rad_s;
+                    let (y_f_theta, y_f_t_s) = friction_products(v, eps, &self.friction_hat, &s_q);
+                    tau += y_f_theta;
+                    // θ̂_f stays physical (b, F_c ≥ 0): the projection onto the orthant only
+                    // removes the part of the step that would leave it, which keeps V̇ ≤ 0
+                    // since the true θ_f lies inside.
+                    let gain = self.spec.friction_adaptation_gain * dt;
+                    self.friction_hat = (self.friction_hat - y_f_t_s * gain).map(|p| p.max(0.0));
+                }
+                tau
             }
         };
         TorqueOutput { tau, s_q_norm: s_q.norm() }

@@ -31,6 +31,10 @@ pub struct PlantConfig {
     pub friction: bool,
     /// Multiplies every joint's viscous and Coulomb coefficient from the URDF (default: `1.0`).
     pub friction_scale: f64,
+    /// When set, every joint's Coulomb level is this fraction of its torque limit instead of
+    /// the URDF's `<dynamics friction>` (then times `friction_scale`); viscous stays the URDF's
+    /// (default: none). `0.01` is "1 % Coulomb friction on every joint".
+    pub coulomb_fraction_of_max_torque: Option<f64>,
     /// Velocity scale ε (rad/s) of the smoothed Coulomb friction F_c·tanh(q̇/ε) (default: `0.01`).
     pub coulomb_smoothing_rad_s: f64,
     /// Clip the commanded torque at each joint's ±`max_torque` (default: `true`).
@@ -89,6 +93,7 @@ impl Default for PlantConfig {
             solver_iterations: 1,
             friction: true,
             friction_scale: 1.0,
+            coulomb_fraction_of_max_torque: None,
             coulomb_smoothing_rad_s: 0.01,
             torque_saturation: true,
             joint_limits: true,

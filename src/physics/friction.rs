@@ -1,5 +1,7 @@
 //! Joint friction: viscous plus smoothed Coulomb, and its linearisation for a stable step.
 
+use crate::robot::friction_regressor::smoothed_sign;
+
 /// Friction coefficients of one joint, already multiplied by the configured scale.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct JointFriction {
@@ -17,7 +19,7 @@ impl JointFriction {
 
     /// f(q̇) = b·q̇ + F_c·tanh(q̇/ε), the torque opposing motion, and its slope df/dq̇.
     pub fn torque_and_slope(&self, qd: f64) -> (f64, f64) {
-        let t = (qd / self.smoothing).tanh();
+        let t = smoothed_sign(qd, self.smoothing);
         (self.viscous * qd + self.coulomb * t, self.viscous + self.coulomb / self.smoothing * (1.0 - t * t))
     }
 

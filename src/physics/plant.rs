@@ -165,7 +165,8 @@ impl Plant {
             if config.friction {
                 friction[k] = JointFriction {
                     viscous: config.friction_scale * joint.viscous,
-                    coulomb: config.friction_scale * joint.coulomb,
+                    coulomb: config.friction_scale
+                        * config.coulomb_fraction_of_max_torque.map_or(joint.coulomb, |f| f * joint.max_torque),
                     smoothing: config.coulomb_smoothing_rad_s,
                 };
             }
@@ -562,6 +563,14 @@ fn check_config(config: &PlantConfig, dt: f64) -> Result<()> {
             "friction_scale",
             format!("must be finite and non-negative, got {}", config.friction_scale),
         );
+    }
+    if let Some(f) = config.coulomb_fraction_of_max_torque {
+        if !(f.is_finite() && f >= 0.0) {
+            return bad(
+                "coulomb_fraction_of_max_torque",
+                format!("must be finite and non-negative, got {f}"),
+            );
+        }
     }
     if !(config.coulomb_smoothing_rad_s.is_finite() && config.coulomb_smoothing_rad_s > 0.0) {
         return bad(

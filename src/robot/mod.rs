@@ -1,11 +1,12 @@
 //! The project's own model of the TX90: what the controller knows about the robot.
 //!
 //! Read from the URDF with urdf-rs. Forward kinematics, geometric Jacobians, recursive
-//! Newton–Euler dynamics, the mass matrix and the inertial-parameter regressor. The
+//! Newton–Euler dynamics, the mass matrix, the inertial-parameter regressor and its friction columns. The
 //! controller uses only this model and the measured q, q̇; it never reads rapier's state.
 
 pub mod drives;
 pub mod dynamics;
+pub mod friction_regressor;
 pub mod ik;
 pub mod joints;
 pub mod kinematics;

@@ -443,7 +443,12 @@ impl<'a> Simulation<'a> {
         }
         let ctx = LawContext { rig: &self.model_rig, marker: &self.run.marker };
         let goal_rate = match &mut self.target {
-            Some(target) => target.update_goal(self.law.as_mut(), &ctx, &current),
+            Some(target) => target.update_goal(self.law.as_mut(), &ctx, &current, t).map(|update| {
+                if update.restart_reference {
+                    self.servo.reference.restart();
+                }
+                update.rate
+            }),
             None => Ok(None),
         };
         let qd_field = self.safety.as_ref().map(|s| s.field(model, q, t));

@@ -34,6 +34,20 @@ pub struct TargetServo {
     angles: Vec<usize>,
     /// Start of the tracking-error window (s).
     pub track_from_s: f64,
+    /// Time over which the feed-forward comes back after a re-acquisition (s).
+    blend_s: f64,
+    /// When the last re-acquisition restarted the filter (s).
+    restarted_at: Option<f64>,
+}
+
+/// What one goal update gives the law.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GoalUpdate {
+    /// ∂e/∂t with feed-forward (feature units per s), blended after a re-acquisition.
+    pub rate: Option<DVector<f64>>,
+    /// A re-acquisition restarted the goal's filter: the sliding reference restarts too, so
+    /// that S_d = S absorbs the error's jump and ẋ_r starts at J_s q̇.
+    pub restart_reference: bool,
 }
 
 impl TargetServo {
@@ -44,23 +58,36 @@ impl TargetServo {
             earlier: spec.feed_forward.then(|| law.clone_law()),
             angles: angle_components(law),
             track_from_s: spec.track_from(),
+            blend_s: spec.reacquire_blend_s,
+            restarted_at: None,
         }
     }
 
-    /// Set `law`'s goal to the target's desired features now; with feed-forward, ∂e/∂t at
-    /// the features `current` (feature units per s).
+    /// Set `law`'s goal at time `t` to the target's desired features now; with feed-forward,
+    /// ∂e/∂t at the features `current` (feature units per s), times w = (t − t_r)/blend_s
+    /// (at most 1) for `reacquire_blend_s` after a re-acquisition at t_r.
     pub fn update_goal(
         &mut self,
         law: &mut dyn Law,
         ctx: &LawContext,
         current: &StereoObservation,
-    ) -> Result<Option<DVector<f64>>> {
+        t: f64,
+    ) -> Result<GoalUpdate> {
+        let restart_reference = self.stream.take_restart();
+        if restart_reference {
+            self.restarted_at = Some(t);
+        }
         let (desired, rate) = self.stream.desired();
         law.set_goal(ctx, &observation_of(&desired))?;
         let Some(earlier) = self.earlier.as_mut() else {
-            return Ok(None);
+            return Ok(GoalUpdate { rate: None, restart_reference });
         };
-        goal_rate_wrapped(law, earlier.as_mut(), ctx, current, &desired, &rate, &self.angles).map(Some)
+        let de = goal_rate_wrapped(law, earlier.as_mut(), ctx, current, &desired, &rate, &self.angles)?;
+        let weight = match self.restarted_at {
+            Some(t_r) if self.blend_s > 0.0 => ((t - t_r) / self.blend_s).min(1.0),
+            _ => 1.0,
+        };
+        Ok(GoalUpdate { rate: Some(de * weight), restart_reference })
     }
 }
 

@@ -6,5 +6,5 @@ pub mod spec;
 pub mod stream;
 
 pub use path::TargetPath;
-pub use spec::{SegmentKind, TargetMode, TargetSegmentSpec, TargetSpec};
+pub use spec::{Reacquire, SegmentKind, TargetMode, TargetSegmentSpec, TargetSpec};
 pub use stream::TargetStream;

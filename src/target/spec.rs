@@ -60,6 +60,20 @@ impl TargetSegmentSpec {
     }
 }
 
+/// How the desired features rejoin the target when it is found again after a loss.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Reacquire {
+    /// The filter restarts at the new detection (at rest, the first detection's uncertainty),
+    /// the sliding reference restarts (S_d = S absorbs the error's jump, so ẋ_r starts at
+    /// J_s q̇), and the feed-forward is blended back in over `reacquire_blend_s`.
+    #[default]
+    Restart,
+    /// The filter corrects with the new detection like any other: the jump from the held
+    /// detection becomes a burst of estimated rate, fed forward (the behaviour before issue 25).
+    Continue,
+}
+
 /// A moving target (scenario `[target]` table). Its path starts at the scenario's desired
 /// endpoint (Table I's desired pixels), rests there until `start_s`, then runs its segments
 /// in order and rests at the last pose. The run's goal is that last pose.
@@ -94,6 +108,12 @@ pub struct TargetSpec {
     pub filter_psd: f64,
     /// The filter's measurement standard deviation (px; default 1).
     pub filter_sigma_px: f64,
+    /// What a re-acquisition does (the first detection after a lost stretch); default
+    /// `"restart"`. See [`Reacquire`].
+    pub reacquire: Reacquire,
+    /// With `reacquire = "restart"`: the feed-forward ∂e/∂t is blended back in linearly over
+    /// this time after the re-acquisition is delivered (s; default 0.5; 0 gives it back at once).
+    pub reacquire_blend_s: f64,
     /// Seed of the tremor's phases and of the detection noise. Default 7.
     pub seed: u64,
     /// The path, in order.
@@ -116,6 +136,8 @@ impl Default for TargetSpec {
             lost_s: Vec::new(),
             filter_psd: 2e4,
             filter_sigma_px: 1.0,
+            reacquire: Reacquire::Restart,
+            reacquire_blend_s: 0.5,
             seed: 7,
             segments: Vec::new(),
         }
@@ -163,6 +185,7 @@ impl TargetSpec {
         nonneg("noise_px", self.noise_px)?;
         pos("filter_psd", self.filter_psd)?;
         pos("filter_sigma_px", self.filter_sigma_px)?;
+        nonneg("reacquire_blend_s", self.reacquire_blend_s)?;
         for (i, [a, b]) in self.lost_s.iter().enumerate() {
             if !(a.is_finite() && b.is_finite() && *a >= 0.0 && a < b) {
                 return Err((

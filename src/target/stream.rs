@@ -7,7 +7,7 @@ use std::collections::VecDeque;
 use nalgebra::Vector2;
 
 use super::path::TargetPath;
-use super::spec::{TargetMode, TargetSpec};
+use super::spec::{Reacquire, TargetMode, TargetSpec};
 use crate::control::feature_filter::{FeatureFilter, FeatureFilterSpec, FilterMode};
 use crate::error::{Error, Result};
 use crate::vision::{observe, Marker, PixelNoise, StereoObservation, StereoRig};
@@ -21,6 +21,8 @@ struct Detection {
     due: usize,
     exposed_t: f64,
     px: Vec<Option<f64>>,
+    /// The first detection after a lost stretch.
+    reacquired: bool,
 }
 
 /// The target's features on their way to the law.
@@ -37,6 +39,9 @@ pub struct TargetStream {
     in_flight: VecDeque<Detection>,
     filter: FeatureFilter,
     detected: bool,
+    reacquire: Reacquire,
+    /// A re-acquisition restarted the filter since the last [`TargetStream::take_restart`].
+    restarted: bool,
 }
 
 fn flat(obs: &StereoObservation) -> Option<Vec<f64>> {
@@ -92,6 +97,8 @@ impl TargetStream {
             in_flight: VecDeque::new(),
             filter,
             detected: true,
+            reacquire: spec.reacquire,
+            restarted: false,
         })
     }
 
@@ -120,21 +127,33 @@ impl TargetStream {
     pub fn expose(&mut self, k: usize, t: f64) {
         // The noise is drawn whether or not the frame is used, so a loss never shifts it.
         let seen = flat(&observe(&self.rig, &self.marker, &self.path.held_pose(t), &mut self.noise));
+        let was_detected = self.detected;
         self.detected = false;
         if let (Some(px), false) = (seen, self.is_lost(t)) {
             self.held = px;
             self.detected = true;
         }
         let px = self.held.iter().copied().map(Some).collect();
-        self.in_flight.push_back(Detection { due: k + self.latency_steps, exposed_t: t, px });
+        let reacquired = self.detected && !was_detected;
+        self.in_flight.push_back(Detection { due: k + self.latency_steps, exposed_t: t, px, reacquired });
     }
 
     /// Hand the detections due by step `k` to the filter, each dated at its exposure.
     pub fn deliver(&mut self, k: usize) {
         while self.in_flight.front().is_some_and(|d| d.due <= k) {
             let d = self.in_flight.pop_front().expect("front exists");
-            self.filter.correct(&d.px, d.exposed_t);
+            if d.reacquired && self.reacquire == Reacquire::Restart {
+                self.filter.restart_at(&d.px, d.exposed_t);
+                self.restarted = true;
+            } else {
+                self.filter.correct(&d.px, d.exposed_t);
+            }
         }
+    }
+
+    /// Whether a re-acquisition restarted the filter since the last call (and clear it).
+    pub fn take_restart(&mut self) -> bool {
+        std::mem::take(&mut self.restarted)
     }
 
     /// The desired pixels now (16 coordinates, left then right).
