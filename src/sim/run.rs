@@ -443,12 +443,7 @@ impl<'a> Simulation<'a> {
         }
         let ctx = LawContext { rig: &self.model_rig, marker: &self.run.marker };
         let goal_rate = match &mut self.target {
-            Some(target) => target.update_goal(self.law.as_mut(), &ctx, &current, t).map(|update| {
-                if update.restart_reference {
-                    self.servo.reference.restart();
-                }
-                update.rate
-            }),
+            Some(target) => target.update_goal(self.law.as_mut(), &ctx, &current, t),
             None => Ok(None),
         };
         let qd_field = self.safety.as_ref().map(|s| s.field(model, q, t));

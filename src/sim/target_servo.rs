@@ -40,15 +40,6 @@ pub struct TargetServo {
     restarted_at: Option<f64>,
 }
 
-/// What one goal update gives the law.
-#[derive(Debug, Clone, PartialEq)]
-pub struct GoalUpdate {
-    /// ∂e/∂t with feed-forward (feature units per s), blended after a re-acquisition.
-    pub rate: Option<DVector<f64>>,
-    /// A re-acquisition restarted the goal's filter: the sliding reference restarts too, so
-    /// that S_d = S absorbs the error's jump and ẋ_r starts at J_s q̇.
-    pub restart_reference: bool,
-}
 
 impl TargetServo {
     /// The servo of `stream` for `law` (copied when `spec` feeds the goal's rate forward).
@@ -72,22 +63,21 @@ impl TargetServo {
         ctx: &LawContext,
         current: &StereoObservation,
         t: f64,
-    ) -> Result<GoalUpdate> {
-        let restart_reference = self.stream.take_restart();
-        if restart_reference {
+    ) -> Result<Option<DVector<f64>>> {
+        if self.stream.take_restart() {
             self.restarted_at = Some(t);
         }
         let (desired, rate) = self.stream.desired();
         law.set_goal(ctx, &observation_of(&desired))?;
         let Some(earlier) = self.earlier.as_mut() else {
-            return Ok(GoalUpdate { rate: None, restart_reference });
+            return Ok(None);
         };
         let de = goal_rate_wrapped(law, earlier.as_mut(), ctx, current, &desired, &rate, &self.angles)?;
         let weight = match self.restarted_at {
             Some(t_r) if self.blend_s > 0.0 => ((t - t_r) / self.blend_s).min(1.0),
             _ => 1.0,
         };
-        Ok(GoalUpdate { rate: Some(de * weight), restart_reference })
+        Ok(Some(de * weight))
     }
 }
 

@@ -64,9 +64,11 @@ impl TargetSegmentSpec {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Reacquire {
-    /// The filter restarts at the new detection (at rest, the first detection's uncertainty),
-    /// the sliding reference restarts (S_d = S absorbs the error's jump, so ẋ_r starts at
-    /// J_s q̇), and the feed-forward is blended back in over `reacquire_blend_s`.
+    /// The filter restarts at the new detection (at rest, with the first detection's
+    /// uncertainty) and the feed-forward is blended back in over `reacquire_blend_s`.
+    /// Restarting the sliding reference as well (S_d = S absorbing the error's jump) was
+    /// measured on `exp2_target_lost` and not kept: 6DVS's ratio 0.31 instead of 0.43, but a
+    /// tracking RMS of 20.0 mm instead of 17.3 (14.5 before either).
     #[default]
     Restart,
     /// The filter corrects with the new detection like any other: the jump from the held
