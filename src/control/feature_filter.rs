@@ -375,6 +375,37 @@ mod tests {
     }
 
     #[test]
+    fn a_restart_takes_the_new_detection_at_rest_where_a_correction_bursts() {
+        // Held at 100 px while lost, the target is found again at 140 px: a correction turns
+        // the jump into a rate; a restart sits at the detection, propagated over the latency.
+        let held = |mode| {
+            let mut f = FeatureFilter::new(spec(mode), &[100.0], 0.0, 10);
+            for k in 1..=300 {
+                f.predict(k as f64 * DT, &[0.0]);
+                if k % FRAME_STEPS == 0 {
+                    f.correct(&[Some(100.0)], k as f64 * DT);
+                }
+            }
+            f
+        };
+        let mut corrected = held(FilterMode::ConstantVelocity);
+        corrected.correct(&[Some(140.0)], 0.295);
+        assert!(corrected.rates()[0] > 100.0, "burst {} px/s", corrected.rates()[0]);
+        let mut restarted = held(FilterMode::ConstantVelocity);
+        restarted.restart_at(&[Some(140.0)], 0.295);
+        assert_eq!(restarted.rates(), [0.0]);
+        assert!((restarted.values()[0] - 140.0).abs() < 1e-12);
+        // The restarted state is the first detection's: the next frame moves it as the first
+        // frames of a new filter would.
+        let mut fresh = FeatureFilter::new(spec(FilterMode::ConstantVelocity), &[140.0], 0.295, 10);
+        fresh.predict(0.3, &[0.0]);
+        restarted.correct(&[Some(141.0)], 0.3);
+        fresh.correct(&[Some(141.0)], 0.3);
+        assert!((restarted.values()[0] - fresh.values()[0]).abs() < 1e-12);
+        assert!((restarted.rates()[0] - fresh.rates()[0]).abs() < 1e-9);
+    }
+
+    #[test]
     fn a_lost_point_is_predicted_not_corrected() {
         let mut f = FeatureFilter::new(spec(FilterMode::ConstantVelocity), &[10.0, 20.0], 0.0, 0);
         f.correct(&[None, Some(25.0)], 0.0);

@@ -165,7 +165,9 @@ impl Plant {
                 friction[k] = JointFriction {
                     viscous: config.friction_scale * joint.viscous,
                     coulomb: config.friction_scale
-                        * config.coulomb_fraction_of_max_torque.map_or(joint.coulomb, |f| f * joint.max_torque),
+                        * config
+                            .coulomb_fraction_of_max_torque
+                            .map_or(joint.coulomb, |f| f * joint.max_torque),
                     smoothing: config.coulomb_smoothing_rad_s,
                 };
             }

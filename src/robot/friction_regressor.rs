@@ -71,13 +71,15 @@ pub fn friction_products(
 
 /// The friction parameters `model` reads from its URDF (`<dynamics damping friction>`).
 pub fn model_friction(model: &RobotModel) -> FrictionParameters {
-    FrictionParameters::from_fn(|k, _| {
-        if k < DOF {
-            model.joints[k].viscous
-        } else {
-            model.joints[k - DOF].coulomb
-        }
-    })
+    FrictionParameters::from_fn(
+        |k, _| {
+            if k < DOF {
+                model.joints[k].viscous
+            } else {
+                model.joints[k - DOF].coulomb
+            }
+        },
+    )
 }
 
 #[cfg(test)]

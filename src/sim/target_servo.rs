@@ -40,7 +40,6 @@ pub struct TargetServo {
     restarted_at: Option<f64>,
 }
 
-
 impl TargetServo {
     /// The servo of `stream` for `law` (copied when `spec` feeds the goal's rate forward).
     pub fn new(spec: &TargetSpec, stream: TargetStream, law: &dyn Law) -> TargetServo {
