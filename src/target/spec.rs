@@ -69,10 +69,14 @@ pub enum Reacquire {
     /// Restarting the sliding reference as well (S_d = S absorbing the error's jump) was
     /// measured on `exp2_target_lost` and not kept: 6DVS's ratio 0.31 instead of 0.43, but a
     /// tracking RMS of 20.0 mm instead of 17.3 (14.5 before either).
-    #[default]
     Restart,
     /// The filter corrects with the new detection like any other: the jump from the held
-    /// detection becomes a burst of estimated rate, fed forward (the behaviour before issue 25).
+    /// detection becomes a burst of estimated rate, fed forward (the behaviour before issue
+    /// 25). The default: on `exp1_teach_execute` (a taught path, lost for 0.3–0.5 s) a
+    /// restart turns the filter's smooth pull towards the new detection into a step of the
+    /// goal: 2.5DVS's tracking RMS goes from 4.05 to 5.14 mm (its 5 mm claim fails) and the
+    /// no-feed-forward variants' re-acquisition ratio from 0.8–1.3 to 2.3–2.7.
+    #[default]
     Continue,
 }
 
@@ -111,7 +115,7 @@ pub struct TargetSpec {
     /// The filter's measurement standard deviation (px; default 1).
     pub filter_sigma_px: f64,
     /// What a re-acquisition does (the first detection after a lost stretch); default
-    /// `"restart"`. See [`Reacquire`].
+    /// `"continue"`. See [`Reacquire`].
     pub reacquire: Reacquire,
     /// With `reacquire = "restart"`: the feed-forward ∂e/∂t is blended back in linearly over
     /// this time after the re-acquisition is delivered (s; default 0.5; 0 gives it back at once).
@@ -138,7 +142,7 @@ impl Default for TargetSpec {
             lost_s: Vec::new(),
             filter_psd: 2e4,
             filter_sigma_px: 1.0,
-            reacquire: Reacquire::Restart,
+            reacquire: Reacquire::Continue,
             reacquire_blend_s: 0.5,
             seed: 7,
             segments: Vec::new(),
