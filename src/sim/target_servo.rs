@@ -34,6 +34,10 @@ pub struct TargetServo {
     angles: Vec<usize>,
     /// Start of the tracking-error window (s).
     pub track_from_s: f64,
+    /// Time over which the feed-forward comes back after a re-acquisition (s).
+    blend_s: f64,
+    /// When the last re-acquisition restarted the filter (s).
+    restarted_at: Option<f64>,
 }
 
 impl TargetServo {
@@ -44,23 +48,35 @@ impl TargetServo {
             earlier: spec.feed_forward.then(|| law.clone_law()),
             angles: angle_components(law),
             track_from_s: spec.track_from(),
+            blend_s: spec.reacquire_blend_s,
+            restarted_at: None,
         }
     }
 
-    /// Set `law`'s goal to the target's desired features now; with feed-forward, ∂e/∂t at
-    /// the features `current` (feature units per s).
+    /// Set `law`'s goal at time `t` to the target's desired features now; with feed-forward,
+    /// ∂e/∂t at the features `current` (feature units per s), times w = (t − t_r)/blend_s
+    /// (at most 1) for `reacquire_blend_s` after a re-acquisition at t_r.
     pub fn update_goal(
         &mut self,
         law: &mut dyn Law,
         ctx: &LawContext,
         current: &StereoObservation,
+        t: f64,
     ) -> Result<Option<DVector<f64>>> {
+        if self.stream.take_restart() {
+            self.restarted_at = Some(t);
+        }
         let (desired, rate) = self.stream.desired();
         law.set_goal(ctx, &observation_of(&desired))?;
         let Some(earlier) = self.earlier.as_mut() else {
             return Ok(None);
         };
-        goal_rate_wrapped(law, earlier.as_mut(), ctx, current, &desired, &rate, &self.angles).map(Some)
+        let de = goal_rate_wrapped(law, earlier.as_mut(), ctx, current, &desired, &rate, &self.angles)?;
+        let weight = match self.restarted_at {
+            Some(t_r) if self.blend_s > 0.0 => ((t - t_r) / self.blend_s).min(1.0),
+            _ => 1.0,
+        };
+        Ok(Some(de * weight))
     }
 }
 
