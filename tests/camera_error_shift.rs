@@ -39,7 +39,7 @@ fn the_batch_reports_the_shift_of_the_two_trajectories() {
     let laws = ["6dvs".to_string()];
     let planned = Batch::plan_selected(&scenario, Some(&laws)).unwrap();
     assert_eq!(planned.runs.len(), 3);
-    assert_eq!(planned.scenario_runs.len(), 12, "the file's four laws × three variants");
+    assert_eq!(planned.scenario_runs.len(), 15, "the file's five laws × three variants");
     let summary = batch::run(&planned, &()).unwrap();
     let nominal = RunPaths::of(&simulate(&planned.runs[0]).unwrap());
     assert_eq!(summary.runs[0].variant, "nominal");

@@ -82,6 +82,11 @@ fn dvs25_converges_and_fails_flipped() {
 }
 
 #[test]
+fn g6dvs_converges_and_fails_flipped() {
+    converges("g6dvs");
+}
+
+#[test]
 fn dropped_frames_are_recorded_and_the_loop_still_converges() {
     let mut spec = run_spec("6dvs", 15.0);
     spec.faults = FaultSpec {

@@ -298,13 +298,14 @@ fn zero_integral_and_adaptation_gains_run_to_a_truthful_outcome() {
 fn law_lists_in_the_file_are_checked() {
     let base = test1();
     let line = line_of(&base, "laws = ");
-    let laws =
-        |l: &str| base.replace("laws = [\"6dvs\", \"ibvs\", \"pbvs\", \"2.5dvs\"]", &format!("laws = {l}"));
+    let laws = |l: &str| {
+        base.replace("laws = [\"6dvs\", \"ibvs\", \"pbvs\", \"2.5dvs\", \"g6dvs\"]", &format!("laws = {l}"))
+    };
     for (list, field, why) in [
         ("[]", "laws", "the list is empty"),
         ("[\"6dvs\", \"6dvs\"]", "laws.1", "listed twice"),
         ("[\"\"]", "laws.0", "unknown law"),
-        ("[\"6DVS\"]", "laws.0", "known: 6dvs, ibvs, pbvs, 2.5dvs"),
+        ("[\"6DVS\"]", "laws.0", "known: 6dvs, ibvs, pbvs, 2.5dvs, g6dvs"),
         ("[\"6dvs\", \"ibvs2\"]", "laws.1", "unknown law"),
     ] {
         assert_error(&laws(list), line, field, why);
@@ -314,7 +315,7 @@ fn law_lists_in_the_file_are_checked() {
 #[test]
 fn law_lists_on_the_cli_name_the_flag_and_the_valid_names() {
     let case = write(&test1());
-    let known = "6dvs, ibvs, pbvs, 2.5dvs";
+    let known = "6dvs, ibvs, pbvs, 2.5dvs, g6dvs";
     for (laws, why) in [
         ("", "the list is empty"),
         (",", "the list is empty"),

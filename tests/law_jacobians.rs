@@ -90,6 +90,11 @@ proptest! {
     }
 
     #[test]
+    fn g6dvs_jacobian_matches_finite_differences(dq in offset()) {
+        check_law("g6dvs", ReferencePoint::Corner1, dq)?;
+    }
+
+    #[test]
     fn dvs25_corner_jacobian_matches_finite_differences(dq in offset()) {
         check_law("2.5dvs", ReferencePoint::Corner1, dq)?;
     }

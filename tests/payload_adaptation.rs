@@ -30,7 +30,7 @@ fn runs(adaptation_gain: Option<f64>) -> (Vec<RunSetup>, vs6d_sim::scenario::Sce
 #[test]
 fn an_unknown_7_kg_payload_is_learnt_and_every_law_converges() {
     let (runs, scenario) = runs(None);
-    assert_eq!(runs.len(), 4, "Test 1 runs all four laws");
+    assert_eq!(runs.len(), 5, "Test 1 runs all five laws");
     let run = &runs[0];
     let truth = run.plant_model.with_payload("marker", PAYLOAD_KG).unwrap().parameters();
     let start = run.controller_model.parameters();

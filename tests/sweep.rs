@@ -46,14 +46,14 @@ fn four_shards_merge_to_the_files_of_one_unsharded_run() {
     // The summary records how many shards it merged; everything else is the same.
     assert_eq!(summary_without_shards(&one), summary_without_shards(&four));
     let text = String::from_utf8(csv(&one)).unwrap();
-    assert_eq!(text.lines().count(), 1 + 4 * 4, "a header and 4 samples × 4 laws");
+    assert_eq!(text.lines().count(), 1 + 4 * 5, "a header and 4 samples × 5 laws");
     assert!(text.lines().next().unwrap().starts_with("sample,law,variant,seed,translation_m,rotation_deg,"));
     for f in ["success_vs_rotation.png", "success_vs_optical_axis_rotation.png", "failures.png"] {
         assert!(std::fs::metadata(one.join("figures").join(f)).unwrap().len() > 1000, "{f}");
     }
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(one.join("sweep_summary.json")).unwrap()).unwrap();
-    for law in ["6dvs", "ibvs", "pbvs", "2.5dvs"] {
+    for law in ["6dvs", "ibvs", "pbvs", "2.5dvs", "g6dvs"] {
         let l = &s["laws"][law];
         assert_eq!(l["runs"], 4, "{s}");
         let ci = l["success_ci95"].as_array().unwrap();
@@ -126,7 +126,7 @@ fn noise_and_latency_grids_are_variants_with_their_own_columns() {
     ok(&["sweep", file.to_str().unwrap(), "--samples", "1", "--out", out.to_str().unwrap()]);
     let csv = std::fs::read_to_string(out.join("shard-0-of-1.csv")).unwrap();
     let rows: Vec<_> = csv.lines().skip(1).map(|l| vs6d_sim::sweep::table::Row::parse(l).unwrap()).collect();
-    assert_eq!(rows.len(), 4 * 2, "4 laws × 2 latencies");
+    assert_eq!(rows.len(), 5 * 2, "5 laws × 2 latencies");
     for r in &rows {
         assert_eq!(r.number("noise_px"), Some(0.3));
         let d = r.number("latency_s").unwrap();

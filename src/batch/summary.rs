@@ -47,6 +47,7 @@ mod tests {
             criterion: "status = converged".into(),
             reproduced: Some(false),
             evidence: "e".into(),
+            beyond_paper: false,
         };
         let not_evaluated = ClaimVerdict { reproduced: None, ..claim.clone() };
         let s = Summary {

@@ -55,7 +55,7 @@ solution inside the joint limits in any branch).";
 pub struct EquilibriaArgs {
     /// The scenario file (its desired endpoint is the goal).
     pub scenario: PathBuf,
-    /// The law whose flow is searched: 6dvs, ibvs, pbvs, 2.5dvs.
+    /// The law whose flow is searched: 6dvs, ibvs, pbvs, 2.5dvs, g6dvs.
     #[arg(long, default_value = "ibvs")]
     pub law: String,
     /// IBVS's interaction matrix: current L, desired L*, or mean ½(L + L*).

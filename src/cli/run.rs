@@ -38,7 +38,7 @@ pub struct RunArgs {
     /// Output directory (default: results/<scenario file stem>).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Laws to run, comma-separated (default: the scenario's list): 6dvs, ibvs, pbvs, 2.5dvs.
+    /// Laws to run, comma-separated (default: the scenario's list): 6dvs, ibvs, pbvs, 2.5dvs, g6dvs.
     #[arg(long, value_delimiter = ',')]
     pub laws: Option<Vec<String>>,
     /// Worker threads (default: all cores). Results are identical whatever the number.
@@ -273,12 +273,13 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     }
     for c in &summary.claims {
         println!(
-            "[{}] {} — {}",
+            "[{}]{} {} — {}",
             match c.reproduced {
                 Some(true) => "reproduced",
                 Some(false) => "NOT reproduced",
                 None => "not evaluated",
             },
+            if c.beyond_paper { " (beyond the paper)" } else { "" },
             c.text,
             c.evidence
         );

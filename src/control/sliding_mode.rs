@@ -59,6 +59,10 @@ pub struct ControllerSpec {
     pub pinv_damping: f64,
     /// q̇_r is scaled down uniformly to stay below this fraction of each joint's max speed.
     pub max_speed_fraction: f64,
+    /// Each joint's rated acceleration (rad/s²): q̇_r then changes by at most this per second
+    /// ([`super::rate_limit`]). Absent (the default): q̇_r reaches each law output within one
+    /// law period.
+    pub max_accel_rad_s2: Option<[f64; 6]>,
 }
 
 impl Default for ControllerSpec {
@@ -74,6 +78,7 @@ impl Default for ControllerSpec {
             adaptation_gain: 20.0,
             pinv_damping: 1e-3,
             max_speed_fraction: 0.5,
+            max_accel_rad_s2: None,
         }
     }
 }
@@ -103,6 +108,9 @@ impl ControllerSpec {
             pos(&format!("controller.kd.{i}"), *k)?;
         }
         pos("controller.bandwidth_per_s", self.bandwidth_per_s)?;
+        for (i, a) in self.max_accel_rad_s2.iter().flatten().enumerate() {
+            pos(&format!("controller.max_accel_rad_s2.{i}"), *a)?;
+        }
         nonneg("controller.adaptation_gain", self.adaptation_gain)?;
         nonneg("controller.pinv_damping", self.pinv_damping)?;
         if !(self.max_speed_fraction > 0.0 && self.max_speed_fraction <= 1.0) {

@@ -10,6 +10,7 @@
 
 pub mod dvs25;
 pub mod euler;
+pub mod g6dvs;
 pub mod ibvs;
 pub mod joint_path;
 pub mod layout;
@@ -78,7 +79,7 @@ impl Clone for Box<dyn Law> {
 
 /// A visual-servoing law.
 pub trait Law: LawClone + Send + Sync {
-    /// Registry name: `6dvs`, `ibvs`, `pbvs`, `2.5dvs`.
+    /// Registry name: `6dvs`, `ibvs`, `pbvs`, `2.5dvs`, `g6dvs`.
     fn name(&self) -> &'static str;
     /// Number of features.
     fn dim(&self) -> usize;

@@ -1,7 +1,7 @@
 //! 6DVS, the paper's law: W_s = [X_s; θ] through the virtual orthogonal cameras
 //! (eqs. 4–21). J_img = diag(J_v, J_ω) is block diagonal: position and orientation decouple.
 
-use nalgebra::{DMatrix, DVector, Vector3};
+use nalgebra::{DMatrix, DVector, UnitQuaternion, Vector3};
 
 use super::euler::{j_omega, wrap_angle, zyx_angles};
 use super::layout::{FeatureBlock, DEG};
@@ -25,6 +25,8 @@ pub struct VisualPose {
     pub x_s: Vector3<f64>,
     /// θ (rad).
     pub theta: Vector3<f64>,
+    /// The marker's orientation in the base frame, R (from Kabsch; θ are its ZYX angles).
+    pub rotation: UnitQuaternion<f64>,
     /// X_Cl, the marker centre in the (model's) left camera frame (m).
     pub x_left: Vector3<f64>,
     /// X_V = R_V^Cl X_Cl (m).
@@ -57,6 +59,7 @@ impl SixDvs {
         Ok(VisualPose {
             x_s: self.cameras.visual_position(&x_v),
             theta: zyx_angles(&pose.rotation.to_rotation_matrix()),
+            rotation: pose.rotation,
             x_left,
             x_v,
         })

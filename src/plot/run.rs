@@ -27,7 +27,7 @@ pub struct PlotGoal {
 /// unwrapped, computed once per figure rather than per panel.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlotRun {
-    /// Law name: `6dvs`, `ibvs`, `pbvs`, `2.5dvs`.
+    /// Law name: `6dvs`, `ibvs`, `pbvs`, `2.5dvs`, `g6dvs`.
     pub law: String,
     /// Variant name (`nominal`, `literal`, `consistent`, or a law setting).
     pub variant: String,

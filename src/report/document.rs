@@ -158,10 +158,14 @@ pub fn claims_table(scenarios: &[ScenarioResult]) -> Table {
         .iter()
         .flat_map(|s| s.claims.iter().map(move |c| (s, c)))
         .map(|(s, c)| Row {
-            class: format!("claim {}", c.verdict.class()),
+            class: format!(
+                "claim {}{}",
+                c.verdict.class(),
+                if c.beyond_paper { " beyond-paper" } else { "" }
+            ),
             cells: vec![
                 s.stem.clone(),
-                c.text.clone(),
+                if c.beyond_paper { format!("{} (beyond the paper)", c.text) } else { c.text.clone() },
                 match &c.variant {
                     Some(v) => format!("{}/{v}", c.law),
                     None => c.law.clone(),
@@ -415,7 +419,8 @@ pub fn build(input: &ReportInput, page_dir: &Path) -> Document {
     b.push(Block::Comment(README_BEGIN));
     b.push(Block::Paragraph(
         "Each paper claim as `vs6d-sim run` judges it over the runs its scenario file plans (criterion and \
-         evidence from summary.json):"
+         evidence from summary.json); a claim marked \"beyond the paper\" asks a law the paper does not have \
+         (G6DVS) what the paper claims of 6DVS:"
             .into(),
     ));
     b.push(Block::Table(claims_table(&input.scenarios)));

@@ -64,6 +64,8 @@ pub struct ClaimRow {
     pub verdict: Verdict,
     /// The numbers behind it.
     pub evidence: String,
+    /// A claim asked of a law beyond the paper (false in a summary that does not say).
+    pub beyond_paper: bool,
 }
 
 /// One run of a summary: its identity and status, and every field as written.
@@ -222,6 +224,7 @@ pub fn parse_summary(path: &Path, stem: &str, text: &str) -> Result<ScenarioResu
             criterion: optional("criterion"),
             verdict,
             evidence: string(path, obj, "evidence", &at)?,
+            beyond_paper: obj.get("beyond_paper").and_then(Value::as_bool).unwrap_or(false),
         });
     }
     let provenance = top.get("provenance").and_then(Value::as_object).cloned();

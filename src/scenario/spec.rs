@@ -33,7 +33,7 @@ pub struct ScenarioFileSpec {
     pub description: Option<String>,
     /// Simulated time (s).
     pub duration_s: Option<f64>,
-    /// Laws to run: any of `6dvs`, `ibvs`, `pbvs`, `2.5dvs`.
+    /// Laws to run: any of `6dvs`, `ibvs`, `pbvs`, `2.5dvs`, `g6dvs`.
     pub laws: Option<Vec<String>>,
     /// The robot.
     pub robot: Option<RobotSpec>,

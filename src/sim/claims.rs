@@ -5,6 +5,7 @@ use serde::Serialize;
 use super::metrics::Metrics;
 use super::path_shift::PathShift;
 use super::plan::RunId;
+use crate::laws::registry::is_beyond_paper;
 use crate::scenario::spec::{ClaimSpec, RelativeSpec};
 
 /// One run's line of `summary.json`: its identity, its metrics (the §11 run fields) and how
@@ -47,6 +48,9 @@ pub struct ClaimVerdict {
     pub reproduced: Option<bool>,
     /// The numbers behind the verdict, or the runs it lacks.
     pub evidence: String,
+    /// The claim asks a law beyond the paper (e.g. g6dvs) what the paper claims of another:
+    /// a finding of this project, not a reproduction.
+    pub beyond_paper: bool,
 }
 
 enum Value {
@@ -183,7 +187,8 @@ pub fn criterion_of(claim: &ClaimSpec) -> String {
 }
 
 /// Evaluate one claim over the runs it concerns: those of `scenario_runs` (every run the
-/// scenario file plans, whatever was selected to run) of its law (every law for `all`) and
+/// scenario file plans, whatever was selected to run) of its law (every paper law for `all`:
+/// a law beyond the paper is asked by name) and
 /// variant (every variant when it names none), with their results in `runs` (the runs made).
 ///
 /// A claim is not evaluated (`reproduced` None) when a run it concerns, or the run its
@@ -197,10 +202,11 @@ pub fn evaluate_claim(claim: &ClaimSpec, scenario_runs: &[RunId], runs: &[RunSum
         criterion: criterion_of(claim),
         reproduced,
         evidence,
+        beyond_paper: is_beyond_paper(&claim.law),
     };
     let concerned: Vec<&RunId> = scenario_runs
         .iter()
-        .filter(|id| claim.law == "all" || id.law == claim.law)
+        .filter(|id| (claim.law == "all" && !is_beyond_paper(&id.law)) || id.law == claim.law)
         .filter(|id| claim.variant.as_ref().is_none_or(|v| &id.variant == v))
         .collect();
     if concerned.is_empty() {
@@ -325,6 +331,22 @@ mod tests {
         let unplanned = evaluate_claim(&converges("pbvs"), &planned, &made);
         assert_eq!(unplanned.reproduced, None);
         assert!(unplanned.evidence.contains("plans no run of law pbvs"), "{}", unplanned.evidence);
+    }
+
+    #[test]
+    fn all_means_the_papers_laws_and_a_law_beyond_it_is_asked_by_name() {
+        // G6DVS diverging neither refutes "all laws converge" nor is hidden: its own claim
+        // fails, and says it is beyond the paper.
+        let planned: Vec<RunId> = LAWS.iter().chain(&["g6dvs"]).map(|l| id(l, "nominal")).collect();
+        let mut made: Vec<RunSummary> =
+            LAWS.iter().map(|l| run(l, "nominal", Status::Converged, None)).collect();
+        made.push(run("g6dvs", "nominal", Status::Diverged, None));
+        let all = evaluate_claim(&converges("all"), &planned, &made);
+        assert_eq!(all.reproduced, Some(true), "{all:?}");
+        assert!(!all.evidence.contains("g6dvs") && !all.beyond_paper, "{all:?}");
+        let g = evaluate_claim(&converges("g6dvs"), &planned, &made);
+        assert_eq!(g.reproduced, Some(false), "{g:?}");
+        assert!(g.beyond_paper, "{g:?}");
     }
 
     #[test]

@@ -17,6 +17,7 @@ use super::target_servo::TargetServo;
 use super::trajectory::{ConstraintSample, Event, EventKind, Goal, Sample, TargetSample, Trajectory};
 use crate::calibration::OnlineCalibration;
 use crate::control::feature_filter::FeatureFilter;
+use crate::control::rate_limit::limit_change;
 use crate::control::{JointController, SlidingReference};
 use crate::error::{Error, Result};
 use crate::laws::registry::build;
@@ -126,10 +127,12 @@ struct Servo {
     estimate_error_px: f64,
     /// The step at which the current hold began.
     hold_since: Option<usize>,
+    /// Each joint's rated acceleration when q̇_r's change is limited (`[controller]`).
+    max_accel: Option<JointVector>,
 }
 
 impl Servo {
-    fn new(n: usize) -> Servo {
+    fn new(n: usize, max_accel: Option<JointVector>) -> Servo {
         Servo {
             reference: SlidingReference::new(n),
             qd_r: JointRamp::at_rest(),
@@ -140,13 +143,24 @@ impl Servo {
             command_ratio: 1.0,
             estimate_error_px: 0.0,
             hold_since: None,
+            max_accel,
         }
+    }
+
+    /// Ramp q̇_r from where it is at `t` towards `target` over `dt`, no faster than the rated
+    /// accelerations when they are set.
+    fn ramp_to(&mut self, t: f64, target: JointVector, dt: f64) {
+        let target = match &self.max_accel {
+            Some(a) => limit_change(&self.qd_r.at(t).0, &target, a, dt),
+            None => target,
+        };
+        self.qd_r.retarget(t, target, dt);
     }
 
     /// Take a usable law step at `t`: q̇_r ramps to its output over the law period `dt`.
     fn accept(&mut self, step: LawStep, t: f64, dt: f64) {
         self.reference = step.next_reference;
-        self.qd_r.retarget(t, step.qd_r, dt);
+        self.ramp_to(t, step.qd_r, dt);
         self.s = step.eval.s;
         self.e = step.eval.e;
         self.xdot_r = step.reference.xdot_r;
@@ -162,7 +176,7 @@ impl Servo {
             events.push(Event { t, kind: EventKind::LawHold, detail: why.to_string() });
             k
         });
-        self.qd_r.retarget(t, JointVector::zeros(), dt);
+        self.ramp_to(t, JointVector::zeros(), dt);
         since
     }
 }
@@ -283,7 +297,7 @@ impl<'a> Simulation<'a> {
             rated_speeds: run.plant_model.max_speeds(),
             max_hold_steps: rates.steps_in(run.faults.max_hold_s),
             goal: 0,
-            servo: Servo::new(n),
+            servo: Servo::new(n, run.controller.max_accel_rad_s2.map(JointVector::from)),
             drive: Drive {
                 theta0,
                 controller,
