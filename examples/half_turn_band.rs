@@ -12,7 +12,9 @@ use vs6d_sim::sweep::runs::Prepared;
 
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let sweep = load_sweep(Path::new(args.first().map_or("scenarios/sweeps/rotation_group_g6dvs.toml", String::as_str)))?;
+    let sweep = load_sweep(Path::new(
+        args.first().map_or("scenarios/sweeps/rotation_group_g6dvs.toml", String::as_str),
+    ))?;
     let prepared = Prepared::new(sweep)?;
     for i in args.iter().skip(1) {
         let i: usize = i.parse()?;

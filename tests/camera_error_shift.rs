@@ -53,7 +53,8 @@ fn the_batch_reports_the_shift_of_the_two_trajectories() {
         assert!(mm.is_finite() && mm > 0.0 && px.is_finite() && px > 0.0, "{}: {direct:?}", run.variant);
     }
     // The robustness claims compare 6DVS with IBVS, which did not run: not evaluated.
-    let robust: Vec<_> = summary.claims.iter().filter(|c| c.text.contains("no more than IBVS's")).collect();
+    let robust: Vec<_> =
+        summary.claims.iter().filter(|c| c.law == "6dvs" && c.text.contains("no more than IBVS's")).collect();
     assert_eq!(robust.len(), 4);
     for c in robust {
         assert_eq!(c.reproduced, None, "{c:?}");

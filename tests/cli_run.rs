@@ -53,10 +53,11 @@ fn a_short_run_writes_every_summary_field_and_every_claim() {
         assert_eq!(r["status"], "not_converged", "{r}");
     }
     let claims = v["claims"].as_array().unwrap();
-    assert_eq!(claims.len(), 4);
+    assert_eq!(claims.len(), 6, "four paper claims and two of G6DVS");
     for c in claims {
         assert!(c["text"].is_string() && c["evidence"].is_string(), "{c}");
-        // The claims on 6DVS and IBVS alone are judged; those that need PBVS are not.
+        assert_eq!(c["beyond_paper"], c["law"] == "g6dvs", "{c}");
+        // The claims on 6DVS and IBVS alone are judged; those that need PBVS or G6DVS are not.
         let judged = c["law"] == "6dvs" || c["law"] == "ibvs";
         assert_eq!(c["reproduced"].is_boolean(), judged, "{c}");
         assert_eq!(c["reproduced"].is_null(), !judged, "{c}");

@@ -29,7 +29,7 @@ fn the_filter_sees_the_true_features_better_than_the_raw_frames() {
     for claim in &filtered.claims {
         assert_eq!(claim.reproduced, Some(true), "{}: {}", claim.text, claim.evidence);
     }
-    assert_eq!(filtered.runs.len(), 4);
+    assert_eq!(filtered.runs.len(), 5);
     for (f, r) in filtered.runs.iter().zip(&raw.runs) {
         let (f_rms, r_rms) = (f.metrics.estimate_rms_error_px, r.metrics.estimate_rms_error_px);
         eprintln!("{}: estimate RMS error {f_rms:.3} px filtered, {r_rms:.3} px raw", f.law);

@@ -149,7 +149,7 @@ mod tests {
         /// its rate (checked by a central difference, inside and outside the half-turn band).
         #[test]
         fn the_error_is_the_rotation_and_l_omega_its_rate(x in -1.0f64..1.0, y in -1.0f64..1.0, z in -1.0f64..1.0,
-                                                         angle in 0.05f64..3.14159, w in proptest::array::uniform3(-1.0f64..1.0)) {
+                                                         angle in 0.05f64..std::f64::consts::PI, w in proptest::array::uniform3(-1.0f64..1.0)) {
             prop_assume!(Vector3::new(x, y, z).norm() > 0.1);
             let refs = [Vector3::z(), Vector3::x(), Vector3::y()];
             let r_e = UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_normalize(axis(x, y, z)), angle);
