@@ -47,9 +47,9 @@ mod tests {
         let from = JointVector::zeros();
         let small = JointVector::repeat(0.01);
         assert_eq!(limit_change(&from, &small, &a, 0.004), small);
-        let from = JointVector::repeat(0.1);
+        let moving = JointVector::repeat(0.1);
         let near = JointVector::repeat(0.1 + 1e-3) * (1.0 + f64::EPSILON);
-        assert_eq!(limit_change(&from, &near, &a, 0.004), near, "bit for bit");
+        assert_eq!(limit_change(&moving, &near, &a, 0.004), near, "bit for bit");
         // Joint 5 asks for 2 rad/s in 4 ms (500 rad/s²) against 20: the whole change shrinks 25×.
         let large = JointVector::new(0.1, 0.0, 0.0, 0.0, 2.0, -0.2);
         let got = limit_change(&from, &large, &a, 0.004);
