@@ -84,7 +84,7 @@ fn claims_on_laws_that_did_not_run_are_not_evaluated() {
     let claims = v["claims"].as_array().unwrap();
     let of = |law: &'static str| claims.iter().filter(move |c| c["law"] == law);
     assert_eq!(claims.iter().filter(|c| c["law"] == "all").count(), 1);
-    for c in of("all").chain(of("6dvs")).chain(of("ibvs")) {
+    for c in of("all").chain(of("6dvs")).chain(of("ibvs")).chain(of("g6dvs")) {
         assert!(c["reproduced"].is_null(), "{c}");
         let evidence = c["evidence"].as_str().unwrap();
         assert!(evidence.contains("was made") && !evidence.contains("pbvs"), "{c}");
@@ -99,7 +99,18 @@ fn claims_on_laws_that_did_not_run_are_not_evaluated() {
     let table = String::from_utf8_lossy(&o.stdout);
     let marks: Vec<&str> =
         table.lines().filter_map(|l| l.split(']').next().filter(|_| l.starts_with('['))).collect();
-    assert_eq!(marks, ["[not evaluated", "[reproduced", "[not evaluated", "[not evaluated"], "{table}");
+    assert_eq!(
+        marks,
+        [
+            "[not evaluated",
+            "[reproduced",
+            "[not evaluated",
+            "[not evaluated",
+            "[not evaluated",
+            "[not evaluated"
+        ],
+        "{table}"
+    );
 }
 
 #[test]
