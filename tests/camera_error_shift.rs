@@ -39,7 +39,7 @@ fn the_batch_reports_the_shift_of_the_two_trajectories() {
     let laws = ["6dvs".to_string()];
     let planned = Batch::plan_selected(&scenario, Some(&laws)).unwrap();
     assert_eq!(planned.runs.len(), 3);
-    assert_eq!(planned.scenario_runs.len(), 12, "the file's four laws × three variants");
+    assert_eq!(planned.scenario_runs.len(), 15, "the file's five laws × three variants");
     let summary = batch::run(&planned, &()).unwrap();
     let nominal = RunPaths::of(&simulate(&planned.runs[0]).unwrap());
     assert_eq!(summary.runs[0].variant, "nominal");
@@ -53,7 +53,8 @@ fn the_batch_reports_the_shift_of_the_two_trajectories() {
         assert!(mm.is_finite() && mm > 0.0 && px.is_finite() && px > 0.0, "{}: {direct:?}", run.variant);
     }
     // The robustness claims compare 6DVS with IBVS, which did not run: not evaluated.
-    let robust: Vec<_> = summary.claims.iter().filter(|c| c.text.contains("no more than IBVS's")).collect();
+    let robust: Vec<_> =
+        summary.claims.iter().filter(|c| c.law == "6dvs" && c.text.contains("no more than IBVS's")).collect();
     assert_eq!(robust.len(), 4);
     for c in robust {
         assert_eq!(c.reproduced, None, "{c:?}");

@@ -53,10 +53,11 @@ fn a_short_run_writes_every_summary_field_and_every_claim() {
         assert_eq!(r["status"], "not_converged", "{r}");
     }
     let claims = v["claims"].as_array().unwrap();
-    assert_eq!(claims.len(), 4);
+    assert_eq!(claims.len(), 6, "four paper claims and two of G6DVS");
     for c in claims {
         assert!(c["text"].is_string() && c["evidence"].is_string(), "{c}");
-        // The claims on 6DVS and IBVS alone are judged; those that need PBVS are not.
+        assert_eq!(c["beyond_paper"], c["law"] == "g6dvs", "{c}");
+        // The claims on 6DVS and IBVS alone are judged; those that need PBVS or G6DVS are not.
         let judged = c["law"] == "6dvs" || c["law"] == "ibvs";
         assert_eq!(c["reproduced"].is_boolean(), judged, "{c}");
         assert_eq!(c["reproduced"].is_null(), !judged, "{c}");
@@ -83,7 +84,7 @@ fn claims_on_laws_that_did_not_run_are_not_evaluated() {
     let claims = v["claims"].as_array().unwrap();
     let of = |law: &'static str| claims.iter().filter(move |c| c["law"] == law);
     assert_eq!(claims.iter().filter(|c| c["law"] == "all").count(), 1);
-    for c in of("all").chain(of("6dvs")).chain(of("ibvs")) {
+    for c in of("all").chain(of("6dvs")).chain(of("ibvs")).chain(of("g6dvs")) {
         assert!(c["reproduced"].is_null(), "{c}");
         let evidence = c["evidence"].as_str().unwrap();
         assert!(evidence.contains("was made") && !evidence.contains("pbvs"), "{c}");
@@ -98,7 +99,18 @@ fn claims_on_laws_that_did_not_run_are_not_evaluated() {
     let table = String::from_utf8_lossy(&o.stdout);
     let marks: Vec<&str> =
         table.lines().filter_map(|l| l.split(']').next().filter(|_| l.starts_with('['))).collect();
-    assert_eq!(marks, ["[not evaluated", "[reproduced", "[not evaluated", "[not evaluated"], "{table}");
+    assert_eq!(
+        marks,
+        [
+            "[not evaluated",
+            "[reproduced",
+            "[not evaluated",
+            "[not evaluated",
+            "[not evaluated",
+            "[not evaluated"
+        ],
+        "{table}"
+    );
 }
 
 #[test]

@@ -95,6 +95,10 @@ pub struct ControllerSpec {
     /// The velocity the friction columns take (default: `"reference"`). See
     /// [`FrictionVelocity`].
     pub friction_velocity: FrictionVelocity,
+    /// Each joint's rated acceleration (rad/s²): q̇_r then changes by at most this per second
+    /// ([`super::rate_limit`]). Absent (the default): q̇_r reaches each law output within one
+    /// law period.
+    pub max_accel_rad_s2: Option<[f64; 6]>,
 }
 
 impl Default for ControllerSpec {
@@ -114,6 +118,7 @@ impl Default for ControllerSpec {
             friction_adaptation_gain: 500.0,
             friction_smoothing_rad_s: 0.01,
             friction_velocity: FrictionVelocity::Reference,
+            max_accel_rad_s2: None,
         }
     }
 }
@@ -143,6 +148,9 @@ impl ControllerSpec {
             pos(&format!("controller.kd.{i}"), *k)?;
         }
         pos("controller.bandwidth_per_s", self.bandwidth_per_s)?;
+        for (i, a) in self.max_accel_rad_s2.iter().flatten().enumerate() {
+            pos(&format!("controller.max_accel_rad_s2.{i}"), *a)?;
+        }
         nonneg("controller.adaptation_gain", self.adaptation_gain)?;
         nonneg("controller.pinv_damping", self.pinv_damping)?;
         nonneg("controller.friction_adaptation_gain", self.friction_adaptation_gain)?;
