@@ -149,6 +149,9 @@ pub enum Error {
         /// Why it is rejected.
         reason: String,
     },
+    /// The caller asked the batch to stop (Ctrl-C in a binding); no summary was made.
+    #[error("interrupted")]
+    Interrupted,
 }
 
 fn location(file: &std::path::Path, line: Option<usize>) -> String {

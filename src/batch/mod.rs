@@ -6,5 +6,5 @@ pub mod golden;
 pub mod run;
 pub mod summary;
 
-pub use run::{run, Batch, Observer};
+pub use run::{run, run_with, Batch, Observer};
 pub use summary::{ClaimVerdict, RunSummary, Summary};

@@ -4,14 +4,16 @@
 use rayon::prelude::*;
 
 use super::summary::Summary;
-use crate::error::Result;
+use crate::error::{Error, Result};
+use crate::laws::extra::ExtraLaws;
+use crate::laws::registry;
 use crate::scenario::solve::{solve, Solved};
 use crate::scenario::Scenario;
 use crate::sim::claims::{evaluate_claim, RunSummary};
 use crate::sim::metrics::{evaluate, Metrics};
 use crate::sim::path_shift::{path_shift, PathShift, RunPaths};
 use crate::sim::plan::{camera_error_references, plan, plan_laws, RunId};
-use crate::sim::{simulate_observed, RunSetup, Trajectory};
+use crate::sim::{simulate_cancellable, RunSetup, Trajectory};
 
 /// A scenario solved and expanded into its runs: everything that can reject the scenario
 /// has happened once this exists, so a caller can touch its output only afterwards.
@@ -69,6 +71,11 @@ pub trait Observer: Sync {
     /// Run `index` is done; `metrics` says how it went (a run that could not start is
     /// `diverged` with the reason).
     fn finished(&self, _index: usize, _run: &RunSetup, _metrics: &Metrics) {}
+    /// Whether the caller wants the batch stopped: checked before each run and at each
+    /// progress tick, it ends the batch with [`Error::Interrupted`].
+    fn cancelled(&self) -> bool {
+        false
+    }
 }
 
 /// An observer that wants nothing.
@@ -77,6 +84,12 @@ impl Observer for () {}
 /// Simulate every run of `batch` on the current rayon pool, evaluate each, the shift of each
 /// run's paths from its law's run without camera error, and the claims over them all.
 pub fn run(batch: &Batch, observer: &dyn Observer) -> Result<Summary> {
+    run_with(batch, observer, &ExtraLaws::new())
+}
+
+/// [`run`], building a run's law from `extra` when it names one of its laws, else from the
+/// registry.
+pub fn run_with(batch: &Batch, observer: &dyn Observer, extra: &ExtraLaws) -> Result<Summary> {
     let spec = &batch.scenario.spec;
     let [width, height] = batch.image_size_px();
     let results: Vec<(Metrics, Option<RunPaths>)> = batch
@@ -84,8 +97,16 @@ pub fn run(batch: &Batch, observer: &dyn Observer) -> Result<Summary> {
         .par_iter()
         .enumerate()
         .map(|(i, r)| -> Result<(Metrics, Option<RunPaths>)> {
+            if observer.cancelled() {
+                return Err(Error::Interrupted);
+            }
             observer.started(i, r);
-            let (metrics, paths) = match simulate_observed(r, &|t| observer.progress(i, t)) {
+            let simulated = match extra.build(&r.law).or_else(|| registry::build(&r.law, &r.law_settings)) {
+                Some(law) => simulate_cancellable(r, law, &|t| observer.progress(i, t), &|| observer.cancelled()),
+                None => Err(Error::Numerical { what: "law".into(), reason: format!("unknown law {:?}", r.law) }),
+            };
+            let (metrics, paths) = match simulated {
+                Err(Error::Interrupted) => return Err(Error::Interrupted),
                 Ok(traj) => {
                     observer.simulated(i, r, &traj)?;
                     (evaluate(&traj, &spec.convergence, width, height), Some(RunPaths::of(&traj)))

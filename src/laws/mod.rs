@@ -6,10 +6,12 @@
 //! J(q) of the marker centre and inverts: q̇_r = J_s⁺ ẋ_r. Every law uses only the
 //! controller-side model: the (possibly wrong) camera model, the robot model, the marker.
 //!
-//! A fifth law is one new file implementing [`Law`] and one entry in [`registry::LAWS`].
+//! A fifth law is one new file implementing [`Law`] and one entry in [`registry::LAWS`]; a law
+//! from outside the crate runs by name through [`extra::ExtraLaws`].
 
 pub mod dvs25;
 pub mod euler;
+pub mod extra;
 pub mod ibvs;
 pub mod joint_path;
 pub mod layout;

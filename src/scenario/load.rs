@@ -102,7 +102,19 @@ fn table_before(text: &str, pos: usize) -> Option<String> {
 
 /// Load, merge with the include, fill defaults and validate a scenario file.
 pub fn load(path: &Path) -> Result<Scenario> {
-    let source = read(path)?;
+    load_source(read(path)?)
+}
+
+/// [`load`] of a scenario given as TOML `text` (from a binding: a dict or a string) that
+/// stands for the file `path`: errors name it, its relative paths (include, URDF) resolve
+/// against its folder, and its stem is the default name.
+pub fn load_text(path: &Path, text: String) -> Result<Scenario> {
+    load_source(Source { path: path.to_path_buf(), text })
+}
+
+fn load_source(source: Source) -> Result<Scenario> {
+    let path = source.path.clone();
+    let path = path.as_path();
     let doc = parse(&source)?;
     let include = match doc.get("include").and_then(Item::as_str) {
         Some(rel) => {

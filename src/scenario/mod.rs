@@ -11,7 +11,7 @@ pub mod spec;
 pub mod validate;
 
 pub use catalog::{scenario_files, SCENARIO_DIR};
-pub use load::load;
+pub use load::{load, load_text};
 pub use paper::PAPER_SCENARIOS;
 pub use source::Scenario;
 pub use spec::ScenarioSpec;

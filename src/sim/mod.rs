@@ -21,7 +21,7 @@ pub mod trajectory;
 pub mod turned_goal;
 
 pub use rates::Rates;
-pub use run::{simulate, simulate_observed, simulate_with};
+pub use run::{simulate, simulate_cancellable, simulate_observed, simulate_with};
 pub use setup::{EarlyStop, RunSetup};
 pub use stop::Stop;
 pub use trajectory::{Event, EventKind, Goal, Sample, Status, Trajectory};

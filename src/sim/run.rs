@@ -42,12 +42,24 @@ pub fn simulate_observed(run: &RunSetup, progress: &(dyn Fn(f64) + Sync)) -> Res
         what: "law".into(),
         reason: format!("unknown law {:?}", run.law),
     })?;
-    simulate_inner(run, law, progress)
+    simulate_inner(run, law, progress, &|| false)
 }
 
 /// Run one simulation with a given law object (a law outside the registry, or a modified one).
 pub fn simulate_with(run: &RunSetup, law: Box<dyn Law>) -> Result<Trajectory> {
-    simulate_inner(run, law, &|_| {})
+    simulate_inner(run, law, &|_| {}, &|| false)
+}
+
+/// Like [`simulate_with`], with `progress` as for [`simulate_observed`], ending in
+/// [`Error::Interrupted`] at the first progress tick (about every 0.5 s simulated) at which
+/// `cancelled()` holds.
+pub fn simulate_cancellable(
+    run: &RunSetup,
+    law: Box<dyn Law>,
+    progress: &(dyn Fn(f64) + Sync),
+    cancelled: &(dyn Fn() -> bool + Sync),
+) -> Result<Trajectory> {
+    simulate_inner(run, law, progress, cancelled)
 }
 
 /// Whether a run's outcome is decided (for [`super::setup::EarlyStop`]): since
@@ -89,11 +101,19 @@ fn decided(traj: &Trajectory, rule: &super::setup::EarlyStop, since: &mut Option
     }
 }
 
-fn simulate_inner(run: &RunSetup, law: Box<dyn Law>, progress: &(dyn Fn(f64) + Sync)) -> Result<Trajectory> {
+fn simulate_inner(
+    run: &RunSetup,
+    law: Box<dyn Law>,
+    progress: &(dyn Fn(f64) + Sync),
+    cancelled: &(dyn Fn() -> bool + Sync),
+) -> Result<Trajectory> {
     let mut sim = Simulation::start(run, law)?;
     let mut settled_since = None;
     for k in 0..=sim.rates.total {
         if sim.rates.progress_tick(k) {
+            if cancelled() {
+                return Err(Error::Interrupted);
+            }
             progress(sim.rates.time(k));
         }
         if let Err(stop) = sim.step(k) {

@@ -1,0 +1,99 @@
+"""A batch's result: the summary (summary.json as dicts) and each run's arrays."""
+
+import numpy as np
+import pandas as pd
+
+# The arrays of a run, by name: (what it is, per-sample column names or None for a law-sized
+# vector). One row per recorded instant.
+ARRAYS = {
+    "t": "simulated time (s), shape (n,)",
+    "q": "joint angles (rad), (n, 6)",
+    "qd": "joint velocities q̇ (rad/s), (n, 6)",
+    "tau": "torque the plant applied (N·m), (n, 6)",
+    "tau_command": "commanded torque (N·m), (n, 6)",
+    "qd_r": "joint-velocity reference q̇_r (rad/s), (n, 6)",
+    "left_px": "true pixels of corners 1–4, left camera (px), (n, 4, 2), NaN when out",
+    "right_px": "true pixels, right camera (px), (n, 4, 2)",
+    "marker_position": "marker centre in the base frame (m), (n, 3)",
+    "marker_orientation": "marker orientation, quaternion x y z w, (n, 4)",
+    "twist": "marker twist [v; ω] in the base frame, (n, 6)",
+    "s": "the law's features at its last update, (n, dim)",
+    "e": "the law's error e at its last update, (n, dim)",
+    "xdot_r": "the task-space reference ẋ_r, (n, dim)",
+    "command_ratio": "ρ = ‖J_s J_s⁺ e‖/‖e‖ at the last law update, (n,)",
+    "goal": "index of the goal in force, (n,)",
+}
+
+
+class Run:
+    """One run's trajectory as numpy arrays (see ``ARRAYS`` for names and units), with its
+    ``law`` and ``variant``."""
+
+    def __init__(self, arrays):
+        self.law = arrays.pop("law")
+        self.variant = arrays.pop("variant")
+        self.arrays = arrays
+        for name, value in arrays.items():
+            setattr(self, name, value)
+
+    @property
+    def name(self):
+        """The run's file stem: ``law`` for the nominal run, ``law-variant`` otherwise."""
+        return self.law if self.variant == "nominal" else f"{self.law}-{self.variant}"
+
+    def to_pandas(self):
+        """One row per recorded instant: t, q1…q6, qd1…, tau1…, tau_command1…, qd_r1…,
+        left_u1, left_v1 … right_v4, marker x y z qx qy qz qw, twist vx … wz, s1…, e1…,
+        xdot_r1…, command_ratio, goal; plus constant law and variant columns."""
+        cols = {"t": self.t}
+        for name in ["q", "qd", "tau", "tau_command", "qd_r"]:
+            for j in range(6):
+                cols[f"{name}{j + 1}"] = self.arrays[name][:, j]
+        for side in ["left", "right"]:
+            px = self.arrays[f"{side}_px"]
+            for c in range(4):
+                cols[f"{side}_u{c + 1}"] = px[:, c, 0]
+                cols[f"{side}_v{c + 1}"] = px[:, c, 1]
+        for i, axis in enumerate("xyz"):
+            cols[f"marker_{axis}"] = self.marker_position[:, i]
+        for i, axis in enumerate(["qx", "qy", "qz", "qw"]):
+            cols[f"marker_{axis}"] = self.marker_orientation[:, i]
+        for i, axis in enumerate(["vx", "vy", "vz", "wx", "wy", "wz"]):
+            cols[f"twist_{axis}"] = self.twist[:, i]
+        for name in ["s", "e", "xdot_r"]:
+            a = self.arrays[name]
+            for i in range(a.shape[1]):
+                cols[f"{name}{i + 1}"] = a[:, i]
+        cols["command_ratio"] = self.command_ratio
+        cols["goal"] = self.goal.astype(np.int64)
+        df = pd.DataFrame(cols)
+        df.insert(0, "variant", self.variant)
+        df.insert(0, "law", self.law)
+        return df
+
+    def __repr__(self):
+        return f"Run({self.name!r}, {len(self.t)} samples)"
+
+
+class Result:
+    """A batch: ``summary`` (the data of summary.json, as dicts and lists) and ``runs`` (one
+    :class:`Run` per summary run, in its order; None for a run that could not start)."""
+
+    def __init__(self, summary, runs):
+        self.summary = summary
+        self.runs = runs
+
+    def run(self, law, variant="nominal"):
+        """The run of ``law`` and ``variant``."""
+        for r in self.runs:
+            if r is not None and r.law == law and r.variant == variant:
+                return r
+        names = [r.name for r in self.runs if r is not None]
+        raise KeyError(f"no run {law}/{variant}; runs: {', '.join(names)}")
+
+    def to_pandas(self):
+        """One tidy DataFrame per run (see :meth:`Run.to_pandas`), in the summary's order."""
+        return [None if r is None else r.to_pandas() for r in self.runs]
+
+    def __repr__(self):
+        return f"Result({self.summary['scenario']!r}, {len(self.runs)} runs)"
