@@ -1,9 +1,9 @@
 //! A trajectory's samples as named numeric arrays (row-major, one row per recorded instant),
-//! made without the GIL and handed to numpy in one copy each.
+//! made without the GIL and handed over as (bytearray of native-endian f64, shape), which
+//! `vs6d_sim.result.Run` views as numpy arrays without another copy.
 
-use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyByteArray, PyDict};
 use vs6d_sim::sim::Trajectory;
 
 /// One array: its values and shape.
@@ -60,7 +60,7 @@ impl RunArrays {
                 [v[0], v[1], v[2], v[3], v[4], v[5]]
             })
         };
-        let mut pixel_array = |left: bool| {
+        let pixel_array = |left: bool| {
             let mut a = column::<8>(traj, |s| pixels(if left { &s.left_px } else { &s.right_px }));
             a.shape = vec![n, 4, 2];
             a
@@ -102,15 +102,25 @@ impl RunArrays {
         Self { law: traj.law.clone(), variant: traj.variant.clone(), arrays }
     }
 
-    /// The arrays as a dict of numpy arrays, plus `law` and `variant`.
+    /// The arrays as a dict name → (bytearray, shape), plus `law` and `variant`.
     pub fn into_py(self, py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
         let d = PyDict::new(py);
         d.set_item("law", &self.law)?;
         d.set_item("variant", &self.variant)?;
         for (name, a) in self.arrays {
-            let flat = PyArray1::from_vec(py, a.values);
-            d.set_item(name, flat.reshape(a.shape)?)?;
+            d.set_item(name, (PyByteArray::new(py, &f64_bytes(&a.values)), a.shape))?;
         }
         Ok(d)
     }
+}
+
+/// `values` as native-endian bytes (numpy's float64 on this machine).
+pub fn f64_bytes(values: &[f64]) -> Vec<u8> {
+    values.iter().flat_map(|v| v.to_ne_bytes()).collect()
+}
+
+/// Native-endian f64 bytes back as values; None when the length is not a multiple of 8.
+pub fn f64_values(bytes: &[u8]) -> Option<Vec<f64>> {
+    (bytes.len() % 8 == 0)
+        .then(|| bytes.chunks_exact(8).map(|c| f64::from_ne_bytes(c.try_into().expect("8 bytes"))).collect())
 }

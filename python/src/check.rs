@@ -2,18 +2,20 @@
 //! `vs6d-sim check --json` reports it (endpoints, run names, the resolved scenario).
 
 use pyo3::prelude::*;
+use pyo3::types::PyTuple;
 use serde_json::json;
 use vs6d_sim::scenario::solve::solve;
 use vs6d_sim::sim::plan::{plan, run_stem};
 
+use crate::arg;
 use crate::errors::{argument, to_py};
 use crate::scenario_input::load_given;
 
 /// The scenario checked, as JSON text; raises the scenario's error otherwise.
-#[pyfunction]
-#[pyo3(signature = (kind, value, base=None))]
-pub fn check(py: Python<'_>, kind: &str, value: &str, base: Option<&str>) -> PyResult<String> {
-    let scenario = load_given(kind, value, base)?;
+/// Arguments: kind, value, base (as for `run`).
+pub fn check(py: Python<'_>, args: &Bound<'_, PyTuple>) -> PyResult<Py<PyAny>> {
+    let (kind, value, base): (String, String, Option<String>) = (arg(args, 0)?, arg(args, 1)?, arg(args, 2)?);
+    let scenario = load_given(py, &kind, &value, base.as_deref())?;
     let (solved, runs) = py
         .detach(|| -> vs6d_sim::Result<_> {
             let solved = solve(&scenario)?;
@@ -45,5 +47,6 @@ pub fn check(py: Python<'_>, kind: &str, value: &str, base: Option<&str>) -> PyR
         "runs": runs.iter().map(|r| run_stem(&r.law, &r.variant)).collect::<Vec<_>>(),
         "resolved": scenario.spec,
     });
-    serde_json::to_string(&out).map_err(|e| argument("check", e))
+    let text = serde_json::to_string(&out).map_err(|e| argument("check", e))?;
+    Ok(text.into_pyobject(py)?.into_any().unbind())
 }

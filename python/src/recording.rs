@@ -5,7 +5,9 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use pyo3::prelude::*;
+use pyo3::types::PyTuple;
 
+use crate::arg;
 use crate::errors::to_py;
 
 /// One channel: topic, schema name, and each message's log time (ns) and JSON text.
@@ -14,15 +16,19 @@ type Channel = (String, String, Vec<u64>, Vec<String>);
 /// Read the recording at `path`: its channels in the order first seen, and its metadata
 /// records (name → key → value). A file that is not a complete recording raises the
 /// library's error.
-#[pyfunction]
-pub fn read_recording(py: Python<'_>, path: &str) -> PyResult<(Vec<Channel>, BTreeMap<String, BTreeMap<String, String>>)> {
-    let path = Path::new(path);
-    py.detach(|| read(path)).map_err(to_py)
+/// Read the recording at `path`: its channels in the order first seen, and its metadata
+/// records (name → key → value). A file that is not a complete recording raises the
+/// library's error. Arguments: path.
+pub fn read_recording(py: Python<'_>, args: &Bound<'_, PyTuple>) -> PyResult<Py<PyAny>> {
+    let path: String = arg(args, 0)?;
+    let read = py.detach(|| read(Path::new(&path))).map_err(to_py)?;
+    Ok(read.into_pyobject(py)?.into_any().unbind())
 }
 
 fn read(path: &Path) -> vs6d_sim::Result<(Vec<Channel>, BTreeMap<String, BTreeMap<String, String>>)> {
     let err = |reason: String| vs6d_sim::Error::Record { path: path.to_path_buf(), reason };
-    let bytes = std::fs::read(path).map_err(|cause| vs6d_sim::Error::Io { path: path.to_path_buf(), cause })?;
+    let bytes =
+        std::fs::read(path).map_err(|cause| vs6d_sim::Error::Io { path: path.to_path_buf(), cause })?;
     let summary = mcap::Summary::read(&bytes)
         .map_err(|e| err(format!("cannot read the summary: {e}")))?
         .ok_or_else(|| err("no summary section (the file is incomplete)".into()))?;

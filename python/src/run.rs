@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyList, PyTuple};
 use vs6d_sim::batch::{self, Batch, Observer};
 use vs6d_sim::laws::extra::ExtraLaws;
 use vs6d_sim::laws::registry;
@@ -16,6 +16,7 @@ use vs6d_sim::scenario::Scenario;
 use vs6d_sim::sim::plan::run_stem;
 use vs6d_sim::sim::{RunSetup, Trajectory};
 
+use crate::arg;
 use crate::arrays::RunArrays;
 use crate::errors::{argument, to_py};
 use crate::interrupt::{run_interruptible, StopFlag};
@@ -104,22 +105,18 @@ fn prepare_output_dir(dir: &Path, runs: &[RunSetup]) -> PyResult<()> {
     Ok(())
 }
 
-/// Run a scenario's batch: returns the summary as `summary.json` text and one dict of arrays
-/// per run, in the summary's order. See `vs6d_sim.run`.
-#[pyfunction]
-#[pyo3(signature = (kind, value, base=None, laws=None, out=None, jobs=None, extra_laws=None))]
-#[allow(clippy::too_many_arguments)]
-pub fn run<'py>(
-    py: Python<'py>,
-    kind: &str,
-    value: &str,
-    base: Option<&str>,
-    laws: Option<Vec<String>>,
-    out: Option<PathBuf>,
-    jobs: Option<usize>,
-    extra_laws: Option<Bound<'py, PyDict>>,
-) -> PyResult<(String, Vec<Option<Bound<'py, PyDict>>>)> {
-    let scenario = load_given(kind, value, base)?;
+/// Run a scenario's batch: (summary.json text, one dict of arrays per run in the summary's
+/// order, None for a run that could not start). Arguments: kind, value, base, laws, out, jobs,
+/// extra_laws (see `vs6d_sim.run`).
+pub fn run(py: Python<'_>, args: &Bound<'_, PyTuple>) -> PyResult<Py<PyAny>> {
+    let (kind, value): (String, String) = (arg(args, 0)?, arg(args, 1)?);
+    let base: Option<String> = arg(args, 2)?;
+    let laws: Option<Vec<String>> = arg(args, 3)?;
+    let out: Option<PathBuf> = arg(args, 4)?;
+    let jobs: Option<usize> = arg(args, 5)?;
+    let extra_laws = args.get_item(6)?;
+    let extra_laws = if extra_laws.is_none() { None } else { Some(extra_laws.cast_into::<PyDict>()?) };
+    let scenario = load_given(py, &kind, &value, base.as_deref())?;
     let stop = Arc::new(StopFlag::default());
     let mut extra = ExtraLaws::new();
     for (name, law) in extra_laws.iter().flat_map(|d| d.iter()) {
@@ -134,8 +131,9 @@ pub fn run<'py>(
         None => None,
         Some(dir) => {
             prepare_output_dir(dir, &planned.runs)?;
-            let urdf = std::fs::read_to_string(&scenario.urdf_path)
-                .map_err(|e| argument("scenario", format!("{}: cannot read the URDF: {e}", scenario.urdf_path.display())))?;
+            let urdf = std::fs::read_to_string(&scenario.urdf_path).map_err(|e| {
+                argument("scenario", format!("{}: cannot read the URDF: {e}", scenario.urdf_path.display()))
+            })?;
             Some((dir.as_path(), urdf, git_revision()))
         }
     };
@@ -145,7 +143,8 @@ pub fn run<'py>(
         arrays: planned.runs.iter().map(|_| Mutex::new(None)).collect(),
         stop: &stop,
     };
-    let summary = run_interruptible(py, &stop, || pool.install(|| batch::run_with(&planned, &collect, &extra)))?;
+    let summary =
+        run_interruptible(py, &stop, || pool.install(|| batch::run_with(&planned, &collect, &extra)))?;
     let mut summary = summary.map_err(to_py)?;
     let files = std::iter::once(&scenario.source).chain(&scenario.include);
     summary.provenance = Some(Provenance::of_this_process(
@@ -158,10 +157,12 @@ pub fn run<'py>(
         write_atomically(&path, json.as_bytes())
             .map_err(|e| argument("out", format!("{}: cannot write: {e}", path.display())))?;
     }
-    // A run that could not start has no trajectory (None): it is in the summary only.
-    let mut runs = Vec::with_capacity(collect.arrays.len());
+    let runs = PyList::empty(py);
     for a in collect.arrays {
-        runs.push(a.into_inner().expect("no panic while holding it").map(|a| a.into_py(py)).transpose()?);
+        match a.into_inner().expect("no panic while holding it") {
+            Some(a) => runs.append(a.into_py(py)?)?,
+            None => runs.append(py.None())?,
+        }
     }
-    Ok((json, runs))
+    Ok((json, runs).into_pyobject(py)?.into_any().unbind())
 }

@@ -14,7 +14,8 @@ const UNNAMED: &str = "scenario.toml";
 
 /// Load a scenario: `kind` is `path`, `toml` or `json` (a dict, serialised by the Python
 /// side); `base` is the file text or a dict stands for (None: `./scenario.toml`).
-pub fn load_given(kind: &str, value: &str, base: Option<&str>) -> PyResult<Scenario> {
+pub fn load_given(py: Python<'_>, kind: &str, value: &str, base: Option<&str>) -> PyResult<Scenario> {
+    let _ = py;
     let stands_for = || -> PyResult<PathBuf> {
         let cwd = std::env::current_dir().map_err(|e| argument("scenario", e))?;
         Ok(cwd.join(base.unwrap_or(UNNAMED)))

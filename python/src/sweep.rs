@@ -4,11 +4,13 @@
 use std::path::Path;
 
 use pyo3::prelude::*;
+use pyo3::types::PyTuple;
 use vs6d_sim::sweep::load_sweep;
 use vs6d_sim::sweep::merge::shard_samples;
 use vs6d_sim::sweep::runs::Prepared;
 use vs6d_sim::sweep::table::{csv_text, Row};
 
+use crate::arg;
 use crate::errors::{argument, to_py};
 use crate::interrupt::{run_interruptible, StopFlag};
 use crate::run::thread_pool;
@@ -16,20 +18,16 @@ use crate::run::thread_pool;
 /// Run shard `k` of `n` of the sweep file at `path` (its `samples` overridden when given):
 /// the CSV text of its rows and the messages of the samples no draw could make. Ctrl-C is
 /// noticed between blocks of `2 × jobs` samples.
-#[pyfunction]
-#[pyo3(signature = (path, samples=None, shard=(0, 1), jobs=None))]
-pub fn sweep(
-    py: Python<'_>,
-    path: &str,
-    samples: Option<usize>,
-    shard: (usize, usize),
-    jobs: Option<usize>,
-) -> PyResult<(String, Vec<String>)> {
-    let (k, n) = shard;
+/// Arguments: path, samples, (K, N), jobs.
+pub fn sweep(py: Python<'_>, args: &Bound<'_, PyTuple>) -> PyResult<Py<PyAny>> {
+    let path: String = arg(args, 0)?;
+    let samples: Option<usize> = arg(args, 1)?;
+    let (k, n): (usize, usize) = arg(args, 2)?;
+    let jobs: Option<usize> = arg(args, 3)?;
     if n == 0 || k >= n {
         return Err(argument("shard", format!("({k}, {n}): expected (K, N) with 0 ≤ K < N")));
     }
-    let mut file = load_sweep(Path::new(path)).map_err(to_py)?;
+    let mut file = load_sweep(Path::new(&path)).map_err(to_py)?;
     if let Some(s) = samples {
         if s == 0 {
             return Err(argument("samples", "must be at least 1"));
@@ -56,5 +54,5 @@ pub fn sweep(
         })
     })?;
     let (rows, undrawn) = ran.map_err(to_py)?;
-    Ok((csv_text(&rows), undrawn))
+    Ok((csv_text(&rows), undrawn).into_pyobject(py)?.into_any().unbind())
 }

@@ -28,14 +28,16 @@ def run(scenario, laws=None, out=None, jobs=None, extra_laws=None, base=None):
     exception a Python law raised.
     """
     kind, value = scenario_arg(scenario)
+    if extra_laws is not None and not isinstance(extra_laws, dict):
+        raise TypeError("extra_laws: expected a dict {name: vs6d_sim.Law instance}")
     summary, arrays = _native.run(
         kind,
         value,
-        base=None if base is None else os.fspath(base),
-        laws=None if laws is None else list(laws),
-        out=None if out is None else os.fspath(out),
-        jobs=jobs,
-        extra_laws=extra_laws,
+        None if base is None else os.fspath(base),
+        None if laws is None else list(laws),
+        None if out is None else os.fspath(out),
+        jobs,
+        extra_laws,
     )
     summary = json.loads(summary)
     runs = [None if a is None else Run(a) for a in arrays]
@@ -46,7 +48,7 @@ def check(scenario, base=None):
     """Validate, solve and plan a scenario without simulating (``vs6d-sim check --json``):
     a dict with its endpoints, run names and the resolved scenario. Raises as :func:`run`."""
     kind, value = scenario_arg(scenario)
-    return json.loads(_native.check(kind, value, base=None if base is None else os.fspath(base)))
+    return json.loads(_native.check(kind, value, None if base is None else os.fspath(base)))
 
 
 def sweep(file, samples=None, shard=None, jobs=None):
@@ -62,7 +64,7 @@ def sweep(file, samples=None, shard=None, jobs=None):
         except ValueError:
             raise ValueError(f"shard {shard!r}: expected K/N with 0 ≤ K < N, e.g. 0/4") from None
         shard = (k, n)
-    csv, undrawn = _native.sweep(os.fspath(file), samples=samples, shard=tuple(shard), jobs=jobs)
+    csv, undrawn = _native.sweep(os.fspath(file), samples, tuple(shard), jobs)
     df = pd.read_csv(io.StringIO(csv))
     df.attrs["undrawn"] = list(undrawn)
     return df

@@ -32,8 +32,11 @@ class Run:
     def __init__(self, arrays):
         self.law = arrays.pop("law")
         self.variant = arrays.pop("variant")
-        self.arrays = arrays
-        for name, value in arrays.items():
+        # Each array arrives as (native-endian float64 bytes, shape): a view, no copy.
+        self.arrays = {
+            name: np.frombuffer(buffer, dtype=np.float64).reshape(shape) for name, (buffer, shape) in arrays.items()
+        }
+        for name, value in self.arrays.items():
             setattr(self, name, value)
 
     @property

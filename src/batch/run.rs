@@ -102,8 +102,12 @@ pub fn run_with(batch: &Batch, observer: &dyn Observer, extra: &ExtraLaws) -> Re
             }
             observer.started(i, r);
             let simulated = match extra.build(&r.law).or_else(|| registry::build(&r.law, &r.law_settings)) {
-                Some(law) => simulate_cancellable(r, law, &|t| observer.progress(i, t), &|| observer.cancelled()),
-                None => Err(Error::Numerical { what: "law".into(), reason: format!("unknown law {:?}", r.law) }),
+                Some(law) => {
+                    simulate_cancellable(r, law, &|t| observer.progress(i, t), &|| observer.cancelled())
+                }
+                None => {
+                    Err(Error::Numerical { what: "law".into(), reason: format!("unknown law {:?}", r.law) })
+                }
             };
             let (metrics, paths) = match simulated {
                 Err(Error::Interrupted) => return Err(Error::Interrupted),
