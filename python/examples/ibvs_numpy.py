@@ -85,7 +85,7 @@ def main(scenario="scenarios/test1_large_motion.toml"):
     rust, py = r.run("ibvs"), r.run("ibvs_numpy")
     assert rust.q.shape == py.q.shape, (rust.q.shape, py.q.shape)
     diff = float(np.max(np.abs(rust.q - py.q)))
-    status = {x["law"]: x["metrics"]["status"] for x in r.summary["runs"]}
+    status = {x["law"]: x["status"] for x in r.summary["runs"]}
     print(f"{len(rust.t)} samples over {rust.t[-1]:.1f} s; status: {status}")
     print(f"largest |q_numpy − q_rust| over the run: {diff:.3e} rad")
     return diff

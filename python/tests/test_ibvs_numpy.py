@@ -32,4 +32,4 @@ def test_the_comparison_can_fail():
 
     r = vs6d_sim.run(TEST1, laws=["ibvs", "flipped"], extra_laws={"flipped": Flipped()})
     assert np.max(np.abs(r.run("ibvs").q[: len(r.run("flipped").q)] - r.run("flipped").q)) > 1e-3
-    assert r.summary["runs"][1]["metrics"]["status"] != "converged"
+    assert r.summary["runs"][1]["status"] != "converged"
