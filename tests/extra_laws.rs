@@ -27,7 +27,11 @@ fn an_extra_law_runs_as_the_registered_law_it_copies() {
     assert_eq!(a.metrics, b.metrics);
     // Without it, the name is unknown and the run cannot start.
     let without = batch::run(&planned, &()).unwrap();
-    assert!(without.runs[1].metrics.reason.contains("unknown law \"my_ibvs\""), "{}", without.runs[1].metrics.reason);
+    assert!(
+        without.runs[1].metrics.reason.contains("unknown law \"my_ibvs\""),
+        "{}",
+        without.runs[1].metrics.reason
+    );
 }
 
 struct StopAfter(std::sync::atomic::AtomicUsize);
