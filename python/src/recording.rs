@@ -13,6 +13,9 @@ use crate::errors::to_py;
 /// One channel: topic, schema name, and each message's log time (ns) and JSON text.
 type Channel = (String, String, Vec<u64>, Vec<String>);
 
+/// Metadata records: name → key → value.
+type Metadata = BTreeMap<String, BTreeMap<String, String>>;
+
 /// Read the recording at `path`: its channels in the order first seen, and its metadata
 /// records (name → key → value). A file that is not a complete recording raises the
 /// library's error.
@@ -25,7 +28,7 @@ pub fn read_recording(py: Python<'_>, args: &Bound<'_, PyTuple>) -> PyResult<Py<
     Ok(read.into_pyobject(py)?.into_any().unbind())
 }
 
-fn read(path: &Path) -> vs6d_sim::Result<(Vec<Channel>, BTreeMap<String, BTreeMap<String, String>>)> {
+fn read(path: &Path) -> vs6d_sim::Result<(Vec<Channel>, Metadata)> {
     let err = |reason: String| vs6d_sim::Error::Record { path: path.to_path_buf(), reason };
     let bytes =
         std::fs::read(path).map_err(|cause| vs6d_sim::Error::Io { path: path.to_path_buf(), cause })?;
