@@ -306,8 +306,9 @@ fn a_crossed_joint_limit_ends_diverged_with_the_joint_named() {
 }
 
 /// Test 1 with the 6DVS virtual cameras at λ = 0.3 m (far inside Remark 2's margin): 6DVS's
-/// distorted map drives the wrist into joint 5's limit within 1.3 s (before the drives' rotor
-/// inertia was modelled it whipped the wrist past its rated speed first); PBVS does not use λ.
+/// distorted map whips joint 3 past its rated speed within 0.8 s (with the controller's
+/// friction adaptation, issue 25; without it the arm, slowed by friction it did not know, ran
+/// into joint 5's limit within 1.3 s first); PBVS does not use λ.
 fn small_lambda_scenario(dir: &Path) -> std::path::PathBuf {
     let common = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/common.toml");
     let text = std::fs::read_to_string("scenarios/test1_large_motion.toml")
@@ -345,7 +346,7 @@ fn a_diverging_run_is_recorded_as_such_and_leaves_the_other_runs_of_the_batch_un
     assert_eq!(runs[0]["law"], "6dvs");
     assert_eq!(runs[0]["status"], "diverged", "{}", runs[0]);
     let why = runs[0]["reason"].as_str().unwrap();
-    assert!(why.contains("joint position limit reached (joints [5])"), "{why}");
+    assert!(why.contains("joint 3 at") && why.contains("exceeds its maximum speed"), "{why}");
     assert_eq!(runs[1], alone["runs"][0], "PBVS is the same with or without a diverging neighbour");
     // The failed run's recording is complete, reads back, and ends with its status.
     let rec = vs6d_sim::record::read_run(&dir.path().join("both/6dvs.mcap")).expect("reads back").trajectory;

@@ -22,6 +22,10 @@ fn runs(adaptation_gain: Option<f64>) -> (Vec<RunSetup>, vs6d_sim::scenario::Sce
     scenario.spec.plant.payload_kg = PAYLOAD_KG;
     if let Some(g) = adaptation_gain {
         scenario.spec.controller.adaptation_gain = g;
+        // θ̂ frozen means all of it: the friction parameters too (issue 25).
+        if g == 0.0 {
+            scenario.spec.controller.friction_adaptation = false;
+        }
     }
     let solved = solve(&scenario).unwrap();
     (plan(&scenario, &solved).unwrap(), scenario)

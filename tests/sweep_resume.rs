@@ -118,7 +118,10 @@ fn a_killed_shard_resumes_to_the_files_of_an_uninterrupted_one() {
         "2",
     ]);
     assert!(stderr.contains(&format!("resuming after {before} of {SAMPLES} samples")), "{stderr}");
-    let runs_now = (SAMPLES - before) * 4;
+    // Runs per sample: the smoke sweep's laws, read off the uninterrupted shard's rows.
+    let laws =
+        (std::fs::read_to_string(whole.join("shard-0-of-1.csv")).unwrap().lines().count() - 1) / SAMPLES;
+    let runs_now = (SAMPLES - before) * laws;
     assert!(
         stdout.contains(&format!("{runs_now} run now"))
             && stdout.contains(&format!("{before} samples from the checkpoint")),
@@ -130,7 +133,7 @@ fn a_killed_shard_resumes_to_the_files_of_an_uninterrupted_one() {
     vs6d_ok(&["merge", cut.to_str().unwrap()]);
     let merged = |d: &Path| std::fs::read(d.join("sweep.csv")).unwrap();
     assert_eq!(merged(&cut), merged(&whole), "sweep.csv differs from an uninterrupted sweep's");
-    assert_eq!(String::from_utf8(merged(&cut)).unwrap().lines().count(), 1 + SAMPLES * 4);
+    assert_eq!(String::from_utf8(merged(&cut)).unwrap().lines().count(), 1 + SAMPLES * laws);
 }
 
 #[test]
