@@ -105,6 +105,8 @@ struct Recorder {
     channels: Vec<ChannelDef>,
     ids: Vec<u16>,
     sequence: Vec<u32>,
+    /// One message's JSON, reused from message to message.
+    buf: Vec<u8>,
 }
 
 /// The channels of a recording: [`CHANNELS`], then the calibration ones for a run that
@@ -127,7 +129,8 @@ pub fn channels_of(trajectory: &Trajectory) -> Vec<ChannelDef> {
 impl Recorder {
     fn put<T: Serialize>(&mut self, channel: ChannelDef, ns: u64, message: &T) -> Result<()> {
         let i = self.channels.iter().position(|c| *c == channel).expect("every channel put is registered");
-        let data = serde_json::to_vec(message).map_err(|e| record_error(Path::new(MEMORY), e))?;
+        self.buf.clear();
+        serde_json::to_writer(&mut self.buf, message).map_err(|e| record_error(Path::new(MEMORY), e))?;
         let header = MessageHeader {
             channel_id: self.ids[i],
             sequence: self.sequence[i],
@@ -135,7 +138,7 @@ impl Recorder {
             publish_time: ns,
         };
         self.sequence[i] += 1;
-        self.writer.write_to_known_channel(&header, &data).map_err(|e| record_error(Path::new(MEMORY), e))
+        self.writer.write_to_known_channel(&header, &self.buf).map_err(|e| record_error(Path::new(MEMORY), e))
     }
 }
 
@@ -192,7 +195,7 @@ pub fn encode_run(input: &RunRecordInput) -> Result<Vec<u8>> {
         };
         ids.push(writer.add_channel(id, c.topic, "json", &BTreeMap::new()).map_err(err)?);
     }
-    let mut rec = Recorder { writer, sequence: vec![0; ids.len()], ids, channels };
+    let mut rec = Recorder { writer, sequence: vec![0; ids.len()], ids, channels, buf: Vec::new() };
     write_messages(&mut rec, input)?;
     let Recorder { mut writer, .. } = rec;
     writer.finish().map_err(err)?;

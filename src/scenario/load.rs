@@ -8,7 +8,7 @@ use serde::de::IntoDeserializer;
 use serde::Deserialize;
 use toml_edit::{DocumentMut, ImDocument, Item, Table, TableLike, Value};
 
-use super::source::{line_at, Scenario, Source};
+use super::source::{dotted, line_at, Scenario, Source, Step};
 use super::spec::{ScenarioFileSpec, ScenarioSpec};
 use super::validate::validate;
 use crate::error::{Error, Result};
@@ -43,28 +43,6 @@ fn parse(source: &Source) -> Result<ImDocument<String>> {
         return Err(toml_error(source, Some(doc.as_table()), e.span(), e.message()));
     }
     Ok(doc)
-}
-
-/// One step of a field's path: a key, or an index into an array (of tables or values).
-enum Step {
-    Key(String),
-    Index(usize),
-}
-
-/// The path as errors write it: `claims[2].below`, `target.segment[1].move_mm`.
-fn dotted(path: &[Step]) -> String {
-    let mut out = String::new();
-    for step in path {
-        match step {
-            Step::Key(k) if out.is_empty() => out.push_str(k),
-            Step::Key(k) => {
-                out.push('.');
-                out.push_str(k);
-            }
-            Step::Index(i) => out.push_str(&format!("[{i}]")),
-        }
-    }
-    out
 }
 
 fn holds(span: Option<Range<usize>>, pos: usize) -> bool {

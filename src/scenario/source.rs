@@ -82,21 +82,21 @@ pub(crate) fn line_at(text: &str, offset: usize) -> usize {
     text[..offset.min(text.len())].bytes().filter(|b| *b == b'\n').count() + 1
 }
 
-/// One step of a field's path.
-enum Step<'a> {
-    Key(&'a str),
+/// One step of a field's path: a key, or an index into an array (of tables or values).
+pub(crate) enum Step {
+    Key(String),
     Index(usize),
 }
 
 /// The steps of `claims[2].below` (or `claims.2.below`): keys, and indices where a part is
 /// a number or in brackets.
-fn steps(field: &str) -> Vec<Step<'_>> {
+fn steps(field: &str) -> Vec<Step> {
     let mut out = Vec::new();
     for part in field.split('.') {
         let (key, indices) = part.split_once('[').map_or((part, ""), |(k, rest)| (k, rest));
         match key.parse::<usize>() {
             Ok(i) => out.push(Step::Index(i)),
-            Err(_) if !key.is_empty() => out.push(Step::Key(key)),
+            Err(_) if !key.is_empty() => out.push(Step::Key(key.to_string())),
             Err(_) => {}
         }
         for i in indices.split('[').filter_map(|i| i.trim_end_matches(']').parse().ok()) {
@@ -106,10 +106,10 @@ fn steps(field: &str) -> Vec<Step<'_>> {
     out
 }
 
-/// `field` with its numeric parts written as indices: `claims.2.below` → `claims[2].below`.
-fn bracketed(field: &str) -> String {
+/// The path as errors write it: `claims[2].below`, `target.segment[1].move_mm`.
+pub(crate) fn dotted(path: &[Step]) -> String {
     let mut out = String::new();
-    for step in steps(field) {
+    for step in path {
         match step {
             Step::Key(k) if out.is_empty() => out.push_str(k),
             Step::Key(k) => {
@@ -120,6 +120,11 @@ fn bracketed(field: &str) -> String {
         }
     }
     out
+}
+
+/// `field` with its numeric parts written as indices: `claims.2.below` → `claims[2].below`.
+fn bracketed(field: &str) -> String {
+    dotted(&steps(field))
 }
 
 #[cfg(test)]
