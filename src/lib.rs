@@ -10,6 +10,8 @@ pub mod control;
 pub mod equilibria;
 pub mod error;
 pub mod laws;
+pub mod limits;
+pub mod metric_names;
 pub mod physics;
 pub mod plot;
 pub mod provenance;

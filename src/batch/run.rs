@@ -3,13 +3,14 @@
 
 use rayon::prelude::*;
 
+use super::claims::evaluate_claim;
+use super::run_summary::RunSummary;
 use super::summary::Summary;
 use crate::error::{Error, Result};
 use crate::laws::extra::ExtraLaws;
 use crate::laws::registry;
 use crate::scenario::solve::{solve, Solved};
 use crate::scenario::Scenario;
-use crate::sim::claims::{evaluate_claim, RunSummary};
 use crate::sim::metrics::{evaluate, Metrics};
 use crate::sim::path_shift::{path_shift, PathShift, RunPaths};
 use crate::sim::plan::{camera_error_references, plan, plan_laws, RunId};

@@ -2,9 +2,9 @@
 
 use serde::Serialize;
 
+pub use super::claims::ClaimVerdict;
+pub use super::run_summary::RunSummary;
 use crate::provenance::Provenance;
-
-pub use crate::sim::claims::{ClaimVerdict, RunSummary};
 
 /// The summary of one batch: the scenario, each run's metrics, and the paper's claims.
 #[derive(Debug, Clone, PartialEq, Serialize)]

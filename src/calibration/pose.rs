@@ -43,7 +43,7 @@ pub fn moved_rig(rig: &StereoRig, g: &BaseMotion) -> StereoRig {
 
 /// `model`'s intrinsics and stereo calibration with its left camera at X_cam = R·X_b + t: the
 /// right camera follows through the model's right-from-left transform x_r = R_rl·x_l + t_rl
-/// (R_rl = R_r·R_l⁻¹, t_rl = t_r − R_rl·t_l, as [`crate::scenario::solve::model_rig`] builds
+/// (R_rl = R_r·R_l⁻¹, t_rl = t_r − R_rl·t_l, as `scenario::solve::model_rig` builds
 /// it; R_l⁻¹ and not R_lᵀ, since Test 2's literal model R̂_l = 1.1·R_l is not a rotation).
 ///
 /// Panics if the model's left R is singular (a camera model always has an invertible R).
@@ -90,8 +90,6 @@ pub fn left_camera_error(estimate: &StereoRig, truth: &StereoRig) -> (f64, f64) 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scenario::solve::model_rig;
-    use crate::scenario::spec::{CameraErrorSpec, CameraModelVariant};
     use crate::vision::rig::tests::test_rig;
 
     #[test]
@@ -121,16 +119,6 @@ mod tests {
         let local = stereo_in_left(&rig);
         let p = Vector3::new(0.1, -0.05, 0.2);
         let in_left = rig.left.to_camera(&p);
-        assert!((local.right.to_camera(&in_left) - rig.right.to_camera(&p)).norm() < 1e-12);
-        // Test 2's literal model (every entry of [R|t] × 1.1, the stereo calibration kept):
-        // unrotated, the same optical centre, and the same stereo geometry.
-        let error = CameraErrorSpec { focal_scale: 1.0, extrinsic_scale: 1.1, variants: Vec::new() };
-        let literal = model_rig(&rig, Some(&error), CameraModelVariant::Literal);
-        assert!((literal.left.rotation - rig.left.rotation * 1.1).amax() < 1e-15);
-        let (deg, mm) = left_camera_error(&literal, &rig);
-        assert!(deg < 1e-6 && mm < 1e-9, "{deg}° {mm} mm");
-        let local = stereo_in_left(&literal);
-        assert!((local.right.rotation - rig.right.rotation * rig.left.rotation.transpose()).amax() < 1e-12);
         assert!((local.right.to_camera(&in_left) - rig.right.to_camera(&p)).norm() < 1e-12);
     }
 }

@@ -340,4 +340,23 @@ mod tests {
             assert!((model.right.translation - truth.right.translation).norm() > 1e-3, "{variant:?}");
         }
     }
+
+    #[test]
+    fn the_literal_model_keeps_the_left_centre_and_the_stereo_geometry() {
+        // Test 2's literal model (every entry of [R|t] × 1.1, the stereo calibration kept):
+        // unrotated, the same optical centre, and the same stereo geometry.
+        use crate::calibration::pose::{left_camera_error, stereo_in_left};
+        use crate::scenario::spec::{CameraErrorSpec, CameraModelVariant};
+        let rig = crate::vision::rig::tests::test_rig();
+        let error = CameraErrorSpec { focal_scale: 1.0, extrinsic_scale: 1.1, variants: Vec::new() };
+        let literal = model_rig(&rig, Some(&error), CameraModelVariant::Literal);
+        assert!((literal.left.rotation - rig.left.rotation * 1.1).amax() < 1e-15);
+        let (deg, mm) = left_camera_error(&literal, &rig);
+        assert!(deg < 1e-6 && mm < 1e-9, "{deg}° {mm} mm");
+        let local = stereo_in_left(&literal);
+        let p = Vector3::new(0.1, -0.05, 0.2);
+        let in_left = rig.left.to_camera(&p);
+        assert!((local.right.rotation - rig.right.rotation * rig.left.rotation.transpose()).amax() < 1e-12);
+        assert!((local.right.to_camera(&in_left) - rig.right.to_camera(&p)).norm() < 1e-12);
+    }
 }

@@ -5,20 +5,8 @@ use super::source::Scenario;
 use super::spec::{CameraSpec, Quad};
 use crate::error::Result;
 use crate::laws::registry;
-use crate::sim::claims::{is_metric, metric_names};
-
-/// The longest run a scenario may ask for (s): beyond it the step count and the recording
-/// stop being a simulation and become a memory or time bomb.
-pub const MAX_DURATION_S: f64 = 1e5;
-
-/// The most physics steps one run may take (about 35 min of computing at ≈ 20 µs a loop step).
-pub const MAX_PHYSICS_STEPS: f64 = 1e8;
-
-/// The most trajectory samples one run may record (about 1 GB in memory).
-pub const MAX_RECORDED_SAMPLES: f64 = 1e6;
-
-/// Relative tolerance within which a period counts as a whole multiple of the physics step.
-pub const MULTIPLE_TOLERANCE: f64 = 1e-9;
+use crate::limits::{MAX_DURATION_S, MAX_PHYSICS_STEPS, MAX_RECORDED_SAMPLES, MULTIPLE_TOLERANCE};
+use crate::metric_names::{is_claim_metric, CLAIM_METRICS};
 
 /// Validate every field of a loaded scenario.
 pub fn validate(s: &Scenario) -> Result<()> {
@@ -143,14 +131,14 @@ pub fn validate(s: &Scenario) -> Result<()> {
                 s.error(&format!("{field}.law"), format!("claim {:?}: unknown law {:?}", c.text, c.law))
             );
         }
-        if !is_metric(&c.metric) {
+        if !is_claim_metric(&c.metric) {
             return Err(s.error(
                 &format!("{field}.metric"),
                 format!(
                     "claim {:?}: unknown metric {:?}; known: {}",
                     c.text,
                     c.metric,
-                    metric_names().collect::<Vec<_>>().join(", ")
+                    CLAIM_METRICS.join(", ")
                 ),
             ));
         }

@@ -2,7 +2,6 @@
 //! metrics computed from it.
 
 pub mod camera_path;
-pub mod claims;
 pub mod constraint_metrics;
 pub mod joint_ramp;
 pub mod law_step;

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::scenario::validate::MAX_DURATION_S;
+use crate::limits::MAX_DURATION_S;
 
 /// When the desired features are made.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]

@@ -1,35 +1,13 @@
-//! The paper's findings, evaluated against the runs' metrics.
+//! The paper's findings, evaluated against the runs' metrics: a scenario's `[[claims]]`
+//! judged over the summary lines of the runs a batch made.
 
 use serde::Serialize;
 
-use super::metrics::Metrics;
-use super::path_shift::PathShift;
-use super::plan::RunId;
+use super::metric_values::{metric_value, MetricValue};
+use super::run_summary::RunSummary;
 use crate::laws::registry::is_beyond_paper;
 use crate::scenario::spec::{ClaimSpec, RelativeSpec};
-
-/// One run's line of `summary.json`: its identity, its metrics (the §11 run fields) and how
-/// far its paths moved from the same law's run without camera error.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct RunSummary {
-    /// Law.
-    pub law: String,
-    /// Variant.
-    pub variant: String,
-    /// Metrics.
-    #[serde(flatten)]
-    pub metrics: Metrics,
-    /// The shift from the reference run (both None for a run that has none).
-    #[serde(flatten)]
-    pub shift: PathShift,
-}
-
-impl RunSummary {
-    /// Whether this is the run `id` names.
-    pub fn is(&self, id: &RunId) -> bool {
-        self.law == id.law && self.variant == id.variant
-    }
-}
+use crate::sim::plan::RunId;
 
 /// A claim's verdict, as `summary.json` lists it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -53,77 +31,11 @@ pub struct ClaimVerdict {
     pub beyond_paper: bool,
 }
 
-enum Value {
-    Text(String),
-    Number(Option<f64>),
-}
-
-/// How a metric is read from a run's summary line.
-type Reader = fn(&RunSummary) -> Value;
-
-/// Every metric a claim may test (the §11 run fields, a ratio, and the path shifts) and how to
-/// read it: the one list that both validation and evaluation use, so a name is known to both
-/// or neither.
-const METRICS: [(&str, Reader); 28] = [
-    ("status", |r| Value::Text(r.metrics.status.as_str().to_string())),
-    ("convergence_time_s", |r| Value::Number(r.metrics.convergence_time_s)),
-    ("final_error_px", |r| Value::Number(Some(r.metrics.final_error_px))),
-    ("final_position_error_mm", |r| Value::Number(Some(r.metrics.final_position_error_mm))),
-    ("final_orientation_error_deg", |r| Value::Number(Some(r.metrics.final_orientation_error_deg))),
-    ("path_length_m", |r| Value::Number(Some(r.metrics.path_length_m))),
-    ("max_line_deviation_mm", |r| Value::Number(Some(r.metrics.max_line_deviation_mm))),
-    ("line_deviation_ratio", |r| {
-        let m = &r.metrics;
-        Value::Number(Some(m.max_line_deviation_mm / 1e3 / m.straight_line_m.max(1e-9)))
-    }),
-    ("max_image_line_deviation_px", |r| Value::Number(Some(r.metrics.max_image_line_deviation_px))),
-    ("min_border_margin_px", |r| Value::Number(Some(r.metrics.min_border_margin_px))),
-    ("position_disturbance_mm", |r| Value::Number(r.metrics.position_disturbance_mm)),
-    ("error_decay_per_s", |r| Value::Number(r.metrics.error_decay_per_s)),
-    ("final_command_ratio", |r| Value::Number(Some(r.metrics.final_command_ratio))),
-    ("estimate_rms_error_px", |r| Value::Number(Some(r.metrics.estimate_rms_error_px))),
-    ("joint_tracking_rms_rad_s", |r| Value::Number(Some(r.metrics.joint_tracking_rms_rad_s))),
-    ("path_shift_mm", |r| Value::Number(r.shift.path_shift_mm)),
-    ("image_path_shift_px", |r| Value::Number(r.shift.image_path_shift_px)),
-    ("tracking_rms_px", |r| Value::Number(r.metrics.tracking.tracking_rms_px)),
-    ("tracking_rms_mm", |r| Value::Number(r.metrics.tracking.tracking_rms_mm)),
-    ("tracking_rms_deg", |r| Value::Number(r.metrics.tracking.tracking_rms_deg)),
-    ("tracking_max_mm", |r| Value::Number(r.metrics.tracking.tracking_max_mm)),
-    ("tracking_chatter_ratio", |r| Value::Number(r.metrics.tracking.tracking_chatter_ratio)),
-    ("reacquire_torque_step_ratio", |r| Value::Number(r.metrics.tracking.reacquire_torque_step_ratio)),
-    // Over every constraint of the run; none for a run without safety fields.
-    ("constraint_violations", |r| {
-        let c = &r.metrics.constraints;
-        Value::Number((!c.is_empty()).then(|| c.values().map(|m| m.violations as f64).sum()))
-    }),
-    ("min_constraint_margin", |r| {
-        Value::Number(r.metrics.constraints.values().map(|m| m.min_distance_m).reduce(f64::min))
-    }),
-    ("extrinsic_estimate_error_deg", |r| Value::Number(r.metrics.estimate.extrinsic_estimate_error_deg)),
-    ("extrinsic_estimate_error_mm", |r| Value::Number(r.metrics.estimate.extrinsic_estimate_error_mm)),
-    ("extrinsic_estimate_settle_s", |r| Value::Number(r.metrics.estimate.extrinsic_estimate_settle_s)),
-];
-
-/// The names of the metrics a claim may test, in the order they are listed.
-pub fn metric_names() -> impl Iterator<Item = &'static str> {
-    METRICS.iter().map(|(name, _)| *name)
-}
-
-/// Whether a claim may test metric `name`.
-pub fn is_metric(name: &str) -> bool {
-    metric_names().any(|n| n == name)
-}
-
-/// The value of metric `name`; no number for a name validation would have refused.
-fn metric(r: &RunSummary, name: &str) -> Value {
-    METRICS.iter().find(|(n, _)| *n == name).map_or(Value::Number(None), |(_, read)| read(r))
-}
-
-fn show(v: &Value) -> String {
+fn show(v: &MetricValue) -> String {
     match v {
-        Value::Text(t) => t.clone(),
-        Value::Number(Some(x)) => format!("{x:.3}"),
-        Value::Number(None) => "none".into(),
+        MetricValue::Text(t) => t.clone(),
+        MetricValue::Number(Some(x)) => format!("{x:.3}"),
+        MetricValue::Number(None) => "none".into(),
     }
 }
 
@@ -146,8 +58,8 @@ fn against(
     runs: &[RunSummary],
 ) -> (bool, String) {
     let other =
-        runs.iter().find(|o| o.law == rel.law && o.variant == rel.variant).map(|o| metric(o, &claim.metric));
-    let Some(Value::Number(Some(o))) = other else {
+        runs.iter().find(|o| o.law == rel.law && o.variant == rel.variant).map(|o| metric_value(o, &claim.metric));
+    let Some(MetricValue::Number(Some(o))) = other else {
         return (false, format!("{}/{} has no value to compare", rel.law, rel.variant));
     };
     let bound = rel.factor * o;
@@ -156,13 +68,13 @@ fn against(
 }
 
 /// Whether a run's value `v` meets the claim's criterion, and the criterion in words.
-fn judge(claim: &ClaimSpec, v: &Value, runs: &[RunSummary]) -> (bool, String) {
+fn judge(claim: &ClaimSpec, v: &MetricValue, runs: &[RunSummary]) -> (bool, String) {
     match (v, claim) {
-        (Value::Text(t), ClaimSpec { equals: Some(e), .. }) => (t == e, format!("= {e}")),
-        (Value::Text(t), ClaimSpec { not_equals: Some(e), .. }) => (t != e, format!("≠ {e}")),
-        (Value::Number(Some(x)), ClaimSpec { below: Some(b), .. }) => (x < b, format!("< {b}")),
-        (Value::Number(Some(x)), ClaimSpec { above: Some(a), .. }) => (x > a, format!("> {a}")),
-        (Value::Number(Some(x)), _) => match relative(claim) {
+        (MetricValue::Text(t), ClaimSpec { equals: Some(e), .. }) => (t == e, format!("= {e}")),
+        (MetricValue::Text(t), ClaimSpec { not_equals: Some(e), .. }) => (t != e, format!("≠ {e}")),
+        (MetricValue::Number(Some(x)), ClaimSpec { below: Some(b), .. }) => (x < b, format!("< {b}")),
+        (MetricValue::Number(Some(x)), ClaimSpec { above: Some(a), .. }) => (x > a, format!("> {a}")),
+        (MetricValue::Number(Some(x)), _) => match relative(claim) {
             Some((rel, above)) => against(claim, *x, rel, above, runs),
             None => (false, "not measurable".into()),
         },
@@ -237,7 +149,7 @@ pub fn evaluate_claim(claim: &ClaimSpec, scenario_runs: &[RunId], runs: &[RunSum
     let mut parts = Vec::new();
     for id in concerned {
         let r = runs.iter().find(|r| r.is(id)).expect("every concerned run was made");
-        let v = metric(r, &claim.metric);
+        let v = metric_value(r, &claim.metric);
         let (holds, criterion) = judge(claim, &v, runs);
         ok &= holds;
         parts.push(format!(
@@ -253,6 +165,8 @@ pub fn evaluate_claim(claim: &ClaimSpec, scenario_runs: &[RunId], runs: &[RunSum
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sim::metrics::Metrics;
+    use crate::sim::path_shift::PathShift;
     use crate::sim::Status;
 
     fn id(law: &str, variant: &str) -> RunId {
