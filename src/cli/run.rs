@@ -8,11 +8,12 @@ use std::sync::OnceLock;
 
 use anyhow::{bail, Context};
 use clap::Args;
-use vs6d_sim::batch::{self, Batch, Observer};
+use vs6d_sim::batch::{self, Batch, Observer, Summary};
 use vs6d_sim::laws::registry;
 use vs6d_sim::provenance::Provenance;
 use vs6d_sim::record::{write_atomically, write_run, RunRecordInput};
 use vs6d_sim::limits::MAX_DURATION_S;
+use vs6d_sim::metric_names::unit_of;
 use vs6d_sim::scenario::validate::{law_list_problem, validate};
 use vs6d_sim::scenario::{load, Scenario};
 use vs6d_sim::sim::metrics::Metrics;
@@ -176,8 +177,9 @@ impl Observer for Shell<'_> {
     }
 }
 
-/// Run the subcommand.
-pub fn run(args: &RunArgs) -> anyhow::Result<()> {
+/// The scenario of `args`, with `--laws` and `--duration` checked (and the scenario checked
+/// again against the new duration): the selected laws (None: the file's).
+fn load_with_overrides(args: &RunArgs) -> anyhow::Result<(Scenario, Option<Vec<String>>)> {
     let mut scenario = load(&args.scenario)?;
     // The file's law list stays: its claims are about every law it names, run or not.
     let selected = args.laws.as_deref().map(laws_override).transpose()?;
@@ -187,6 +189,36 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         // The periods were checked against the file's duration; check them against this one.
         validate(&scenario).with_context(|| format!("--duration {d}"))?;
     }
+    Ok((scenario, selected))
+}
+
+/// The observer of a batch of `runs` writing to `out`, recording MCAP unless `no_mcap`.
+fn shell<'a>(scenario: &'a Scenario, out: &'a Path, runs: &[RunSetup], no_mcap: bool) -> anyhow::Result<Shell<'a>> {
+    let recording = if no_mcap {
+        None
+    } else {
+        let urdf_text = std::fs::read_to_string(&scenario.urdf_path)
+            .with_context(|| format!("{}: cannot read the URDF", scenario.urdf_path.display()))?;
+        Some((urdf_text, git_revision()))
+    };
+    let quiet = !std::io::stderr().is_terminal();
+    Ok(Shell {
+        scenario,
+        out,
+        recording,
+        bars: (!quiet).then(indicatif::MultiProgress::new),
+        style: indicatif::ProgressStyle::with_template(
+            "  {prefix:<22} [{bar:30}] {pos:>4}/{len} s, ETA {eta}  {msg}",
+        )
+        .expect("valid template")
+        .progress_chars("=> "),
+        started: runs.iter().map(|_| OnceLock::new()).collect(),
+    })
+}
+
+/// Run the subcommand.
+pub fn run(args: &RunArgs) -> anyhow::Result<()> {
+    let (scenario, selected) = load_with_overrides(args)?;
     // Everything that can reject the scenario runs before the output directory is touched.
     let planned = Batch::plan_selected(&scenario, selected.as_deref())?;
     let stem = args.scenario.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
@@ -194,7 +226,6 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     let (pool, jobs) = super::args::thread_pool(args.jobs)?;
     prepare_output_dir(&out)?;
     clear_previous_outputs(&out, &planned.runs, args.no_mcap)?;
-    let quiet = !std::io::stderr().is_terminal();
     eprintln!(
         "{}: {} runs of {:.0} s on {jobs} threads → {}",
         scenario.spec.name,
@@ -203,25 +234,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         out.display()
     );
     let started = Instant::now();
-    let recording = if args.no_mcap {
-        None
-    } else {
-        let urdf_text = std::fs::read_to_string(&scenario.urdf_path)
-            .with_context(|| format!("{}: cannot read the URDF", scenario.urdf_path.display()))?;
-        Some((urdf_text, git_revision()))
-    };
-    let shell = Shell {
-        scenario: &scenario,
-        out: &out,
-        recording,
-        bars: (!quiet).then(indicatif::MultiProgress::new),
-        style: indicatif::ProgressStyle::with_template(
-            "  {prefix:<22} [{bar:30}] {pos:>4}/{len} s, ETA {eta}  {msg}",
-        )
-        .expect("valid template")
-        .progress_chars("=> "),
-        started: planned.runs.iter().map(|_| OnceLock::new()).collect(),
-    };
+    let shell = shell(&scenario, &out, &planned.runs, args.no_mcap)?;
     let mut summary = pool.install(|| batch::run(&planned, &shell))?;
     let files = std::iter::once(&scenario.source).chain(&scenario.include);
     summary.provenance = Some(Provenance::of_this_process(
@@ -237,9 +250,33 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         summary.runs.len(),
         started.elapsed().as_secs_f64()
     );
+    print_runs(&summary);
+    print_claims(&summary);
+    println!("summary: {}", out.join("summary.json").display());
+    Ok(())
+}
+
+/// A column header: `label` and the unit of run field `field` (from the one unit table).
+fn head(label: &str, field: &str) -> String {
+    match unit_of(field) {
+        Some(unit) => format!("{label} {unit}"),
+        None => label.to_string(),
+    }
+}
+
+/// The two tables of the runs' metrics.
+fn print_runs(summary: &Summary) {
     println!(
         "{:<22} {:<14} {:>8} {:>9} {:>9} {:>9} {:>9} {:>10} {:>9}",
-        "run", "status", "t_conv s", "err px", "pos mm", "rot deg", "path m", "line dev mm", "disturb mm"
+        "run",
+        "status",
+        head("t_conv", "convergence_time_s"),
+        head("err", "final_error_px"),
+        head("pos", "final_position_error_mm"),
+        head("rot", "final_orientation_error_deg"),
+        head("path", "path_length_m"),
+        head("line dev", "max_line_deviation_mm"),
+        head("disturb", "position_disturbance_mm")
     );
     for r in &summary.runs {
         let m = &r.metrics;
@@ -258,7 +295,12 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     }
     println!(
         "{:<22} {:>10} {:>10} {:>14} {:>14} {:>6}  reason",
-        "run", "line m", "border px", "peak q̇ rad/s", "peak τ N·m", "hits"
+        "run",
+        head("line", "straight_line_m"),
+        head("border", "min_border_margin_px"),
+        head("peak q̇", "peak_joint_speed_rad_s"),
+        head("peak τ", "peak_torque_nm"),
+        head("hits", "limit_hits")
     );
     for r in &summary.runs {
         let m = &r.metrics;
@@ -274,6 +316,10 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
             m.reason
         );
     }
+}
+
+/// One line per claim: its verdict, its finding and the evidence.
+fn print_claims(summary: &Summary) {
     for c in &summary.claims {
         println!(
             "[{}]{} {} — {}",
@@ -287,6 +333,4 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
             c.evidence
         );
     }
-    println!("summary: {}", out.join("summary.json").display());
-    Ok(())
 }

@@ -1,10 +1,11 @@
 //! The columns of a scenario's runs table: the §11 fields in a reading order with their
-//! units, the optional ones shown only when some run has a value, then any field this list
+//! units (from `metric_names::unit_of`, the table the CLI's headers use too), the optional ones shown only when some run has a value, then any field this list
 //! does not know (added since), so nothing a summary holds is left out.
 
 use serde_json::{Map, Value};
 
 use super::values::{cell, peak, NONE};
+use crate::metric_names::unit_of;
 
 /// How a column shows its value.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -20,16 +21,26 @@ pub enum Show {
 pub struct Column {
     /// The run field.
     pub key: &'static str,
-    /// Its header.
-    pub header: &'static str,
+    /// Its header without the unit, which [`unit_of`] adds from the field's name.
+    pub label: &'static str,
     /// How to show it.
     pub show: Show,
     /// Shown even when no run has a value.
     pub always: bool,
 }
 
-const fn col(key: &'static str, header: &'static str, show: Show, always: bool) -> Column {
-    Column { key, header, show, always }
+const fn col(key: &'static str, label: &'static str, show: Show, always: bool) -> Column {
+    Column { key, label, show, always }
+}
+
+impl Column {
+    /// Its header: the label, and the field's unit in parentheses if it has one.
+    pub fn header(&self) -> String {
+        match unit_of(self.key) {
+            Some(unit) => format!("{} ({unit})", self.label),
+            None => self.label.to_string(),
+        }
+    }
 }
 
 use Show::{Decimals as D, Peak as P};
@@ -38,33 +49,33 @@ use Show::{Decimals as D, Peak as P};
 /// and `reason` are shown apart (the run's name, and a last column).
 pub const COLUMNS: &[Column] = &[
     col("status", "status", D(0), true),
-    col("convergence_time_s", "t_conv (s)", D(1), true),
-    col("final_error_px", "final error (px)", D(2), true),
-    col("final_position_error_mm", "final pos. (mm)", D(2), true),
-    col("final_orientation_error_deg", "final rot. (deg)", D(2), true),
-    col("path_length_m", "path (m)", D(3), true),
-    col("straight_line_m", "line (m)", D(3), true),
-    col("max_line_deviation_mm", "line deviation (mm)", D(1), true),
-    col("max_image_line_deviation_px", "image line dev. (px)", D(1), false),
-    col("min_border_margin_px", "border margin (px)", D(1), true),
-    col("peak_joint_speed_rad_s", "peak q̇ (rad/s)", P(2), true),
-    col("peak_torque_nm", "peak τ (N·m)", P(0), true),
+    col("convergence_time_s", "t_conv", D(1), true),
+    col("final_error_px", "final error", D(2), true),
+    col("final_position_error_mm", "final pos.", D(2), true),
+    col("final_orientation_error_deg", "final rot.", D(2), true),
+    col("path_length_m", "path", D(3), true),
+    col("straight_line_m", "line", D(3), true),
+    col("max_line_deviation_mm", "line deviation", D(1), true),
+    col("max_image_line_deviation_px", "image line dev.", D(1), false),
+    col("min_border_margin_px", "border margin", D(1), true),
+    col("peak_joint_speed_rad_s", "peak q̇", P(2), true),
+    col("peak_torque_nm", "peak τ", P(0), true),
     col("limit_hits", "limit hits", D(0), true),
-    col("position_disturbance_mm", "disturbance (mm)", D(1), false),
-    col("error_decay_per_s", "error decay (1/s)", D(3), false),
+    col("position_disturbance_mm", "disturbance", D(1), false),
+    col("error_decay_per_s", "error decay", D(3), false),
     col("final_command_ratio", "command ratio", D(3), false),
-    col("path_shift_mm", "path shift (mm)", D(1), false),
-    col("image_path_shift_px", "image path shift (px)", D(1), false),
-    col("estimate_rms_error_px", "estimate RMS (px)", D(2), false),
-    col("joint_tracking_rms_rad_s", "joint tracking RMS (rad/s)", D(3), false),
-    col("tracking_rms_px", "tracking RMS (px)", D(2), false),
-    col("tracking_rms_mm", "tracking RMS (mm)", D(2), false),
-    col("tracking_rms_deg", "tracking RMS (deg)", D(2), false),
-    col("tracking_max_mm", "tracking max (mm)", D(2), false),
+    col("path_shift_mm", "path shift", D(1), false),
+    col("image_path_shift_px", "image path shift", D(1), false),
+    col("estimate_rms_error_px", "estimate RMS", D(2), false),
+    col("joint_tracking_rms_rad_s", "joint tracking RMS", D(3), false),
+    col("tracking_rms_px", "tracking RMS", D(2), false),
+    col("tracking_rms_mm", "tracking RMS", D(2), false),
+    col("tracking_rms_deg", "tracking RMS", D(2), false),
+    col("tracking_max_mm", "tracking max", D(2), false),
     col("constraints", "constraints", D(3), false),
-    col("extrinsic_estimate_error_deg", "extrinsic error (deg)", D(2), false),
-    col("extrinsic_estimate_error_mm", "extrinsic error (mm)", D(1), false),
-    col("extrinsic_estimate_settle_s", "extrinsic settle (s)", D(1), false),
+    col("extrinsic_estimate_error_deg", "extrinsic error", D(2), false),
+    col("extrinsic_estimate_error_mm", "extrinsic error", D(1), false),
+    col("extrinsic_estimate_settle_s", "extrinsic settle", D(1), false),
 ];
 
 /// The fields shown apart from the columns.
@@ -83,7 +94,7 @@ impl TableColumn {
     /// The header.
     pub fn header(&self) -> String {
         match self {
-            Self::Known(c) => c.header.to_string(),
+            Self::Known(c) => c.header(),
             Self::Other(k) => k.clone(),
         }
     }
@@ -150,6 +161,17 @@ mod tests {
             columns_for(&[&a, &b]).into_iter().find(|c| c.header() == "tracking RMS (mm)").unwrap();
         assert_eq!(tracking.cell(&a), "—");
         assert_eq!(tracking.cell(&b), "1.23");
+    }
+
+    #[test]
+    fn headers_take_their_units_from_the_field_names() {
+        let header = |key: &str| COLUMNS.iter().find(|c| c.key == key).unwrap().header();
+        assert_eq!(header("convergence_time_s"), "t_conv (s)");
+        assert_eq!(header("peak_joint_speed_rad_s"), "peak q̇ (rad/s)");
+        assert_eq!(header("peak_torque_nm"), "peak τ (N·m)");
+        assert_eq!(header("error_decay_per_s"), "error decay (1/s)");
+        assert_eq!(header("limit_hits"), "limit hits");
+        assert_eq!(header("constraints"), "constraints");
     }
 
     #[test]

@@ -2,12 +2,18 @@
 //! with file/line/field errors, and solving Table I pixels into marker poses and joint
 //! configurations.
 
+pub mod camera_spec;
 pub mod catalog;
+pub mod claim_spec;
+pub mod faults;
+pub mod field_check;
 pub mod load;
 pub mod paper;
 pub mod solve;
 pub mod source;
 pub mod spec;
+pub mod table_px;
+pub mod timing;
 pub mod validate;
 
 pub use catalog::{scenario_files, SCENARIO_DIR};

@@ -1,4 +1,6 @@
-//! The TOML-facing structs of a scenario file. Every table rejects unknown fields.
+//! The TOML-facing structs of a scenario file, each table with the `check()` of what serde's
+//! types cannot express. Every table rejects unknown fields. The larger tables have files of
+//! their own (`camera_spec`, `table_px`, `timing`, `faults`, `claim_spec`), named here too.
 
 use std::path::PathBuf;
 
@@ -10,11 +12,15 @@ use crate::control::ControllerSpec;
 use crate::laws::dvs25::ReferencePoint;
 use crate::laws::ibvs::Interaction;
 use crate::laws::registry::LawSettings;
-use crate::physics::{PlantConfig, DEFAULT_DT_S};
+use crate::physics::PlantConfig;
 use crate::robot::ik::IkBranch;
 
-/// Four (u, v) pixel positions, points 1–4 of Table I.
-pub type Quad = [[f64; 2]; 4];
+pub use super::camera_spec::{CameraSpec, RigSpec};
+pub use super::claim_spec::{ClaimSpec, RelativeSpec};
+pub use super::faults::{FaultSpec, NoiseSpec};
+use super::field_check::{fail, positive, FieldCheck};
+pub use super::table_px::{DesiredPoseChoice, Quad, TablePxSpec};
+pub use super::timing::TimingSpec;
 
 /// Every law, for a scenario that names none.
 fn all_laws() -> Vec<String> {
@@ -176,6 +182,13 @@ impl Default for NominalModelSpec {
 }
 
 impl NominalModelSpec {
+    /// Every scale positive.
+    pub fn check(&self) -> FieldCheck {
+        positive("model.mass_scale", self.mass_scale)?;
+        positive("model.inertia_scale", self.inertia_scale)?;
+        positive("model.armature_scale", self.armature_scale)
+    }
+
     /// The model whose parameters are exactly the plant's.
     pub const EXACT: NominalModelSpec =
         NominalModelSpec { mass_scale: 1.0, inertia_scale: 1.0, armature_scale: 1.0 };
@@ -189,44 +202,6 @@ pub struct LawVariantsSpec {
     pub ibvs_interaction: Vec<Interaction>,
     /// 2.5DVS reference points to run besides `law_settings.dvs25_reference`.
     pub dvs25_reference: Vec<ReferencePoint>,
-}
-
-/// One of the paper's findings as a measurable criterion on a run's metrics.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ClaimSpec {
-    /// The finding, in words.
-    pub text: String,
-    /// The law it is about (`all` for every law).
-    pub law: String,
-    /// The run variant (default: every variant of that law).
-    pub variant: Option<String>,
-    /// A metric of the summary (`status`, `final_error_px`, `max_line_deviation_mm`, …).
-    pub metric: String,
-    /// Holds if the metric equals this text (for `status`).
-    pub equals: Option<String>,
-    /// Holds if the metric is not this text.
-    pub not_equals: Option<String>,
-    /// Holds if the metric is below this.
-    pub below: Option<f64>,
-    /// Holds if the metric is above this.
-    pub above: Option<f64>,
-    /// Holds if the metric exceeds `factor` × the same metric of another run.
-    pub above_factor_of: Option<RelativeSpec>,
-    /// Holds if the metric is below `factor` × the same metric of another run.
-    pub below_factor_of: Option<RelativeSpec>,
-}
-
-/// Another run to compare against.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RelativeSpec {
-    /// Its law.
-    pub law: String,
-    /// Its variant.
-    pub variant: String,
-    /// The factor.
-    pub factor: f64,
 }
 
 /// The robot description and the IK branch every endpoint is solved in.
@@ -253,156 +228,10 @@ pub struct MarkerSpec {
     pub corner_layout_deg: f64,
 }
 
-/// One pinhole camera: intrinsics and its pose in the base frame.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct CameraSpec {
-    /// Focal length along u (px).
-    pub fx_px: f64,
-    /// Focal length along v (px).
-    pub fy_px: f64,
-    /// Principal point u (px).
-    pub cx_px: f64,
-    /// Principal point v (px).
-    pub cy_px: f64,
-    /// Image width (px).
-    #[serde(default = "default_width")]
-    pub width_px: u32,
-    /// Image height (px).
-    #[serde(default = "default_height")]
-    pub height_px: u32,
-    /// Optical centre in the base frame (m).
-    pub position_m: [f64; 3],
-    /// A point in the base frame on the optical axis (m).
-    pub look_at_m: [f64; 3],
-    /// The base-frame direction that appears "up" in the image (default +z).
-    #[serde(default = "default_up")]
-    pub up: [f64; 3],
-}
-
-fn default_width() -> u32 {
-    640
-}
-fn default_height() -> u32 {
-    480
-}
-fn default_up() -> [f64; 3] {
-    [0.0, 0.0, 1.0]
-}
-
-/// The stereo rig: left camera C_l and right camera, both fixed in the world.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RigSpec {
-    /// The left camera (the paper's C_l; Table I is in its image).
-    pub left: CameraSpec,
-    /// The right camera.
-    pub right: CameraSpec,
-}
-
-/// Table I: left-camera pixels of the four marker corners.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TablePxSpec {
-    /// Initial configuration, points 1–4.
-    pub initial: Quad,
-    /// Desired configuration, points 1–4.
-    pub desired: Quad,
-    /// Which of the PnP poses that fit the desired pixels equally well (within 0.5 px of the
-    /// best) becomes the goal: the one nearest the initial pose in rotation (default), or the
-    /// farthest (the other branch of the planar-PnP ambiguity).
-    #[serde(default)]
-    pub desired_pose: DesiredPoseChoice,
-}
-
-/// How to resolve the planar-PnP ambiguity of the desired pixels.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum DesiredPoseChoice {
-    /// Nearest the initial pose in rotation.
-    #[default]
-    NearestToInitial,
-    /// Farthest from the initial pose in rotation (the other fit).
-    Alternative,
-}
-
-/// Periods of the multi-rate loop (s).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct TimingSpec {
-    /// Physics step.
-    pub physics_dt_s: f64,
-    /// Joint torque control period.
-    pub control_dt_s: f64,
-    /// VS-law period (the feature filter predicts every physics step, the law reads it at
-    /// this period).
-    pub estimate_dt_s: f64,
-    /// Camera frame period.
-    pub camera_dt_s: f64,
-    /// Delay between a frame's exposure and its availability.
-    pub latency_s: f64,
-    /// Sample period of the recorded trajectory.
-    pub record_dt_s: f64,
-}
-
-impl Default for TimingSpec {
-    fn default() -> Self {
-        Self {
-            physics_dt_s: DEFAULT_DT_S,
-            control_dt_s: 0.001,
-            estimate_dt_s: 0.004,
-            camera_dt_s: 0.030,
-            latency_s: 0.0,
-            record_dt_s: 0.01,
-        }
-    }
-}
-
-/// Camera faults injected into a run (all off by default), and how long a run may go
-/// without a usable law output before it is given up as diverged.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct FaultSpec {
-    /// Probability that a camera frame starts a burst of lost frames.
-    pub frame_drop_probability: f64,
-    /// Frames lost per burst (≥ 1).
-    pub drop_burst_frames: usize,
-    /// Intervals [from_s, to_s] during which the marker is hidden from both cameras.
-    pub occlusions_s: Vec<[f64; 2]>,
-    /// Seed of the drop generator.
-    pub seed: u64,
-    /// A law that gives no usable command (marker not seen, singular or non-finite matrix)
-    /// for longer than this, without a break, ends the run as diverged (s).
-    pub max_hold_s: f64,
-}
-
-impl Default for FaultSpec {
-    fn default() -> Self {
-        Self {
-            frame_drop_probability: 0.0,
-            drop_burst_frames: 0,
-            occlusions_s: Vec::new(),
-            seed: 0,
-            max_hold_s: 5.0,
-        }
-    }
-}
-
-/// Pixel noise of the real cameras.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct NoiseSpec {
-    /// Standard deviation of Gaussian pixel noise (px).
-    pub sigma_px: f64,
-    /// Round observed pixels to whole pixels.
-    pub round_to_pixel: bool,
-    /// Seed of the noise generator.
-    pub seed: u64,
-}
-
-impl Default for NoiseSpec {
-    fn default() -> Self {
-        Self { sigma_px: 0.0, round_to_pixel: false, seed: 1 }
+impl MarkerSpec {
+    /// A positive side.
+    pub fn check(&self) -> FieldCheck {
+        positive("marker.side_m", self.side_m)
     }
 }
 
@@ -417,6 +246,23 @@ pub struct CameraErrorSpec {
     /// Variants to run: `nominal` (no error), `literal` (every entry of [R|t] scaled, used
     /// as is), `consistent` (rotation angle and translation scaled, R̂ stays a rotation).
     pub variants: Vec<CameraModelVariant>,
+}
+
+impl CameraErrorSpec {
+    /// Positive scales, and a list of variants, none twice.
+    pub fn check(&self) -> FieldCheck {
+        positive("camera_error.focal_scale", self.focal_scale)?;
+        positive("camera_error.extrinsic_scale", self.extrinsic_scale)?;
+        if self.variants.is_empty() {
+            return fail("camera_error.variants", "the list is empty; use nominal, literal, consistent");
+        }
+        for (i, v) in self.variants.iter().enumerate() {
+            if self.variants[..i].contains(v) {
+                return fail(&format!("camera_error.variants.{i}"), format!("{v:?} is listed twice"));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// One reading of the controller-side camera model.
@@ -439,6 +285,19 @@ pub struct SetpointChangeSpec {
     pub at_s: f64,
     /// What changes.
     pub kind: SetpointChangeKind,
+}
+
+impl SetpointChangeSpec {
+    /// The change inside a run of `duration_s` (s).
+    pub fn check(&self, duration_s: f64) -> FieldCheck {
+        if !(self.at_s.is_finite() && self.at_s > 0.0 && self.at_s < duration_s) {
+            return fail(
+                "setpoint_change.at_s",
+                format!("{} s must lie inside the run (0, duration_s = {duration_s} s)", self.at_s),
+            );
+        }
+        Ok(())
+    }
 }
 
 /// Kinds of setpoint change.
@@ -484,5 +343,18 @@ impl Default for ConvergenceSpec {
             estimate_tolerance_deg: 1.0,
             estimate_tolerance_mm: 10.0,
         }
+    }
+}
+
+impl ConvergenceSpec {
+    /// Every threshold positive.
+    pub fn check(&self) -> FieldCheck {
+        positive("convergence.tolerance_px", self.tolerance_px)?;
+        positive("convergence.still_rad_s", self.still_rad_s)?;
+        positive("convergence.settle_s", self.settle_s)?;
+        positive("convergence.local_minimum_command_ratio", self.local_minimum_command_ratio)?;
+        positive("convergence.local_minimum_decay_per_s", self.local_minimum_decay_per_s)?;
+        positive("convergence.estimate_tolerance_deg", self.estimate_tolerance_deg)?;
+        positive("convergence.estimate_tolerance_mm", self.estimate_tolerance_mm)
     }
 }

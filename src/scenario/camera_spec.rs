@@ -1,0 +1,103 @@
+//! The `[rig.left]` and `[rig.right]` tables: one pinhole camera each, fixed in the world.
+
+use serde::{Deserialize, Serialize};
+
+use super::field_check::{fail, positive, FieldCheck};
+
+/// One pinhole camera: intrinsics and its pose in the base frame.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CameraSpec {
+    /// Focal length along u (px).
+    pub fx_px: f64,
+    /// Focal length along v (px).
+    pub fy_px: f64,
+    /// Principal point u (px).
+    pub cx_px: f64,
+    /// Principal point v (px).
+    pub cy_px: f64,
+    /// Image width (px).
+    #[serde(default = "default_width")]
+    pub width_px: u32,
+    /// Image height (px).
+    #[serde(default = "default_height")]
+    pub height_px: u32,
+    /// Optical centre in the base frame (m).
+    pub position_m: [f64; 3],
+    /// A point in the base frame on the optical axis (m).
+    pub look_at_m: [f64; 3],
+    /// The base-frame direction that appears "up" in the image (default +z).
+    #[serde(default = "default_up")]
+    pub up: [f64; 3],
+}
+
+fn default_width() -> u32 {
+    640
+}
+fn default_height() -> u32 {
+    480
+}
+fn default_up() -> [f64; 3] {
+    [0.0, 0.0, 1.0]
+}
+
+impl CameraSpec {
+    /// Intrinsics positive, the principal point inside the image, and a pose that defines a
+    /// view: finite, looking somewhere, with an up not along the view. `field` is the
+    /// camera's table (`rig.left`).
+    pub fn check(&self, field: &str) -> FieldCheck {
+        positive(&format!("{field}.fx_px"), self.fx_px)?;
+        positive(&format!("{field}.fy_px"), self.fy_px)?;
+        if self.width_px == 0 || self.height_px == 0 {
+            return fail(&format!("{field}.width_px"), "image size must be positive");
+        }
+        let (w, h) = (self.width_px as f64, self.height_px as f64);
+        if !(self.cx_px > 0.0 && self.cx_px < w && self.cy_px > 0.0 && self.cy_px < h) {
+            return fail(
+                &format!("{field}.cx_px"),
+                format!(
+                    "principal point ({}, {}) must lie inside the {}×{} image",
+                    self.cx_px, self.cy_px, self.width_px, self.height_px
+                ),
+            );
+        }
+        let all = self.position_m.iter().chain(&self.look_at_m).chain(&self.up);
+        if all.clone().any(|x| !x.is_finite()) {
+            return fail(&format!("{field}.position_m"), "position_m, look_at_m and up must be finite");
+        }
+        let p = nalgebra::Vector3::from(self.position_m);
+        let view = nalgebra::Vector3::from(self.look_at_m) - p;
+        if view.norm() < 1e-6 {
+            return fail(&format!("{field}.look_at_m"), "look_at_m must differ from position_m");
+        }
+        let up = nalgebra::Vector3::from(self.up);
+        if up.norm() < 1e-9 || view.normalize().cross(&up.normalize()).norm() < 1e-3 {
+            return fail(&format!("{field}.up"), "up must not be zero or parallel to the viewing direction");
+        }
+        Ok(())
+    }
+}
+
+/// The stereo rig: left camera C_l and right camera, both fixed in the world.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RigSpec {
+    /// The left camera (the paper's C_l; Table I is in its image).
+    pub left: CameraSpec,
+    /// The right camera.
+    pub right: CameraSpec,
+}
+
+impl RigSpec {
+    /// Both cameras (`rig.left`, then `rig.right`).
+    pub fn check(&self) -> FieldCheck {
+        self.left.check("rig.left")?;
+        self.right.check("rig.right")
+    }
+
+    /// The smallest side of either image (px).
+    pub fn smallest_image_side_px(&self) -> f64 {
+        let (l, r) = (&self.left, &self.right);
+        l.width_px.min(l.height_px).min(r.width_px).min(r.height_px) as f64
+    }
+}
