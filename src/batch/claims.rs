@@ -57,8 +57,10 @@ fn against(
     above: bool,
     runs: &[RunSummary],
 ) -> (bool, String) {
-    let other =
-        runs.iter().find(|o| o.law == rel.law && o.variant == rel.variant).map(|o| metric_value(o, &claim.metric));
+    let other = runs
+        .iter()
+        .find(|o| o.law == rel.law && o.variant == rel.variant)
+        .map(|o| metric_value(o, &claim.metric));
     let Some(MetricValue::Number(Some(o))) = other else {
         return (false, format!("{}/{} has no value to compare", rel.law, rel.variant));
     };

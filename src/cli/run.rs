@@ -10,10 +10,10 @@ use anyhow::{bail, Context};
 use clap::Args;
 use vs6d_sim::batch::{self, Batch, Observer, Summary};
 use vs6d_sim::laws::registry;
-use vs6d_sim::provenance::Provenance;
-use vs6d_sim::record::{write_atomically, write_run, RunRecordInput};
 use vs6d_sim::limits::MAX_DURATION_S;
 use vs6d_sim::metric_names::unit_of;
+use vs6d_sim::provenance::Provenance;
+use vs6d_sim::record::{write_atomically, write_run, RunRecordInput};
 use vs6d_sim::scenario::validate::{law_list_problem, validate};
 use vs6d_sim::scenario::{load, Scenario};
 use vs6d_sim::sim::metrics::Metrics;
@@ -193,7 +193,12 @@ fn load_with_overrides(args: &RunArgs) -> anyhow::Result<(Scenario, Option<Vec<S
 }
 
 /// The observer of a batch of `runs` writing to `out`, recording MCAP unless `no_mcap`.
-fn shell<'a>(scenario: &'a Scenario, out: &'a Path, runs: &[RunSetup], no_mcap: bool) -> anyhow::Result<Shell<'a>> {
+fn shell<'a>(
+    scenario: &'a Scenario,
+    out: &'a Path,
+    runs: &[RunSetup],
+    no_mcap: bool,
+) -> anyhow::Result<Shell<'a>> {
     let recording = if no_mcap {
         None
     } else {

@@ -81,11 +81,15 @@ impl ClaimSpec {
                 ),
             );
         }
-        for (name, rel) in [("above_factor_of", &self.above_factor_of), ("below_factor_of", &self.below_factor_of)]
+        for (name, rel) in
+            [("above_factor_of", &self.above_factor_of), ("below_factor_of", &self.below_factor_of)]
         {
             let Some(rel) = rel else { continue };
             if registry::entry(&rel.law).is_none() {
-                return fail(&format!("{field}.{name}.law"), format!("claim {text:?}: unknown law {:?}", rel.law));
+                return fail(
+                    &format!("{field}.{name}.law"),
+                    format!("claim {text:?}: unknown law {:?}", rel.law),
+                );
             }
             if !(rel.factor.is_finite() && rel.factor > 0.0) {
                 return fail(

@@ -79,7 +79,10 @@ fn quad(field: &str, q: &Quad, cam: &CameraSpec) -> FieldCheck {
         }
     }
     if segments_cross(q[0], q[1], q[2], q[3]) || segments_cross(q[1], q[2], q[3], q[0]) {
-        return fail(field, "the quadrilateral 1-2-3-4 intersects itself; list the corners in order around it");
+        return fail(
+            field,
+            "the quadrilateral 1-2-3-4 intersects itself; list the corners in order around it",
+        );
     }
     let area = signed_area2(q) / 2.0;
     if area.abs() < 4.0 {

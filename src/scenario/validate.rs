@@ -44,7 +44,10 @@ fn check(spec: &ScenarioSpec) -> FieldCheck {
 fn duration(duration_s: f64) -> FieldCheck {
     positive("duration_s", duration_s)?;
     if duration_s > MAX_DURATION_S {
-        return fail("duration_s", format!("{duration_s} s is longer than the {MAX_DURATION_S} s a run may last"));
+        return fail(
+            "duration_s",
+            format!("{duration_s} s is longer than the {MAX_DURATION_S} s a run may last"),
+        );
     }
     Ok(())
 }
@@ -68,7 +71,9 @@ fn plant(plant: &crate::physics::PlantConfig) -> FieldCheck {
         return fail("plant.friction_scale", "must be zero or positive");
     }
     positive("plant.saturation_limit_s", plant.saturation_limit_s)?;
-    if plant.coriolis == crate::physics::Coriolis::Explicit && plant.route == crate::physics::PlantRoute::Pipeline {
+    if plant.coriolis == crate::physics::Coriolis::Explicit
+        && plant.route == crate::physics::PlantRoute::Pipeline
+    {
         return fail(
             "plant.coriolis",
             "\"explicit\" (the default) needs route = \"direct\"; the pipeline has only rapier's implicit term, so with route = \"pipeline\" set coriolis = \"implicit\"",
