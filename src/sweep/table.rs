@@ -34,6 +34,23 @@ pub const COLUMNS: [&str; 23] = [
     "latency_s",
 ];
 
+/// The columns that are fields of a run's metrics (DESIGN §11 run fields, by the same
+/// names), from `status` to `final_command_ratio`.
+pub const METRIC_COLUMNS: std::ops::Range<usize> = 8..19;
+
+/// The cell of metric field `name` in a run's serialized metrics: a word as it is (quoted
+/// if it needs to be), a number with fixed formatting, empty for a field the run has no
+/// value for. The metrics are serialized through TOML, which keeps a NaN a number (JSON
+/// would make it a null).
+fn metric_cell(fields: &toml_edit::DocumentMut, name: &str) -> String {
+    match fields.get(name).and_then(toml_edit::Item::as_value) {
+        Some(toml_edit::Value::String(t)) => quote(t.value()),
+        Some(toml_edit::Value::Float(x)) => num(*x.value()),
+        Some(toml_edit::Value::Integer(i)) => i.value().to_string(),
+        _ => String::new(),
+    }
+}
+
 /// One run's line.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Row {
@@ -62,9 +79,10 @@ fn quote(s: &str) -> String {
 }
 
 impl Row {
-    /// The row of one run.
+    /// The row of one run: the sample's cells, the run's metric columns read by name from
+    /// its serialized metrics ([`METRIC_COLUMNS`]), then the variant's parameters.
     pub fn new(s: &SamplePoses, law: &str, v: &Variant, m: &Metrics) -> Row {
-        let cells = vec![
+        let sample = [
             s.index.to_string(),
             law.to_string(),
             v.name(),
@@ -73,23 +91,16 @@ impl Row {
             num(s.rotation_deg),
             num(s.optical_axis_rotation_deg),
             s.axis_class.as_str().to_string(),
-            m.status.as_str().to_string(),
-            quote(&m.reason),
-            m.failure.map(|f| f.as_str()).unwrap_or_default().to_string(),
-            m.convergence_time_s.map(num).unwrap_or_default(),
-            num(m.final_error_px),
-            num(m.final_position_error_mm),
-            num(m.final_orientation_error_deg),
-            num(m.max_line_deviation_mm),
-            num(m.min_border_margin_px),
-            m.error_decay_per_s.map(num).unwrap_or_default(),
-            num(m.final_command_ratio),
+        ];
+        let fields = toml_edit::ser::to_document(m).expect("a run's metrics serialize");
+        let metrics = COLUMNS[METRIC_COLUMNS].iter().map(|name| metric_cell(&fields, name));
+        let variant = [
             num(v.camera_error_scale),
             num(v.noise_px),
             v.lambda_m.map(num).unwrap_or_default(),
             v.latency_s.map(num).unwrap_or_default(),
         ];
-        Row { cells }
+        Row { cells: sample.into_iter().chain(metrics).chain(variant).collect() }
     }
 
     /// The line as written.
@@ -165,6 +176,23 @@ pub fn csv_text(rows: &[Row]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_metric_columns_are_fields_of_the_metrics() {
+        let mut m = Metrics::failed("could not start: x, y".into());
+        m.convergence_time_s = Some(1.5);
+        let fields = toml_edit::ser::to_document(&m).unwrap();
+        let json = serde_json::to_value(&m).unwrap();
+        for name in &COLUMNS[METRIC_COLUMNS] {
+            assert!(json.get(name).is_some(), "{name} is not a field of the metrics");
+        }
+        assert_eq!(metric_cell(&fields, "status"), "diverged");
+        assert_eq!(metric_cell(&fields, "reason"), "\"could not start: x, y\"");
+        assert_eq!(metric_cell(&fields, "failure"), "numerical");
+        assert_eq!(metric_cell(&fields, "convergence_time_s"), "1.500000");
+        assert_eq!(metric_cell(&fields, "final_error_px"), "nan");
+        assert_eq!(metric_cell(&fields, "error_decay_per_s"), "");
+    }
 
     #[test]
     fn quoted_reasons_round_trip() {
