@@ -66,6 +66,14 @@ pub enum Error {
         /// Why it failed.
         reason: String,
     },
+    /// A law name that is neither registered nor given with the run.
+    #[error("unknown law {name:?}; known: {known}")]
+    UnknownLaw {
+        /// The name asked for.
+        name: String,
+        /// The names that are known, comma-separated.
+        known: String,
+    },
     /// A geometric estimate (triangulation, rigid fit, PnP) cannot be made from the data.
     #[error("{what}: {reason}")]
     Estimation {

@@ -101,14 +101,10 @@ pub fn run_with(batch: &Batch, observer: &dyn Observer, extra: &ExtraLaws) -> Re
                 return Err(Error::Interrupted);
             }
             observer.started(i, r);
-            let simulated = match extra.build(&r.law).or_else(|| registry::build(&r.law, &r.law_settings)) {
-                Some(law) => {
-                    simulate_cancellable(r, law, &|t| observer.progress(i, t), &|| observer.cancelled())
-                }
-                None => {
-                    Err(Error::Numerical { what: "law".into(), reason: format!("unknown law {:?}", r.law) })
-                }
-            };
+            let law = extra.build(&r.law).map_or_else(|| registry::build_known(&r.law, &r.law_settings), Ok);
+            let simulated = law.and_then(|law| {
+                simulate_cancellable(r, law, &|t| observer.progress(i, t), &|| observer.cancelled())
+            });
             let (metrics, paths) = match simulated {
                 Err(Error::Interrupted) => return Err(Error::Interrupted),
                 Ok(traj) => {

@@ -142,7 +142,7 @@ impl Law for Dvs25 {
         vec![
             FeatureBlock::new("image error (px)", 0, &["u", "v"], 1.0),
             FeatureBlock::new("ln z error (−)", 2, &["ln z"], 1.0),
-            FeatureBlock::new("θ error (deg)", 3, &["α", "β", "γ"], DEG),
+            FeatureBlock::new("θ error (deg)", 3, &["α", "β", "γ"], DEG).angles(),
         ]
     }
 }

@@ -103,10 +103,12 @@ impl Law for G6Dvs {
         DVector::from_vec(vec![10.0, 10.0, 10.0, 0.05, 0.05, 0.05])
     }
 
+    /// θu's components, each within ±π, wrap like angles (a goal turning through θ = π flips
+    /// the axis, which wrapping undoes only in part).
     fn feature_layout(&self) -> Vec<FeatureBlock> {
         vec![
             FeatureBlock::new("X_s error (px)", 0, &["u_v1", "u_v2", "v_v2"], 1.0),
-            FeatureBlock::new("θu error (deg)", 3, &["θu_x", "θu_y", "θu_z"], DEG),
+            FeatureBlock::new("θu error (deg)", 3, &["θu_x", "θu_y", "θu_z"], DEG).angles(),
         ]
     }
 }

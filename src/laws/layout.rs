@@ -14,6 +14,9 @@ pub struct FeatureBlock {
     pub scale: f64,
     /// The components are (u, v) pairs of the marker corners, drawn in the corners' colours.
     pub corner_pairs: bool,
+    /// The components are angles (rad) on (−π, π]: a difference between two nearby values
+    /// that comes out larger than π has wrapped ([`Law::angle_components`](super::Law::angle_components)).
+    pub angles: bool,
 }
 
 /// Degrees per radian, the usual `scale` of an angle block.
@@ -28,12 +31,18 @@ impl FeatureBlock {
             names: names.iter().map(|s| s.to_string()).collect(),
             scale,
             corner_pairs: false,
+            angles: false,
         }
     }
 
     /// The same block, its components marked as corner (u, v) pairs.
     pub fn corner_pairs(self) -> FeatureBlock {
         FeatureBlock { corner_pairs: true, ..self }
+    }
+
+    /// The same block, its components marked as angles that wrap at ±π.
+    pub fn angles(self) -> FeatureBlock {
+        FeatureBlock { angles: true, ..self }
     }
 
     /// `n` components `e1 … en` in the law's own units: the layout of a law that says nothing.
@@ -45,6 +54,7 @@ impl FeatureBlock {
             names,
             scale: 1.0,
             corner_pairs: false,
+            angles: false,
         }
     }
 }

@@ -7,7 +7,7 @@
 //! controller-side model: the (possibly wrong) camera model, the robot model, the marker.
 //!
 //! A new law is one new file implementing [`Law`] and one entry in [`registry::LAWS`]; a law
-//! from outside the crate runs by name through [`extra::ExtraLaws`].
+//! from outside the crate runs by name through [`extra::ExtraLaws`] (`examples/custom_law.rs`).
 
 pub mod dvs25;
 pub mod euler;
@@ -95,6 +95,12 @@ pub trait Law: LawClone + Send + Sync {
     /// law says else.
     fn feature_layout(&self) -> Vec<FeatureBlock> {
         vec![FeatureBlock::unitless(self.dim())]
+    }
+    /// The components of e that are angles wrapping at ±π (their difference between two
+    /// nearby goals is wrapped, e.g. in a moving target's goal rate): those of the layout's
+    /// blocks marked [`FeatureBlock::angles`], unless the law says else.
+    fn angle_components(&self) -> Vec<usize> {
+        self.feature_layout().into_iter().filter(|b| b.angles).flat_map(|b| b.indices).collect()
     }
     /// The index in s of the pitch β of a ZYX Euler-angle orientation feature, whose
     /// cos β = 0 is a singularity of the representation (not of the task); None for a law

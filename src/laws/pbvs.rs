@@ -64,10 +64,12 @@ impl Law for Pbvs {
     fn units(&self) -> DVector<f64> {
         DVector::from_vec(vec![0.01, 0.01, 0.01, 0.05, 0.05, 0.05])
     }
+    /// θu's components, each within ±π, wrap like angles (a goal turning through θ = π flips
+    /// the axis, which wrapping undoes only in part).
     fn feature_layout(&self) -> Vec<FeatureBlock> {
         vec![
             FeatureBlock::new("X_b error (mm)", 0, &["x", "y", "z"], 1000.0),
-            FeatureBlock::new("θu error (deg)", 3, &["θu_x", "θu_y", "θu_z"], DEG),
+            FeatureBlock::new("θu error (deg)", 3, &["θu_x", "θu_y", "θu_z"], DEG).angles(),
         ]
     }
 }

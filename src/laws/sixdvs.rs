@@ -110,7 +110,7 @@ impl Law for SixDvs {
     fn feature_layout(&self) -> Vec<FeatureBlock> {
         vec![
             FeatureBlock::new("X_s error (px)", 0, &["u_v1", "u_v2", "v_v2"], 1.0),
-            FeatureBlock::new("θ error (deg)", 3, &["α", "β", "γ"], DEG),
+            FeatureBlock::new("θ error (deg)", 3, &["α", "β", "γ"], DEG).angles(),
         ]
     }
 }

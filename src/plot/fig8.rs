@@ -74,7 +74,7 @@ pub fn draw_fig8(runs: &[PlotRun], out_dir: &Path) -> Result<Vec<PathBuf>> {
     let mut files = Vec::new();
 
     let n = run.features.iter().map(Vec::len).max().unwrap_or(0);
-    let block = feature_layout(LAW, n)
+    let block = feature_layout(LAW, &run.law_settings, n)
         .into_iter()
         .next()
         .ok_or_else(|| Error::Plot { what: "fig8".into(), reason: "the run recorded no features".into() })?;

@@ -163,7 +163,7 @@ pub fn pixel_errors(file: &Path, title: &str, run: &PlotRun) -> Result<()> {
 /// only for IBVS).
 pub fn feature_errors(file: &Path, title: &str, run: &PlotRun) -> Result<()> {
     let n = run.feature_error.iter().map(Vec::len).max().unwrap_or(0);
-    let charts: Vec<TimeChart> = feature_layout(&run.law, n)
+    let charts: Vec<TimeChart> = feature_layout(&run.law, &run.law_settings, n)
         .into_iter()
         .map(|b| {
             let curves = b

@@ -3,7 +3,9 @@
 
 use nalgebra::{Isometry3, Vector2, Vector3, Vector6};
 
+use super::style::recorded_law_settings;
 use crate::laws::euler::{wrap_angle, zyx_angles};
+use crate::laws::registry::LawSettings;
 use crate::record::Recording;
 
 /// One goal of a run as the figures show it.
@@ -31,6 +33,8 @@ pub struct PlotRun {
     pub law: String,
     /// Variant name (`nominal`, `literal`, `consistent`, or a law setting).
     pub variant: String,
+    /// The law's settings in this run (its error's layout depends on them).
+    pub law_settings: LawSettings,
     /// Left image size [width, height] (px); the paper's cameras are 640 × 480.
     pub image_size_px: [f64; 2],
     /// Sample times (s).
@@ -136,6 +140,7 @@ impl PlotRun {
         PlotRun {
             law: traj.law.clone(),
             variant: traj.variant.clone(),
+            law_settings: recorded_law_settings(run),
             image_size_px,
             t: s.iter().map(|x| x.t).collect(),
             position_m: s.iter().map(|x| x.base_from_marker.translation.vector).collect(),

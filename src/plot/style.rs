@@ -2,7 +2,8 @@
 //! and how each law's error vector e is laid out.
 
 use crate::laws::layout::FeatureBlock;
-use crate::laws::registry::{build, entry, LawSettings};
+use crate::laws::registry::{self, entry, LawSettings};
+use crate::record::Recording;
 use std::path::Path;
 use std::sync::Once;
 
@@ -98,14 +99,30 @@ pub fn run_label(law: &str, variant: &str) -> String {
     }
 }
 
-/// How the error e of a law is laid out, in blocks of one unit each: the law's own layout
-/// ([`Law::feature_layout`](crate::laws::Law::feature_layout)). `n` is the length of e; an
-/// unknown law, or an e of another length, is one unitless block.
-pub fn feature_layout(law: &str, n: usize) -> Vec<FeatureBlock> {
-    match build(law, &LawSettings::default()) {
+/// How the error e of a law is laid out under the run's `settings`, in blocks of one unit
+/// each: the law's own layout ([`Law::feature_layout`](crate::laws::Law::feature_layout)). `n`
+/// is the length of e; an unknown law, or an e of another length, is one unitless block.
+pub fn feature_layout(law: &str, settings: &LawSettings, n: usize) -> Vec<FeatureBlock> {
+    match registry::build(law, settings) {
         Some(l) if l.dim() == n => l.feature_layout(),
         _ => vec![FeatureBlock::unitless(n)],
     }
+}
+
+/// The law settings a recorded run used: its scenario's `[law_settings]` (the file's own
+/// table, else its include's, as loading merges whole tables), with the setting the law's
+/// runs vary read from the run's variant name (`ibvs` `desired`: the desired interaction).
+pub fn recorded_law_settings(recording: &Recording) -> LawSettings {
+    #[derive(serde::Deserialize)]
+    struct Tables {
+        law_settings: Option<LawSettings>,
+    }
+    let read = |text: &str| toml::from_str::<Tables>(text).ok().and_then(|t| t.law_settings);
+    let meta = &recording.metadata;
+    let base = read(&meta.scenario_toml).or_else(|| meta.include_toml.as_deref().and_then(read)).unwrap_or_default();
+    let traj = &recording.trajectory;
+    let Some(axis) = entry(&traj.law).and_then(|e| e.setting) else { return base };
+    traj.variant.split('-').find_map(|v| (axis.with)(&base, v)).unwrap_or(base)
 }
 
 /// A plotting failure on `file` as the library's error.

@@ -26,7 +26,7 @@ use super::schemas::{self, schema_document, ChannelDef, CHANNELS, TARGET_CHANNEL
 use super::target_messages::{self, taught_path};
 use crate::error::{Error, Result};
 use crate::robot::RobotModel;
-use crate::safety::{Safety, SafetySpec};
+use crate::safety::Safety;
 use crate::scenario::Scenario;
 use crate::sim::{EventKind, RunSetup, Trajectory};
 use crate::vision::{Marker, StereoRig};
@@ -61,7 +61,7 @@ pub struct RunRecordInput<'a> {
     /// The source revision the program was built from (`git rev-parse HEAD`, or `unknown`).
     pub git_revision: &'a str,
     /// The run's safety fields, whose geometry `/scene` shows; None without.
-    pub safety: Option<&'a SafetySpec>,
+    pub safety: Option<&'a Safety>,
 }
 
 impl<'a> RunRecordInput<'a> {
@@ -209,8 +209,7 @@ fn write_messages(rec: &mut Recorder, input: &RunRecordInput) -> Result<()> {
     let stride = |period: f64| ((period / record_dt).round() as usize).max(1);
     let (display, fixed) = (stride(DISPLAY_PERIOD_S), stride(STATIC_PERIOD_S));
     let mut events = traj.events.iter().peekable();
-    // Safety specs were checked when the run was planned.
-    let safety = input.safety.and_then(|spec| Safety::new(spec, input.robot).ok());
+    let safety = input.safety;
     let mut next_goal = 0;
     for (i, s) in samples.iter().enumerate() {
         let ns = nanoseconds(s.t);
@@ -266,7 +265,7 @@ fn write_messages(rec: &mut Recorder, input: &RunRecordInput) -> Result<()> {
                 transforms.extend(camera_transforms(stamp, input.rig));
             }
             rec.put(schemas::TF, ns, &FrameTransforms { transforms })?;
-            if let Some(safety) = &safety {
+            if let Some(safety) = safety {
                 let update = SceneUpdate {
                     deletions: Vec::new(),
                     entities: vec![safety_messages::safety_scene(

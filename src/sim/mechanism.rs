@@ -70,9 +70,7 @@ impl Failure {
 /// The smallest |cos β| of the law's Euler pitch over the run (None for a law without Euler
 /// features, or one outside the registry).
 pub fn min_cos_pitch(traj: &Trajectory) -> Option<f64> {
-    let law = registry::entry(&traj.law)?;
-    // The pitch's place in s is the law's own, whatever its settings.
-    let index = (law.build)(&registry::LawSettings::default()).euler_pitch_index()?;
+    let index = registry::euler_pitch_index(&traj.law)?;
     traj.samples.iter().filter_map(|s| s.s.get(index)).map(|b| b.cos().abs()).reduce(f64::min)
 }
 

@@ -6,6 +6,7 @@ use serde::Serialize;
 use std::collections::BTreeMap;
 
 use super::constraint_metrics::{constraint_metrics, ConstraintMetrics};
+pub use super::pixel_error::pixel_error;
 use super::mechanism::{failure, Failure};
 use super::stall::{stalled, window_stats, WindowStats};
 use super::tracking::{tracking_metrics, TrackingMetrics};
@@ -87,22 +88,6 @@ fn segment_distance2(p: &Vector2<f64>, a: &Vector2<f64>, b: &Vector2<f64>) -> f6
     let (p3, a3, b3) =
         (Vector3::new(p.x, p.y, 0.0), Vector3::new(a.x, a.y, 0.0), Vector3::new(b.x, b.y, 0.0));
     segment_distance(&p3, &a3, &b3)
-}
-
-/// Max pixel error of a sample against a goal, both images; ∞ if a corner is not seen.
-pub fn pixel_error(traj: &Trajectory, sample: usize, goal: usize) -> f64 {
-    let s = &traj.samples[sample];
-    let g = &traj.goals[goal];
-    let mut worst: f64 = 0.0;
-    for (cur, des) in [(&s.left_px, &g.left_px), (&s.right_px, &g.right_px)] {
-        for (c, d) in cur.iter().zip(des) {
-            match c {
-                Some(c) => worst = worst.max((c.x - d.x).abs()).max((c.y - d.y).abs()),
-                None => return f64::INFINITY,
-            }
-        }
-    }
-    worst
 }
 
 impl Metrics {

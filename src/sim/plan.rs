@@ -1,18 +1,22 @@
-//! A solved scenario → the list of runs (law × camera-model variant × law-setting sweep).
+//! A solved scenario → the list of runs: each law under every combination of the variant
+//! axes (camera model × the law's own setting × target feed-forward × safety fields off), with
+//! the runtime objects a run needs (its safety fields, its target's path, its online
+//! calibration) built here once, so nothing is rebuilt later and no error waits for a run.
 
 use super::setup::{RunSetup, TargetSetup};
+use super::target_goal::target_goal;
 use super::trajectory::Goal;
-use nalgebra::Vector2;
 
 use crate::calibration::{CalibrationSetup, RigMove};
 use crate::error::{Error, Result};
-use crate::laws::registry::LawSettings;
+use crate::laws::registry::{self, LawSettings};
+use crate::robot::{JointVector, RobotModel};
 use crate::safety::{Safety, SafetySpec};
 use crate::scenario::solve::{model_rig, Endpoint, Solved};
-use crate::scenario::spec::CameraModelVariant;
+use crate::scenario::spec::{CameraModelVariant, LawVariantsSpec};
 use crate::scenario::Scenario;
 use crate::target::{TargetPath, TargetSpec};
-use crate::vision::{observe, Marker, PixelNoise, StereoRig};
+use crate::vision::StereoRig;
 
 fn goal(from_t: f64, ep: &Endpoint) -> Goal {
     Goal {
@@ -24,45 +28,9 @@ fn goal(from_t: f64, ep: &Endpoint) -> Goal {
     }
 }
 
-/// The goal of a target's runs: where its path ends, as the true rig sees it. An error
-/// naming the segment when the path leaves either image (sampled every 50 ms).
-fn target_goal(
-    scenario: &Scenario,
-    target: &TargetSpec,
-    desired: &Endpoint,
-    rig: &StereoRig,
-    marker: &Marker,
-) -> Result<Goal> {
-    let path = TargetPath::new(target, &desired.base_from_marker);
-    let all = |px: [Option<Vector2<f64>>; 4]| -> Option<[Vector2<f64>; 4]> {
-        Some([px[0]?, px[1]?, px[2]?, px[3]?])
-    };
-    let in_view = |t: f64| {
-        let seen = observe(rig, marker, &path.held_pose(t), &mut PixelNoise::none());
-        all(seen.left).zip(all(seen.right))
-    };
-    let mut seg_start = target.start_s;
-    for (i, seg) in target.segments.iter().enumerate() {
-        let steps = (seg.duration_s / TARGET_CHECK_S).ceil() as usize;
-        for k in 0..=steps {
-            let t = (seg_start + k as f64 * TARGET_CHECK_S).min(seg_start + seg.duration_s);
-            if in_view(t).is_none() {
-                return Err(scenario.error(
-                    &format!("target.segment.{i}"),
-                    format!("the target leaves an image at t = {t:.2} s (a corner is out of the left or right image)"),
-                ));
-            }
-        }
-        seg_start += seg.duration_s;
-    }
-    let end = path.end_pose();
-    let (left_px, right_px) = in_view(target.end_s())
-        .ok_or_else(|| scenario.error("target", "the end of the target's path is not in both images"))?;
-    Ok(Goal { from_t: 0.0, name: "target_end".into(), base_from_marker: end, left_px, right_px })
-}
-
-/// How often the target's path is checked to stay in view (s).
-const TARGET_CHECK_S: f64 = 0.05;
+/// One axis of variants: its values, each with the name it adds to a run's variant (None: the
+/// plain value, which adds no name).
+type Axis<T> = Vec<(Option<String>, T)>;
 
 fn variant_name(v: CameraModelVariant) -> &'static str {
     match v {
@@ -72,8 +40,65 @@ fn variant_name(v: CameraModelVariant) -> &'static str {
     }
 }
 
-fn setting_name<T: serde::Serialize>(v: &T) -> String {
-    serde_json::to_value(v).ok().and_then(|j| j.as_str().map(str::to_string)).unwrap_or_default()
+/// The camera-model axis: the controller's rig under each `[camera_error]` variant.
+fn camera_axis(scenario: &Scenario, solved: &Solved) -> Axis<StereoRig> {
+    let spec = &scenario.spec;
+    let variants: Vec<Option<CameraModelVariant>> = match &spec.camera_error {
+        Some(e) => e.variants.iter().copied().map(Some).collect(),
+        None => vec![None],
+    };
+    variants
+        .into_iter()
+        .map(|v| {
+            let rig = model_rig(&solved.rig, spec.camera_error.as_ref(), v.unwrap_or(CameraModelVariant::Nominal));
+            (v.map(|v| variant_name(v).to_string()), rig)
+        })
+        .collect()
+}
+
+/// The values a scenario's `[law_variants]` lists under `key`, as the file spells them.
+fn listed(variants: &LawVariantsSpec, key: &str) -> Vec<String> {
+    let table = serde_json::to_value(variants).expect("law variants serialise");
+    let values = table.get(key).and_then(|v| v.as_array()).cloned().unwrap_or_default();
+    values.iter().filter_map(|v| v.as_str().map(str::to_string)).collect()
+}
+
+/// The law-setting axis of `law`: the scenario's settings, then each other value the scenario
+/// lists for the setting the registry says this law varies.
+fn setting_axis(law: &str, base: &LawSettings, variants: &LawVariantsSpec) -> Axis<LawSettings> {
+    match registry::entry(law).and_then(|e| e.setting) {
+        Some(axis) => axis.variants(base, &listed(variants, axis.key)),
+        None => vec![(None, base.clone())],
+    }
+}
+
+/// The target axis: a target's runs with and without feed-forward of its features' rate
+/// (one unnamed `None` without a target). The path is built once and shared.
+fn target_axis(spec: Option<&TargetSpec>, path: Option<&TargetPath>) -> Axis<Option<TargetSetup>> {
+    let (Some(t), Some(path)) = (spec, path) else { return vec![(None, None)] };
+    let setup = |spec: TargetSpec| Some(TargetSetup { spec, path: path.clone() });
+    let mut axis = vec![(None, setup(t.clone()))];
+    if t.compare_without_feed_forward && t.feed_forward {
+        axis.push((Some("no_feed_forward".into()), setup(TargetSpec { feed_forward: false, ..t.clone() })));
+    }
+    axis
+}
+
+/// The safety axis: the scenario's fields, and the same constraints measured with the fields
+/// off; each built here, its errors pointing into the scenario file.
+fn safety_axis(scenario: &Scenario, model: &RobotModel) -> Result<Axis<Option<Safety>>> {
+    let Some(s) = &scenario.spec.safety else { return Ok(vec![(None, None)]) };
+    // Safety reads only the model's kinematics (its capsules' frames), which the controller's
+    // model shares with the plant's.
+    let build = |spec: &SafetySpec| match Safety::new(spec, model) {
+        Err(Error::Config { field, reason, .. }) => Err(scenario.error(&field, reason)),
+        other => other,
+    };
+    let mut axis = vec![(None, Some(build(s)?))];
+    if s.compare_fields_off {
+        axis.push((Some("fields_off".into()), Some(build(&s.fields_off())?)));
+    }
+    Ok(axis)
 }
 
 /// A run's name within its scenario: its law and variant.
@@ -103,131 +128,123 @@ pub fn plan(scenario: &Scenario, solved: &Solved) -> Result<Vec<RunSetup>> {
     plan_laws(scenario, solved, &scenario.spec.laws)
 }
 
+/// What every run of a scenario shares, built once.
+struct Shared {
+    /// The goals (carried with the rig when it moves).
+    goals: Vec<Goal>,
+    rig_move: Option<RigMove>,
+    controller_model: RobotModel,
+    q0: JointVector,
+}
+
+impl Shared {
+    /// `path` is the target's, when the scenario has one.
+    fn new(scenario: &Scenario, solved: &Solved, path: Option<&TargetPath>) -> Result<Shared> {
+        let spec = &scenario.spec;
+        let initial = solved.endpoint("initial").expect("solve gives an initial endpoint");
+        let desired = solved.endpoint("desired").expect("solve gives a desired endpoint");
+        let mut goals = match (&spec.target, path, &spec.setpoint_change, solved.endpoint("intermediate")) {
+            (Some(target), Some(path), _, _) => {
+                vec![target_goal(scenario, target, path, &solved.rig, &solved.marker)?]
+            }
+            (None, _, Some(change), Some(mid)) => vec![goal(0.0, mid), goal(change.at_s, desired)],
+            _ => vec![goal(0.0, desired)],
+        };
+        let rig_move = spec.rig_move.as_ref().map(|m| RigMove::plan(m, &solved.rig));
+        if let Some(m) = &rig_move {
+            // The goal is its pixels: after the move they are seen with the marker where the
+            // moved cameras see it there, so the metrics measure against that pose.
+            move_goals(&mut goals, &solved.rig, &m.rig);
+        }
+        let m = &spec.model;
+        let controller_model = solved.model.with_scaled_dynamics(m.mass_scale, m.inertia_scale, m.armature_scale);
+        Ok(Shared { goals, rig_move, controller_model, q0: initial.q })
+    }
+}
+
+/// One run's place on every axis.
+struct Choice<'c> {
+    law: &'c str,
+    variant: String,
+    law_settings: &'c LawSettings,
+    model_rig: StereoRig,
+    target: &'c Option<TargetSetup>,
+    safety: &'c Option<Safety>,
+}
+
+/// The variant name of a run from its axes' names: `nominal` when none adds one.
+fn variant_of(names: [&Option<String>; 4]) -> String {
+    let names: Vec<&str> = names.into_iter().flatten().map(String::as_str).collect();
+    if names.is_empty() {
+        "nominal".to_string()
+    } else {
+        names.join("-")
+    }
+}
+
 /// The runs of `laws` (in that order, then variants) as the scenario would plan them, whether
-/// or not its own law list names them (`run --laws`).
+/// or not its own law list names them (`run --laws`). The order of the axes, outermost first:
+/// law, camera model, law setting, target feed-forward, safety fields.
 pub fn plan_laws(scenario: &Scenario, solved: &Solved, laws: &[String]) -> Result<Vec<RunSetup>> {
     let spec = &scenario.spec;
-    let initial = solved.endpoint("initial").expect("solve gives an initial endpoint");
     let desired = solved.endpoint("desired").expect("solve gives a desired endpoint");
-    let mut goals = match (&spec.target, &spec.setpoint_change, solved.endpoint("intermediate")) {
-        (Some(target), _, _) => vec![target_goal(scenario, target, desired, &solved.rig, &solved.marker)?],
-        (None, Some(change), Some(mid)) => vec![goal(0.0, mid), goal(change.at_s, desired)],
-        _ => vec![goal(0.0, desired)],
-    };
-    // A target's runs with and without feed-forward of its features' rate.
-    let targets: Vec<(Option<&str>, Option<TargetSpec>)> = match &spec.target {
-        None => vec![(None, None)],
-        Some(t) if t.compare_without_feed_forward && t.feed_forward => vec![
-            (None, Some(t.clone())),
-            (Some("no_feed_forward"), Some(TargetSpec { feed_forward: false, ..t.clone() })),
-        ],
-        Some(t) => vec![(None, Some(t.clone()))],
-    };
-    // Safety fields, and the same constraints measured with the fields off.
-    let safeties: Vec<(Option<&str>, Option<SafetySpec>)> = match &spec.safety {
-        None => vec![(None, None)],
-        Some(s) => {
-            if let Err(Error::Config { field, reason, .. }) = Safety::new(s, &solved.model) {
-                return Err(scenario.error(&field, reason));
-            }
-            let mut v = vec![(None, Some(s.clone()))];
-            if s.compare_fields_off {
-                v.push((Some("fields_off"), Some(s.fields_off())));
-            }
-            v
-        }
-    };
-    let rig_move = spec.rig_move.as_ref().map(|m| RigMove::plan(m, &solved.rig));
-    if let Some(m) = &rig_move {
-        // The goal is its pixels: after the move they are seen with the marker where the
-        // moved cameras see it there, so the metrics measure against that pose.
-        move_goals(&mut goals, &solved.rig, &m.rig);
-    }
-    let camera_variants: Vec<Option<CameraModelVariant>> = match &spec.camera_error {
-        Some(e) => e.variants.iter().copied().map(Some).collect(),
-        None => vec![None],
-    };
+    let path = spec.target.as_ref().map(|t| TargetPath::new(t, &desired.base_from_marker));
+    let shared = Shared::new(scenario, solved, path.as_ref())?;
+    let cameras = camera_axis(scenario, solved);
+    let targets = target_axis(spec.target.as_ref(), path.as_ref());
+    let safeties = safety_axis(scenario, &solved.model)?;
     let mut runs = Vec::new();
     for law in laws {
-        let mut settings: Vec<(Option<String>, LawSettings)> = vec![(None, spec.law_settings.clone())];
-        if law == "ibvs" {
-            for i in &spec.law_variants.ibvs_interaction {
-                if *i != spec.law_settings.ibvs_interaction {
-                    settings.push((
-                        Some(setting_name(i)),
-                        LawSettings { ibvs_interaction: *i, ..spec.law_settings.clone() },
-                    ));
+        let settings = setting_axis(law, &spec.law_settings, &spec.law_variants);
+        for (cam, model_rig) in &cameras {
+            for (setting, law_settings) in &settings {
+                for (target_name, target) in &targets {
+                    for (safety_name, safety) in &safeties {
+                        let variant = variant_of([cam, setting, target_name, safety_name]);
+                        let choice = Choice { law, variant, law_settings, model_rig: *model_rig, target, safety };
+                        runs.push(run_setup(scenario, solved, &shared, choice));
+                    }
                 }
-            }
-        }
-        if law == "2.5dvs" {
-            for r in &spec.law_variants.dvs25_reference {
-                if *r != spec.law_settings.dvs25_reference {
-                    settings.push((
-                        Some(setting_name(r)),
-                        LawSettings { dvs25_reference: *r, ..spec.law_settings.clone() },
-                    ));
-                }
-            }
-        }
-        for cam in &camera_variants {
-            for (((setting, law_settings), (target_name, target)), (safety_name, safety)) in settings
-                .iter()
-                .flat_map(|s| targets.iter().map(move |t| (s, t)))
-                .flat_map(|st| safeties.iter().map(move |f| (st, f)))
-            {
-                let names: Vec<&str> =
-                    [cam.map(variant_name), setting.as_deref(), *target_name, *safety_name]
-                        .into_iter()
-                        .flatten()
-                        .collect();
-                let model_rig = model_rig(
-                    &solved.rig,
-                    spec.camera_error.as_ref(),
-                    cam.unwrap_or(CameraModelVariant::Nominal),
-                );
-                let variant = if names.is_empty() { "nominal".to_string() } else { names.join("-") };
-                runs.push(RunSetup {
-                    law: law.clone(),
-                    variant,
-                    law_settings: law_settings.clone(),
-                    plant_model: solved.model.clone(),
-                    controller_model: solved.model.with_scaled_dynamics(
-                        spec.model.mass_scale,
-                        spec.model.inertia_scale,
-                        spec.model.armature_scale,
-                    ),
-                    plant: spec.plant,
-                    true_rig: solved.rig,
-                    model_rig,
-                    marker: solved.marker,
-                    q0: initial.q,
-                    goals: goals.clone(),
-                    timing: spec.timing.clone(),
-                    noise: spec.noise.clone(),
-                    faults: spec.faults.clone(),
-                    filter: spec.filter,
-                    controller: spec.controller.clone(),
-                    duration_s: spec.duration_s,
-                    stale_frames: 3,
-                    early_stop: None,
-                    target: target
-                        .clone()
-                        .map(|spec| TargetSetup { spec, base_from_start: desired.base_from_marker }),
-                    safety: safety.clone(),
-                    calibration: CalibrationSetup::plan(&spec.calibration, &model_rig),
-                    rig_move,
-                });
             }
         }
     }
     Ok(runs)
 }
 
+/// The run of one choice on every axis.
+fn run_setup(scenario: &Scenario, solved: &Solved, shared: &Shared, c: Choice) -> RunSetup {
+    let spec = &scenario.spec;
+    RunSetup {
+        law: c.law.to_string(),
+        variant: c.variant,
+        law_settings: c.law_settings.clone(),
+        plant_model: solved.model.clone(),
+        controller_model: shared.controller_model.clone(),
+        plant: spec.plant,
+        true_rig: solved.rig,
+        model_rig: c.model_rig,
+        marker: solved.marker,
+        q0: shared.q0,
+        goals: shared.goals.clone(),
+        timing: spec.timing.clone(),
+        noise: spec.noise.clone(),
+        faults: spec.faults.clone(),
+        filter: spec.filter,
+        controller: spec.controller.clone(),
+        duration_s: spec.duration_s,
+        stale_frames: 3,
+        early_stop: None,
+        target: c.target.clone(),
+        safety: c.safety.clone(),
+        calibration: CalibrationSetup::plan(&spec.calibration, &c.model_rig),
+        rig_move: shared.rig_move,
+    }
+}
+
 /// Each goal's marker pose carried with the rig from `before` to `after` (the pose at which the
 /// moved rig sees the goal's pixels): base_from_marker' = G·base_from_marker, G the rig's
 /// motion in the base frame (base_from_left' · left_from_base).
-fn move_goals(goals: &mut [Goal], before: &crate::vision::StereoRig, after: &crate::vision::StereoRig) {
+fn move_goals(goals: &mut [Goal], before: &StereoRig, after: &StereoRig) {
     let pose = |c: &crate::vision::Camera| {
         let r = nalgebra::Rotation3::from_matrix_unchecked(c.rotation);
         nalgebra::Isometry3::from_parts(

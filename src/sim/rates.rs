@@ -13,8 +13,9 @@ pub struct Rates {
     pub dt_s: f64,
     /// Steps per torque-control update.
     pub control: usize,
-    /// Steps per law update (the feature filter predicts every step).
-    pub estimate: usize,
+    /// Steps per law update, from the scenario's `timing.estimate_dt_s` (the feature
+    /// filter predicts every step; the law reads its estimate at this period).
+    pub law: usize,
     /// Steps per camera frame.
     pub camera: usize,
     /// Steps from a frame's exposure to its delivery (0: the same step).
@@ -40,7 +41,7 @@ impl Rates {
         Rates {
             dt_s,
             control: steps(timing.control_dt_s, dt_s),
-            estimate: steps(timing.estimate_dt_s, dt_s),
+            law: steps(timing.estimate_dt_s, dt_s),
             camera: steps(timing.camera_dt_s, dt_s),
             latency: (timing.latency_s / dt_s).round() as usize,
             record: steps(timing.record_dt_s, dt_s),
@@ -55,8 +56,8 @@ impl Rates {
     }
 
     /// The period of the law (s).
-    pub fn estimate_dt_s(&self) -> f64 {
-        self.estimate as f64 * self.dt_s
+    pub fn law_dt_s(&self) -> f64 {
+        self.law as f64 * self.dt_s
     }
 
     /// The period of the torque controller (s).
@@ -75,8 +76,8 @@ impl Rates {
     }
 
     /// The law updates at step `k`.
-    pub fn estimate_tick(&self, k: usize) -> bool {
-        k % self.estimate == 0
+    pub fn law_tick(&self, k: usize) -> bool {
+        k % self.law == 0
     }
 
     /// The controller computes a new torque at step `k`.
@@ -102,11 +103,11 @@ mod tests {
     #[test]
     fn the_default_periods_are_the_papers_step_counts() {
         let r = Rates::new(&TimingSpec::default(), 40.0);
-        assert_eq!((r.control, r.estimate, r.camera, r.latency, r.record), (1, 4, 30, 0, 10));
+        assert_eq!((r.control, r.law, r.camera, r.latency, r.record), (1, 4, 30, 0, 10));
         assert_eq!(r.total, 40_000);
         assert!(!r.camera_tick(0) && r.camera_tick(30) && !r.camera_tick(31));
-        assert!(r.estimate_tick(0) && r.estimate_tick(8) && !r.estimate_tick(9));
-        assert_eq!(r.estimate_dt_s(), 0.004);
+        assert!(r.law_tick(0) && r.law_tick(8) && !r.law_tick(9));
+        assert_eq!(r.law_dt_s(), 0.004);
     }
 
     #[test]

@@ -1,7 +1,5 @@
 //! Everything one run needs, as runtime values: what `plan` builds from a solved scenario and
-//! what `simulate` consumes.
-
-use nalgebra::Isometry3;
+//! what `simulate` consumes. Nothing in it is built again from a spec during the run.
 
 use super::trajectory::Goal;
 use crate::calibration::{CalibrationSetup, RigMove};
@@ -10,9 +8,9 @@ use crate::control::ControllerSpec;
 use crate::laws::registry::LawSettings;
 use crate::physics::PlantConfig;
 use crate::robot::{JointVector, RobotModel};
-use crate::safety::SafetySpec;
+use crate::safety::Safety;
 use crate::scenario::spec::{FaultSpec, NoiseSpec, TimingSpec};
-use crate::target::TargetSpec;
+use crate::target::{TargetPath, TargetSpec};
 use crate::vision::{Marker, StereoRig};
 
 /// One run, owned, so runs can go to threads independently.
@@ -63,17 +61,18 @@ pub struct RunSetup {
     pub rig_move: Option<RigMove>,
     /// A moving target whose features are the law's goal (Sec. V); None: the fixed goals.
     pub target: Option<TargetSetup>,
-    /// Safety fields after the law, and the constraints they measure; None: none.
-    pub safety: Option<SafetySpec>,
+    /// Safety fields after the law, and the constraints they measure (built from the
+    /// scenario's `[safety]`, checked); None: none.
+    pub safety: Option<Safety>,
 }
 
-/// A run's moving target: the scenario's `[target]` and where its path starts.
+/// A run's moving target: the scenario's `[target]` and its path.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TargetSetup {
     /// The target as the scenario gives it (its `feed_forward` as this run uses it).
     pub spec: TargetSpec,
-    /// The marker pose the path starts from (the desired endpoint), base frame.
-    pub base_from_start: Isometry3<f64>,
+    /// Its path, from the desired endpoint's marker pose.
+    pub path: TargetPath,
 }
 
 /// When a run may end before its duration: its outcome is then already decided.

@@ -12,7 +12,7 @@
 //! A still-decreasing error at the end of a run is `not_converged`, with its decay rate, not a
 //! local minimum: a slow approach (joints nearly still, error shrinking) is not a stall.
 
-use super::metrics::pixel_error;
+use super::pixel_error::pixel_error;
 use super::trajectory::Trajectory;
 use crate::scenario::spec::ConvergenceSpec;
 

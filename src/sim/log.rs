@@ -1,0 +1,125 @@
+//! Log, the loop's last subsystem: the [`Trajectory`] so far. Every record period one sample
+//! of the truth (state, true image, true twist) with the servo's and the drive's latest
+//! outputs, and the truth-side samples of the run's features: the online estimate against the
+//! true rig, the safety constraints' margins, the moving target's intended and held poses.
+
+use nalgebra::Vector6;
+
+use super::drive::Drive;
+use super::instant::Instant;
+use super::markers::Markers;
+use super::rates::Rates;
+use super::sensing::Sensing;
+use super::servo::Servo;
+use super::setup::RunSetup;
+use super::stop::Stop;
+use super::trajectory::{ConstraintSample, Event, Sample, TargetSample, Trajectory};
+use crate::physics::Plant;
+use crate::robot::kinematics::{frame_jacobian, frame_pose, link_poses};
+use crate::safety::Safety;
+use crate::vision::{observe, PixelNoise};
+
+/// The log of one run in progress.
+pub struct Log {
+    traj: Trajectory,
+    /// Start of a moving target's tracking-error window (s), when the run tracks one.
+    track_from_s: Option<f64>,
+}
+
+impl Log {
+    /// An empty trajectory of `run`, with room for its samples.
+    pub fn start(run: &RunSetup, rates: &Rates) -> Log {
+        let constraint_names = run.safety.as_ref().map(Safety::constraint_names).unwrap_or_default();
+        Log {
+            traj: Trajectory {
+                law: run.law.clone(),
+                variant: run.variant.clone(),
+                goals: run.goals.clone(),
+                samples: Vec::with_capacity(rates.total / rates.record + 2),
+                events: Vec::new(),
+                stop: None,
+                hold_s: 0.0,
+                theta_hat: Vec::new(),
+                target: Vec::new(),
+                constraint_names,
+                constraints: Vec::new(),
+                calibration: Vec::new(),
+            },
+            track_from_s: run.target.as_ref().map(|t| t.spec.track_from()),
+        }
+    }
+
+    /// The events so far, for a subsystem to add to.
+    pub fn events(&mut self) -> &mut Vec<Event> {
+        &mut self.traj.events
+    }
+
+    /// The trajectory so far.
+    pub fn trajectory(&self) -> &Trajectory {
+        &self.traj
+    }
+
+    /// One sample at `now`: the true state and image, the law's and the controller's latest
+    /// outputs, and each feature's truth-side sample.
+    pub fn record(&mut self, run: &RunSetup, markers: &Markers, now: &Instant, parts: (&Plant, &Sensing, &Servo, &Drive)) {
+        let (plant, sensing, servo, drive) = parts;
+        let (t, q, qd) = (now.t, now.q, now.qd);
+        let model = &run.plant_model;
+        let poses = link_poses(model, &q);
+        let pose = frame_pose(&poses, &markers.plant);
+        let clean = observe(sensing.true_rig(), &run.marker, &pose, &mut PixelNoise::none());
+        if let Some(online) = sensing.online() {
+            self.traj.calibration.push(online.sample(t, sensing.true_rig()));
+        }
+        let twist: Vector6<f64> = frame_jacobian(model, &poses, &markers.plant) * qd;
+        let law = servo.latest();
+        self.traj.samples.push(Sample {
+            t,
+            q,
+            qd,
+            tau: plant.applied_torque(),
+            tau_command: drive.tau_command(),
+            base_from_marker: pose,
+            left_px: clean.left,
+            right_px: clean.right,
+            s: law.s.clone(),
+            e: law.e.clone(),
+            estimate_error_px: sensing.estimate_error_px(),
+            qd_r: servo.qd_r_at(t).0,
+            xdot_r: law.xdot_r.clone(),
+            twist,
+            s_norm: law.s_norm,
+            command_ratio: law.command_ratio,
+            s_q_norm: drive.s_q_norm(),
+            theta_drift: drive.theta_drift(),
+            goal: servo.goal(),
+        });
+        if let Some(safety) = &run.safety {
+            let state = safety.evaluate(model, &q, t);
+            self.traj.constraints.push(ConstraintSample {
+                margins: state.readings.iter().map(|r| r.margin).collect(),
+                active: state.readings.iter().map(|r| r.active).collect(),
+            });
+        }
+        if let (Some(stream), Some(track_from_s)) = (sensing.target(), self.track_from_s) {
+            let path = stream.path();
+            let intended = path.pose(t);
+            let seen = observe(&run.true_rig, &run.marker, &intended, &mut PixelNoise::none());
+            self.traj.target.push(TargetSample {
+                intended,
+                held: path.held_pose(t),
+                intended_left_px: seen.left,
+                intended_right_px: seen.right,
+                desired_px: stream.desired_px(),
+                detected: stream.detected(),
+                in_window: t >= track_from_s,
+            });
+        }
+    }
+
+    /// The trajectory of the run ended by `stop` (None: it ran its course or was decided),
+    /// with the servo's hold time and the drive's final θ̂.
+    pub fn finish(self, stop: Option<Stop>, hold_s: f64, theta_hat: Vec<f64>) -> Trajectory {
+        Trajectory { stop, hold_s, theta_hat, ..self.traj }
+    }
+}

@@ -1,0 +1,211 @@
+//! Sensing, the loop's first subsystem: what the controller knows of the world and when
+//! (DESIGN §1's "stereo rig observes" and "pose Kalman filter"). The true rig's frames go
+//! through the camera path into the feature filter, which predicts every step with the pixel
+//! motion the joints explain; a moving target's stream, the online camera estimate and a move
+//! of the true rig live here too.
+
+use nalgebra::Matrix6;
+
+use super::camera_path::{pixel_motion, pixel_motion_with, rms_error_px, CameraPath, PixelMotion, PixelMotionScratch};
+use super::instant::Instant;
+use super::markers::Markers;
+use super::rates::Rates;
+use super::setup::RunSetup;
+use super::target_servo::TargetFeed;
+use super::trajectory::Event;
+use crate::calibration::OnlineCalibration;
+use crate::control::feature_filter::FeatureFilter;
+use crate::error::Result;
+use crate::robot::JointVector;
+use crate::target::TargetStream;
+use crate::vision::{observe, PixelNoise, StereoObservation, StereoRig};
+
+/// The sensing side of one run in progress.
+pub struct Sensing {
+    camera: CameraPath,
+    filter: FeatureFilter,
+    /// ∂(pixels)/∂q at the last law update, for the filter's prediction, and the joint
+    /// angles of the last physics step (the filter predicts with J_pix·J(q)·Δq).
+    pixel_motion: PixelMotion,
+    pixel_scratch: PixelMotionScratch,
+    q_prev: JointVector,
+    /// The filtered pixels at the last law update (a buffer kept between updates).
+    pixels: Vec<f64>,
+    /// RMS error of the law's input pixels against the true pixels at the last update.
+    estimate_error_px: f64,
+    /// The rig the law sees (`run.model_rig`, or the online estimate) and the rig that makes
+    /// the images (`run.true_rig`, until a rig move).
+    model_rig: StereoRig,
+    true_rig: StereoRig,
+    online: Option<OnlineCalibration>,
+    /// A moving target's detections, when the run tracks one.
+    target: Option<TargetStream>,
+}
+
+impl Sensing {
+    /// The online estimator of `run` (None when off) and the rig the law sees at the start:
+    /// the estimator's guess, or the run's model rig.
+    pub fn starting_rig(run: &RunSetup) -> (Option<OnlineCalibration>, StereoRig) {
+        let online = run.calibration.as_ref().map(|c| OnlineCalibration::new(c, &run.model_rig));
+        let model_rig = online.as_ref().map_or(run.model_rig, |o| *o.rig());
+        (online, model_rig)
+    }
+
+    /// The first frame exposed at rest at q0 and in the filter; the target's first detection.
+    /// `start` is [`Sensing::starting_rig`]'s.
+    pub fn start(
+        run: &RunSetup,
+        rates: &Rates,
+        markers: &Markers,
+        start: (Option<OnlineCalibration>, StereoRig),
+    ) -> Result<Sensing> {
+        let (online, model_rig) = start;
+        let start_pose = markers.true_pose(run, &run.q0);
+        let (camera, first) = CameraPath::start(
+            &run.true_rig,
+            &run.marker,
+            &run.noise,
+            &run.faults,
+            rates.latency,
+            run.stale_frames,
+            &start_pose,
+        )?;
+        let filter = FeatureFilter::new(run.filter, &first, 0.0, rates.latency);
+        let start_jacobian = markers.model_jacobian(run, &run.q0);
+        // Without triangulated corners the filter predicts with its residual rate alone.
+        let pixel_motion = pixel_motion(&model_rig, &first, &start_jacobian).unwrap_or_default();
+        let target = match &run.target {
+            Some(t) => Some(TargetStream::start(&t.spec, t.path.clone(), &run.true_rig, &run.marker, rates.latency)?),
+            None => None,
+        };
+        Ok(Sensing {
+            camera,
+            filter,
+            pixel_motion,
+            pixel_scratch: PixelMotionScratch::default(),
+            q_prev: run.q0,
+            pixels: Vec::new(),
+            estimate_error_px: 0.0,
+            model_rig,
+            true_rig: run.true_rig,
+            online,
+            target,
+        })
+    }
+
+    /// The filters to this step's time, with the pixels' motion explained by the joints'
+    /// motion since the last step (nothing to predict at step 0).
+    pub fn predict(&mut self, now: &Instant) {
+        if now.k == 0 {
+            return;
+        }
+        let ds = self.pixel_motion * (now.q - self.q_prev);
+        self.filter.predict(now.t, ds.as_slice());
+        self.q_prev = now.q;
+        if let Some(target) = &mut self.target {
+            target.predict(now.t);
+        }
+    }
+
+    /// The true rig moved when its time has come; a frame exposed when `camera_tick`; the
+    /// frames due delivered to the filters.
+    pub fn sense(&mut self, run: &RunSetup, markers: &Markers, now: &Instant, camera_tick: bool, events: &mut Vec<Event>) {
+        let (k, t) = (now.k, now.t);
+        self.move_rig(run, t);
+        if camera_tick {
+            let pose = markers.true_pose(run, &now.q);
+            self.camera.expose(k, t, &pose, events);
+            if let Some(target) = &mut self.target {
+                target.expose(k, t);
+            }
+            if let Some(online) = &mut self.online {
+                online.exposed(t, &now.q);
+            }
+        }
+        self.camera.deliver(k, t, &mut self.filter, events);
+        if let Some(target) = &mut self.target {
+            target.deliver(k);
+        }
+    }
+
+    /// The true rig moves when the scenario's time for it has come (the controller is not told).
+    fn move_rig(&mut self, run: &RunSetup, t: f64) {
+        if let Some(m) = &run.rig_move {
+            if t + 1e-12 >= m.at_s && self.true_rig != m.rig {
+                self.true_rig = m.rig;
+                self.camera.move_rig(&m.rig);
+            }
+        }
+    }
+
+    /// The online estimate refitted with the frames just delivered: its rig when it changed
+    /// (for the servo to try), None otherwise or without online calibration.
+    pub fn refit(&mut self, run: &RunSetup, markers: &Markers) -> Option<StereoRig> {
+        let online = self.online.as_mut()?;
+        let frames = self.camera.delivered();
+        online.delivered(frames, &run.controller_model, &markers.model, &run.marker).then(|| *online.rig())
+    }
+
+    /// From now on the law sees `rig` (a refit the servo could use); whether it is the first
+    /// fit, which ends the initial guess.
+    pub fn adopt(&mut self, rig: StereoRig) -> bool {
+        self.model_rig = rig;
+        self.online.as_mut().is_some_and(OnlineCalibration::take_first_fit)
+    }
+
+    /// What the law reads at an update at `now`: the filtered pixels as the law sees them
+    /// (stale corners left out). Also measures the estimate against the truth and refreshes the
+    /// pixel motion at the controller's marker Jacobian `robot_jacobian`.
+    pub fn law_input(
+        &mut self,
+        run: &RunSetup,
+        markers: &Markers,
+        now: &Instant,
+        robot_jacobian: &Matrix6<f64>,
+    ) -> StereoObservation {
+        let mut values = std::mem::take(&mut self.pixels);
+        self.filter.values_into(&mut values);
+        let truth = observe(&self.true_rig, &run.marker, &markers.true_pose(run, &now.q), &mut PixelNoise::none());
+        self.estimate_error_px = rms_error_px(&values, &truth);
+        let current = self.camera.observation(&values);
+        if let Ok(m) = pixel_motion_with(&self.model_rig, &values, robot_jacobian, &mut self.pixel_scratch) {
+            self.pixel_motion = m;
+        }
+        self.pixels = values;
+        current
+    }
+
+    /// The target's desired features and their rate now, and whether a re-acquisition
+    /// restarted its filter since the last call; None without a target.
+    pub fn target_feed(&mut self) -> Option<TargetFeed> {
+        let target = self.target.as_mut()?;
+        let restarted = target.take_restart();
+        let (desired, rate) = target.desired();
+        Some(TargetFeed { restarted, desired, rate })
+    }
+
+    /// The rig the law sees.
+    pub fn model_rig(&self) -> &StereoRig {
+        &self.model_rig
+    }
+
+    /// The rig that makes the images now.
+    pub fn true_rig(&self) -> &StereoRig {
+        &self.true_rig
+    }
+
+    /// RMS error of the law's input pixels against the truth at the last law update (px).
+    pub fn estimate_error_px(&self) -> f64 {
+        self.estimate_error_px
+    }
+
+    /// The online estimator, when the run has one.
+    pub fn online(&self) -> Option<&OnlineCalibration> {
+        self.online.as_ref()
+    }
+
+    /// The moving target's stream, when the run tracks one.
+    pub fn target(&self) -> Option<&TargetStream> {
+        self.target.as_ref()
+    }
+}
