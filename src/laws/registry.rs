@@ -171,7 +171,8 @@ pub fn build(name: &str, settings: &LawSettings) -> Option<Box<dyn Law>> {
 
 /// [`build`], or [`Error::UnknownLaw`] naming the registered laws.
 pub fn build_known(name: &str, settings: &LawSettings) -> Result<Box<dyn Law>> {
-    build(name, settings).ok_or_else(|| Error::UnknownLaw { name: name.to_string(), known: names().join(", ") })
+    build(name, settings)
+        .ok_or_else(|| Error::UnknownLaw { name: name.to_string(), known: names().join(", ") })
 }
 
 /// The index in s of the Euler pitch of the law called `name` ([`Law::euler_pitch_index`]):

@@ -119,7 +119,8 @@ pub fn recorded_law_settings(recording: &Recording) -> LawSettings {
     }
     let read = |text: &str| toml::from_str::<Tables>(text).ok().and_then(|t| t.law_settings);
     let meta = &recording.metadata;
-    let base = read(&meta.scenario_toml).or_else(|| meta.include_toml.as_deref().and_then(read)).unwrap_or_default();
+    let base =
+        read(&meta.scenario_toml).or_else(|| meta.include_toml.as_deref().and_then(read)).unwrap_or_default();
     let traj = &recording.trajectory;
     let Some(axis) = entry(&traj.law).and_then(|e| e.setting) else { return base };
     traj.variant.split('-').find_map(|v| (axis.with)(&base, v)).unwrap_or(base)

@@ -48,7 +48,9 @@ impl Drive {
             return Err(Stop::NonFiniteState { t });
         }
         match (0..6).find(|&j| qd[j].abs() > rated[j]) {
-            Some(j) => Err(Stop::Overspeed { joint: j + 1, speed_rad_s: qd[j].abs(), max_rad_s: rated[j], t }),
+            Some(j) => {
+                Err(Stop::Overspeed { joint: j + 1, speed_rad_s: qd[j].abs(), max_rad_s: rated[j], t })
+            }
             None => Ok(()),
         }
     }

@@ -61,7 +61,13 @@ impl Log {
 
     /// One sample at `now`: the true state and image, the law's and the controller's latest
     /// outputs, and each feature's truth-side sample.
-    pub fn record(&mut self, run: &RunSetup, markers: &Markers, now: &Instant, parts: (&Plant, &Sensing, &Servo, &Drive)) {
+    pub fn record(
+        &mut self,
+        run: &RunSetup,
+        markers: &Markers,
+        now: &Instant,
+        parts: (&Plant, &Sensing, &Servo, &Drive),
+    ) {
         let (plant, sensing, servo, drive) = parts;
         let (t, q, qd) = (now.t, now.q, now.qd);
         let model = &run.plant_model;

@@ -6,8 +6,8 @@ use serde::Serialize;
 use std::collections::BTreeMap;
 
 use super::constraint_metrics::{constraint_metrics, ConstraintMetrics};
-pub use super::pixel_error::pixel_error;
 use super::mechanism::{failure, Failure};
+pub use super::pixel_error::pixel_error;
 use super::stall::{stalled, window_stats, WindowStats};
 use super::tracking::{tracking_metrics, TrackingMetrics};
 use super::trajectory::{Status, Trajectory};

@@ -50,7 +50,8 @@ fn camera_axis(scenario: &Scenario, solved: &Solved) -> Axis<StereoRig> {
     variants
         .into_iter()
         .map(|v| {
-            let rig = model_rig(&solved.rig, spec.camera_error.as_ref(), v.unwrap_or(CameraModelVariant::Nominal));
+            let rig =
+                model_rig(&solved.rig, spec.camera_error.as_ref(), v.unwrap_or(CameraModelVariant::Nominal));
             (v.map(|v| variant_name(v).to_string()), rig)
         })
         .collect()
@@ -157,7 +158,8 @@ impl Shared {
             move_goals(&mut goals, &solved.rig, &m.rig);
         }
         let m = &spec.model;
-        let controller_model = solved.model.with_scaled_dynamics(m.mass_scale, m.inertia_scale, m.armature_scale);
+        let controller_model =
+            solved.model.with_scaled_dynamics(m.mass_scale, m.inertia_scale, m.armature_scale);
         Ok(Shared { goals, rig_move, controller_model, q0: initial.q })
     }
 }
@@ -201,7 +203,8 @@ pub fn plan_laws(scenario: &Scenario, solved: &Solved, laws: &[String]) -> Resul
                 for (target_name, target) in &targets {
                     for (safety_name, safety) in &safeties {
                         let variant = variant_of([cam, setting, target_name, safety_name]);
-                        let choice = Choice { law, variant, law_settings, model_rig: *model_rig, target, safety };
+                        let choice =
+                            Choice { law, variant, law_settings, model_rig: *model_rig, target, safety };
                         runs.push(run_setup(scenario, solved, &shared, choice));
                     }
                 }

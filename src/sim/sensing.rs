@@ -6,7 +6,9 @@
 
 use nalgebra::Matrix6;
 
-use super::camera_path::{pixel_motion, pixel_motion_with, rms_error_px, CameraPath, PixelMotion, PixelMotionScratch};
+use super::camera_path::{
+    pixel_motion, pixel_motion_with, rms_error_px, CameraPath, PixelMotion, PixelMotionScratch,
+};
 use super::instant::Instant;
 use super::markers::Markers;
 use super::rates::Rates;
@@ -75,7 +77,9 @@ impl Sensing {
         // Without triangulated corners the filter predicts with its residual rate alone.
         let pixel_motion = pixel_motion(&model_rig, &first, &start_jacobian).unwrap_or_default();
         let target = match &run.target {
-            Some(t) => Some(TargetStream::start(&t.spec, t.path.clone(), &run.true_rig, &run.marker, rates.latency)?),
+            Some(t) => {
+                Some(TargetStream::start(&t.spec, t.path.clone(), &run.true_rig, &run.marker, rates.latency)?)
+            }
             None => None,
         };
         Ok(Sensing {
@@ -109,7 +113,14 @@ impl Sensing {
 
     /// The true rig moved when its time has come; a frame exposed when `camera_tick`; the
     /// frames due delivered to the filters.
-    pub fn sense(&mut self, run: &RunSetup, markers: &Markers, now: &Instant, camera_tick: bool, events: &mut Vec<Event>) {
+    pub fn sense(
+        &mut self,
+        run: &RunSetup,
+        markers: &Markers,
+        now: &Instant,
+        camera_tick: bool,
+        events: &mut Vec<Event>,
+    ) {
         let (k, t) = (now.k, now.t);
         self.move_rig(run, t);
         if camera_tick {
@@ -165,7 +176,8 @@ impl Sensing {
     ) -> StereoObservation {
         let mut values = std::mem::take(&mut self.pixels);
         self.filter.values_into(&mut values);
-        let truth = observe(&self.true_rig, &run.marker, &markers.true_pose(run, &now.q), &mut PixelNoise::none());
+        let truth =
+            observe(&self.true_rig, &run.marker, &markers.true_pose(run, &now.q), &mut PixelNoise::none());
         self.estimate_error_px = rms_error_px(&values, &truth);
         let current = self.camera.observation(&values);
         if let Ok(m) = pixel_motion_with(&self.model_rig, &values, robot_jacobian, &mut self.pixel_scratch) {

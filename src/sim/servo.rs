@@ -71,7 +71,12 @@ fn goal_observation(g: &Goal) -> StereoObservation {
 
 impl<'a> Servo<'a> {
     /// `law` on the run's first goal as seen through `model_rig`, the reference at rest.
-    pub fn start(run: &'a RunSetup, rates: &Rates, mut law: Box<dyn Law>, model_rig: &StereoRig) -> Result<Servo<'a>> {
+    pub fn start(
+        run: &'a RunSetup,
+        rates: &Rates,
+        mut law: Box<dyn Law>,
+        model_rig: &StereoRig,
+    ) -> Result<Servo<'a>> {
         law.set_goal(&LawContext { rig: model_rig, marker: &run.marker }, &goal_observation(&run.goals[0]))?;
         let n = law.dim();
         let target = run.target.as_ref().map(|t| GoalRate::new(&t.spec, law.as_ref()));

@@ -1,5 +1,7 @@
 //! Everything one run needs, as runtime values: what `plan` builds from a solved scenario and
-//! what `simulate` consumes. Nothing in it is built again from a spec during the run.
+//! what `simulate` consumes. The objects runs share are built by `plan` once (the safety
+//! fields, a target's path, the online estimator's initial guess); a run's start builds only
+//! its own state from them (filters, the target's stream, the estimator).
 
 use super::trajectory::Goal;
 use crate::calibration::{CalibrationSetup, RigMove};

@@ -77,7 +77,8 @@ impl GoalRate {
         let Some(earlier) = self.earlier.as_mut() else {
             return Ok(None);
         };
-        let de = goal_rate_wrapped(law, earlier.as_mut(), ctx, current, &feed.desired, &feed.rate, &self.angles)?;
+        let de =
+            goal_rate_wrapped(law, earlier.as_mut(), ctx, current, &feed.desired, &feed.rate, &self.angles)?;
         let weight = match self.restarted_at {
             Some(t_r) if self.blend_s > 0.0 => ((t - t_r) / self.blend_s).min(1.0),
             _ => 1.0,
