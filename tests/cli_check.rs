@@ -11,7 +11,7 @@ fn check(path: &str) -> std::process::Output {
 
 #[test]
 fn every_table_i_endpoint_is_reproduced_within_a_pixel_and_seen_by_both_cameras() {
-    let model = vs6d_sim::robot::RobotModel::from_urdf_file(std::path::Path::new("urdf/tx90.urdf")).unwrap();
+    let model = common::tx90();
     for path in PAPER_SCENARIOS {
         let out = check(path);
         assert!(out.status.success(), "{path}: {}", String::from_utf8_lossy(&out.stderr));

@@ -4,26 +4,14 @@ mod common;
 
 use serde_json::Value;
 
-use common::vs6d;
+use common::{run_summary, vs6d};
 
 #[test]
 fn a_short_run_writes_every_summary_field_and_every_claim() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("t1");
-    let o = vs6d(&[
-        "run",
-        "scenarios/test1_large_motion.toml",
-        "--duration",
-        "1.5",
-        "--laws",
-        "6dvs,ibvs",
-        "-j",
-        "2",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let args = ["scenarios/test1_large_motion.toml", "--duration", "1.5", "--laws", "6dvs,ibvs", "-j", "2"];
+    let (o, v) = run_summary(&args, &out);
     assert_eq!(v["scenario"], "test1_large_motion");
     let runs = v["runs"].as_array().unwrap();
     assert_eq!(runs.iter().map(|r| r["law"].as_str().unwrap()).collect::<Vec<_>>(), ["6dvs", "ibvs"]);
@@ -74,10 +62,7 @@ fn a_short_run_writes_every_summary_field_and_every_claim() {
 fn claims_on_laws_that_did_not_run_are_not_evaluated() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("t1");
-    let args = ["run", "scenarios/test1_large_motion.toml", "--laws", "pbvs", "--no-mcap", "--out"];
-    let o = vs6d(&[&args[..], &[out.to_str().unwrap()]].concat());
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let (o, v) = run_summary(&["scenarios/test1_large_motion.toml", "--laws", "pbvs", "--no-mcap"], &out);
     let runs = v["runs"].as_array().unwrap();
     assert_eq!(runs.len(), 1);
     assert_eq!(runs[0]["status"], "converged", "the claim on all laws would hold for PBVS alone");

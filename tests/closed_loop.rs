@@ -5,7 +5,7 @@ mod common;
 
 use nalgebra::DVector;
 use vs6d_sim::error::Result;
-use vs6d_sim::laws::registry::build;
+use vs6d_sim::laws::registry::{build, LAWS};
 use vs6d_sim::laws::{Law, LawContext, LawEval};
 use vs6d_sim::scenario::spec::ConvergenceSpec;
 use vs6d_sim::scenario::spec::FaultSpec;
@@ -61,29 +61,12 @@ fn converges(law: &str) {
     assert_ne!(f.status, Status::Converged, "{law} with the sign reversed must not converge: {f:?}");
 }
 
+/// Every registered law, so that a new one is checked as soon as it is in the registry.
 #[test]
-fn sixdvs_converges_and_fails_flipped() {
-    converges("6dvs");
-}
-
-#[test]
-fn ibvs_converges_and_fails_flipped() {
-    converges("ibvs");
-}
-
-#[test]
-fn pbvs_converges_and_fails_flipped() {
-    converges("pbvs");
-}
-
-#[test]
-fn dvs25_converges_and_fails_flipped() {
-    converges("2.5dvs");
-}
-
-#[test]
-fn g6dvs_converges_and_fails_flipped() {
-    converges("g6dvs");
+fn every_registered_law_converges_and_fails_flipped() {
+    for law in LAWS {
+        converges(law.name);
+    }
 }
 
 #[test]

@@ -21,7 +21,7 @@ fn desired(t: f64) -> (JointVector, JointVector, JointVector) {
 /// Track q_d with q̇_r = q̇_d − Λ(q − q_d); returns the RMS position error over the last
 /// `tail` seconds.
 fn track(controller_model: &RobotModel, spec: &ControllerSpec, seconds: f64, tail: f64) -> f64 {
-    let truth = common::model();
+    let truth = common::tx90();
     let mut plant =
         Plant::new(&truth, &PlantConfig { friction: false, ..PlantConfig::default() }, DEFAULT_DT_S).unwrap();
     plant.set_state(&desired(0.0).0, &desired(0.0).1).unwrap();
@@ -50,7 +50,7 @@ fn track(controller_model: &RobotModel, spec: &ControllerSpec, seconds: f64, tai
 }
 
 fn wrong_model() -> RobotModel {
-    let mut m = common::model();
+    let mut m = common::tx90();
     for j in &mut m.joints {
         j.inertial.mass *= 0.7;
         j.inertial.inertia *= 0.7;
@@ -61,7 +61,7 @@ fn wrong_model() -> RobotModel {
 #[test]
 fn tracking_error_is_small_with_the_true_model() {
     let spec = ControllerSpec { adaptation_gain: 0.0, ..ControllerSpec::default() };
-    let rms = track(&common::model(), &spec, 4.0, 2.0);
+    let rms = track(&common::tx90(), &spec, 4.0, 2.0);
     assert!(rms < 2e-3, "rms {rms}");
 }
 
@@ -86,8 +86,8 @@ fn adaptation_reduces_the_error_of_a_wrong_model() {
 fn pd_gravity_tracks_worse_than_the_full_model() {
     let pd = ControllerSpec { mode: ControllerMode::PdGravity, ..ControllerSpec::default() };
     let full = ControllerSpec { adaptation_gain: 0.0, ..ControllerSpec::default() };
-    let e_pd = track(&common::model(), &pd, 4.0, 2.0);
-    let e_full = track(&common::model(), &full, 4.0, 2.0);
+    let e_pd = track(&common::tx90(), &pd, 4.0, 2.0);
+    let e_full = track(&common::tx90(), &full, 4.0, 2.0);
     assert!(e_full < e_pd, "full {e_full} pd {e_pd}");
 }
 

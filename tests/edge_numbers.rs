@@ -86,21 +86,8 @@ fn assert_run_rejected(case: &Case, extra: &[&str], flag: &str, why: &str) {
 /// Run `case` briefly and return the runs of its summary.json.
 fn short_run(case: &Case, laws: &str, duration: &str) -> Vec<Value> {
     let out = case.dir.path().join("out");
-    let o = vs6d(&[
-        "run",
-        case.path.to_str().unwrap(),
-        "--no-mcap",
-        "--laws",
-        laws,
-        "--duration",
-        duration,
-        "-j",
-        "2",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let args = [case.path.to_str().unwrap(), "--no-mcap", "--laws", laws, "--duration", duration, "-j", "2"];
+    let (_, v) = common::run_summary(&args, &out);
     v["runs"].as_array().unwrap().clone()
 }
 

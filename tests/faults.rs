@@ -327,13 +327,7 @@ fn small_lambda_scenario(dir: &Path) -> std::path::PathBuf {
 }
 
 fn batch(scenario: &Path, laws: &str, out: &Path) -> serde_json::Value {
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_vs6d-sim"))
-        .args(["run", scenario.to_str().unwrap(), "--laws", laws, "--duration", "3", "-j", "2", "--out"])
-        .arg(out)
-        .output()
-        .expect("runs");
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).expect("valid JSON")
+    common::run_summary(&[scenario.to_str().unwrap(), "--laws", laws, "--duration", "3", "-j", "2"], out).1
 }
 
 #[test]

@@ -12,7 +12,7 @@ use vs6d_sim::robot::{JointVector, DOF};
 
 #[test]
 fn the_friction_columns_times_the_urdf_coefficients_are_the_plants_friction() {
-    let model = common::model();
+    let model = common::tx90();
     // A short step, holding gravity, keeps q̇ within 1e-4 rad/s of its start: the plant's
     // friction, linearised around the start and evaluated at the end, is then exact to ≈ 1e-5.
     let dt = 1e-5;
@@ -72,7 +72,7 @@ fn desired(t: f64) -> (JointVector, JointVector, JointVector) {
 /// Track q_d on the plant with its shipped friction, the controller knowing the true inertias
 /// (Γ = 0 for them); the RMS joint position error over the last `tail` s and θ̂_f at the end.
 fn track(spec: &ControllerSpec, seconds: f64, tail: f64) -> (f64, Vec<f64>) {
-    let model = common::model();
+    let model = common::tx90();
     let mut plant = Plant::new(&model, &PlantConfig::default(), DEFAULT_DT_S).unwrap();
     plant.set_state(&desired(0.0).0, &desired(0.0).1).unwrap();
     let mut ctrl = JointController::new(spec, &model);
@@ -111,7 +111,7 @@ fn spec(friction_adaptation: bool, velocity: FrictionVelocity) -> ControllerSpec
 fn adapting_friction_removes_most_of_the_tracking_error_it_causes() {
     let (seconds, tail) = (20.0, 5.0);
     let (without, _) = track(&spec(false, FrictionVelocity::Reference), seconds, tail);
-    let model = common::model();
+    let model = common::tx90();
     for velocity in [FrictionVelocity::Reference, FrictionVelocity::Measured] {
         let (with, theta) = track(&spec(true, velocity), seconds, tail);
         assert!(with < 0.3 * without, "{velocity:?}: with friction adaptation {with}, without {without}");

@@ -8,7 +8,7 @@ use proptest::prelude::*;
 use vs6d_sim::laws::dvs25::ReferencePoint;
 use vs6d_sim::laws::ibvs::Interaction;
 use vs6d_sim::laws::joint_path::visual_jacobian;
-use vs6d_sim::laws::registry::{build, names, LawSettings};
+use vs6d_sim::laws::registry::{build, names, LawSettings, LAWS};
 use vs6d_sim::laws::virtual_cameras::VirtualCameras;
 use vs6d_sim::laws::LawContext;
 use vs6d_sim::robot::JointVector;
@@ -35,7 +35,7 @@ fn check_law_seeing(
     dq: JointVector,
     hide: impl Fn(&mut StereoObservation),
 ) -> Result<(), TestCaseError> {
-    let m = common::model();
+    let m = common::tx90();
     let rig = common::facing_rig(&m);
     let marker = Marker::square(0.1);
     let ctx = LawContext { rig: &rig, marker: &marker };
@@ -74,31 +74,16 @@ fn offset() -> impl Strategy<Value = JointVector> {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(24))]
 
+    /// Every registered law with its default reference point, so that a new one is checked
+    /// as soon as it is in the registry.
     #[test]
-    fn sixdvs_jacobian_matches_finite_differences(dq in offset()) {
-        check_law("6dvs", ReferencePoint::Corner1, dq)?;
+    fn every_registered_law_jacobian_matches_finite_differences(dq in offset()) {
+        for law in LAWS {
+            check_law(law.name, ReferencePoint::Corner1, dq)?;
+        }
     }
 
-    #[test]
-    fn ibvs_jacobian_matches_finite_differences(dq in offset()) {
-        check_law("ibvs", ReferencePoint::Corner1, dq)?;
-    }
-
-    #[test]
-    fn pbvs_jacobian_matches_finite_differences(dq in offset()) {
-        check_law("pbvs", ReferencePoint::Corner1, dq)?;
-    }
-
-    #[test]
-    fn g6dvs_jacobian_matches_finite_differences(dq in offset()) {
-        check_law("g6dvs", ReferencePoint::Corner1, dq)?;
-    }
-
-    #[test]
-    fn dvs25_corner_jacobian_matches_finite_differences(dq in offset()) {
-        check_law("2.5dvs", ReferencePoint::Corner1, dq)?;
-    }
-
+    /// 2.5DVS's other reference point, the marker centre (a setting of that law, not a law).
     #[test]
     fn dvs25_centre_jacobian_matches_finite_differences(dq in offset()) {
         check_law("2.5dvs", ReferencePoint::Centre, dq)?;
@@ -129,7 +114,7 @@ struct Loss {
 /// With corners lost, IBVS under `interaction` gives a finite 16 × 6 J and a 16-vector e whose
 /// lost rows are zero and whose other rows are those of the full observation.
 fn lost_corners_drop_their_rows(interaction: Interaction) {
-    let m = common::model();
+    let m = common::tx90();
     let rig = common::facing_rig(&m);
     let marker = Marker::square(0.1);
     let ctx = LawContext { rig: &rig, marker: &marker };
@@ -194,7 +179,7 @@ proptest! {
 fn ibvs_current_needs_three_corners_seen_by_both_cameras_and_says_so() {
     // Corner depths come from stereo: with two corners in both images, the others cannot be
     // placed, and the current and mean matrices say so; the desired one needs no depth.
-    let m = common::model();
+    let m = common::tx90();
     let rig = common::facing_rig(&m);
     let marker = Marker::square(0.1);
     let ctx = LawContext { rig: &rig, marker: &marker };
@@ -226,7 +211,7 @@ fn every_registered_law_builds() {
 
 #[test]
 fn ibvs_needs_three_image_points_and_says_so() {
-    let m = common::model();
+    let m = common::tx90();
     let rig = common::facing_rig(&m);
     let marker = Marker::square(0.1);
     let ctx = LawContext { rig: &rig, marker: &marker };

@@ -28,7 +28,7 @@ fn pixels(obs: &vs6d_sim::vision::StereoObservation) -> Vec<f64> {
 
 #[test]
 fn every_laws_goal_rate_matches_a_central_difference_of_its_error() {
-    let model = common::model();
+    let model = common::tx90();
     let rig = common::facing_rig(&model);
     let marker = Marker::square(0.1);
     let ctx = LawContext { rig: &rig, marker: &marker };

@@ -4,11 +4,13 @@
 //! error does: less than 1 against 4 solver iterations of the implicit step, the difference
 //! `tests/solver_iterations.rs` already accepts.
 
+mod common;
+
 use std::path::Path;
 
 use vs6d_sim::physics::{Coriolis, Plant, PlantConfig, DEFAULT_DT_S};
 use vs6d_sim::robot::dynamics::gravity_torque;
-use vs6d_sim::robot::{JointVector, RobotModel, DOF};
+use vs6d_sim::robot::{JointVector, DOF};
 use vs6d_sim::sim::{simulate, RunSetup};
 
 fn worst_marker_mm(a: &RunSetup, b: &RunSetup) -> f64 {
@@ -52,8 +54,7 @@ fn explicit_and_implicit_coriolis_give_closer_closed_loop_runs_than_one_and_four
 
 #[test]
 fn a_fast_wrist_motion_moves_alike_with_either_coriolis_term() {
-    let model = RobotModel::from_urdf_file(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/tx90.urdf")))
-        .unwrap();
+    let model = common::tx90();
     let rated = model.max_speeds();
     let q0 = JointVector::from([0.3, -0.5, 1.2, 0.0, 0.9, 0.0]);
     // A bang-bang wrist torque that swings joints 4–6 to about their rated speeds; the arm

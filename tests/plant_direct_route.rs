@@ -3,16 +3,13 @@
 //! ones that hold joints at their limits, at 1 and 4 solver iterations, and the same
 //! closed-loop runs; the explicit Coriolis step against the model's forward dynamics.
 
+mod common;
+
 use std::path::Path;
 
 use vs6d_sim::physics::{acceleration_under, Coriolis, Plant, PlantConfig, PlantRoute, DEFAULT_DT_S};
 use vs6d_sim::robot::dynamics::{forward_dynamics, gravity_torque};
 use vs6d_sim::robot::{JointVector, RobotModel, DOF};
-
-fn model() -> RobotModel {
-    RobotModel::from_urdf_file(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/tx90.urdf")))
-        .expect("the project URDF loads")
-}
 
 const Q0: [f64; DOF] = [0.3, -0.5, 1.2, 0.4, -0.7, 0.2];
 
@@ -47,7 +44,7 @@ fn assert_routes_agree(
     seconds: f64,
     tau: impl Fn(f64, &JointVector) -> JointVector,
 ) -> [bool; DOF] {
-    let model = model();
+    let model = common::tx90();
     let config = |route| PlantConfig {
         solver_iterations: iterations,
         route,
@@ -67,7 +64,7 @@ fn assert_routes_agree(
 
 #[test]
 fn the_direct_route_is_the_pipeline_bit_for_bit_on_a_profile_moving_every_joint() {
-    let model = model();
+    let model = common::tx90();
     let amplitude = [60.0, 80.0, 40.0, 10.0, 8.0, 3.0];
     let frequency_hz = [0.7, 0.45, 0.9, 1.3, 1.1, 1.7];
     let tau = |t: f64, q: &JointVector| {
@@ -81,7 +78,7 @@ fn the_direct_route_is_the_pipeline_bit_for_bit_on_a_profile_moving_every_joint(
 
 #[test]
 fn the_direct_route_is_the_pipeline_bit_for_bit_with_joints_held_at_their_limits() {
-    let model = model();
+    let model = common::tx90();
     // Joint 5 alone, then joints 2, 3 and 5 at once (rows solved in the pipeline's order).
     let pushes = [
         ("joint 5 at its limit", [0.0, 0.0, 0.0, 0.0, 30.0, 0.0], vec![4]),
@@ -115,7 +112,7 @@ fn closed_loop_runs_are_the_same_on_both_routes() {
 
 #[test]
 fn the_explicit_step_has_the_models_acceleration() {
-    let model = model();
+    let model = common::tx90();
     let qd = JointVector::from([0.5, -0.4, 0.8, -1.0, 1.2, -1.5]);
     let tau = JointVector::from([40.0, -30.0, 12.0, 3.0, -2.0, 0.05]);
     for q in [JointVector::from(Q0), JointVector::from([-1.0, 0.6, -0.4, 1.5, 1.0, -2.0])] {
@@ -136,5 +133,5 @@ fn the_explicit_step_has_the_models_acceleration() {
 fn explicit_coriolis_is_refused_on_the_pipeline_route() {
     let config =
         PlantConfig { coriolis: Coriolis::Explicit, route: PlantRoute::Pipeline, ..PlantConfig::default() };
-    assert!(Plant::new(&model(), &config, DEFAULT_DT_S).is_err());
+    assert!(Plant::new(&common::tx90(), &config, DEFAULT_DT_S).is_err());
 }

@@ -2,18 +2,12 @@
 //! compensation from the model holds the plant still, a torque step gives the model's
 //! acceleration, and the real-robot effects (saturation, friction, limits) act as documented.
 
-use std::path::Path;
-use std::time::Instant;
+mod common;
 
 use vs6d_sim::physics::{acceleration_under, Plant, PlantConfig, DEFAULT_DT_S, LIMIT_BAND_RAD};
 use vs6d_sim::robot::dynamics::{bias_torque, forward_dynamics, gravity_torque, mass_matrix};
 use vs6d_sim::robot::kinematics::link_poses;
 use vs6d_sim::robot::{JointVector, RobotModel};
-
-fn model() -> RobotModel {
-    RobotModel::from_urdf_file(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/tx90.urdf")))
-        .expect("the project URDF loads")
-}
 
 fn configs() -> [JointVector; 3] {
     [
@@ -33,7 +27,7 @@ fn rel_err(a: &JointVector, b: &JointVector) -> f64 {
 
 #[test]
 fn model_gravity_torque_holds_the_plant_still_for_five_seconds() {
-    let model = model();
+    let model = common::tx90();
     for (i, q0) in configs().iter().enumerate() {
         let mut plant = Plant::new(&model, &no_friction(), DEFAULT_DT_S).unwrap();
         plant.set_state(q0, &JointVector::zeros()).unwrap();
@@ -54,7 +48,7 @@ fn model_gravity_torque_holds_the_plant_still_for_five_seconds() {
 
 #[test]
 fn one_step_acceleration_matches_forward_dynamics() {
-    let model = model();
+    let model = common::tx90();
     let dtau = JointVector::from([40.0, -30.0, 12.0, 3.0, -2.0, 0.05]);
     let qd_moving = JointVector::from([0.5, -0.4, 0.8, -1.0, 1.2, -1.5]);
     for iterations in [4, 1] {
@@ -86,7 +80,7 @@ fn one_step_acceleration_matches_forward_dynamics() {
 fn zero_torque_falls_as_the_model_says() {
     // Without gravity compensation the arm must fall with the model's −M⁻¹g: catches a gravity
     // sign or CoM error that a matched pair of torques could hide.
-    let model = model();
+    let model = common::tx90();
     for q in configs() {
         let tau = JointVector::zeros();
         let physics = acceleration_under(
@@ -105,7 +99,7 @@ fn zero_torque_falls_as_the_model_says() {
 
 #[test]
 fn a_huge_command_is_clipped_and_reported() {
-    let model = model();
+    let model = common::tx90();
     let mut plant = Plant::new(&model, &no_friction(), DEFAULT_DT_S).unwrap();
     let q0 = configs()[0];
     plant.set_state(&q0, &JointVector::zeros()).unwrap();
@@ -135,7 +129,7 @@ fn a_huge_command_is_clipped_and_reported() {
 #[test]
 fn friction_slows_a_spinning_joint_without_chatter() {
     const STEPS: usize = 5000;
-    let model = model();
+    let model = common::tx90();
     let q0 = configs()[0];
     let spin = JointVector::from([0.0, 0.0, 0.0, 0.0, 0.0, 3.0]);
     // Limits off: a free wrist at 3 rad/s would otherwise reach its ±270° stop. With the
@@ -187,7 +181,7 @@ fn friction_torque_enters_the_dynamics_as_the_model_says() {
     // dt·D/I is not small (viscous time constant I/b ≈ 4 ms), so the reference is the same
     // backward-Euler step, q̈ = (M + dt·D)⁻¹(τ − C·q̇ − g − f(q̇)), with one solver iteration
     // (a single step of length dt, which matches the model to 1e-15 at rest).
-    let model = model();
+    let model = common::tx90();
     let config = PlantConfig { solver_iterations: 1, ..PlantConfig::default() };
     let eps = config.coulomb_smoothing_rad_s;
     let q = configs()[1];
@@ -229,7 +223,7 @@ fn friction_torque_enters_the_dynamics_as_the_model_says() {
 
 #[test]
 fn a_joint_driven_into_its_limit_stops_there_and_is_reported() {
-    let model = model();
+    let model = common::tx90();
     let (_, upper) = model.limits();
     let mut q0 = configs()[0];
     q0[2] = upper[2] - 0.05;
@@ -293,7 +287,7 @@ fn energy(model: &RobotModel, q: &JointVector, qd: &JointVector) -> f64 {
 
 #[test]
 fn a_free_swing_keeps_its_energy_within_a_percent() {
-    let model = model();
+    let model = common::tx90();
     let q0 = configs()[0];
     for iterations in [4, 1] {
         let config = PlantConfig { solver_iterations: iterations, joint_limits: false, ..no_friction() };
@@ -325,7 +319,7 @@ fn a_free_swing_keeps_its_energy_within_a_percent() {
 
 #[test]
 fn set_state_rejects_positions_outside_the_limits() {
-    let model = model();
+    let model = common::tx90();
     let mut plant = Plant::new(&model, &PlantConfig::default(), DEFAULT_DT_S).unwrap();
     let mut q = configs()[0];
     q[4] = 3.0;
@@ -337,29 +331,4 @@ fn set_state_rejects_positions_outside_the_limits() {
 fn plant_is_send() {
     fn assert_send<T: Send>() {}
     assert_send::<Plant>();
-}
-
-#[test]
-fn time_per_step() {
-    let model = model();
-    for iterations in [4, 1] {
-        let mut plant = Plant::new(
-            &model,
-            &PlantConfig { solver_iterations: iterations, ..PlantConfig::default() },
-            DEFAULT_DT_S,
-        )
-        .unwrap();
-        plant.set_state(&configs()[0], &JointVector::zeros()).unwrap();
-        let tau = gravity_torque(&model, &configs()[0]);
-        for _ in 0..200 {
-            plant.step(&tau);
-        }
-        let n = 3000;
-        let start = Instant::now();
-        for _ in 0..n {
-            plant.step(&tau);
-        }
-        let us = start.elapsed().as_secs_f64() * 1e6 / n as f64;
-        println!("solver_iterations = {iterations}: {us:.1} µs per physics step");
-    }
 }

@@ -7,7 +7,7 @@ mod report_fixture;
 
 use std::path::Path;
 
-use common::vs6d;
+use common::{run_summary, vs6d};
 use report_fixture::{claims_in, write_results, LEFT_OUT};
 
 fn report(dir: &Path, extra: &[&str]) -> std::process::Output {
@@ -207,22 +207,7 @@ fn run_records_provenance_and_the_report_shows_it() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("test1_large_motion");
     let scenario = "scenarios/test1_large_motion.toml";
-    let o = vs6d(&[
-        "run",
-        scenario,
-        "--duration",
-        "1",
-        "--laws",
-        "6dvs",
-        "--no-mcap",
-        "-j",
-        "1",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let (_, v) = run_summary(&[scenario, "--duration", "1", "--laws", "6dvs", "--no-mcap", "-j", "1"], &out);
     let p = &v["provenance"];
     assert_eq!(p["crate_version"], env!("CARGO_PKG_VERSION"));
     let revision = p["git_revision"].as_str().unwrap();

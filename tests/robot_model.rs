@@ -1,7 +1,7 @@
 //! The project's TX90 model: check values, Jacobians by finite differences, and the
 //! dynamics against an independent Lagrangian computation.
 
-use std::path::Path;
+mod common;
 
 use nalgebra::{Matrix3, Matrix6, Point3, Vector3, Vector6};
 use proptest::prelude::*;
@@ -12,10 +12,6 @@ use vs6d_sim::robot::dynamics::{
 use vs6d_sim::robot::kinematics::{frame_jacobian, frame_pose, jacobian_at, link_poses};
 use vs6d_sim::robot::regressor::regressor;
 use vs6d_sim::robot::{JointMatrix, JointVector, RobotModel};
-
-fn model() -> RobotModel {
-    RobotModel::from_urdf_file(Path::new("urdf/tx90.urdf")).expect("the shipped URDF loads")
-}
 
 fn flange(m: &RobotModel, q: &JointVector) -> nalgebra::Isometry3<f64> {
     frame_pose(&link_poses(m, q), m.frame("flange").expect("flange frame"))
@@ -32,7 +28,7 @@ fn vel() -> impl Strategy<Value = JointVector> {
 
 #[test]
 fn flange_check_values() {
-    let m = model();
+    let m = common::tx90();
     let f0 = flange(&m, &JointVector::zeros());
     assert!((f0.translation.vector - Vector3::new(0.05, 0.05, 1.428)).norm() < 1e-12);
     assert!(f0.rotation.angle() < 1e-12);
@@ -45,7 +41,7 @@ fn flange_check_values() {
 
 #[test]
 fn joint_axes_at_zero_are_z_y_y_z_y_z() {
-    let m = model();
+    let m = common::tx90();
     let poses = link_poses(&m, &JointVector::zeros());
     let expected = [Vector3::z(), Vector3::y(), Vector3::y(), Vector3::z(), Vector3::y(), Vector3::z()];
     for (i, e) in expected.iter().enumerate() {
@@ -55,7 +51,7 @@ fn joint_axes_at_zero_are_z_y_y_z_y_z() {
 
 #[test]
 fn marker_sits_on_the_flange_axis_and_mass_is_about_111_kg() {
-    let m = model();
+    let m = common::tx90();
     let q = JointVector::zeros();
     let marker = frame_pose(&link_poses(&m, &q), m.frame("marker").expect("marker frame"));
     assert!((marker.translation.vector - Vector3::new(0.05, 0.05, 1.478)).norm() < 1e-12);
@@ -74,7 +70,7 @@ proptest! {
 
     #[test]
     fn marker_jacobian_matches_finite_differences(q in config()) {
-        let m = model();
+        let m = common::tx90();
         let frame = m.frame("marker").unwrap().clone();
         let jac = frame_jacobian(&m, &link_poses(&m, &q), &frame);
         let h = 1e-6;
@@ -94,7 +90,7 @@ proptest! {
 
     #[test]
     fn mass_matrix_is_spd_and_equals_the_jacobian_sum(q in config()) {
-        let m = model();
+        let m = common::tx90();
         let mm = mass_matrix(&m, &q);
         prop_assert!((mm - mm.transpose()).norm() < 1e-12);
         prop_assert!(mm.cholesky().is_some());
@@ -104,7 +100,7 @@ proptest! {
 
     #[test]
     fn inverse_dynamics_matches_the_lagrangian(q in config(), qd in vel(), qdd in vel()) {
-        let m = model();
+        let m = common::tx90();
         let tau = inverse_dynamics(&m, &q, &qd, &qdd);
         let lagrange = lagrangian_torque(&m, &q, &qd, &qdd);
         prop_assert!((tau - lagrange).norm() < 1e-5 * (1.0 + lagrange.norm()), "{} vs {}", tau, lagrange);
@@ -116,7 +112,7 @@ proptest! {
 
     #[test]
     fn m_dot_minus_two_c_is_skew(q in config(), qd in vel()) {
-        let m = model();
+        let m = common::tx90();
         let h = 1e-6;
         let m_dot = (mass_matrix(&m, &(q + qd * h)) - mass_matrix(&m, &(q - qd * h))) / (2.0 * h);
         let n = m_dot - 2.0 * coriolis_matrix(&m, &q, &qd);
@@ -125,7 +121,7 @@ proptest! {
 
     #[test]
     fn regressor_reproduces_rnea(q in config(), qd in vel(), qdr in vel(), qddr in vel()) {
-        let m = model();
+        let m = common::tx90();
         let theta = m.parameters();
         let y = regressor(&m, &q, &qd, &qdr, &qddr);
         let via_y: JointVector = y * theta.fixed_rows::<{ vs6d_sim::robot::regressor::N_PARAMS }>(0);
@@ -137,7 +133,7 @@ proptest! {
 
     #[test]
     fn forward_dynamics_inverts_inverse_dynamics(q in config(), qd in vel(), qdd in vel()) {
-        let m = model();
+        let m = common::tx90();
         let tau = inverse_dynamics(&m, &q, &qd, &qdd);
         let back = forward_dynamics(&m, &q, &qd, &tau).unwrap();
         prop_assert!((back - qdd).norm() < 1e-8 * (1.0 + qdd.norm()));
@@ -190,7 +186,7 @@ fn lagrangian_torque(m: &RobotModel, q: &JointVector, qd: &JointVector, qdd: &Jo
 
 #[test]
 fn link_inertials_are_read_from_the_urdf() {
-    let m = model();
+    let m = common::tx90();
     let l4 = &m.joints[3].inertial;
     assert!((l4.mass - 9.455712).abs() < 1e-9);
     assert!((l4.com - Vector3::new(-0.002488, -0.000012, 0.296156)).norm() < 1e-12, "{:?}", l4.com);
@@ -205,7 +201,7 @@ fn link_inertials_are_read_from_the_urdf() {
 fn gravity_on_the_elbow_with_the_forearm_horizontal() {
     // q3 = +90°: the forearm points along +x from the elbow at x = 0.05; holding it takes
     // τ3 = −g Σ m·x (lever arms along x of links 3–6 about the elbow axis).
-    let m = model();
+    let m = common::tx90();
     let q = JointVector::new(0.0, 0.0, std::f64::consts::FRAC_PI_2, 0.0, 0.0, 0.0);
     let lever_mass = 15.623298 * 0.003572
         + 9.455712 * 0.296156
@@ -218,7 +214,7 @@ fn gravity_on_the_elbow_with_the_forearm_horizontal() {
 
 #[test]
 fn a_massless_wrist_is_an_error_not_a_nan() {
-    let mut m = model();
+    let mut m = common::tx90();
     m.joints[5].inertial = vs6d_sim::robot::Inertial::zero();
     m.joints[5].armature = 0.0;
     let q = JointVector::new(0.1, 0.2, 0.3, 0.4, 0.5, 0.6);

@@ -3,18 +3,13 @@
 //! kinematically against a push into each constraint, the field keeps the margin positive,
 //! and the same push violates the constraint with the field off or its sign flipped.
 
-use std::path::Path;
+mod common;
 
 use proptest::prelude::*;
-use vs6d_sim::robot::{JointVector, RobotModel};
+use vs6d_sim::robot::JointVector;
 use vs6d_sim::safety::{
     ObstacleShapeSpec, ObstacleSpec, Safety, SafetySpec, SelfCollisionSpec, SingularitySpec, TableSpec,
 };
-
-fn model() -> RobotModel {
-    RobotModel::from_urdf_file(&Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/tx90.urdf"))
-        .expect("URDF loads")
-}
 
 /// Every kind measured: the singularity, a table 0.2 m below the base's top, self-collision,
 /// a moving sphere and a box.
@@ -52,7 +47,7 @@ proptest! {
 
     #[test]
     fn every_margin_gradient_matches_a_central_difference(q in joint_vector(), t in 0.0..5.0f64) {
-        let model = model();
+        let model = common::tx90();
         let safety = Safety::new(&everything(), &model).unwrap();
         let pairs = safety.pairs(&model, &q, t);
         prop_assert_eq!(pairs.len(), 1 + 4 + 9 + 5 + 5);
@@ -99,7 +94,7 @@ fn min_margin(
     field: Field,
     push: impl Fn(&JointVector, f64) -> JointVector,
 ) -> f64 {
-    let model = model();
+    let model = common::tx90();
     let safety = Safety::new(spec, &model).unwrap();
     let limit = model.max_speeds() * 0.5;
     let mut q = q0;
@@ -184,7 +179,7 @@ fn the_self_collision_field_keeps_the_marker_off_the_forearm() {
 
 #[test]
 fn the_obstacle_field_keeps_the_arm_off_a_sphere_in_its_way() {
-    let model = model();
+    let model = common::tx90();
     let q0 = JointVector::from([0.0, 0.5, 1.2, 0.0, 0.5, 0.0]);
     // A sphere where the marker will be after turning the base by 0.6 rad.
     let mut q_hit = q0;
@@ -206,7 +201,7 @@ fn the_obstacle_field_keeps_the_arm_off_a_sphere_in_its_way() {
 
 #[test]
 fn the_obstacle_field_retreats_from_a_moving_box() {
-    let model = model();
+    let model = common::tx90();
     let q0 = JointVector::from([0.0, 0.5, 1.2, 0.0, 0.5, 0.0]);
     let poses = vs6d_sim::robot::kinematics::link_poses(&model, &q0);
     let marker = vs6d_sim::robot::kinematics::frame_pose(&poses, model.frame("marker").unwrap());

@@ -6,8 +6,8 @@ use std::path::Path;
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use vs6d_sim::sweep::load_sweep;
-use vs6d_sim::sweep::merge::shard_samples;
 use vs6d_sim::sweep::runs::Prepared;
+use vs6d_sim::sweep::shard::shard_samples;
 use vs6d_sim::sweep::table::{csv_text, Row};
 
 use crate::arg;

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use clap::Args;
 use vs6d_sim::physics::PlantConfig;
 
-use super::bench_measure::{measure, BenchReport, MemoryFigures};
+use super::bench_measure::{measure, BenchReport, BenchSettings, MemoryFigures};
 
 /// Arguments of `vs6d-sim bench`.
 #[derive(Debug, Args)]
@@ -32,7 +32,12 @@ pub struct BenchArgs {
 
 /// Run the subcommand.
 pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
-    let r = measure(args)?;
+    let r = measure(&BenchSettings {
+        urdf: args.urdf.clone(),
+        repeats: args.repeats,
+        batch_repeats: args.batch_repeats,
+        quick: args.quick,
+    })?;
     if args.json {
         // Through a JSON value, whose keys are sorted: the order the output has always had.
         println!("{}", serde_json::to_string_pretty(&serde_json::to_value(&r)?)?);

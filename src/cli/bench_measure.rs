@@ -14,7 +14,6 @@ use vs6d_sim::robot::regressor::{regressor, regressor_products, ParameterVector}
 use vs6d_sim::robot::{JointVector, RobotModel};
 use vs6d_sim::sim::law_step::{law_step, LawStepInput};
 
-use super::bench::BenchArgs;
 use super::bench_memory::{measure_in_child, slope, MemoryReport};
 
 /// The batch: the four paper scenarios.
@@ -222,179 +221,302 @@ pub struct MemoryFigures {
     pub unlogged_growth_bytes_per_sim_s: Option<f64>,
 }
 
-/// Measure every figure of the report (a minute or two; `--quick` much less).
-pub fn measure(args: &BenchArgs) -> anyhow::Result<BenchReport> {
-    let model = RobotModel::from_urdf_file(&args.urdf)?;
-    let q = JointVector::new(0.3, -0.5, 1.2, 0.4, -0.7, 0.2);
-    let qd = JointVector::new(0.2, -0.1, 0.3, 0.5, -0.2, 0.4);
-    let qdd = JointVector::new(1.0, 0.5, -0.5, 2.0, 1.0, -1.0);
-    let rnea_us = median_us(args.repeats, 20_000, |_| {
-        black_box(inverse_dynamics(&model, black_box(&q), &qd, &qdd));
-    });
-    let mass_matrix_us = median_us(args.repeats, 5_000, |_| {
-        black_box(mass_matrix(&model, black_box(&q)));
-    });
-    let regressor_us = median_us(args.repeats, 5_000, |_| {
-        black_box(regressor(&model, black_box(&q), &qd, &qd, &qdd));
-    });
-    let theta = ParameterVector::from_iterator(model.parameters().iter().copied());
-    let regressor_products_us = median_us(args.repeats, 20_000, |_| {
-        black_box(regressor_products(&model, black_box(&q), &qd, &qd, &qdd, &theta, &qd));
-    });
-    let physics_with = |iterations: usize, route: PlantRoute, coriolis: Coriolis| -> anyhow::Result<f64> {
-        let config = PlantConfig { solver_iterations: iterations, route, coriolis, ..PlantConfig::default() };
-        let mut plant = Plant::new(&model, &config, vs6d_sim::physics::DEFAULT_DT_S)?;
-        plant.set_state(&q, &JointVector::zeros())?;
-        let tau = vs6d_sim::robot::dynamics::gravity_torque(&model, &q);
-        Ok(median_us(args.repeats, 2_000, |_| {
-            black_box(plant.step(&tau));
-        }))
-    };
-    let defaults = PlantConfig::default();
-    let physics = |iterations: usize| physics_with(iterations, defaults.route, defaults.coriolis);
-    // Every route in one run, alternating so that a change in machine load hits all alike.
-    let (mut direct, mut pipeline, mut implicit) = (Vec::new(), Vec::new(), Vec::new());
-    for _ in 0..3 {
-        direct.push(physics(defaults.solver_iterations)?);
-        pipeline.push(physics_with(defaults.solver_iterations, PlantRoute::Pipeline, Coriolis::Implicit)?);
-        implicit.push(physics_with(defaults.solver_iterations, PlantRoute::Direct, Coriolis::Implicit)?);
-    }
-    let median3 = |mut v: Vec<f64>| {
-        v.sort_by(f64::total_cmp);
-        v[1]
-    };
-    let physics_step_us = median3(direct);
-    let physics_step_us_pipeline = median3(pipeline);
-    let physics_step_us_implicit = median3(implicit);
-    let physics_step_us_explicit =
-        physics_with(defaults.solver_iterations, PlantRoute::Direct, Coriolis::Explicit)?;
-    // One torque-control step: gains, regressor, feed-forward and adaptation.
-    let spec = vs6d_sim::control::ControllerSpec::default();
-    let mut controller = vs6d_sim::control::JointController::new(&spec, &model);
-    let control_step_us = median_us(args.repeats, 5_000, |i| {
-        if i % 4 == 0 {
-            controller.update_gains(&model, &q);
-        }
-        black_box(controller.torque(&model, black_box(&q), &qd, &qd, &qdd, 0.001));
-    });
-    // One camera frame: project 4 corners in 2 cameras, triangulate, fit the pose.
+/// What `measure` measures with: the robot, the repeats, and whether to skip the long figures.
+#[derive(Debug, Clone)]
+pub struct BenchSettings {
+    /// The robot description.
+    pub urdf: std::path::PathBuf,
+    /// Repeats per component figure; the median is reported.
+    pub repeats: usize,
+    /// Repeats of each whole run and of the whole batch; the median is reported.
+    pub batch_repeats: usize,
+    /// Skip the whole-run, batch and sweep timings, and measure memory on short runs.
+    pub quick: bool,
+}
+
+/// The state every component figure is measured at: q, q̇ and q̈ (also q̇_r and q̈_r).
+struct BenchState {
+    q: JointVector,
+    qd: JointVector,
+    qdd: JointVector,
+}
+
+const STATE: BenchState = BenchState {
+    q: JointVector::new(0.3, -0.5, 1.2, 0.4, -0.7, 0.2),
+    qd: JointVector::new(0.2, -0.1, 0.3, 0.5, -0.2, 0.4),
+    qdd: JointVector::new(1.0, 0.5, -0.5, 2.0, 1.0, -1.0),
+};
+
+/// Measure every figure of the report (a minute or two; `quick` much less), in the order
+/// the figures have always been measured in.
+pub fn measure(settings: &BenchSettings) -> anyhow::Result<BenchReport> {
+    let model = RobotModel::from_urdf_file(&settings.urdf)?;
+    let dynamics = dynamics_figures(&model, settings.repeats);
+    let physics = PhysicsBench { model: &model, repeats: settings.repeats };
+    let steps = physics.routes()?;
+    let control_step_us = control_step_us(&model, settings.repeats);
     let scenario = vs6d_sim::scenario::load(std::path::Path::new(BATCH[0]))?;
     let solved = vs6d_sim::scenario::solve::solve(&scenario)?;
     let pose = solved.endpoint("initial").expect("initial").base_from_marker;
-    let mut noise = vs6d_sim::vision::PixelNoise::new(0.3, false, 7);
-    let camera_frame_us = median_us(args.repeats, 5_000, |_| {
-        let obs = vs6d_sim::vision::observe(&solved.rig, &solved.marker, black_box(&pose), &mut noise);
-        black_box(vs6d_sim::vision::marker_pose_from_stereo(&solved.rig, &solved.marker, &obs).ok());
-    });
-    // One law update: features, J_img, J_s and q̇_r, per law.
+    let camera_frame_us = camera_frame_us(&solved, &pose, settings.repeats);
     let runs = vs6d_sim::sim::plan::plan(&scenario, &solved)?;
-    let mut law_update_us = BTreeMap::new();
-    let mut realtime_factor = BTreeMap::new();
-    for run in &runs {
-        let mut law = vs6d_sim::laws::registry::build(&run.law, &run.law_settings).expect("registered");
-        let ctx = vs6d_sim::laws::LawContext { rig: &run.model_rig, marker: &run.marker };
-        let goal = &run.goals[0];
-        law.set_goal(
-            &ctx,
-            &vs6d_sim::vision::StereoObservation {
-                left: goal.left_px.map(Some),
-                right: goal.right_px.map(Some),
-            },
-        )?;
-        let start_obs = vs6d_sim::vision::observe(
-            &run.true_rig,
-            &run.marker,
-            &pose,
-            &mut vs6d_sim::vision::PixelNoise::none(),
-        );
-        let frame = run.controller_model.frame("marker").expect("marker").clone();
-        let units = law.units();
-        let max_speeds = run.controller_model.max_speeds();
-        let reference = vs6d_sim::control::SlidingReference::new(law.dim());
-        let mut scratch = vs6d_sim::sim::law_step::LawScratch::new(law.dim());
-        let dt = run.timing.estimate_dt_s;
-        let us = median_us(args.repeats, 2_000, |_| {
-            let poses = vs6d_sim::robot::kinematics::link_poses(&run.controller_model, &run.q0);
-            let j = vs6d_sim::robot::kinematics::frame_jacobian(&run.controller_model, &poses, &frame);
-            let input = LawStepInput {
-                robot_jacobian: &j,
-                qd: &JointVector::zeros(),
-                controller: &run.controller,
-                max_speeds: &max_speeds,
-                t: 0.0,
-                dt,
-                units: &units,
-                goal_rate: None,
-                qd_field: None,
-            };
-            black_box(
-                law_step(law.as_ref(), &ctx, black_box(&start_obs), &reference, &input, &mut scratch).ok(),
-            );
-        });
-        law_update_us.insert(run.law.clone(), us);
-        if !args.quick {
-            let mut walls = Vec::new();
-            let mut simulated_s = run.duration_s;
-            for _ in 0..args.batch_repeats.max(1) {
-                let start = Instant::now();
-                let traj = vs6d_sim::sim::simulate(run)?;
-                walls.push(start.elapsed().as_secs_f64());
-                // A run that ends early (diverged) simulated only up to its last sample.
-                simulated_s = traj.samples.last().map_or(0.0, |s| s.t);
-                black_box(traj);
-            }
-            walls.sort_by(f64::total_cmp);
-            realtime_factor.insert(run.law.clone(), simulated_s / walls[walls.len() / 2]);
-        }
-    }
-    let (batch_j1, batch_j2, batch_runs_n) = if args.quick {
-        (None, None, 0)
-    } else {
-        let all = batch_runs()?;
-        let urdf_text = std::fs::read_to_string(&args.urdf)?;
-        let j1 = batch_wall_s(&all, &urdf_text, 1, args.batch_repeats)?;
-        let j2 = batch_wall_s(&all, &urdf_text, 2, args.batch_repeats)?;
-        (Some(j1), Some(j2), all.len())
-    };
-    let smoke = |threads| sweep_rate("scenarios/sweeps/smoke.toml", usize::MAX, threads);
-    let (sweep_j1, sweep_j2) = if args.quick { (None, None) } else { (Some(smoke(1)?), Some(smoke(2)?)) };
-    let regions = |threads| sweep_rate(REGIONS_SWEEP, REGIONS_SAMPLES, threads);
-    let (regions_j1, regions_j2) =
-        if args.quick { (None, None) } else { (Some(regions(1)?), Some(regions(2)?)) };
+    let (law_update_us, realtime_factor) = law_figures(&runs, &pose, settings)?;
+    let throughput = if settings.quick { Throughput::default() } else { throughput(settings)? };
     let loop_us_per_sim_ms = realtime_factor.iter().map(|(law, rt)| (law.clone(), 1000.0 / rt)).collect();
-    let physics_step_us_1_iteration =
-        if PlantConfig::default().solver_iterations == 1 { physics_step_us } else { physics(1)? };
-    let physics_step_us_4_iterations = physics(4)?;
-    let memory = memory(if args.quick { &MEMORY_DURATIONS_QUICK_S } else { &MEMORY_DURATIONS_S })?;
+    let physics_step_us_1_iteration = if PlantConfig::default().solver_iterations == 1 {
+        steps.default_us
+    } else {
+        physics.default_route(1)?
+    };
+    let physics_step_us_4_iterations = physics.default_route(4)?;
+    let memory = memory(if settings.quick { &MEMORY_DURATIONS_QUICK_S } else { &MEMORY_DURATIONS_S })?;
     let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    let t = throughput;
     Ok(BenchReport {
-        physics_step_us,
-        physics_step_us_pipeline,
-        physics_step_us_explicit,
-        physics_step_us_implicit,
-        physics_step_ratio_to_pipeline: physics_step_us / physics_step_us_pipeline,
+        physics_step_us: steps.default_us,
+        physics_step_us_pipeline: steps.pipeline_us,
+        physics_step_us_explicit: steps.explicit_us,
+        physics_step_us_implicit: steps.implicit_us,
+        physics_step_ratio_to_pipeline: steps.default_us / steps.pipeline_us,
         loop_us_per_sim_ms,
-        regions_runs_per_s_j1: regions_j1,
-        regions_runs_per_s_j2: regions_j2,
+        regions_runs_per_s_j1: t.regions_j1,
+        regions_runs_per_s_j2: t.regions_j2,
         control_step_us,
         camera_frame_us,
         law_update_us,
         realtime_factor,
-        batch_wall_s_j1: batch_j1,
-        sweep_runs_per_s_j1: sweep_j1,
-        sweep_runs_per_s_j2: sweep_j2,
-        batch_wall_s_j2: batch_j2,
-        batch_runs: batch_runs_n,
-        batch_speedup: batch_j1.zip(batch_j2).map(|(a, b)| a / b),
-        batch_repeats: args.batch_repeats,
+        batch_wall_s_j1: t.batch_j1,
+        sweep_runs_per_s_j1: t.sweep_j1,
+        sweep_runs_per_s_j2: t.sweep_j2,
+        batch_wall_s_j2: t.batch_j2,
+        batch_runs: t.batch_runs,
+        batch_speedup: t.batch_j1.zip(t.batch_j2).map(|(a, b)| a / b),
+        batch_repeats: settings.batch_repeats,
         physics_step_us_1_iteration,
         physics_step_us_4_iterations,
-        rnea_us,
-        mass_matrix_us,
-        regressor_us,
-        regressor_products_us,
+        rnea_us: dynamics.rnea_us,
+        mass_matrix_us: dynamics.mass_matrix_us,
+        regressor_us: dynamics.regressor_us,
+        regressor_products_us: dynamics.regressor_products_us,
         cores,
         memory,
-        repeats: args.repeats,
+        repeats: settings.repeats,
+    })
+}
+
+/// µs per call of the model's dynamics.
+struct DynamicsFigures {
+    rnea_us: f64,
+    mass_matrix_us: f64,
+    regressor_us: f64,
+    regressor_products_us: f64,
+}
+
+fn dynamics_figures(model: &RobotModel, repeats: usize) -> DynamicsFigures {
+    let BenchState { q, qd, qdd } = STATE;
+    let rnea_us = median_us(repeats, 20_000, |_| {
+        black_box(inverse_dynamics(model, black_box(&q), &qd, &qdd));
+    });
+    let mass_matrix_us = median_us(repeats, 5_000, |_| {
+        black_box(mass_matrix(model, black_box(&q)));
+    });
+    let regressor_us = median_us(repeats, 5_000, |_| {
+        black_box(regressor(model, black_box(&q), &qd, &qd, &qdd));
+    });
+    let theta = ParameterVector::from_iterator(model.parameters().iter().copied());
+    let regressor_products_us = median_us(repeats, 20_000, |_| {
+        black_box(regressor_products(model, black_box(&q), &qd, &qd, &qdd, &theta, &qd));
+    });
+    DynamicsFigures { rnea_us, mass_matrix_us, regressor_us, regressor_products_us }
+}
+
+/// One physics step of a plant holding the arm at the bench state under gravity torques.
+struct PhysicsBench<'a> {
+    model: &'a RobotModel,
+    repeats: usize,
+}
+
+/// µs per physics step on each route, at the default solver iterations.
+struct RouteFigures {
+    default_us: f64,
+    pipeline_us: f64,
+    implicit_us: f64,
+    explicit_us: f64,
+}
+
+impl PhysicsBench<'_> {
+    /// µs per step with these settings.
+    fn step_us(&self, iterations: usize, route: PlantRoute, coriolis: Coriolis) -> anyhow::Result<f64> {
+        let config = PlantConfig { solver_iterations: iterations, route, coriolis, ..PlantConfig::default() };
+        let mut plant = Plant::new(self.model, &config, vs6d_sim::physics::DEFAULT_DT_S)?;
+        plant.set_state(&STATE.q, &JointVector::zeros())?;
+        let tau = vs6d_sim::robot::dynamics::gravity_torque(self.model, &STATE.q);
+        Ok(median_us(self.repeats, 2_000, |_| {
+            black_box(plant.step(&tau));
+        }))
+    }
+
+    /// µs per step on the default route and Coriolis term.
+    fn default_route(&self, iterations: usize) -> anyhow::Result<f64> {
+        let defaults = PlantConfig::default();
+        self.step_us(iterations, defaults.route, defaults.coriolis)
+    }
+
+    /// Every route at the default solver iterations.
+    fn routes(&self) -> anyhow::Result<RouteFigures> {
+        let iterations = PlantConfig::default().solver_iterations;
+        // Every route in one run, alternating so that a change in machine load hits all alike.
+        let (mut direct, mut pipeline, mut implicit) = (Vec::new(), Vec::new(), Vec::new());
+        for _ in 0..3 {
+            direct.push(self.default_route(iterations)?);
+            pipeline.push(self.step_us(iterations, PlantRoute::Pipeline, Coriolis::Implicit)?);
+            implicit.push(self.step_us(iterations, PlantRoute::Direct, Coriolis::Implicit)?);
+        }
+        let median3 = |mut v: Vec<f64>| {
+            v.sort_by(f64::total_cmp);
+            v[1]
+        };
+        Ok(RouteFigures {
+            default_us: median3(direct),
+            pipeline_us: median3(pipeline),
+            implicit_us: median3(implicit),
+            explicit_us: self.step_us(iterations, PlantRoute::Direct, Coriolis::Explicit)?,
+        })
+    }
+}
+
+/// One torque-control step: gains (every 4th), regressor, feed-forward and adaptation (µs).
+fn control_step_us(model: &RobotModel, repeats: usize) -> f64 {
+    let BenchState { q, qd, qdd } = STATE;
+    let spec = vs6d_sim::control::ControllerSpec::default();
+    let mut controller = vs6d_sim::control::JointController::new(&spec, model);
+    median_us(repeats, 5_000, |i| {
+        if i % 4 == 0 {
+            controller.update_gains(model, &q);
+        }
+        black_box(controller.torque(model, black_box(&q), &qd, &qd, &qdd, 0.001));
+    })
+}
+
+/// One camera frame: project 4 corners in 2 cameras, triangulate, fit the pose (µs).
+fn camera_frame_us(
+    solved: &vs6d_sim::scenario::solve::Solved,
+    pose: &nalgebra::Isometry3<f64>,
+    repeats: usize,
+) -> f64 {
+    let mut noise = vs6d_sim::vision::PixelNoise::new(0.3, false, 7);
+    median_us(repeats, 5_000, |_| {
+        let obs = vs6d_sim::vision::observe(&solved.rig, &solved.marker, black_box(pose), &mut noise);
+        black_box(vs6d_sim::vision::marker_pose_from_stereo(&solved.rig, &solved.marker, &obs).ok());
+    })
+}
+
+/// Per law: µs per law update, and (without `quick`) the real-time factor of its whole run.
+fn law_figures(
+    runs: &[vs6d_sim::sim::RunSetup],
+    pose: &nalgebra::Isometry3<f64>,
+    settings: &BenchSettings,
+) -> anyhow::Result<(BTreeMap<String, f64>, BTreeMap<String, f64>)> {
+    let mut law_update_us = BTreeMap::new();
+    let mut realtime_factor = BTreeMap::new();
+    for run in runs {
+        law_update_us.insert(run.law.clone(), law_update(run, pose, settings.repeats)?);
+        if !settings.quick {
+            realtime_factor.insert(run.law.clone(), realtime(run, settings.batch_repeats)?);
+        }
+    }
+    Ok((law_update_us, realtime_factor))
+}
+
+/// One law update of `run`'s law seeing the marker at `pose`: features, J_img, J_s and q̇_r
+/// (µs).
+fn law_update(
+    run: &vs6d_sim::sim::RunSetup,
+    pose: &nalgebra::Isometry3<f64>,
+    repeats: usize,
+) -> anyhow::Result<f64> {
+    let mut law = vs6d_sim::laws::registry::build(&run.law, &run.law_settings).expect("registered");
+    let ctx = vs6d_sim::laws::LawContext { rig: &run.model_rig, marker: &run.marker };
+    let goal = &run.goals[0];
+    law.set_goal(
+        &ctx,
+        &vs6d_sim::vision::StereoObservation { left: goal.left_px.map(Some), right: goal.right_px.map(Some) },
+    )?;
+    let start_obs = vs6d_sim::vision::observe(
+        &run.true_rig,
+        &run.marker,
+        pose,
+        &mut vs6d_sim::vision::PixelNoise::none(),
+    );
+    let frame = run.controller_model.frame("marker").expect("marker").clone();
+    let units = law.units();
+    let max_speeds = run.controller_model.max_speeds();
+    let reference = vs6d_sim::control::SlidingReference::new(law.dim());
+    let mut scratch = vs6d_sim::sim::law_step::LawScratch::new(law.dim());
+    let dt = run.timing.estimate_dt_s;
+    Ok(median_us(repeats, 2_000, |_| {
+        let poses = vs6d_sim::robot::kinematics::link_poses(&run.controller_model, &run.q0);
+        let j = vs6d_sim::robot::kinematics::frame_jacobian(&run.controller_model, &poses, &frame);
+        let input = LawStepInput {
+            robot_jacobian: &j,
+            qd: &JointVector::zeros(),
+            controller: &run.controller,
+            max_speeds: &max_speeds,
+            t: 0.0,
+            dt,
+            units: &units,
+            goal_rate: None,
+            qd_field: None,
+        };
+        black_box(law_step(law.as_ref(), &ctx, black_box(&start_obs), &reference, &input, &mut scratch).ok());
+    }))
+}
+
+/// Simulated seconds per wall second of `run` on one thread, the median of `repeats`.
+fn realtime(run: &vs6d_sim::sim::RunSetup, repeats: usize) -> anyhow::Result<f64> {
+    let mut walls = Vec::new();
+    let mut simulated_s = run.duration_s;
+    for _ in 0..repeats.max(1) {
+        let start = Instant::now();
+        let traj = vs6d_sim::sim::simulate(run)?;
+        walls.push(start.elapsed().as_secs_f64());
+        // A run that ends early (diverged) simulated only up to its last sample.
+        simulated_s = traj.samples.last().map_or(0.0, |s| s.t);
+        black_box(traj);
+    }
+    walls.sort_by(f64::total_cmp);
+    Ok(simulated_s / walls[walls.len() / 2])
+}
+
+/// The paper batch's wall time and the sweeps' runs per second at -j 1 and -j 2 (none with
+/// `quick`).
+#[derive(Debug, Default)]
+struct Throughput {
+    batch_j1: Option<f64>,
+    batch_j2: Option<f64>,
+    batch_runs: usize,
+    sweep_j1: Option<f64>,
+    sweep_j2: Option<f64>,
+    regions_j1: Option<f64>,
+    regions_j2: Option<f64>,
+}
+
+fn throughput(settings: &BenchSettings) -> anyhow::Result<Throughput> {
+    let all = batch_runs()?;
+    let urdf_text = std::fs::read_to_string(&settings.urdf)?;
+    let batch_j1 = batch_wall_s(&all, &urdf_text, 1, settings.batch_repeats)?;
+    let batch_j2 = batch_wall_s(&all, &urdf_text, 2, settings.batch_repeats)?;
+    let smoke = |threads| sweep_rate("scenarios/sweeps/smoke.toml", usize::MAX, threads);
+    let (sweep_j1, sweep_j2) = (smoke(1)?, smoke(2)?);
+    let regions = |threads| sweep_rate(REGIONS_SWEEP, REGIONS_SAMPLES, threads);
+    let (regions_j1, regions_j2) = (regions(1)?, regions(2)?);
+    Ok(Throughput {
+        batch_j1: Some(batch_j1),
+        batch_j2: Some(batch_j2),
+        batch_runs: all.len(),
+        sweep_j1: Some(sweep_j1),
+        sweep_j2: Some(sweep_j2),
+        regions_j1: Some(regions_j1),
+        regions_j2: Some(regions_j2),
     })
 }

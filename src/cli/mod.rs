@@ -45,7 +45,7 @@ pub enum Command {
     /// Run every law (and variant) of a scenario in parallel; write one MCAP recording per
     /// run and summary.json, and print a table of results and of the paper's claims.
     Run(run::RunArgs),
-    /// Draw the paper figure of a scenario (Fig. 3–6) as one PNG per panel.
+    /// Draw the paper figure of a scenario (Fig. 3–6, 8 or 9) as one PNG per panel.
     Plot(plot::PlotArgs),
     /// Compare every run of every scenario with its golden trajectory (tests/golden) over
     /// the whole run, or rewrite the changed ones with --bless.

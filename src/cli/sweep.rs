@@ -2,16 +2,17 @@
 //! and `.json`. Resumable: each finished sample is checkpointed (`sweep::checkpoint`), a
 //! rerun of the same command goes on after the last one, and a complete shard is skipped.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context};
 use clap::Args;
 use vs6d_sim::record::{write_run, RunRecordInput};
 use vs6d_sim::sim::Status;
 use vs6d_sim::sweep::checkpoint::{partial_files, Checkpoint, CheckpointKey};
-use vs6d_sim::sweep::load_sweep;
-use vs6d_sim::sweep::merge::{read_shard, shard_samples, Requested, ShardInfo};
-use vs6d_sim::sweep::runs::Prepared;
+use vs6d_sim::sweep::runs::{Kept, Prepared};
+use vs6d_sim::sweep::shard::{read_shard, shard_samples, Requested, ShardInfo};
+use vs6d_sim::sweep::variant::variants;
+use vs6d_sim::sweep::{load_sweep, SweepFile};
 
 use super::progress::Progress;
 use super::run::git_revision;
@@ -72,24 +73,8 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     }
     let out = args.out.clone().unwrap_or_else(|| PathBuf::from("results/sweeps").join(&sweep.name));
     let samples = shard_samples(sweep.spec.samples, k, n);
-    if let Some((info, _)) = read_shard(&out, k, n)? {
-        if info.sweep_hash == sweep.hash && info.samples == samples {
-            // A kill after the CSV's rename leaves the manifest: the shard is complete.
-            for p in partial_files(&out, k, n) {
-                std::fs::remove_file(&p).with_context(|| format!("{}: cannot remove", p.display()))?;
-            }
-            eprintln!(
-                "sweep {}: shard {k}/{n} already complete in {} ({} runs), skipped",
-                sweep.name,
-                out.display(),
-                info.runs
-            );
-            return Ok(());
-        }
-        bail!(
-            "{}: holds shard {k}/{n} of another sweep file or sample count; use another --out or delete it",
-            out.display()
-        );
+    if shard_is_complete(&out, k, n, &sweep, &samples)? {
+        return Ok(());
     }
     let (pool, threads) = super::args::thread_pool(args.jobs)?;
     let prepared = Prepared::new(sweep)?;
@@ -102,25 +87,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         record_failures: record,
     };
     let mut checkpoint = Checkpoint::open(&out, key)?;
-    let per_sample = prepared.templates.len() * vs6d_sim::sweep::runs::variants(&prepared.sweep).len();
-    let todo = checkpoint.remaining();
-    let resumed = checkpoint.resumed();
-    let name = prepared.sweep.name.clone();
-    eprintln!(
-        "sweep {name}: shard {k}/{n}, samples {}..{} ({} runs) on {threads} threads → {}",
-        samples.first().copied().unwrap_or(0),
-        samples.last().map_or(0, |s| s + 1),
-        samples.len() * per_sample,
-        out.display()
-    );
-    if resumed > 0 {
-        eprintln!(
-            "sweep {name}: resuming after {resumed} of {} samples in the checkpoint; running the other {}",
-            samples.len(),
-            todo.len()
-        );
-    }
-    let keep = |m: &vs6d_sim::sim::metrics::Metrics| record && m.status != Status::Converged;
+    announce(&prepared, &checkpoint, &samples, (k, n), threads, &out);
     let revision = git_revision();
     let urdf = if record {
         let path = &prepared.sweep.base.urdf_path;
@@ -128,36 +95,20 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
     } else {
         None
     };
-    let dir = out.join("recordings");
-    let mut progress =
-        Progress::new(&format!("sweep {name}"), "samples", samples.len() as u64, resumed as u64);
     let started = std::time::Instant::now();
-    let mut ran_now = 0;
-    prepared.run_in_order(&pool, &todo, &keep, &mut |i, ran| {
-        for u in &ran.undrawn {
-            eprintln!("sweep {name}: {u}; the sample has no rows");
-        }
-        if let (false, Some(urdf)) = (ran.kept.is_empty(), &urdf) {
-            std::fs::create_dir_all(&dir)
-                .map_err(|cause| vs6d_sim::Error::Io { path: dir.clone(), cause })?;
-            for r in &ran.kept {
-                let input =
-                    RunRecordInput::for_run(&r.trajectory, &r.setup, &prepared.sweep.base, urdf, &revision);
-                write_run(&dir.join(format!("{}.mcap", r.name)), &input)?;
-            }
-        }
-        checkpoint.append(i, &ran, ran.kept.len())?;
-        ran_now += ran.rows.len();
-        progress.inc();
-        Ok(())
-    })?;
-    progress.finish();
+    let recorder = urdf.as_deref().map(|urdf| FailureRecorder {
+        dir: out.join("recordings"),
+        scenario: &prepared.sweep.base,
+        urdf,
+        revision: &revision,
+    });
+    let ran_now = run_remaining(&prepared, &pool, &mut checkpoint, recorder.as_ref(), samples.len())?;
     let done = checkpoint.done();
     let info = ShardInfo {
-        sweep: name.clone(),
+        sweep: prepared.sweep.name.clone(),
         sweep_hash: prepared.sweep.hash.clone(),
         crate_version: env!("CARGO_PKG_VERSION").to_string(),
-        git_revision: revision,
+        git_revision: revision.clone(),
         shard: k,
         shards: n,
         samples_total: prepared.sweep.spec.samples,
@@ -167,6 +118,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         requested: Requested::of(&prepared.sweep.spec.poses),
     };
     let recordings: usize = done.iter().map(|d| d.recordings).sum();
+    let resumed = checkpoint.resumed();
     checkpoint.finish(&info)?;
     let (_, rows) = read_shard(&out, k, n)?.context("the shard just written reads back")?;
     let secs = started.elapsed().as_secs_f64();
@@ -179,4 +131,118 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         resumed,
     );
     Ok(())
+}
+
+/// Whether `out` already holds this shard, finished (then any `.partial` left by a kill after
+/// the CSV's rename is removed); an error if it holds a shard of another sweep or sample count.
+fn shard_is_complete(
+    out: &Path,
+    k: usize,
+    n: usize,
+    sweep: &SweepFile,
+    samples: &[usize],
+) -> anyhow::Result<bool> {
+    let Some((info, _)) = read_shard(out, k, n)? else {
+        return Ok(false);
+    };
+    if info.sweep_hash == sweep.hash && info.samples == samples {
+        // A kill after the CSV's rename leaves the manifest: the shard is complete.
+        for p in partial_files(out, k, n) {
+            std::fs::remove_file(&p).with_context(|| format!("{}: cannot remove", p.display()))?;
+        }
+        eprintln!(
+            "sweep {}: shard {k}/{n} already complete in {} ({} runs), skipped",
+            sweep.name,
+            out.display(),
+            info.runs
+        );
+        return Ok(true);
+    }
+    bail!(
+        "{}: holds shard {k}/{n} of another sweep file or sample count; use another --out or delete it",
+        out.display()
+    )
+}
+
+/// Say on stderr what shard `(k, n)` runs, and what it resumes after.
+fn announce(
+    prepared: &Prepared,
+    checkpoint: &Checkpoint,
+    samples: &[usize],
+    (k, n): (usize, usize),
+    threads: usize,
+    out: &Path,
+) {
+    let per_sample = prepared.templates.len() * variants(&prepared.sweep).len();
+    let (todo, resumed) = (checkpoint.remaining().len(), checkpoint.resumed());
+    let name = &prepared.sweep.name;
+    eprintln!(
+        "sweep {name}: shard {k}/{n}, samples {}..{} ({} runs) on {threads} threads → {}",
+        samples.first().copied().unwrap_or(0),
+        samples.last().map_or(0, |s| s + 1),
+        samples.len() * per_sample,
+        out.display()
+    );
+    if resumed > 0 {
+        eprintln!(
+            "sweep {name}: resuming after {resumed} of {} samples in the checkpoint; running the other {todo}",
+            samples.len(),
+        );
+    }
+}
+
+/// Where and with what `--record failures` writes the runs that did not converge.
+struct FailureRecorder<'a> {
+    dir: PathBuf,
+    scenario: &'a vs6d_sim::scenario::Scenario,
+    urdf: &'a str,
+    revision: &'a str,
+}
+
+impl FailureRecorder<'_> {
+    /// Write each kept run as `DIR/recordings/<name>.mcap`.
+    fn write(&self, kept: &[Kept]) -> vs6d_sim::Result<()> {
+        if kept.is_empty() {
+            return Ok(());
+        }
+        std::fs::create_dir_all(&self.dir)
+            .map_err(|cause| vs6d_sim::Error::Io { path: self.dir.clone(), cause })?;
+        for r in kept {
+            let input =
+                RunRecordInput::for_run(&r.trajectory, &r.setup, self.scenario, self.urdf, self.revision);
+            write_run(&self.dir.join(format!("{}.mcap", r.name)), &input)?;
+        }
+        Ok(())
+    }
+}
+
+/// Run the samples the checkpoint has not got, appending each (and writing its failures with
+/// `recorder`) as it finishes, with a progress bar over all `total` samples; the runs made now.
+fn run_remaining(
+    prepared: &Prepared,
+    pool: &rayon::ThreadPool,
+    checkpoint: &mut Checkpoint,
+    recorder: Option<&FailureRecorder>,
+    total: usize,
+) -> anyhow::Result<usize> {
+    let name = &prepared.sweep.name;
+    let keep = |m: &vs6d_sim::sim::metrics::Metrics| recorder.is_some() && m.status != Status::Converged;
+    let todo = checkpoint.remaining();
+    let mut progress =
+        Progress::new(&format!("sweep {name}"), "samples", total as u64, checkpoint.resumed() as u64);
+    let mut ran_now = 0;
+    prepared.run_in_order(pool, &todo, &keep, &mut |i, ran| {
+        for u in &ran.undrawn {
+            eprintln!("sweep {name}: {u}; the sample has no rows");
+        }
+        if let Some(recorder) = recorder {
+            recorder.write(&ran.kept)?;
+        }
+        checkpoint.append(i, &ran, ran.kept.len())?;
+        ran_now += ran.rows.len();
+        progress.inc();
+        Ok(())
+    })?;
+    progress.finish();
+    Ok(ran_now)
 }

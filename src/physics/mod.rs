@@ -3,6 +3,7 @@
 //! [`Plant`] is built from the project's [`RobotModel`](crate::robot::RobotModel), takes a joint
 //! torque command each step and exposes only q, q̇ and the applied torque.
 
+mod assembly;
 mod config;
 mod crba;
 mod friction;

@@ -17,30 +17,23 @@
 // Per-joint arrays (bodies, axes, ids, limits) are walked together by joint index.
 #![allow(clippy::needless_range_loop)]
 
-use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
-use rapier3d_f64::dynamics::{
-    GenericJointBuilder, JointAxesMask, JointAxis, MassProperties, Multibody, RigidBodyBuilder,
-    RigidBodyHandle,
-};
-use rapier3d_f64::math::{Pose, Rotation, Vector};
+use rapier3d_f64::dynamics::{Multibody, MultibodyIndex, RigidBodyHandle};
+use rapier3d_f64::math::Vector;
 use rapier3d_f64::pipeline::PhysicsWorld;
 
+use super::assembly::{assemble, multibody, multibody_index, Assembly, ANG_X};
 use super::config::{Coriolis, PlantConfig, PlantRoute};
 use super::crba;
 use super::friction::JointFriction;
 use super::limit_rows::{JointLimit, LimitRows};
 use crate::error::{Error, Result};
 use crate::robot::spatial::SpatialInertia;
-use crate::robot::{Inertial, JointVector, RobotModel, DOF};
+use crate::robot::{JointVector, RobotModel, DOF};
 
 /// A joint counts as "at its limit" within this distance of it (rad). rapier's limit is a
 /// constraint that engages once the joint is past the limit, so a joint driven into its stop
 /// settles a hair beyond it.
 pub const LIMIT_BAND_RAD: f64 = 1e-3;
-
-/// Index of a revolute joint's angle in rapier's per-joint spatial coordinates: the angular
-/// X coordinate, since a rapier revolute joint turns about its local frames' X axis.
-const ANG_X: usize = 3;
 
 /// What happened to each joint during one step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -119,66 +112,13 @@ impl Plant {
                 required: DOF,
             });
         }
-
-        let mut world = PhysicsWorld::new();
-        world.gravity = vec_to_rapier(&model.gravity);
-        world.integration_parameters.dt = dt;
-        world.integration_parameters.num_solver_iterations = config.solver_iterations;
-        // No colliders: CCD has nothing to do.
-        world.integration_parameters.max_ccd_substeps = 0;
-
-        let base = world.insert_body(RigidBodyBuilder::fixed().can_sleep(false));
-        let mut parent = base;
-        let mut base_from_link = nalgebra::Isometry3::identity();
-        let mut links = [base; DOF];
-        let mut axes_in_link = [Vector::X; DOF];
-        let mut friction = [JointFriction::NONE; DOF];
-        for (k, joint) in model.joints.iter().enumerate() {
-            base_from_link *= joint.parent_from_joint;
-            let body = RigidBodyBuilder::dynamic()
-                .pose(iso_to_rapier(&base_from_link))
-                .additional_mass_properties(mass_properties(&joint.name, &joint.inertial)?)
-                .can_sleep(false);
-            let child = world.insert_body(body);
-
-            // rapier's revolute joint turns about the X axis of its two local frames. Frame 1 sits
-            // at the joint frame in the parent, frame 2 at the child's origin; both carry a rotation
-            // taking X onto the joint axis, so body_to_parent = parent_from_joint · Rot(axis, q).
-            let x_to_axis = pose_from_rotation(&rotation_x_to(&joint.axis));
-            let mut data = GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
-                .local_frame1(iso_to_rapier(&joint.parent_from_joint) * x_to_axis)
-                .local_frame2(x_to_axis)
-                .contacts_enabled(false);
-            if config.joint_limits {
-                data = data.limits(JointAxis::AngX, [joint.lower, joint.upper]);
-            }
-            world.multibody_joints.insert(parent, child, data.build(), true).ok_or_else(|| {
-                Error::Physics {
-                    what: format!("joint {}", joint.name),
-                    reason: "rapier refused the multibody joint".into(),
-                }
-            })?;
-
-            links[k] = child;
-            axes_in_link[k] = vec_to_rapier(&joint.axis);
-            if config.friction {
-                friction[k] = JointFriction {
-                    viscous: config.friction_scale * joint.viscous,
-                    coulomb: config.friction_scale
-                        * config
-                            .coulomb_fraction_of_max_torque
-                            .map_or(joint.coulomb, |f| f * joint.max_torque),
-                    smoothing: config.coulomb_smoothing_rad_s,
-                };
-            }
-            parent = child;
-        }
-
-        let mut plant = Plant {
+        let Assembly { world, links, link_ids, dofs, axes_in_link, friction, limits } =
+            assemble(model, config, dt)?;
+        Ok(Plant {
             world,
             links,
-            link_ids: [0; DOF],
-            dofs: [0; DOF],
+            link_ids,
+            dofs,
             axes_in_link,
             lower: JointVector::from_iterator(model.joints.iter().map(|j| j.lower)),
             upper: JointVector::from_iterator(model.joints.iter().map(|j| j.upper)),
@@ -188,85 +128,9 @@ impl Plant {
             applied: JointVector::zeros(),
             model: model.clone(),
             inertias: crba::link_inertias(model),
-            limits: Vec::with_capacity(DOF),
+            limits,
             rows: LimitRows::default(),
-        };
-
-        // Until forward kinematics runs, rapier counts the fixed root as a free joint (6 extra
-        // DoFs); the ids below are only final afterwards.
-        let PhysicsWorld { bodies, colliders, multibody_joints, .. } = &mut plant.world;
-        // rapier folds the additional mass properties in at the first step only; do it now so
-        // the links' mass properties (and rapier's CoM offsets below) are right from the start.
-        for &link in &links {
-            bodies
-                .get_mut(link)
-                .expect("link body just inserted")
-                .recompute_mass_properties_from_colliders(colliders);
-        }
-        let mb_index = multibody_joints
-            .rigid_body_link(links[0])
-            .ok_or_else(|| Error::Physics {
-                what: "multibody".into(),
-                reason: "link 1 is not in a multibody".into(),
-            })?
-            .multibody;
-        let mb = multibody_joints.get_multibody_mut(mb_index).ok_or_else(|| Error::Physics {
-            what: "multibody".into(),
-            reason: "multibody not found".into(),
-        })?;
-        mb.forward_kinematics(bodies, true);
-        if mb.ndofs() != DOF {
-            return Err(Error::Physics {
-                what: "multibody".into(),
-                reason: format!("has {} degrees of freedom after assembly, expected {DOF}", mb.ndofs()),
-            });
-        }
-        // rapier gives every angular DoF a damping of 0.1 N·m·s/rad by default; the plant's
-        // friction is its own.
-        mb.damping_mut().fill(0.0);
-
-        mb.update_rigid_bodies(bodies, true);
-        for k in 0..DOF {
-            let id = multibody_joints
-                .rigid_body_link(links[k])
-                .ok_or_else(|| Error::Physics {
-                    what: format!("link {}", k + 1),
-                    reason: "not in the multibody".into(),
-                })?
-                .id;
-            plant.link_ids[k] = id;
-        }
-        let mb = plant.multibody();
-        let dofs =
-            plant.link_ids.map(|id| mb.link(id).expect("link id read from the multibody").assembly_id());
-        // The direct step indexes q, q̇ and τ in one order: the model's joints are the
-        // multibody's generalized coordinates, in order.
-        if dofs != [0, 1, 2, 3, 4, 5] {
-            return Err(Error::Physics {
-                what: "multibody".into(),
-                reason: format!("generalized coordinates {dofs:?} are not the joints in order"),
-            });
-        }
-        let mut limits = Vec::with_capacity(DOF);
-        if config.joint_limits {
-            let substep_dt = dt / config.solver_iterations as f64;
-            for k in 0..DOF {
-                let data = &mb.link(plant.link_ids[k]).expect("link id read from the multibody").joint().data;
-                let bounds = [data.limits[ANG_X].min, data.limits[ANG_X].max];
-                limits.push(JointLimit::new(dofs[k], bounds, &data.softness, substep_dt));
-            }
-        }
-        plant.dofs = dofs;
-        plant.limits = limits;
-        // The drives' reflected rotor inertia (the model's `armature`) on each joint's DoF:
-        // rapier adds it to the augmented mass's diagonal, as the model adds it to M(q).
-        let mb_index = plant.multibody_index();
-        let mb =
-            plant.world.multibody_joints.get_multibody_mut(mb_index).expect("the plant's multibody exists");
-        for (k, joint) in model.joints.iter().enumerate() {
-            mb.armature_mut()[dofs[k]] = joint.armature;
-        }
-        Ok(plant)
+        })
     }
 
     /// The settings the plant was built with.
@@ -520,19 +384,12 @@ impl Plant {
         mb.generalized_velocity_mut().copy_from(&v);
     }
 
-    fn multibody_index(&self) -> rapier3d_f64::dynamics::MultibodyIndex {
-        self.world
-            .multibody_joints
-            .rigid_body_link(self.links[0])
-            .expect("link 1 is in the multibody")
-            .multibody
+    fn multibody_index(&self) -> MultibodyIndex {
+        multibody_index(&self.world, self.links[0]).expect("link 1 is in the multibody")
     }
 
     fn multibody(&self) -> &Multibody {
-        self.world
-            .multibody_joints
-            .get_multibody(self.multibody_index())
-            .expect("the plant's multibody exists")
+        multibody(&self.world, self.links[0])
     }
 }
 
@@ -582,61 +439,10 @@ fn check_config(config: &PlantConfig, dt: f64) -> Result<()> {
     Ok(())
 }
 
-/// rapier mass properties of a link: mass, centre of mass and the inertia tensor about it,
-/// diagonalised here (nalgebra's symmetric eigensolver, f64) into principal moments and a
-/// right-handed principal frame.
-fn mass_properties(name: &str, inertial: &Inertial) -> Result<MassProperties> {
-    let eigen = inertial.inertia.symmetric_eigen();
-    let mut axes: Matrix3<f64> = eigen.eigenvectors;
-    if axes.determinant() < 0.0 {
-        axes.column_mut(2).neg_mut();
-    }
-    let moments = eigen.eigenvalues;
-    if !(inertial.mass.is_finite() && inertial.mass > 0.0)
-        || moments.iter().any(|m| !(m.is_finite() && *m > 0.0))
-    {
-        return Err(Error::Physics {
-            what: format!("link of joint {name}"),
-            reason: format!(
-                "rapier needs a positive mass and principal moments, got mass {} and moments {:?}",
-                inertial.mass,
-                moments.as_slice()
-            ),
-        });
-    }
-    let frame = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(axes));
-    Ok(MassProperties::with_principal_inertia_frame(
-        vec_to_rapier(&inertial.com),
-        inertial.mass,
-        Vector::new(moments[0], moments[1], moments[2]),
-        quat_to_rapier(&frame),
-    ))
-}
-
-/// The rotation taking the X axis onto `axis` (a half turn about Z when `axis` is −X).
-fn rotation_x_to(axis: &nalgebra::Unit<Vector3<f64>>) -> UnitQuaternion<f64> {
-    UnitQuaternion::rotation_between(&Vector3::x(), axis)
-        .unwrap_or_else(|| UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI))
-}
-
-fn vec_to_rapier(v: &Vector3<f64>) -> Vector {
-    Vector::new(v.x, v.y, v.z)
-}
-
-fn quat_to_rapier(q: &UnitQuaternion<f64>) -> Rotation {
-    Rotation::from_xyzw(q.i, q.j, q.k, q.w)
-}
-
-fn pose_from_rotation(q: &UnitQuaternion<f64>) -> Pose {
-    Pose::from_rotation(quat_to_rapier(q))
-}
-
-fn iso_to_rapier(iso: &nalgebra::Isometry3<f64>) -> Pose {
-    Pose::from_parts(vec_to_rapier(&iso.translation.vector), quat_to_rapier(&iso.rotation))
-}
-
 #[cfg(test)]
 mod tests {
+    use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+
     use super::*;
     use crate::physics::DEFAULT_DT_S;
     use crate::robot::kinematics::link_poses;

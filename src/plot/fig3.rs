@@ -3,9 +3,9 @@
 
 use std::path::{Path, PathBuf};
 
-use super::figure::{nominal_runs, require};
 use super::panels::{cartesian_3d, image_corners, label_of, pixel_errors, pose_errors};
 use super::run::PlotRun;
+use super::selection::{nominal_runs, require};
 use super::style::law_colour;
 use crate::error::Result;
 

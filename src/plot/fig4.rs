@@ -3,9 +3,9 @@
 
 use std::path::{Path, PathBuf};
 
-use super::figure::require;
 use super::panels::{cartesian_3d, image_overlay};
 use super::run::PlotRun;
+use super::selection::require;
 use super::style::{law_label, variant_colour};
 use crate::error::Result;
 

@@ -5,9 +5,9 @@
 
 use std::path::{Path, PathBuf};
 
-use super::figure::{nominal_runs, require};
 use super::panels::{cartesian_3d, feature_errors, image_corners, label_of, velocities};
 use super::run::PlotRun;
+use super::selection::{nominal_runs, require};
 use super::style::law_colour;
 use crate::error::Result;
 

@@ -7,8 +7,8 @@ use std::path::{Path, PathBuf};
 
 use plotters::style::RGBColor;
 
-use super::figure::require;
 use super::run::{PlotRun, PlotTarget};
+use super::selection::require;
 use super::series::{draw_time_panel, Curve, TimeChart};
 use super::style::{component_colour, feature_layout, law_colour, law_label};
 use crate::error::{Error, Result};
@@ -71,14 +71,41 @@ pub fn draw_fig8(runs: &[PlotRun], out_dir: &Path) -> Result<Vec<PathBuf>> {
     })?;
     let contrast = pick(VARIANTS[1]);
     let law = law_label(LAW);
+    let panels = [
+        (
+            "fig8_1_visual_position_6dvs.png",
+            format!("Fig. 8(1) Exp. 1: {law} 3D visual position, desired vs actual"),
+            visual_position(run)?,
+        ),
+        (
+            "fig8_2_cartesian_position_6dvs.png",
+            format!("Fig. 8(2) Exp. 1: {law} marker position, hand vs robot"),
+            hand_and_robot_positions(run, target, contrast, Vec::new()),
+        ),
+        (
+            "fig8_3_euler_angles_6dvs.png",
+            format!("Fig. 8(3) Exp. 1: {law} ZYX Euler angles, hand (noisy) vs robot (smooth)"),
+            euler_angles(run, target),
+        ),
+    ];
     let mut files = Vec::new();
+    for (name, title, charts) in panels {
+        let file = out_dir.join(name);
+        draw_time_panel(&file, &title, t_range(run), &charts)?;
+        files.push(file);
+    }
+    Ok(files)
+}
 
+/// Panel (1): the law's first feature block (the 3D visual position), desired (the taught
+/// features, s − e) against actual.
+fn visual_position(run: &PlotRun) -> Result<Vec<TimeChart>> {
     let n = run.features.iter().map(Vec::len).max().unwrap_or(0);
     let block = feature_layout(LAW, n)
         .into_iter()
         .next()
         .ok_or_else(|| Error::Plot { what: "fig8".into(), reason: "the run recorded no features".into() })?;
-    let visual: Vec<TimeChart> = block
+    Ok(block
         .indices
         .iter()
         .zip(&block.names)
@@ -98,27 +125,12 @@ pub fn draw_fig8(runs: &[PlotRun], out_dir: &Path) -> Result<Vec<PathBuf>> {
                 marks_s: Vec::new(),
             }
         })
-        .collect();
-    let file = out_dir.join("fig8_1_visual_position_6dvs.png");
-    draw_time_panel(
-        &file,
-        &format!("Fig. 8(1) Exp. 1: {law} 3D visual position, desired vs actual"),
-        t_range(run),
-        &visual,
-    )?;
-    files.push(file);
+        .collect())
+}
 
-    let position = hand_and_robot_positions(run, target, contrast, Vec::new());
-    let file = out_dir.join("fig8_2_cartesian_position_6dvs.png");
-    draw_time_panel(
-        &file,
-        &format!("Fig. 8(2) Exp. 1: {law} marker position, hand vs robot"),
-        t_range(run),
-        &position,
-    )?;
-    files.push(file);
-
-    let angles: Vec<TimeChart> = ["α", "β", "γ"]
+/// Panel (3): the marker's ZYX Euler angles, the hand's against the robot's.
+fn euler_angles(run: &PlotRun, target: &PlotTarget) -> Vec<TimeChart> {
+    ["α", "β", "γ"]
         .iter()
         .enumerate()
         .map(|(k, axis)| TimeChart {
@@ -139,14 +151,5 @@ pub fn draw_fig8(runs: &[PlotRun], out_dir: &Path) -> Result<Vec<PathBuf>> {
             ],
             marks_s: Vec::new(),
         })
-        .collect();
-    let file = out_dir.join("fig8_3_euler_angles_6dvs.png");
-    draw_time_panel(
-        &file,
-        &format!("Fig. 8(3) Exp. 1: {law} ZYX Euler angles, hand (noisy) vs robot (smooth)"),
-        t_range(run),
-        &angles,
-    )?;
-    files.push(file);
-    Ok(files)
+        .collect()
 }

@@ -9,8 +9,8 @@ use std::path::{Path, PathBuf};
 use plotters::style::RGBColor;
 
 use super::fig8::{hand_and_robot_positions, HAND};
-use super::figure::require;
 use super::run::PlotRun;
+use super::selection::require;
 use super::series::{draw_time_panel, Curve, TimeChart};
 use super::style::law_label;
 use crate::error::{Error, Result};

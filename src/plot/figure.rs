@@ -12,33 +12,10 @@ use super::run::PlotRun;
 use crate::error::{Error, Result};
 use crate::record::Recording;
 
-/// The nominal run of each law in `laws`, in that order (laws without one are skipped).
-pub(crate) fn nominal_runs<'a>(runs: &'a [PlotRun], laws: &[&str]) -> Vec<&'a PlotRun> {
-    laws.iter().filter_map(|law| runs.iter().find(|r| r.law == *law && r.variant == "nominal")).collect()
-}
-
-/// An error unless some run is there to draw (and each has samples and a goal).
-pub(crate) fn require(figure: &str, runs: &[&PlotRun]) -> Result<()> {
-    if runs.is_empty() {
-        return Err(Error::Plot {
-            what: figure.into(),
-            reason: "none of the figure's laws is among the runs".into(),
-        });
-    }
-    for r in runs {
-        if r.t.is_empty() || r.goals.is_empty() {
-            return Err(Error::Plot {
-                what: format!("{figure}: {}", r.stem()),
-                reason: "the run has no samples or no goal".into(),
-            });
-        }
-    }
-    Ok(())
-}
-
 /// The figure of a scenario: `test1_large_motion` → Fig. 3, `test2_calibration_error` →
 /// Fig. 4, `test3_local_minima` and `test3_found_local_minimum` → Fig. 5,
-/// `test4_decoupling` → Fig. 6.
+/// `test4_decoupling` → Fig. 6, `exp1_teach_execute` → Fig. 8, and the Experiment 2
+/// scenarios of Fig. 9's panels → Fig. 9.
 pub fn figure_of(scenario_name: &str) -> Option<u32> {
     match scenario_name {
         "test1_large_motion" => Some(3),

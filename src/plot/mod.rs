@@ -14,6 +14,7 @@ pub mod figure;
 pub mod image;
 pub(crate) mod panels;
 pub(crate) mod run;
+pub(crate) mod selection;
 pub mod series;
 pub mod space;
 pub mod style;

@@ -4,11 +4,13 @@
 use std::path::Path;
 
 use nalgebra::Vector3;
+use plotters::coord::cartesian::Cartesian3d;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use super::image::{mark_element, MarkShape};
 use super::style::{
-    legend_line, padded_range, tick_format, write_png, FONT, LABEL_PX, SPACE_PANEL_PX, TITLE_PX,
+    legend_line, padded_range, tick_format, write_png, DrawResult, FONT, LABEL_PX, SPACE_PANEL_PX, TITLE_PX,
 };
 use crate::error::Result;
 
@@ -41,6 +43,10 @@ fn to_chart(p: &Vector3<f64>) -> (f64, f64, f64) {
     (p.x, p.z, p.y)
 }
 
+/// The 3D chart of a space panel: base x, z (vertical) and y on its three axes.
+type SpaceChart<'a, 'b> =
+    ChartContext<'a, BitMapBackend<'b>, Cartesian3d<RangedCoordf64, RangedCoordf64, RangedCoordf64>>;
+
 /// Draw the 3D panel into `file`: `paths` then `marks`; `legend_marks` adds legend
 /// entries for the mark shapes.
 pub fn draw_space_panel(
@@ -50,22 +56,10 @@ pub fn draw_space_panel(
     marks: &[SpaceMark],
     legend_marks: &[(MarkShape, String)],
 ) -> Result<()> {
-    let all = || paths.iter().flat_map(|p| p.points.iter()).chain(marks.iter().map(|m| &m.at));
-    let ranges: Vec<(f64, f64)> = (0..3).map(|k| padded_range(all().map(|p| p[k]), 0.05)).collect();
-    // No axis shorter than 40 % of the longest, so a nearly flat path is not blown up
-    // into false curvature (straight lines stay straight under any axis scaling).
-    let longest = ranges.iter().map(|r| r.1 - r.0).fold(0.0, f64::max);
-    let cube: Vec<(f64, f64)> = ranges
-        .iter()
-        .map(|r| {
-            let half = 0.5 * (r.1 - r.0).max(0.4 * longest);
-            (0.5 * (r.0 + r.1) - half, 0.5 * (r.0 + r.1) + half)
-        })
-        .collect();
+    let cube = cube_ranges(paths, marks);
     write_png(file, SPACE_PANEL_PX, |root| {
         let root = root.titled(title, (FONT, TITLE_PX))?;
         let (x, y, z) = (cube[0], cube[1], cube[2]);
-        let (fx, fy, fz) = (tick_format(x), tick_format(y), tick_format(z));
         let mut chart =
             ChartBuilder::on(&root).margin(20).build_cartesian_3d(x.0..x.1, z.0..z.1, y.0..y.1)?;
         chart.with_projection(|mut pb| {
@@ -74,71 +68,9 @@ pub fn draw_space_panel(
             pb.scale = 0.78;
             pb.into_matrix()
         });
-        chart
-            .configure_axes()
-            .label_style((FONT, LABEL_PX - 4))
-            .light_grid_style(RGBColor(235, 235, 235))
-            .bold_grid_style(RGBColor(200, 200, 200))
-            .max_light_lines(2)
-            .x_formatter(&fx)
-            .y_formatter(&fz)
-            .z_formatter(&fy)
-            .draw()?;
-        // plotters draws no 3D axis titles: put each name beside the middle of the edge
-        // that carries its ticks (for this yaw: x front-left, y front-right, z left).
-        let label = (FONT, LABEL_PX).into_font();
-        let mid = |r: (f64, f64)| 0.5 * (r.0 + r.1);
-        let names = [
-            ("x_b (m)", (mid(x), z.0, y.1), (-110, 28)),
-            ("y_b (m)", (x.1, z.0, mid(y)), (50, 28)),
-            ("z_b (m)", (x.0, z.1, y.1), (-30, -34)),
-        ];
-        for (name, at, offset) in names {
-            chart.draw_series(std::iter::once(
-                EmptyElement::at(at) + Text::new(name, offset, label.clone()),
-            ))?;
-        }
-        // Shadows on the floor and drop lines from the marks give the depth a reader
-        // cannot see in a projection.
-        for path in paths {
-            let floor = path.points.iter().map(|p| (p.x, z.0, p.y));
-            chart.draw_series(LineSeries::new(floor, path.colour.mix(0.3).stroke_width(1)))?;
-        }
-        for m in marks {
-            let drop = vec![to_chart(&m.at), (m.at.x, z.0, m.at.y)];
-            chart.draw_series(DashedLineSeries::new(drop, 4, 4, m.colour.mix(0.5).stroke_width(1)))?;
-        }
-        // Drawn last to first so the first run (the paper's own law) lies on top; the
-        // legend still lists the runs in order.
-        for path in paths.iter().rev() {
-            let style = path.colour.stroke_width(2);
-            let pts = path.points.iter().map(to_chart);
-            if path.dashed {
-                chart.draw_series(DashedLineSeries::new(pts, 8, 5, style))?;
-            } else {
-                chart.draw_series(LineSeries::new(pts, style))?;
-            }
-        }
-        for path in paths {
-            let (colour, dashed) = (path.colour, path.dashed);
-            chart
-                .draw_series(std::iter::empty::<Circle<(f64, f64, f64), u32>>())?
-                .label(path.label.as_str())
-                .legend(move |p| legend_line(p, colour, dashed));
-        }
-        for m in marks {
-            let (shape, colour) = (m.shape, m.colour);
-            chart.draw_series(std::iter::once(
-                EmptyElement::at(to_chart(&m.at)) + mark_element(shape, (0, 0), colour),
-            ))?;
-        }
-        for (shape, label) in legend_marks {
-            let shape = *shape;
-            chart
-                .draw_series(std::iter::empty::<Circle<(f64, f64, f64), u32>>())?
-                .label(label.as_str())
-                .legend(move |(x, y)| EmptyElement::at((x + 11, y)) + mark_element(shape, (0, 0), BLACK));
-        }
+        draw_axes(&mut chart, &cube)?;
+        draw_depth_cues(&mut chart, paths, marks, z.0)?;
+        draw_paths_and_marks(&mut chart, paths, marks, legend_marks)?;
         chart
             .configure_series_labels()
             .position(SeriesLabelPosition::UpperLeft)
@@ -148,4 +80,109 @@ pub fn draw_space_panel(
             .draw()?;
         Ok(())
     })
+}
+
+/// The base-frame (x, y, z) ranges of everything drawn, padded, about their centres.
+fn cube_ranges(paths: &[SpacePath], marks: &[SpaceMark]) -> Vec<(f64, f64)> {
+    let all = || paths.iter().flat_map(|p| p.points.iter()).chain(marks.iter().map(|m| &m.at));
+    let ranges: Vec<(f64, f64)> = (0..3).map(|k| padded_range(all().map(|p| p[k]), 0.05)).collect();
+    // No axis shorter than 40 % of the longest, so a nearly flat path is not blown up
+    // into false curvature (straight lines stay straight under any axis scaling).
+    let longest = ranges.iter().map(|r| r.1 - r.0).fold(0.0, f64::max);
+    ranges
+        .iter()
+        .map(|r| {
+            let half = 0.5 * (r.1 - r.0).max(0.4 * longest);
+            (0.5 * (r.0 + r.1) - half, 0.5 * (r.0 + r.1) + half)
+        })
+        .collect()
+}
+
+/// The axes, their grids and ticks, and a name beside each.
+fn draw_axes(chart: &mut SpaceChart, cube: &[(f64, f64)]) -> DrawResult {
+    let (x, y, z) = (cube[0], cube[1], cube[2]);
+    let (fx, fy, fz) = (tick_format(x), tick_format(y), tick_format(z));
+    chart
+        .configure_axes()
+        .label_style((FONT, LABEL_PX - 4))
+        .light_grid_style(RGBColor(235, 235, 235))
+        .bold_grid_style(RGBColor(200, 200, 200))
+        .max_light_lines(2)
+        .x_formatter(&fx)
+        .y_formatter(&fz)
+        .z_formatter(&fy)
+        .draw()?;
+    // plotters draws no 3D axis titles: put each name beside the middle of the edge
+    // that carries its ticks (for this yaw: x front-left, y front-right, z left).
+    let label = (FONT, LABEL_PX).into_font();
+    let mid = |r: (f64, f64)| 0.5 * (r.0 + r.1);
+    let names = [
+        ("x_b (m)", (mid(x), z.0, y.1), (-110, 28)),
+        ("y_b (m)", (x.1, z.0, mid(y)), (50, 28)),
+        ("z_b (m)", (x.0, z.1, y.1), (-30, -34)),
+    ];
+    for (name, at, offset) in names {
+        chart.draw_series(std::iter::once(EmptyElement::at(at) + Text::new(name, offset, label.clone())))?;
+    }
+    Ok(())
+}
+
+/// Shadows of the paths on the floor (at base z = `floor`) and drop lines from the marks: the
+/// depth a reader cannot see in a projection.
+fn draw_depth_cues(
+    chart: &mut SpaceChart,
+    paths: &[SpacePath],
+    marks: &[SpaceMark],
+    floor: f64,
+) -> DrawResult {
+    for path in paths {
+        let shadow = path.points.iter().map(|p| (p.x, floor, p.y));
+        chart.draw_series(LineSeries::new(shadow, path.colour.mix(0.3).stroke_width(1)))?;
+    }
+    for m in marks {
+        let drop = vec![to_chart(&m.at), (m.at.x, floor, m.at.y)];
+        chart.draw_series(DashedLineSeries::new(drop, 4, 4, m.colour.mix(0.5).stroke_width(1)))?;
+    }
+    Ok(())
+}
+
+/// The paths, their legend entries, the marks and the mark shapes' legend entries.
+fn draw_paths_and_marks<'a, 'b: 'a>(
+    chart: &mut SpaceChart<'a, 'b>,
+    paths: &[SpacePath],
+    marks: &[SpaceMark],
+    legend_marks: &[(MarkShape, String)],
+) -> DrawResult {
+    // Drawn last to first so the first run (the paper's own law) lies on top; the
+    // legend still lists the runs in order.
+    for path in paths.iter().rev() {
+        let style = path.colour.stroke_width(2);
+        let pts = path.points.iter().map(to_chart);
+        if path.dashed {
+            chart.draw_series(DashedLineSeries::new(pts, 8, 5, style))?;
+        } else {
+            chart.draw_series(LineSeries::new(pts, style))?;
+        }
+    }
+    for path in paths {
+        let (colour, dashed) = (path.colour, path.dashed);
+        chart
+            .draw_series(std::iter::empty::<Circle<(f64, f64, f64), u32>>())?
+            .label(path.label.as_str())
+            .legend(move |p| legend_line(p, colour, dashed));
+    }
+    for m in marks {
+        let (shape, colour) = (m.shape, m.colour);
+        chart.draw_series(std::iter::once(
+            EmptyElement::at(to_chart(&m.at)) + mark_element(shape, (0, 0), colour),
+        ))?;
+    }
+    for (shape, label) in legend_marks {
+        let shape = *shape;
+        chart
+            .draw_series(std::iter::empty::<Circle<(f64, f64, f64), u32>>())?
+            .label(label.as_str())
+            .legend(move |(x, y)| EmptyElement::at((x + 11, y)) + mark_element(shape, (0, 0), BLACK));
+    }
+    Ok(())
 }

@@ -399,64 +399,14 @@ fn provenance_table(input: &ReportInput) -> Table {
 /// Build the page from `input`; figure links are relative to `page_dir`, the directory the
 /// page is written to (in the same terms as the figure paths).
 pub fn build(input: &ReportInput, page_dir: &Path) -> Document {
-    let mut b = Vec::new();
     let title = "vs6d-sim: reproduction report".to_string();
-    b.push(heading(1, title.clone(), "top"));
-    let claims: usize = input.scenarios.iter().map(|s| s.claims.len()).sum();
-    b.push(Block::Paragraph(format!(
-        "Results in {}: {} scenarios, {} runs, {} claims ({} reproduced, {} not reproduced, {} not evaluated), \
-         {} sweeps. Verdicts are those of each summary.json; regenerate with `make report`.",
-        input.results_dir.display(),
-        input.scenarios.len(),
-        input.scenarios.iter().map(|s| s.runs.len()).sum::<usize>(),
-        claims,
-        count(input, Verdict::Reproduced),
-        count(input, Verdict::NotReproduced),
-        count(input, Verdict::NotEvaluated),
-        input.sweeps.len(),
-    )));
-    b.push(heading(2, "Claims and results at a glance", "claims"));
-    b.push(Block::Comment(README_BEGIN));
-    b.push(Block::Paragraph(
-        "Each paper claim as `vs6d-sim run` judges it over the runs its scenario file plans (criterion and \
-         evidence from summary.json); a claim marked \"beyond the paper\" asks a law the paper does not have \
-         (G6DVS) what the paper claims of 6DVS:"
-            .into(),
-    ));
-    b.push(Block::Table(claims_table(&input.scenarios)));
-    b.push(Block::Paragraph(
-        "Every run: status, convergence time, final errors (max |pixel error| over both images; the true \
-         marker pose) and the Cartesian path's largest deviation from the straight line:"
-            .into(),
-    ));
-    b.push(Block::Table(glance_table(&input.scenarios)));
-    b.push(Block::Comment(README_END));
+    let mut b = vec![heading(1, title.clone(), "top")];
+    b.push(overview(input));
+    b.extend(at_a_glance(input));
     for s in &input.scenarios {
-        let fig = figure_of(&s.stem).map_or(String::new(), |f| format!(" ({})", f.figure));
-        b.push(heading(2, format!("{}{fig}", s.stem), format!("scenario-{}", s.stem)));
-        b.push(Block::Paragraph(format!(
-            "Scenario {}, {} runs, {} claims; from {}.",
-            s.scenario,
-            s.runs.len(),
-            s.claims.len(),
-            relative_path(page_dir, &s.path)
-        )));
-        b.push(Block::Table(runs_table(s)));
-        b.extend(scenario_figures(input, page_dir, s));
+        b.extend(scenario_section(input, page_dir, s));
     }
-    let claimed =
-        |name: &str| source_of_file(name).is_some_and(|f| input.scenarios.iter().any(|s| f.is_of(&s.stem)));
-    let others: Vec<Figure> = input
-        .figures
-        .iter()
-        .filter(|f| !claimed(&file_name(&f.path)))
-        .map(|f| figure(page_dir, &file_name(&f.path), Some(f)))
-        .collect();
-    if !others.is_empty() {
-        b.push(heading(2, "Other figures", "other-figures"));
-        b.push(Block::Paragraph("Figure files of no scenario present in the results:".into()));
-        b.push(Block::Figures(others));
-    }
+    b.extend(other_figures(input, page_dir));
     b.push(heading(2, "Sweeps", "sweeps"));
     if input.sweeps.is_empty() {
         b.push(Block::Paragraph(
@@ -465,44 +415,7 @@ pub fn build(input: &ReportInput, page_dir: &Path) -> Document {
         ));
     }
     for s in &input.sweeps {
-        b.push(heading(3, format!("Sweep {}", s.sweep), format!("sweep-{}", s.sweep)));
-        let n = |x: Option<u64>| x.map_or(NONE.to_string(), |x| x.to_string());
-        b.push(Block::Paragraph(format!(
-            "{}: {} samples from {} shards.",
-            relative_path(page_dir, &s.dir),
-            n(s.samples),
-            n(s.shards)
-        )));
-        if let Some(r) = &s.shard_record {
-            let get = |k: &str| r.get(k).map_or(NONE.to_string(), |v| cell(v, 0));
-            b.push(Block::Paragraph(format!(
-                "Made by vs6d-sim {} at git revision {}; sweep file hash (fnv1a) {}.",
-                get("crate_version"),
-                get("git_revision"),
-                get("sweep_hash")
-            )));
-        }
-        b.push(Block::Table(sweep_table(s)));
-        if let Some(c) = &s.coverage {
-            b.push(Block::Paragraph(
-                "What the sampler covered: accepted start/goal pairs per 10° bin of the relative rotation angle, \
-                 by the class of its axis (within 30° of the start's marker normal, of the left optical axis, or other)."
-                    .into(),
-            ));
-            b.push(Block::Table(coverage_table(c)));
-        }
-        let figs: Vec<Figure> = s
-            .figures
-            .iter()
-            .map(|f| {
-                let name = file_name(&f.path);
-                let stem = name.strip_suffix(".png").unwrap_or(&name).replace('_', " ");
-                Figure { caption: format!("Sweep {}: {stem}", s.sweep), ..figure(page_dir, &name, Some(f)) }
-            })
-            .collect();
-        if !figs.is_empty() {
-            b.push(Block::Figures(figs));
-        }
+        b.extend(sweep_section(page_dir, s));
     }
     b.push(heading(2, "Provenance", "provenance"));
     b.push(Block::Paragraph("What produced each summary (written by `vs6d-sim run`):".into()));
@@ -514,4 +427,124 @@ pub fn build(input: &ReportInput, page_dir: &Path) -> Document {
         )));
     }
     Document { title, blocks: b }
+}
+
+/// The opening paragraph: what the results directory holds and how many claims hold.
+fn overview(input: &ReportInput) -> Block {
+    let claims: usize = input.scenarios.iter().map(|s| s.claims.len()).sum();
+    Block::Paragraph(format!(
+        "Results in {}: {} scenarios, {} runs, {} claims ({} reproduced, {} not reproduced, {} not evaluated), \
+         {} sweeps. Verdicts are those of each summary.json; regenerate with `make report`.",
+        input.results_dir.display(),
+        input.scenarios.len(),
+        input.scenarios.iter().map(|s| s.runs.len()).sum::<usize>(),
+        claims,
+        count(input, Verdict::Reproduced),
+        count(input, Verdict::NotReproduced),
+        count(input, Verdict::NotEvaluated),
+        input.sweeps.len(),
+    ))
+}
+
+/// The claims and every run in two tables, between the marks of the part README.md copies.
+fn at_a_glance(input: &ReportInput) -> Vec<Block> {
+    vec![
+        heading(2, "Claims and results at a glance", "claims"),
+        Block::Comment(README_BEGIN),
+        Block::Paragraph(
+            "Each paper claim as `vs6d-sim run` judges it over the runs its scenario file plans (criterion and \
+             evidence from summary.json); a claim marked \"beyond the paper\" asks a law the paper does not have \
+             (G6DVS) what the paper claims of 6DVS:"
+                .into(),
+        ),
+        Block::Table(claims_table(&input.scenarios)),
+        Block::Paragraph(
+            "Every run: status, convergence time, final errors (max |pixel error| over both images; the true \
+             marker pose) and the Cartesian path's largest deviation from the straight line:"
+                .into(),
+        ),
+        Block::Table(glance_table(&input.scenarios)),
+        Block::Comment(README_END),
+    ]
+}
+
+/// One scenario's heading, its runs and its figure panels.
+fn scenario_section(input: &ReportInput, page_dir: &Path, s: &ScenarioResult) -> Vec<Block> {
+    let fig = figure_of(&s.stem).map_or(String::new(), |f| format!(" ({})", f.figure));
+    let mut b = vec![
+        heading(2, format!("{}{fig}", s.stem), format!("scenario-{}", s.stem)),
+        Block::Paragraph(format!(
+            "Scenario {}, {} runs, {} claims; from {}.",
+            s.scenario,
+            s.runs.len(),
+            s.claims.len(),
+            relative_path(page_dir, &s.path)
+        )),
+        Block::Table(runs_table(s)),
+    ];
+    b.extend(scenario_figures(input, page_dir, s));
+    b
+}
+
+/// The figure files of no scenario in the results (nothing when there are none).
+fn other_figures(input: &ReportInput, page_dir: &Path) -> Vec<Block> {
+    let claimed =
+        |name: &str| source_of_file(name).is_some_and(|f| input.scenarios.iter().any(|s| f.is_of(&s.stem)));
+    let others: Vec<Figure> = input
+        .figures
+        .iter()
+        .filter(|f| !claimed(&file_name(&f.path)))
+        .map(|f| figure(page_dir, &file_name(&f.path), Some(f)))
+        .collect();
+    if others.is_empty() {
+        return Vec::new();
+    }
+    vec![
+        heading(2, "Other figures", "other-figures"),
+        Block::Paragraph("Figure files of no scenario present in the results:".into()),
+        Block::Figures(others),
+    ]
+}
+
+/// One merged sweep: where it is, what made it, its success rates, coverage and figures.
+fn sweep_section(page_dir: &Path, s: &SweepResult) -> Vec<Block> {
+    let mut b = vec![heading(3, format!("Sweep {}", s.sweep), format!("sweep-{}", s.sweep))];
+    let n = |x: Option<u64>| x.map_or(NONE.to_string(), |x| x.to_string());
+    b.push(Block::Paragraph(format!(
+        "{}: {} samples from {} shards.",
+        relative_path(page_dir, &s.dir),
+        n(s.samples),
+        n(s.shards)
+    )));
+    if let Some(r) = &s.shard_record {
+        let get = |k: &str| r.get(k).map_or(NONE.to_string(), |v| cell(v, 0));
+        b.push(Block::Paragraph(format!(
+            "Made by vs6d-sim {} at git revision {}; sweep file hash (fnv1a) {}.",
+            get("crate_version"),
+            get("git_revision"),
+            get("sweep_hash")
+        )));
+    }
+    b.push(Block::Table(sweep_table(s)));
+    if let Some(c) = &s.coverage {
+        b.push(Block::Paragraph(
+            "What the sampler covered: accepted start/goal pairs per 10° bin of the relative rotation angle, \
+             by the class of its axis (within 30° of the start's marker normal, of the left optical axis, or other)."
+                .into(),
+        ));
+        b.push(Block::Table(coverage_table(c)));
+    }
+    let figs: Vec<Figure> = s
+        .figures
+        .iter()
+        .map(|f| {
+            let name = file_name(&f.path);
+            let stem = name.strip_suffix(".png").unwrap_or(&name).replace('_', " ");
+            Figure { caption: format!("Sweep {}: {stem}", s.sweep), ..figure(page_dir, &name, Some(f)) }
+        })
+        .collect();
+    if !figs.is_empty() {
+        b.push(Block::Figures(figs));
+    }
+    b
 }

@@ -1,7 +1,7 @@
 //! Which figure panels belong to which scenario, and what the paper calls them: the one
-//! table the report reads. `make figures` draws Figs. 3–6 (README's panel table lists the
-//! same files, and a test holds the two together); Figs. 8 and 9 (Sec. V) are mapped by file
-//! prefix, their panels shown as they are drawn.
+//! table the report reads. `make figures` draws Figs. 3–6, 8 and 9: the panels of Figs. 3–6
+//! name their files (README's panel table lists the same files, and a test holds the two
+//! together); those of Figs. 8 and 9 (Sec. V) are mapped by file prefix, shown as drawn.
 
 /// One panel of a paper figure.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -114,55 +114,15 @@ pub fn solve_all(
     }
     let reach = (rho2 - g.d3 * g.d3).sqrt();
     for shoulder_front in [true, false] {
-        let rr = if shoulder_front { reach } else { -reach };
-        let q1 = w.y.atan2(w.x) - g.d3.atan2(rr);
-        let x = rr - g.a1;
-        let z = w.z - g.d1;
-        let c3 = (x * x + z * z - g.l2 * g.l2 - g.l3 * g.l3) / (2.0 * g.l2 * g.l3);
-        if c3.abs() > 1.0 {
-            continue;
-        }
-        for elbow_sign in [1.0, -1.0] {
-            let q3 = elbow_sign * c3.acos();
-            // x = l2 sin q2 + l3 sin(q2+q3), z = l2 cos q2 + l3 cos(q2+q3).
-            let k1 = g.l2 + g.l3 * q3.cos();
-            let k2 = g.l3 * q3.sin();
-            let q2 = x.atan2(z) - k2.atan2(k1);
+        for (q1, q2, q3) in arm_angles(&g, &w, reach, shoulder_front).into_iter().flatten() {
             let r3 = rot_z(q1) * rot_y(q2 + q3);
             let rw = r3.transpose() * r;
             let s5 = (rw[(0, 2)].powi(2) + rw[(1, 2)].powi(2)).sqrt();
             for wrist_positive in [true, false] {
-                let (q4, q5, q6) = if s5 < 1e-12 {
-                    // Wrist singular: only q4 + q6 is determined; split it evenly.
-                    let sum = rw[(1, 0)].atan2(rw[(0, 0)]);
-                    (sum / 2.0, 0.0, sum / 2.0)
-                } else if wrist_positive {
-                    (rw[(1, 2)].atan2(rw[(0, 2)]), s5.atan2(rw[(2, 2)]), rw[(2, 1)].atan2(-rw[(2, 0)]))
-                } else {
-                    (
-                        (-rw[(1, 2)]).atan2(-rw[(0, 2)]),
-                        (-s5).atan2(rw[(2, 2)]),
-                        (-rw[(2, 1)]).atan2(rw[(2, 0)]),
-                    )
-                };
+                let (q4, q5, q6) = wrist_angles(&rw, s5, wrist_positive);
                 let elbow_up = if shoulder_front { q3 >= 0.0 } else { q3 <= 0.0 };
                 let branch = IkBranch { shoulder_front, elbow_up, wrist_positive };
-                for k4 in [-1.0, 0.0, 1.0] {
-                    for k6 in [-1.0, 0.0, 1.0] {
-                        let tau = std::f64::consts::TAU;
-                        let q = JointVector::new(
-                            wrap_angle(q1),
-                            wrap_angle(q2),
-                            q3,
-                            q4 + k4 * tau,
-                            q5,
-                            q6 + k6 * tau,
-                        );
-                        if model.check_limits(&q, "IK").is_ok() {
-                            out.push(IkSolution { q, branch });
-                        }
-                    }
-                }
+                push_within_limits(model, [q1, q2, q3, q4, q5, q6], branch, &mut out);
                 if s5 < 1e-12 {
                     break;
                 }
@@ -176,6 +136,59 @@ pub fn solve_all(
             && p.rotation.angle_to(&base_from_frame.rotation) < 1e-9
     });
     Ok(out)
+}
+
+/// Joints 1–3 placing the wrist centre `w` (`reach` from the base axis in the horizontal
+/// plane, past the lateral offset): elbow sign + then −, or None when `w` is out of reach.
+fn arm_angles(
+    g: &Geometry,
+    w: &Vector3<f64>,
+    reach: f64,
+    shoulder_front: bool,
+) -> Option<[(f64, f64, f64); 2]> {
+    let rr = if shoulder_front { reach } else { -reach };
+    let q1 = w.y.atan2(w.x) - g.d3.atan2(rr);
+    let x = rr - g.a1;
+    let z = w.z - g.d1;
+    let c3 = (x * x + z * z - g.l2 * g.l2 - g.l3 * g.l3) / (2.0 * g.l2 * g.l3);
+    if c3.abs() > 1.0 {
+        return None;
+    }
+    Some([1.0, -1.0].map(|elbow_sign: f64| {
+        let q3 = elbow_sign * c3.acos();
+        // x = l2 sin q2 + l3 sin(q2+q3), z = l2 cos q2 + l3 cos(q2+q3).
+        let k1 = g.l2 + g.l3 * q3.cos();
+        let k2 = g.l3 * q3.sin();
+        let q2 = x.atan2(z) - k2.atan2(k1);
+        (q1, q2, q3)
+    }))
+}
+
+/// Joints 4–6 of the wrist rotation `rw` (`s5` = |sin q5|) on the wrist branch asked for.
+fn wrist_angles(rw: &Matrix3<f64>, s5: f64, wrist_positive: bool) -> (f64, f64, f64) {
+    if s5 < 1e-12 {
+        // Wrist singular: only q4 + q6 is determined; split it evenly.
+        let sum = rw[(1, 0)].atan2(rw[(0, 0)]);
+        (sum / 2.0, 0.0, sum / 2.0)
+    } else if wrist_positive {
+        (rw[(1, 2)].atan2(rw[(0, 2)]), s5.atan2(rw[(2, 2)]), rw[(2, 1)].atan2(-rw[(2, 0)]))
+    } else {
+        ((-rw[(1, 2)]).atan2(-rw[(0, 2)]), (-s5).atan2(rw[(2, 2)]), (-rw[(2, 1)]).atan2(rw[(2, 0)]))
+    }
+}
+
+/// Push each 2π copy of joints 4 and 6 of the angles `q` that is within the limits.
+fn push_within_limits(model: &RobotModel, q: [f64; 6], branch: IkBranch, out: &mut Vec<IkSolution>) {
+    let [q1, q2, q3, q4, q5, q6] = q;
+    for k4 in [-1.0, 0.0, 1.0] {
+        for k6 in [-1.0, 0.0, 1.0] {
+            let tau = std::f64::consts::TAU;
+            let q = JointVector::new(wrap_angle(q1), wrap_angle(q2), q3, q4 + k4 * tau, q5, q6 + k6 * tau);
+            if model.check_limits(&q, "IK").is_ok() {
+                out.push(IkSolution { q, branch });
+            }
+        }
+    }
 }
 
 /// The solution of `branch` nearest `reference` (joints 4 and 6 pick their 2π copy by it);

@@ -13,6 +13,7 @@ pub mod kinematics;
 pub mod model;
 pub mod regressor;
 pub mod spatial;
+mod urdf;
 
 pub use joints::{wrap_angle, JointMatrix, JointVector};
 pub use model::{Inertial, Joint, RobotModel, DOF};

@@ -1,8 +1,7 @@
-//! The robot description: a serial chain of six revolute joints read from a URDF.
+//! The robot description: a serial chain of six revolute joints (read from a URDF by
+//! `urdf.rs`).
 
-use std::path::Path;
-
-use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, Unit, Vector3};
 
 use crate::error::{Error, Result};
 
@@ -128,32 +127,6 @@ pub struct RobotModel {
 }
 
 impl RobotModel {
-    /// Read and check a URDF file.
-    pub fn from_urdf_file(path: &Path) -> Result<Self> {
-        let text =
-            std::fs::read_to_string(path).map_err(|cause| Error::Io { path: path.to_path_buf(), cause })?;
-        Self::from_urdf_str(&text, path)
-    }
-
-    /// Parse URDF text; `path` names the source in error messages.
-    pub fn from_urdf_str(text: &str, path: &Path) -> Result<Self> {
-        let urdf_err = |element: &str, reason: String| Error::Urdf {
-            path: path.to_path_buf(),
-            element: element.to_string(),
-            reason,
-        };
-        let robot = urdf_rs::read_from_string(text).map_err(|e| urdf_err("<robot>", e.to_string()))?;
-        let mut model = build(&robot, &urdf_err)?;
-        let drives = super::drives::read_drives(text).map_err(|r| urdf_err("<transmission>", r))?;
-        for (name, drive) in &drives {
-            let joint = model.joints.iter_mut().find(|j| &j.name == name).ok_or_else(|| {
-                urdf_err("<transmission>", format!("joint {name} is not one of the chain's revolute joints"))
-            })?;
-            joint.armature = drive.armature_kg_m2();
-        }
-        Ok(model)
-    }
-
     /// Each joint's armature (kg·m²).
     pub fn armature(&self) -> super::JointVector {
         super::JointVector::from_iterator(self.joints.iter().map(|j| j.armature))
@@ -224,167 +197,9 @@ impl RobotModel {
     }
 
     /// The dynamic parameters θ: the standard inertial parameters of the six links, stacked
-    /// (60 values), then the six armatures ([`crate::robot::regressor::N_PARAMS`] in all).
+    /// (60 values), then the six armatures: the 66 values of θ in τ = Y·θ.
     pub fn parameters(&self) -> nalgebra::DVector<f64> {
         let inertial = self.joints.iter().flat_map(|j| j.inertial.parameters());
         nalgebra::DVector::from_iterator(11 * DOF, inertial.chain(self.joints.iter().map(|j| j.armature)))
     }
-}
-
-fn pose(o: &urdf_rs::Pose) -> Isometry3<f64> {
-    let [r, p, y] = o.rpy.0;
-    Isometry3::from_parts(
-        Translation3::new(o.xyz.0[0], o.xyz.0[1], o.xyz.0[2]),
-        UnitQuaternion::from_euler_angles(r, p, y),
-    )
-}
-
-fn inertial_of(link: &urdf_rs::Link) -> Inertial {
-    let i = &link.inertial;
-    let m = &i.inertia;
-    let body = Inertial {
-        mass: i.mass.value,
-        com: Vector3::zeros(),
-        inertia: Matrix3::new(m.ixx, m.ixy, m.ixz, m.ixy, m.iyy, m.iyz, m.ixz, m.iyz, m.izz),
-    };
-    body.transformed(&pose(&i.origin))
-}
-
-fn check_inertial(name: &str, inertial: &Inertial) -> std::result::Result<(), String> {
-    if !(inertial.mass.is_finite() && inertial.mass >= 0.0) {
-        return Err(format!("mass {} must be finite and non-negative", inertial.mass));
-    }
-    let eig = inertial.inertia.symmetric_eigen().eigenvalues;
-    let (a, b, c) = (eig[0], eig[1], eig[2]);
-    // Rounded URDF values of thin bodies sit on the triangle inequality's edge.
-    let tol = 1e-9 + 1e-4 * (a.abs() + b.abs() + c.abs());
-    if eig.iter().any(|e| !e.is_finite() || *e < -tol)
-        || a + b < c - tol
-        || b + c < a - tol
-        || a + c < b - tol
-    {
-        return Err(format!(
-            "inertia of {name} has principal moments ({a:.3e}, {b:.3e}, {c:.3e}), which no rigid body has"
-        ));
-    }
-    Ok(())
-}
-
-fn build(robot: &urdf_rs::Robot, urdf_err: &dyn Fn(&str, String) -> Error) -> Result<RobotModel> {
-    let child_links: Vec<&str> = robot.joints.iter().map(|j| j.child.link.as_str()).collect();
-    let roots: Vec<&urdf_rs::Link> =
-        robot.links.iter().filter(|l| !child_links.contains(&l.name.as_str())).collect();
-    let root = match roots.as_slice() {
-        [one] => *one,
-        [] => return Err(urdf_err("<link>", "no root link: every link is some joint's child".into())),
-        many => {
-            let names: Vec<&str> = many.iter().map(|l| l.name.as_str()).collect();
-            return Err(urdf_err("<link>", format!("more than one root link: {}", names.join(", "))));
-        }
-    };
-    let link_by_name = |name: &str| robot.links.iter().find(|l| l.name == name);
-
-    let mut joints: Vec<Joint> = Vec::new();
-    let mut frames: Vec<FixedFrame> = Vec::new();
-    // Pose of the current link in the last moving link's frame (identity until a fixed joint).
-    let mut current = root.name.clone();
-    let mut in_moving = Isometry3::identity();
-    loop {
-        let children: Vec<&urdf_rs::Joint> =
-            robot.joints.iter().filter(|j| j.parent.link == current).collect();
-        let joint = match children.as_slice() {
-            [] => break,
-            [one] => *one,
-            _ => {
-                return Err(urdf_err(
-                    &format!("link {current}"),
-                    "has more than one child joint; a serial chain is required".into(),
-                ))
-            }
-        };
-        let child = link_by_name(&joint.child.link).ok_or_else(|| {
-            urdf_err(
-                &format!("joint {}", joint.name),
-                format!("child link {} does not exist", joint.child.link),
-            )
-        })?;
-        let origin = pose(&joint.origin);
-        let inertial = inertial_of(child);
-        check_inertial(&child.name, &inertial).map_err(|r| urdf_err(&format!("link {}", child.name), r))?;
-        match &joint.joint_type {
-            urdf_rs::JointType::Revolute => {
-                let axis = Vector3::new(joint.axis.xyz.0[0], joint.axis.xyz.0[1], joint.axis.xyz.0[2]);
-                if axis.norm() < 1e-9 {
-                    return Err(urdf_err(&format!("joint {}", joint.name), "axis has zero length".into()));
-                }
-                let lim = &joint.limit;
-                if lim.lower.partial_cmp(&lim.upper) != Some(std::cmp::Ordering::Less) {
-                    return Err(urdf_err(
-                        &format!("joint {}", joint.name),
-                        format!("limit lower {} must be below upper {}", lim.lower, lim.upper),
-                    ));
-                }
-                if !(lim.effort > 0.0 && lim.velocity > 0.0) {
-                    return Err(urdf_err(
-                        &format!("joint {}", joint.name),
-                        "limit effort and velocity must be positive".into(),
-                    ));
-                }
-                let (viscous, coulomb) =
-                    joint.dynamics.as_ref().map(|d| (d.damping, d.friction)).unwrap_or((0.0, 0.0));
-                joints.push(Joint {
-                    name: joint.name.clone(),
-                    child_link: child.name.clone(),
-                    parent_from_joint: in_moving * origin,
-                    axis: Unit::new_normalize(axis),
-                    lower: lim.lower,
-                    upper: lim.upper,
-                    max_speed: lim.velocity,
-                    max_torque: lim.effort,
-                    viscous,
-                    coulomb,
-                    armature: 0.0,
-                    inertial,
-                });
-                in_moving = Isometry3::identity();
-            }
-            urdf_rs::JointType::Fixed => {
-                in_moving *= origin;
-                if let Some(last) = joints.last_mut() {
-                    let merged = inertial.transformed(&in_moving);
-                    last.inertial = last.inertial.combined(&merged);
-                    frames.push(FixedFrame {
-                        name: child.name.clone(),
-                        link: joints.len() - 1,
-                        link_from_frame: in_moving,
-                    });
-                } else {
-                    return Err(urdf_err(
-                        &format!("joint {}", joint.name),
-                        "fixed joints before the first revolute joint are not supported".into(),
-                    ));
-                }
-            }
-            other => {
-                return Err(urdf_err(
-                    &format!("joint {}", joint.name),
-                    format!("type {other:?} is not supported; only revolute and fixed joints"),
-                ))
-            }
-        }
-        current = child.name.clone();
-    }
-    if joints.len() != DOF {
-        return Err(urdf_err(
-            "<joint>",
-            format!("the chain from {} has {} revolute joints; {DOF} are required", root.name, joints.len()),
-        ));
-    }
-    Ok(RobotModel {
-        name: robot.name.clone(),
-        base_link: root.name.clone(),
-        joints,
-        frames,
-        gravity: Vector3::new(0.0, 0.0, -9.81),
-    })
 }

@@ -15,8 +15,8 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::merge::{shard_samples, shard_stem, ShardInfo};
 use super::runs::Ran;
+use super::shard::{shard_samples, shard_stem, ShardInfo};
 use super::table::{header, Row};
 use crate::error::{Error, Result};
 

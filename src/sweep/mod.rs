@@ -10,8 +10,10 @@ pub mod checkpoint;
 pub mod merge;
 pub mod runs;
 pub mod sample;
+pub mod shard;
 pub mod spec;
 pub mod stats;
 pub mod table;
+pub mod variant;
 
 pub use spec::{load_sweep, SweepFile, SweepSpec};

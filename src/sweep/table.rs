@@ -3,8 +3,8 @@
 
 use std::cmp::Ordering;
 
-use super::runs::Variant;
 use super::sample::SamplePoses;
+use super::variant::Variant;
 use crate::sim::metrics::Metrics;
 
 /// The columns, in order (the swept parameters last).

@@ -17,9 +17,10 @@ use vs6d_sim::scenario::spec::{FaultSpec, NoiseSpec, TimingSpec};
 use vs6d_sim::sim::{Goal, RunSetup};
 use vs6d_sim::vision::{cam_from_base_looking_at, observe, Camera, Marker, PixelNoise, StereoRig};
 
-/// The shipped TX90 model.
-pub fn model() -> RobotModel {
-    RobotModel::from_urdf_file(Path::new("urdf/tx90.urdf")).expect("the shipped URDF loads")
+/// The shipped TX90 model (`urdf/tx90.urdf`).
+pub fn tx90() -> RobotModel {
+    RobotModel::from_urdf_file(&Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/tx90.urdf"))
+        .expect("the shipped URDF loads")
 }
 
 /// A reference configuration with the marker well inside the workspace.
@@ -49,7 +50,7 @@ pub fn facing_rig(m: &RobotModel) -> StereoRig {
 
 /// A run of `law` on the facing rig from a moderate offset of `q_ref()` to it.
 pub fn run_spec(law: &str, duration_s: f64) -> RunSetup {
-    let model = model();
+    let model = tx90();
     let rig = facing_rig(&model);
     let marker = Marker::square(0.1);
     let goal_pose = marker_pose(&model, &q_ref());
@@ -94,6 +95,21 @@ pub fn run_spec(law: &str, duration_s: f64) -> RunSetup {
 /// Run the `vs6d-sim` binary with `args` and collect its exit status and output.
 pub fn vs6d(args: &[&str]) -> std::process::Output {
     std::process::Command::new(env!("CARGO_BIN_EXE_vs6d-sim")).args(args).output().expect("the binary runs")
+}
+
+/// `vs6d-sim run ARGS --out OUT`: asserts that it succeeded, and returns its output and the
+/// summary.json it wrote.
+pub fn run_summary(args: &[&str], out: &Path) -> (std::process::Output, serde_json::Value) {
+    let out_arg = out.to_str().expect("a UTF-8 output path");
+    let o = vs6d(&[&["run"], args, &["--out", out_arg]].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    (o, read_summary(out))
+}
+
+/// The summary.json a run wrote into `out`.
+pub fn read_summary(out: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(out.join("summary.json")).expect("summary.json is written");
+    serde_json::from_str(&text).expect("summary.json is JSON")
 }
 
 /// A paper scenario made standalone: its own keys first, then the shared rig with the URDF
