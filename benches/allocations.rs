@@ -55,12 +55,17 @@ fn main() -> anyhow::Result<()> {
     let scenario = vs6d_sim::scenario::load(Path::new("scenarios/test1_large_motion.toml"))?;
     let solved = vs6d_sim::scenario::solve::solve(&scenario)?;
     let runs = vs6d_sim::sim::plan::plan(&scenario, &solved)?;
-    let run = &runs[0];
-    let model = &run.controller_model;
-    let q = run.q0;
-    let (qd, qdd) = (JointVector::repeat(0.1), JointVector::repeat(0.2));
     println!("per call, after a warm-up call (Test 1's start state)");
+    physics_rows(&runs[0])?;
+    controller_and_camera_rows(&runs[0]);
+    law_rows(&runs, &solved)?;
+    whole_run_rows(&runs);
+    Ok(())
+}
 
+/// The plant's step on each route and Coriolis term, at rest and moving.
+fn physics_rows(run: &vs6d_sim::sim::RunSetup) -> anyhow::Result<()> {
+    let (model, q) = (&run.controller_model, run.q0);
     let tau = vs6d_sim::robot::dynamics::gravity_torque(model, &q);
     // At rest, and moving at 1.5 rad/s (where rapier's implicit Coriolis solve checks itself
     // for energy injection), on each route and Coriolis term.
@@ -83,7 +88,13 @@ fn main() -> anyhow::Result<()> {
             );
         }
     }
+    Ok(())
+}
 
+/// The torque-control step, the controller's gains and one camera frame.
+fn controller_and_camera_rows(run: &vs6d_sim::sim::RunSetup) {
+    let (model, q) = (&run.controller_model, run.q0);
+    let (qd, qdd) = (JointVector::repeat(0.1), JointVector::repeat(0.2));
     let mut controller = vs6d_sim::control::JointController::new(&run.controller, model);
     row(
         "torque-control step",
@@ -101,8 +112,14 @@ fn main() -> anyhow::Result<()> {
             black_box(vs6d_sim::vision::observe(&run.true_rig, &run.marker, &pose, &mut noise));
         }),
     );
+}
 
-    for r in &runs {
+/// One evaluation of each law at Test 1's start.
+fn law_rows(
+    runs: &[vs6d_sim::sim::RunSetup],
+    solved: &vs6d_sim::scenario::solve::Solved,
+) -> anyhow::Result<()> {
+    for r in runs {
         let mut law = vs6d_sim::laws::registry::build(&r.law, &r.law_settings).expect("registered");
         let ctx = vs6d_sim::laws::LawContext { rig: &r.model_rig, marker: &r.marker };
         let goal = &r.goals[0];
@@ -124,7 +141,12 @@ fn main() -> anyhow::Result<()> {
             }),
         );
     }
+    Ok(())
+}
 
+/// Whole runs, per simulated millisecond.
+fn whole_run_rows(runs: &[vs6d_sim::sim::RunSetup]) {
+    let run = &runs[0];
     // A whole run: allocations per simulated millisecond (setup included: the plant, the
     // camera path, the trajectory's buffers), for every law and both Coriolis terms.
     for seconds in [2.0, 8.0] {
@@ -157,5 +179,4 @@ fn main() -> anyhow::Result<()> {
         &format!("whole 8 s run of {}, implicit Coriolis, per 1 ms", run.law),
         (allocs / 8000.0, bytes / 8000.0),
     );
-    Ok(())
 }
