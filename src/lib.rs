@@ -23,5 +23,6 @@ pub mod sim;
 pub mod sweep;
 pub mod target;
 pub mod vision;
+pub mod wire;
 
 pub use error::{Error, Result};

@@ -1,21 +1,25 @@
-//! The estimate as the trajectory records it, and the run metrics drawn from it.
+//! The estimate as the trajectory records it (and as `/calibration/condition` carries it), and
+//! the run metrics drawn from it.
 
 use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion};
-use serde::Serialize;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
 
 use super::estimator::{Condition, FitState};
 use super::pose::left_camera_error;
 use crate::vision::StereoRig;
+use crate::wire::PoseMsg;
 
-/// One recorded instant of the online estimate.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// One recorded instant of the online estimate: the trajectory's sample and the
+/// `/calibration/condition` message alike (fields in the message's order).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(title = "vs6d.CalibrationCondition")]
 pub struct EstimateSample {
     /// Simulated time (s).
     pub t: f64,
-    /// The estimated T_c^b (`left_from_base`); a model rotation that is not orthonormal (Test
-    /// 2's literal guess) is stored as its nearest rotation.
-    pub left_from_base: Isometry3<f64>,
-    /// The estimator's state and the window's spread.
+    /// `guess`, `fitted`, `degenerate` (the window's points on a line: estimate frozen) or
+    /// `too_few` (too few pairs: estimate frozen).
+    #[schemars(with = "String")]
     pub state: FitState,
     /// RMS spread of the window's base points along their principal axes, largest first (m).
     pub spread_m: [f64; 3],
@@ -23,12 +27,37 @@ pub struct EstimateSample {
     pub pairs: usize,
     /// Weighted RMS residual of the last fit (m).
     pub rms_residual_m: f64,
-    /// Umeyama's scale of the last fit.
+    /// Umeyama's scale of the last fit (a stereo-geometry diagnostic).
     pub scale: f64,
-    /// Rotation error from the true left camera at this instant (deg).
+    /// Rotation error of the estimate from the true left camera (deg).
     pub error_deg: f64,
-    /// Optical-centre distance from the true left camera at this instant (mm).
+    /// Optical-centre error of the estimate (mm).
     pub error_mm: f64,
+    /// The estimated T_c^b, `left_from_base` (its inverse is `/calibration/estimate`); a model
+    /// rotation that is not orthonormal (Test 2's literal guess) is stored as its nearest
+    /// rotation.
+    #[serde(with = "crate::wire::isometry")]
+    #[schemars(with = "PoseMsg")]
+    pub left_from_base: Isometry3<f64>,
+}
+
+/// Every fit state, in declaration order (the names serde reads and writes).
+const FIT_STATES: [FitState; 4] = [FitState::Guess, FitState::Fitted, FitState::Degenerate, FitState::TooFew];
+
+impl Serialize for FitState {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(self.as_str())
+    }
+}
+
+impl<'de> Deserialize<'de> for FitState {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let name = String::deserialize(deserializer)?;
+        FIT_STATES
+            .into_iter()
+            .find(|s| s.as_str() == name)
+            .ok_or_else(|| serde::de::Error::custom(format!("unknown state {name:?}")))
+    }
 }
 
 impl EstimateSample {
@@ -101,6 +130,36 @@ mod tests {
             error_deg,
             error_mm,
         }
+    }
+
+    #[test]
+    fn every_fit_state_is_listed_once_and_reads_back_from_its_name() {
+        for (i, state) in FIT_STATES.iter().enumerate() {
+            // A new state does not compile until this match names it, and then fails here
+            // until FIT_STATES lists it in its place.
+            let declared = match state {
+                FitState::Guess => 0,
+                FitState::Fitted => 1,
+                FitState::Degenerate => 2,
+                FitState::TooFew => 3,
+            };
+            assert_eq!(declared, i, "{state:?}");
+            let json = serde_json::to_string(state).unwrap();
+            assert_eq!(json, format!("\"{}\"", state.as_str()));
+            assert_eq!(serde_json::from_str::<FitState>(&json).unwrap(), *state);
+        }
+        assert!(serde_json::from_str::<FitState>("\"fitting\"").is_err());
+    }
+
+    #[test]
+    fn a_sample_reads_back_from_its_message() {
+        let s = EstimateSample {
+            left_from_base: Isometry3::new(nalgebra::Vector3::new(0.1, 0.2, 0.3), nalgebra::Vector3::new(0.3, -0.2, 0.1)),
+            ..sample(1.5, 0.25, 3.0)
+        };
+        let json = serde_json::to_string(&s).unwrap();
+        assert!(json.starts_with(r#"{"t":1.5,"state":"fitted","spread_m":[0.1,0.1,0.1],"pairs":10,"#), "{json}");
+        assert_eq!(serde_json::from_str::<EstimateSample>(&json).unwrap(), s);
     }
 
     #[test]

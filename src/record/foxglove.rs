@@ -14,7 +14,7 @@ use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vect
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use super::messages::{PoseMsg, QuaternionMsg, Vector3Msg};
+use crate::wire::{PoseMsg, QuaternionMsg, Vector3Msg};
 use crate::robot::kinematics::{frame_pose, link_poses};
 use crate::robot::{JointVector, RobotModel};
 use crate::vision::{Camera, Marker, StereoRig};
@@ -91,6 +91,29 @@ pub struct Point2 {
     pub x: f64,
     /// v (px).
     pub y: f64,
+}
+
+/// A pose in a named frame (foxglove.PoseInFrame).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(title = "foxglove.PoseInFrame")]
+pub struct PoseInFrame {
+    /// Time stamp.
+    pub timestamp: Time,
+    /// The frame the pose is expressed in.
+    pub frame_id: String,
+    /// The pose.
+    pub pose: PoseMsg,
+}
+
+impl PoseInFrame {
+    /// `pose` at `ns` nanoseconds, in the base frame.
+    pub fn in_base(ns: u64, pose: &Isometry3<f64>) -> PoseInFrame {
+        PoseInFrame {
+            timestamp: Time::from_ns(ns),
+            frame_id: BASE_FRAME.to_string(),
+            pose: PoseMsg::from_isometry(pose),
+        }
+    }
 }
 
 /// One frame's pose relative to its parent (foxglove.FrameTransform).

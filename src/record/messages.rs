@@ -1,62 +1,41 @@
-//! The project's own message types, one per channel, as they appear in JSON.
+//! The channels of a run's samples, goals and events: the project's own message types as
+//! they appear in JSON, and how a sample gives them.
 //!
-//! Field order is the declaration order, so serialising is deterministic. Times `t` are
-//! simulated seconds; the MCAP log time carries the same instant in nanoseconds.
+//! A [`Sample`] is written as seven messages, each holding a part of its fields (and its
+//! time); an [`Event`] is its own message. Field order is the declaration order, so
+//! serialising is deterministic. Times `t` are simulated seconds; the MCAP log time carries
+//! the same instant in nanoseconds.
 
-use nalgebra::{Isometry3, Vector2};
-use schemars::{json_schema, JsonSchema, Schema, SchemaGenerator};
+use nalgebra::Vector2;
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
+use super::channel::{nanoseconds, ChannelDef, Frame};
+use super::recorder::Out;
+use crate::error::Result;
 use crate::laws::euler::zyx_angles;
-use crate::sim::{EventKind, Goal, Sample};
+pub use crate::wire::{PoseMsg, QuaternionMsg, Vector3Msg};
+use crate::sim::{Event, EventKind, Goal, Sample, Trajectory};
 
-/// A point or vector in 3-D, as Foxglove spells it.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[schemars(title = "foxglove.Vector3")]
-pub struct Vector3Msg {
-    /// x (m).
-    pub x: f64,
-    /// y (m).
-    pub y: f64,
-    /// z (m).
-    pub z: f64,
-}
-
-/// A unit quaternion, as Foxglove spells it.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[schemars(title = "foxglove.Quaternion")]
-pub struct QuaternionMsg {
-    /// x.
-    pub x: f64,
-    /// y.
-    pub y: f64,
-    /// z.
-    pub z: f64,
-    /// w (scalar part).
-    pub w: f64,
-}
-
-/// A rigid pose: position and orientation (foxglove.Pose).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[schemars(title = "foxglove.Pose")]
-pub struct PoseMsg {
-    /// Position (m).
-    pub position: Vector3Msg,
-    /// Orientation.
-    pub orientation: QuaternionMsg,
-}
-
-impl PoseMsg {
-    /// The message form of an isometry.
-    pub fn from_isometry(pose: &Isometry3<f64>) -> PoseMsg {
-        let t = pose.translation.vector;
-        let q = pose.rotation.quaternion();
-        PoseMsg {
-            position: Vector3Msg { x: t.x, y: t.y, z: t.z },
-            orientation: QuaternionMsg { x: q.i, y: q.j, z: q.k, w: q.w },
-        }
-    }
-}
+/// `/joint_state`: q, q̇, τ, τ_command at the trajectory's sample rate.
+pub const JOINT_STATE: ChannelDef = ChannelDef { topic: "/joint_state", schema: "vs6d.JointState" };
+/// `/marker/pose`: the true marker pose, every sample.
+pub const MARKER_POSE: ChannelDef = ChannelDef { topic: "/marker/pose", schema: "vs6d.MarkerPose" };
+/// `/camera/left/features`: true corner pixels, left camera, every sample.
+pub const LEFT_FEATURES: ChannelDef = ChannelDef { topic: "/camera/left/features", schema: "vs6d.Features" };
+/// `/camera/right/features`: true corner pixels, right camera, every sample.
+pub const RIGHT_FEATURES: ChannelDef =
+    ChannelDef { topic: "/camera/right/features", schema: "vs6d.Features" };
+/// `/law/error`: s and e, every sample.
+pub const LAW_ERROR: ChannelDef = ChannelDef { topic: "/law/error", schema: "vs6d.LawError" };
+/// `/law/output`: q̇_r, ẋ_r and the marker twist, every sample.
+pub const LAW_OUTPUT: ChannelDef = ChannelDef { topic: "/law/output", schema: "vs6d.LawOutput" };
+/// `/controller`: sliding-surface norms and adaptation drift, every sample.
+pub const CONTROLLER: ChannelDef = ChannelDef { topic: "/controller", schema: "vs6d.Controller" };
+/// `/events`: one message per event ([`Event`] itself).
+pub const EVENTS: ChannelDef = ChannelDef { topic: "/events", schema: "vs6d.Event" };
+/// `/goal`: one message per goal, when it comes into force.
+pub const GOAL: ChannelDef = ChannelDef { topic: "/goal", schema: "vs6d.Goal" };
 
 /// `/joint_state`: the plant's joint state and torques.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -109,6 +88,17 @@ pub struct FeaturesMsg {
     /// Corners 1–4.
     #[schemars(length(equal = 4))]
     pub points: Vec<FeaturePointMsg>,
+}
+
+/// The corner pixels of points written by [`features`]: a corner reads as seen only when it
+/// is marked visible and has both coordinates.
+pub fn pixels(points: &[FeaturePointMsg]) -> [Option<Vector2<f64>>; 4] {
+    std::array::from_fn(|i| {
+        points.get(i).and_then(|p| match (p.visible, p.u, p.v) {
+            (true, Some(u), Some(v)) => Some(Vector2::new(u, v)),
+            _ => None,
+        })
+    })
 }
 
 /// `/law/error`: the law's features s and error e at its last update.
@@ -166,31 +156,6 @@ pub struct ControllerMsg {
     pub goal: usize,
 }
 
-/// `/events`: one event of the run.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[schemars(title = "vs6d.Event")]
-pub struct EventMsg {
-    /// Simulated time (s).
-    pub t: f64,
-    /// Kind (snake case: `frame_lost`, `corner_visibility`, `setpoint_change`, …).
-    #[schemars(schema_with = "event_kind_schema")]
-    pub kind: String,
-    /// Words for a person.
-    pub detail: String,
-}
-
-/// The schema of `EventMsg::kind`: one of [`EventKind::ALL`], by [`EventKind::as_str`].
-fn event_kind_schema(_: &mut SchemaGenerator) -> Schema {
-    json_schema!({ "type": "string", "enum": EventKind::ALL.map(EventKind::as_str) })
-}
-
-impl EventMsg {
-    /// The message of one event.
-    pub fn new(t: f64, kind: EventKind, detail: String) -> EventMsg {
-        EventMsg { t, kind: kind.as_str().to_string(), detail }
-    }
-}
-
 /// `/goal`: the goal the run servoes to, published when it changes.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[schemars(title = "vs6d.Goal")]
@@ -207,6 +172,20 @@ pub struct GoalMsg {
     pub left_px: [[f64; 2]; 4],
     /// Desired pixels, right camera (px).
     pub right_px: [[f64; 2]; 4],
+}
+
+impl GoalMsg {
+    /// The goal this message was written from.
+    pub fn goal(self) -> Goal {
+        let px = |p: [[f64; 2]; 4]| p.map(|p| Vector2::new(p[0], p[1]));
+        Goal {
+            from_t: self.t,
+            name: self.name,
+            base_from_marker: self.pose.to_isometry(),
+            left_px: px(self.left_px),
+            right_px: px(self.right_px),
+        }
+    }
 }
 
 fn arr6(v: &crate::robot::JointVector) -> [f64; 6] {
@@ -284,4 +263,38 @@ pub fn goal(index: usize, g: &Goal) -> GoalMsg {
         left_px: px(&g.left_px),
         right_px: px(&g.right_px),
     }
+}
+
+/// `/goal` at a sample: the goals that have come into force by its time, not yet written.
+pub fn write_goals(out: &mut Out, f: &Frame) -> Result<()> {
+    let goals = &f.input.trajectory.goals;
+    while let Some(g) = goals.get(out.count()).filter(|g| g.from_t <= f.sample.t + 1e-12) {
+        out.put(nanoseconds(g.from_t), &goal(out.count(), g))?;
+    }
+    Ok(())
+}
+
+/// `/events` at a sample: the events up to its time, not yet written.
+pub fn write_events(out: &mut Out, f: &Frame) -> Result<()> {
+    let events = &f.input.trajectory.events;
+    while let Some(e) = events.get(out.count()).filter(|e| e.t <= f.sample.t) {
+        out.put(nanoseconds(e.t), e)?;
+    }
+    Ok(())
+}
+
+/// `/events` after the last sample: the events left, then a closing `status` event, so every
+/// recording says how (and that) the run ended.
+pub fn close_events(out: &mut Out, traj: &Trajectory) -> Result<()> {
+    let written = out.count();
+    for e in &traj.events[written..] {
+        out.put(nanoseconds(e.t), e)?;
+    }
+    let end = traj.samples.last().map_or(0.0, |s| s.t);
+    let t = traj.events.last().map_or(end, |e| e.t.max(end));
+    let detail = match &traj.stop {
+        Some(reason) => format!("diverged: {reason}"),
+        None => format!("ran to t = {end:.3} s"),
+    };
+    out.put(nanoseconds(t), &Event { t, kind: EventKind::Status, detail })
 }

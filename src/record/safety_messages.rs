@@ -1,15 +1,25 @@
 //! The messages of a run with safety fields: `/constraints` (each constraint's margin and
 //! whether its field acts) and the `/scene` entity `safety` (the link capsules as thick lines,
 //! the table top, the obstacles).
+//!
+//! A [`ConstraintSample`] holds only the margins and flags, in the run's constraint order;
+//! its message carries each constraint's name beside them, so a reader (or Foxglove's plot
+//! panel) needs nothing else to tell them apart.
 
 use nalgebra::{Isometry3, Point3, Vector3};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
+use super::channel::{ChannelDef, Frame};
 use super::foxglove::{Color, CubePrimitive, Duration, LinePrimitive, SceneEntity, Time, BASE_FRAME};
-use super::messages::{PoseMsg, Vector3Msg};
+use super::recorder::Out;
+use crate::error::Result;
 use crate::safety::ScenePrimitive;
 use crate::sim::trajectory::ConstraintSample;
+use crate::wire::{PoseMsg, Vector3Msg};
+
+/// `/constraints`: each safety constraint's margin and whether its field acts.
+pub const CONSTRAINTS: ChannelDef = ChannelDef { topic: "/constraints", schema: "vs6d.Constraints" };
 
 /// Side of the square drawn for the table top (m).
 const TABLE_SIDE_M: f64 = 3.0;
@@ -50,6 +60,25 @@ pub fn constraints_msg(t: f64, names: &[String], sample: &ConstraintSample) -> C
                 active: *active,
             })
             .collect(),
+    }
+}
+
+impl ConstraintsMsg {
+    /// The sample this message was written from (its names are the run's constraint names).
+    pub fn sample(&self) -> ConstraintSample {
+        ConstraintSample {
+            margins: self.constraints.iter().map(|c| c.margin).collect(),
+            active: self.constraints.iter().map(|c| c.active).collect(),
+        }
+    }
+}
+
+/// `/constraints` at a sample.
+pub fn write_constraints(out: &mut Out, f: &Frame) -> Result<()> {
+    let traj = f.input.trajectory;
+    match traj.constraints.get(f.i) {
+        Some(c) => out.put(f.ns, &constraints_msg(f.sample.t, &traj.constraint_names, c)),
+        None => Ok(()),
     }
 }
 

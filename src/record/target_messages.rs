@@ -1,16 +1,33 @@
 //! The messages of a run with a moving target: `/target/pose` and `/target/intended_pose`
 //! (foxglove.PoseInFrame, so Foxglove's 3-D panel shows the hand-held marker beside the
 //! robot's) and `/target/features` (the desired pixels the law was given).
+//!
+//! A [`TargetSample`] is written as these three messages (the poses in Foxglove's schema,
+//! the pixels in the project's) and read back from them.
 
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use nalgebra::Isometry3;
 
-pub use super::calibration::PoseInFrame;
+use super::channel::{ChannelDef, Frame};
+pub use super::foxglove::PoseInFrame;
 use super::foxglove::{Color, LinePrimitive, SceneEntity, Time, BASE_FRAME};
-use super::messages::{features, FeaturePointMsg, PoseMsg, Vector3Msg};
+use super::messages::{features, pixels, FeaturePointMsg, PoseMsg, Vector3Msg};
+use super::recorder::Out;
+use crate::error::Result;
 use crate::sim::trajectory::TargetSample;
+
+/// `/target/pose`: the moving target's pose as the hand holds it (with tremor), base frame.
+pub const TARGET_POSE: ChannelDef = ChannelDef { topic: "/target/pose", schema: "foxglove.PoseInFrame" };
+/// `/target/intended_pose`: the pose the person means (the scripted path), base frame.
+pub const TARGET_INTENDED_POSE: ChannelDef =
+    ChannelDef { topic: "/target/intended_pose", schema: "foxglove.PoseInFrame" };
+/// `/target/features`: the desired pixels the law was given, and the intended pose's.
+pub const TARGET_FEATURES: ChannelDef =
+    ChannelDef { topic: "/target/features", schema: "vs6d.TargetFeatures" };
+/// The channels a run with a moving target adds, after the channels every run has.
+pub const TARGET_CHANNELS: [ChannelDef; 3] = [TARGET_POSE, TARGET_INTENDED_POSE, TARGET_FEATURES];
 
 /// `/target/features`: the target's pixels, corners 1–4 per camera.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -36,14 +53,28 @@ pub struct TargetFeaturesMsg {
     pub in_window: bool,
 }
 
-/// `/target/pose` of a sample: the pose the hand holds (with tremor), base frame.
-pub fn held_pose(stamp: Time, s: &TargetSample) -> PoseInFrame {
-    PoseInFrame { timestamp: stamp, frame_id: BASE_FRAME.into(), pose: PoseMsg::from_isometry(&s.held) }
+/// `/target/pose` at a sample: the pose the hand holds (with tremor), base frame.
+pub fn write_held(out: &mut Out, f: &Frame) -> Result<()> {
+    match f.input.trajectory.target.get(f.i) {
+        Some(s) => out.put(f.ns, &PoseInFrame::in_base(f.ns, &s.held)),
+        None => Ok(()),
+    }
 }
 
-/// `/target/intended_pose` of a sample: the pose the person means, base frame.
-pub fn intended_pose(stamp: Time, s: &TargetSample) -> PoseInFrame {
-    PoseInFrame { timestamp: stamp, frame_id: BASE_FRAME.into(), pose: PoseMsg::from_isometry(&s.intended) }
+/// `/target/intended_pose` at a sample: the pose the person means, base frame.
+pub fn write_intended(out: &mut Out, f: &Frame) -> Result<()> {
+    match f.input.trajectory.target.get(f.i) {
+        Some(s) => out.put(f.ns, &PoseInFrame::in_base(f.ns, &s.intended)),
+        None => Ok(()),
+    }
+}
+
+/// `/target/features` at a sample.
+pub fn write_features(out: &mut Out, f: &Frame) -> Result<()> {
+    match f.input.trajectory.target.get(f.i) {
+        Some(s) => out.put(f.ns, &target_features(f.sample.t, s)),
+        None => Ok(()),
+    }
 }
 
 /// `/target/features` of a sample at time `t`.
@@ -57,6 +88,21 @@ pub fn target_features(t: f64, s: &TargetSample) -> TargetFeaturesMsg {
         intended_right: features(t, &s.intended_right_px).points,
         detected: s.detected,
         in_window: s.in_window,
+    }
+}
+
+/// The target sample its three messages were written from (an unseen desired corner reads
+/// as NaN pixels).
+pub fn target_sample(held: &PoseInFrame, intended: &PoseInFrame, f: &TargetFeaturesMsg) -> TargetSample {
+    let (dl, dr) = (pixels(&f.desired_left), pixels(&f.desired_right));
+    TargetSample {
+        intended: intended.pose.to_isometry(),
+        held: held.pose.to_isometry(),
+        intended_left_px: pixels(&f.intended_left),
+        intended_right_px: pixels(&f.intended_right),
+        desired_px: dl.iter().chain(&dr).flat_map(|p| p.map_or([f64::NAN; 2], |p| [p.x, p.y])).collect(),
+        detected: f.detected,
+        in_window: f.in_window,
     }
 }
 

@@ -1,7 +1,8 @@
 //! The plain data a run returns: samples, events and the outcome. No I/O.
 
 use nalgebra::{DVector, Isometry3, Vector2, Vector6};
-use serde::Serialize;
+use schemars::{json_schema, JsonSchema, Schema, SchemaGenerator};
+use serde::{Deserialize, Serialize};
 
 use super::stop::Stop;
 use crate::calibration::EstimateSample;
@@ -112,12 +113,27 @@ impl Serialize for EventKind {
     }
 }
 
-/// One event.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+impl<'de> Deserialize<'de> for EventKind {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let name = String::deserialize(deserializer)?;
+        EventKind::from_name(&name)
+            .ok_or_else(|| serde::de::Error::custom(format!("unknown event kind {name:?}")))
+    }
+}
+
+/// The schema of an event kind: one of [`EventKind::ALL`], by [`EventKind::as_str`].
+fn event_kind_schema(_: &mut SchemaGenerator) -> Schema {
+    json_schema!({ "type": "string", "enum": EventKind::ALL.map(EventKind::as_str) })
+}
+
+/// `/events`: one event of the run (the trajectory's and the recording's message alike).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(title = "vs6d.Event")]
 pub struct Event {
     /// Simulated time (s).
     pub t: f64,
-    /// Kind.
+    /// Kind (snake case: `frame_lost`, `corner_visibility`, `setpoint_change`, …).
+    #[schemars(schema_with = "event_kind_schema")]
     pub kind: EventKind,
     /// Words for a person.
     pub detail: String,
@@ -238,7 +254,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn every_event_kind_is_listed_once_and_serialises_as_its_name() {
+    fn every_event_kind_is_listed_once_and_an_event_reads_back_from_its_json() {
         for (i, kind) in EventKind::ALL.iter().enumerate() {
             // A new variant does not compile until this match names it, and then fails here
             // until ALL lists it in its place.
@@ -253,6 +269,12 @@ mod tests {
             };
             assert_eq!(declared, i, "{kind:?}");
             assert_eq!(serde_json::to_value(kind).unwrap(), serde_json::json!(kind.as_str()));
+            assert_eq!(serde_json::from_value::<EventKind>(serde_json::json!(kind.as_str())).unwrap(), *kind);
         }
+        assert!(serde_json::from_value::<EventKind>(serde_json::json!("frame_found")).is_err());
+        let event = Event { t: 0.25, kind: EventKind::LimitHit, detail: "joint 3".into() };
+        let json = serde_json::to_string(&event).unwrap();
+        assert_eq!(json, r#"{"t":0.25,"kind":"limit_hit","detail":"joint 3"}"#);
+        assert_eq!(serde_json::from_str::<Event>(&json).unwrap(), event);
     }
 }

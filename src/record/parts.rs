@@ -1,0 +1,145 @@
+//! A recording's messages as they are read, channel by channel, and the trajectory they make.
+
+use nalgebra::{DVector, Vector2, Vector6};
+
+use super::foxglove::PoseInFrame;
+use super::messages::{ControllerMsg, JointStateMsg, LawErrorMsg, LawOutputMsg, MarkerPoseMsg};
+use super::safety_messages::ConstraintsMsg;
+use super::target_messages::{target_sample, TargetFeaturesMsg};
+use crate::calibration::EstimateSample;
+use crate::robot::JointVector;
+use crate::sim::trajectory::TargetSample;
+use crate::sim::{Event, Goal, Sample, Stop, Trajectory};
+
+/// The messages read so far, in file order per channel.
+#[derive(Debug, Default)]
+pub struct Parts {
+    /// `/joint_state`.
+    pub joints: Vec<JointStateMsg>,
+    /// `/marker/pose`.
+    pub poses: Vec<MarkerPoseMsg>,
+    /// `/camera/left/features`, as pixels.
+    pub left: Vec<[Option<Vector2<f64>>; 4]>,
+    /// `/camera/right/features`, as pixels.
+    pub right: Vec<[Option<Vector2<f64>>; 4]>,
+    /// `/law/error`.
+    pub errors: Vec<LawErrorMsg>,
+    /// `/law/output`.
+    pub outputs: Vec<LawOutputMsg>,
+    /// `/controller`.
+    pub controller: Vec<ControllerMsg>,
+    /// `/goal`, as goals.
+    pub goals: Vec<Goal>,
+    /// `/events`.
+    pub events: Vec<Event>,
+    /// `/target/pose`.
+    pub held: Vec<PoseInFrame>,
+    /// `/target/intended_pose`.
+    pub intended: Vec<PoseInFrame>,
+    /// `/target/features`.
+    pub target_features: Vec<TargetFeaturesMsg>,
+    /// `/calibration/condition`.
+    pub estimates: Vec<EstimateSample>,
+    /// `/constraints`.
+    pub constraints: Vec<ConstraintsMsg>,
+    /// The left camera's image size [width, height] (px), from its last calibration message.
+    pub image_size_px: Option<[f64; 2]>,
+}
+
+impl Parts {
+    /// The trajectory the messages were written from, named `law` and `variant`, stopped by
+    /// `stop`; Err with the reason when the channels disagree.
+    pub fn trajectory(self, law: String, variant: String, stop: Option<Stop>) -> Result<Trajectory, String> {
+        let samples = self.samples()?;
+        let target = target_samples(samples.len(), &self.held, &self.intended, &self.target_features)?;
+        Ok(Trajectory {
+            law,
+            variant,
+            goals: self.goals,
+            samples,
+            events: self.events,
+            stop,
+            hold_s: 0.0,
+            theta_hat: Vec::new(),
+            target,
+            constraint_names: self
+                .constraints
+                .first()
+                .map(|c| c.constraints.iter().map(|x| x.name.clone()).collect())
+                .unwrap_or_default(),
+            constraints: self.constraints.iter().map(ConstraintsMsg::sample).collect(),
+            calibration: self.estimates,
+        })
+    }
+
+    /// The samples of the seven per-sample channels, which must have one message per sample
+    /// each.
+    fn samples(&self) -> Result<Vec<Sample>, String> {
+        let n = self.joints.len();
+        let lengths = [
+            ("/marker/pose", self.poses.len()),
+            ("/camera/left/features", self.left.len()),
+            ("/camera/right/features", self.right.len()),
+            ("/law/error", self.errors.len()),
+            ("/law/output", self.outputs.len()),
+            ("/controller", self.controller.len()),
+        ];
+        if let Some((topic, len)) = lengths.iter().find(|(_, len)| *len != n) {
+            return Err(format!("{topic} has {len} messages but /joint_state has {n}"));
+        }
+        if self.poses.iter().zip(&self.joints).any(|(p, j)| p.t != j.t) {
+            return Err("/marker/pose and /joint_state have different times".into());
+        }
+        Ok((0..n).map(|k| self.sample(k)).collect())
+    }
+
+    /// Sample number `k`, from its seven messages.
+    fn sample(&self, k: usize) -> Sample {
+        let (j, p, le, lo, c) = (&self.joints[k], &self.poses[k], &self.errors[k], &self.outputs[k], &self.controller[k]);
+        let o = p.orientation;
+        let pose = super::messages::PoseMsg { position: p.position, orientation: o };
+        Sample {
+            t: j.t,
+            q: JointVector::from(j.q),
+            qd: JointVector::from(j.qd),
+            tau: JointVector::from(j.tau),
+            tau_command: JointVector::from(j.tau_command),
+            base_from_marker: pose.to_isometry(),
+            left_px: self.left[k],
+            right_px: self.right[k],
+            s: DVector::from_vec(le.s.clone()),
+            e: DVector::from_vec(le.e.clone()),
+            estimate_error_px: le.estimate_error_px,
+            qd_r: JointVector::from(lo.qd_r),
+            xdot_r: DVector::from_vec(lo.xdot_r.clone()),
+            twist: Vector6::from(lo.twist),
+            s_norm: c.s_norm,
+            command_ratio: lo.command_ratio,
+            s_q_norm: c.s_q_norm,
+            theta_drift: c.theta_drift,
+            goal: c.goal,
+        }
+    }
+}
+
+/// The target samples of a recording with a moving target (its three channels, one message
+/// per sample each); none for a recording without.
+fn target_samples(
+    n: usize,
+    held: &[PoseInFrame],
+    intended: &[PoseInFrame],
+    features: &[TargetFeaturesMsg],
+) -> Result<Vec<TargetSample>, String> {
+    if held.is_empty() && intended.is_empty() && features.is_empty() {
+        return Ok(Vec::new());
+    }
+    if held.len() != n || intended.len() != n || features.len() != n {
+        return Err(format!(
+            "/target/* have {}, {} and {} messages but /joint_state has {n}",
+            held.len(),
+            intended.len(),
+            features.len()
+        ));
+    }
+    Ok(held.iter().zip(intended).zip(features).map(|((h, i), f)| target_sample(h, i, f)).collect())
+}
