@@ -13,7 +13,7 @@ use crate::wire::PoseMsg;
 /// One recorded instant of the online estimate: the trajectory's sample and the
 /// `/calibration/condition` message alike (fields in the message's order).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[schemars(title = "vs6d.CalibrationCondition")]
+#[schemars(title = "vs6d.CalibrationCondition", description = "`/calibration/condition`.")]
 pub struct EstimateSample {
     /// Simulated time (s).
     pub t: f64,
@@ -37,7 +37,10 @@ pub struct EstimateSample {
     /// rotation that is not orthonormal (Test 2's literal guess) is stored as its nearest
     /// rotation.
     #[serde(with = "crate::wire::isometry")]
-    #[schemars(with = "PoseMsg")]
+    #[schemars(
+        with = "PoseMsg",
+        description = "The estimated T_c^b, `left_from_base` (its inverse is `/calibration/estimate`)."
+    )]
     pub left_from_base: Isometry3<f64>,
 }
 
@@ -154,11 +157,17 @@ mod tests {
     #[test]
     fn a_sample_reads_back_from_its_message() {
         let s = EstimateSample {
-            left_from_base: Isometry3::new(nalgebra::Vector3::new(0.1, 0.2, 0.3), nalgebra::Vector3::new(0.3, -0.2, 0.1)),
+            left_from_base: Isometry3::new(
+                nalgebra::Vector3::new(0.1, 0.2, 0.3),
+                nalgebra::Vector3::new(0.3, -0.2, 0.1),
+            ),
             ..sample(1.5, 0.25, 3.0)
         };
         let json = serde_json::to_string(&s).unwrap();
-        assert!(json.starts_with(r#"{"t":1.5,"state":"fitted","spread_m":[0.1,0.1,0.1],"pairs":10,"#), "{json}");
+        assert!(
+            json.starts_with(r#"{"t":1.5,"state":"fitted","spread_m":[0.1,0.1,0.1],"pairs":10,"#),
+            "{json}"
+        );
         assert_eq!(serde_json::from_str::<EstimateSample>(&json).unwrap(), s);
     }
 

@@ -14,10 +14,10 @@ use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vect
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use crate::wire::{PoseMsg, QuaternionMsg, Vector3Msg};
 use crate::robot::kinematics::{frame_pose, link_poses};
 use crate::robot::{JointVector, RobotModel};
 use crate::vision::{Camera, Marker, StereoRig};
+use crate::wire::{PoseMsg, QuaternionMsg, Vector3Msg};
 
 /// The fixed frame everything is expressed in (the URDF's root link).
 pub const BASE_FRAME: &str = "base_link";

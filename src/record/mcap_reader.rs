@@ -25,7 +25,8 @@ fn metadata_fields(bytes: &[u8]) -> std::result::Result<BTreeMap<String, String>
         .ok_or_else(|| "no summary section (the file is incomplete)".to_string())?;
     let mut fields = BTreeMap::new();
     for index in summary.metadata_indexes.iter().filter(|m| m.name == METADATA_NAME) {
-        fields = mcap::read::metadata(bytes, index).map_err(|e| format!("cannot read metadata: {e}"))?.metadata;
+        fields =
+            mcap::read::metadata(bytes, index).map_err(|e| format!("cannot read metadata: {e}"))?.metadata;
     }
     Ok(fields)
 }

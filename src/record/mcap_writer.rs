@@ -29,6 +29,12 @@ pub const DISPLAY_PERIOD_S: f64 = 0.02;
 /// are repeated, so a viewer that seeks shows them within this time.
 pub const STATIC_PERIOD_S: f64 = 1.0;
 
+/// The zstd level of the chunks. Compression was over half the cost of encoding a run at
+/// zstd's default level 3 (its double-fast search); level 1 (the fast strategy) takes a fifth
+/// fewer instructions on this JSON and gives files about 9 % smaller. Any zstd reader reads
+/// either; the messages are the same.
+pub const ZSTD_LEVEL: u32 = 1;
+
 fn metadata(input: &RunRecordInput) -> BTreeMap<String, String> {
     let traj = input.trajectory;
     let mut m = BTreeMap::new();
@@ -75,7 +81,10 @@ fn register(writer: &mut Writer<Cursor<Vec<u8>>>, channels: &[&Channel]) -> Resu
 /// The MCAP bytes of one run.
 pub fn encode_run(input: &RunRecordInput) -> Result<Vec<u8>> {
     // Runs are already spread over threads; one compressor thread each avoids oversubscribing.
-    let options = WriteOptions::new().compression(Some(Compression::Zstd)).compression_threads(0);
+    let options = WriteOptions::new()
+        .compression(Some(Compression::Zstd))
+        .compression_level(ZSTD_LEVEL)
+        .compression_threads(0);
     let mut writer = options.create(Cursor::new(Vec::new())).map_err(mcap_error)?;
     writer
         .write_metadata(&Metadata { name: METADATA_NAME.to_string(), metadata: metadata(input) })

@@ -14,8 +14,8 @@ use super::channel::{nanoseconds, ChannelDef, Frame};
 use super::recorder::Out;
 use crate::error::Result;
 use crate::laws::euler::zyx_angles;
-pub use crate::wire::{PoseMsg, QuaternionMsg, Vector3Msg};
 use crate::sim::{Event, EventKind, Goal, Sample, Trajectory};
+pub use crate::wire::{PoseMsg, QuaternionMsg, Vector3Msg};
 
 /// `/joint_state`: q, q̇, τ, τ_command at the trajectory's sample rate.
 pub const JOINT_STATE: ChannelDef = ChannelDef { topic: "/joint_state", schema: "vs6d.JointState" };

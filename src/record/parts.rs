@@ -95,7 +95,8 @@ impl Parts {
 
     /// Sample number `k`, from its seven messages.
     fn sample(&self, k: usize) -> Sample {
-        let (j, p, le, lo, c) = (&self.joints[k], &self.poses[k], &self.errors[k], &self.outputs[k], &self.controller[k]);
+        let (j, p, le, lo, c) =
+            (&self.joints[k], &self.poses[k], &self.errors[k], &self.outputs[k], &self.controller[k]);
         let o = p.orientation;
         let pose = super::messages::PoseMsg { position: p.position, orientation: o };
         Sample {

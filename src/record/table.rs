@@ -11,7 +11,9 @@ use serde_json::Value;
 
 use super::calibration::{self, CONDITION, ESTIMATE};
 use super::channel::{schema_of, ChannelDef, Frame};
-use super::display::{self, LEFT_ANNOTATIONS, LEFT_CALIBRATION, RIGHT_ANNOTATIONS, RIGHT_CALIBRATION, SCENE, TF};
+use super::display::{
+    self, LEFT_ANNOTATIONS, LEFT_CALIBRATION, RIGHT_ANNOTATIONS, RIGHT_CALIBRATION, SCENE, TF,
+};
 use super::foxglove::{CameraCalibration, FrameTransforms, ImageAnnotations, PoseInFrame, SceneUpdate};
 use super::messages::{self as m, ControllerMsg, FeaturesMsg, GoalMsg, JointStateMsg, LawErrorMsg};
 use super::messages::{LawOutputMsg, MarkerPoseMsg, CONTROLLER, EVENTS, GOAL, JOINT_STATE, LAW_ERROR};
@@ -19,8 +21,8 @@ use super::messages::{LAW_OUTPUT, LEFT_FEATURES, MARKER_POSE, RIGHT_FEATURES};
 use super::parts::Parts;
 use super::recorder::Out;
 use super::safety_messages::{self as safety, ConstraintsMsg, CONSTRAINTS};
-use super::target_messages::{self as target, TargetFeaturesMsg, TARGET_FEATURES, TARGET_INTENDED_POSE};
 use super::target_messages::TARGET_POSE;
+use super::target_messages::{self as target, TargetFeaturesMsg, TARGET_FEATURES, TARGET_INTENDED_POSE};
 use crate::calibration::EstimateSample;
 use crate::error::Result;
 use crate::sim::{Event, Trajectory};
@@ -263,7 +265,6 @@ pub const CHANNELS: [ChannelDef; ALWAYS_PRESENT] = {
 pub fn channels_of(trajectory: &Trajectory) -> Vec<&'static Channel> {
     TABLE.iter().filter(|c| (c.present)(trajectory)).collect()
 }
-
 
 /// The row of a topic; None for a topic this build does not record.
 pub fn channel_of_topic(topic: &str) -> Option<&'static Channel> {

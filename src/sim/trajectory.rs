@@ -126,7 +126,7 @@ fn event_kind_schema(_: &mut SchemaGenerator) -> Schema {
     json_schema!({ "type": "string", "enum": EventKind::ALL.map(EventKind::as_str) })
 }
 
-/// `/events`: one event of the run (the trajectory's and the recording's message alike).
+/// `/events`: one event of the run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[schemars(title = "vs6d.Event")]
 pub struct Event {
