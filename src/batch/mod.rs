@@ -9,6 +9,7 @@ pub mod golden;
 pub mod metric_values;
 pub mod run;
 pub mod run_summary;
+pub mod schedule;
 pub mod summary;
 
 pub use run::{run, run_with, Batch, Observer};

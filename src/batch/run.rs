@@ -5,6 +5,7 @@ use rayon::prelude::*;
 
 use super::claims::evaluate_claim;
 use super::run_summary::RunSummary;
+use super::schedule::longest_first;
 use super::summary::Summary;
 use crate::error::{Error, Result};
 use crate::laws::extra::ExtraLaws;
@@ -93,11 +94,10 @@ pub fn run(batch: &Batch, observer: &dyn Observer) -> Result<Summary> {
 pub fn run_with(batch: &Batch, observer: &dyn Observer, extra: &ExtraLaws) -> Result<Summary> {
     let spec = &batch.scenario.spec;
     let [width, height] = batch.image_size_px();
-    let results: Vec<(Metrics, Option<RunPaths>)> = batch
-        .runs
-        .par_iter()
-        .enumerate()
-        .map(|(i, r)| -> Result<(Metrics, Option<RunPaths>)> {
+    let results: Vec<(Metrics, Option<RunPaths>)> = longest_first(
+        &batch.runs,
+        |r| r.duration_s,
+        |i, r| -> Result<(Metrics, Option<RunPaths>)> {
             if observer.cancelled() {
                 return Err(Error::Interrupted);
             }
@@ -116,8 +116,8 @@ pub fn run_with(batch: &Batch, observer: &dyn Observer, extra: &ExtraLaws) -> Re
             };
             observer.finished(i, r, &metrics);
             Ok((metrics, paths))
-        })
-        .collect::<Result<_>>()?;
+        },
+    )?;
     let references = camera_error_references(&batch.runs);
     let shifts: Vec<PathShift> = references
         .par_iter()

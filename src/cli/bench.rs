@@ -86,10 +86,11 @@ fn print_text(r: &BenchReport) {
     }
     if let (Some(j1), Some(j2)) = (r.batch_wall_s_j1, r.batch_wall_s_j2) {
         println!(
-            "paper batch (4 scenarios, {} runs, MCAP encoded in memory, median of {}) {j1:.2} s at -j 1, {j2:.2} s at -j 2 (speed-up {:.2}×)",
+            "paper batch (4 scenarios, {} runs, MCAP encoded in memory, median of {}) {j1:.2} s at -j 1, {j2:.2} s at -j 2 (speed-up {:.2}×; {:.2} s at -j 2 started in plan order)",
             r.batch_runs,
             r.batch_repeats.max(1),
-            j1 / j2
+            j1 / j2,
+            r.batch_wall_s_j2_plan_order.unwrap_or(f64::NAN)
         );
     }
 }

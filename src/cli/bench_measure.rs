@@ -54,27 +54,31 @@ fn sweep_rate(path: &str, max_samples: usize, threads: usize) -> anyhow::Result<
 }
 
 /// Median over `repeats` of the wall time of every run of the four paper scenarios on
-/// `threads` threads, each simulated and encoded to MCAP in memory as `run` would write it.
-fn batch_wall_s(all: &[BatchRun], urdf_text: &str, threads: usize, repeats: usize) -> anyhow::Result<f64> {
+/// `threads` threads, each simulated and encoded to MCAP in memory as `run` would write it;
+/// started longest first as `batch::run` starts a scenario's runs, or in plan order.
+fn batch_wall_s(
+    all: &[BatchRun],
+    urdf_text: &str,
+    threads: usize,
+    repeats: usize,
+    longest_first: bool,
+) -> anyhow::Result<f64> {
     use rayon::prelude::*;
     let (pool, _) = super::args::thread_pool(Some(threads))?;
+    let one = |_: usize, b: &BatchRun| -> anyhow::Result<usize> {
+        let traj = vs6d_sim::sim::simulate(&b.run)?;
+        let input = vs6d_sim::record::RunRecordInput::for_run(&traj, &b.run, &b.scenario, urdf_text, "bench");
+        Ok(vs6d_sim::record::encode_run(&input)?.len())
+    };
     let mut walls = Vec::new();
     for _ in 0..repeats.max(1) {
         let start = Instant::now();
         let bytes: Vec<usize> = pool.install(|| {
-            all.par_iter()
-                .map(|b| -> anyhow::Result<usize> {
-                    let traj = vs6d_sim::sim::simulate(&b.run)?;
-                    let input = vs6d_sim::record::RunRecordInput::for_run(
-                        &traj,
-                        &b.run,
-                        &b.scenario,
-                        urdf_text,
-                        "bench",
-                    );
-                    Ok(vs6d_sim::record::encode_run(&input)?.len())
-                })
-                .collect::<anyhow::Result<Vec<_>>>()
+            if longest_first {
+                vs6d_sim::batch::schedule::longest_first(all, |b| b.run.duration_s, one)
+            } else {
+                all.par_iter().enumerate().map(|(i, b)| one(i, b)).collect::<anyhow::Result<Vec<_>>>()
+            }
         })?;
         black_box(bytes);
         walls.push(start.elapsed().as_secs_f64());
@@ -173,6 +177,9 @@ pub struct BenchReport {
     pub sweep_runs_per_s_j2: Option<f64>,
     /// The paper batch at -j 2 (s; None with `--quick`).
     pub batch_wall_s_j2: Option<f64>,
+    /// The paper batch at -j 2 with its runs started in plan order (s; None with `--quick`):
+    /// `batch_wall_s_j2` starts the longest first, as `batch::run` does.
+    pub batch_wall_s_j2_plan_order: Option<f64>,
     /// Runs in the batch.
     pub batch_runs: usize,
     /// j1 / j2.
@@ -289,6 +296,7 @@ pub fn measure(settings: &BenchSettings) -> anyhow::Result<BenchReport> {
         sweep_runs_per_s_j1: t.sweep_j1,
         sweep_runs_per_s_j2: t.sweep_j2,
         batch_wall_s_j2: t.batch_j2,
+        batch_wall_s_j2_plan_order: t.batch_j2_plan_order,
         batch_runs: t.batch_runs,
         batch_speedup: t.batch_j1.zip(t.batch_j2).map(|(a, b)| a / b),
         batch_repeats: settings.batch_repeats,
@@ -494,6 +502,7 @@ fn realtime(run: &vs6d_sim::sim::RunSetup, repeats: usize) -> anyhow::Result<f64
 struct Throughput {
     batch_j1: Option<f64>,
     batch_j2: Option<f64>,
+    batch_j2_plan_order: Option<f64>,
     batch_runs: usize,
     sweep_j1: Option<f64>,
     sweep_j2: Option<f64>,
@@ -504,8 +513,9 @@ struct Throughput {
 fn throughput(settings: &BenchSettings) -> anyhow::Result<Throughput> {
     let all = batch_runs()?;
     let urdf_text = std::fs::read_to_string(&settings.urdf)?;
-    let batch_j1 = batch_wall_s(&all, &urdf_text, 1, settings.batch_repeats)?;
-    let batch_j2 = batch_wall_s(&all, &urdf_text, 2, settings.batch_repeats)?;
+    let batch_j1 = batch_wall_s(&all, &urdf_text, 1, settings.batch_repeats, true)?;
+    let batch_j2 = batch_wall_s(&all, &urdf_text, 2, settings.batch_repeats, true)?;
+    let batch_j2_plan_order = batch_wall_s(&all, &urdf_text, 2, settings.batch_repeats, false)?;
     let smoke = |threads| sweep_rate("scenarios/sweeps/smoke.toml", usize::MAX, threads);
     let (sweep_j1, sweep_j2) = (smoke(1)?, smoke(2)?);
     let regions = |threads| sweep_rate(REGIONS_SWEEP, REGIONS_SAMPLES, threads);
@@ -513,6 +523,7 @@ fn throughput(settings: &BenchSettings) -> anyhow::Result<Throughput> {
     Ok(Throughput {
         batch_j1: Some(batch_j1),
         batch_j2: Some(batch_j2),
+        batch_j2_plan_order: Some(batch_j2_plan_order),
         batch_runs: all.len(),
         sweep_j1: Some(sweep_j1),
         sweep_j2: Some(sweep_j2),
