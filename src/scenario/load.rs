@@ -9,7 +9,7 @@ use serde::Deserialize;
 use toml_edit::{DocumentMut, ImDocument, Item, Table, TableLike, Value};
 
 use super::source::{dotted, line_at, Scenario, Source, Step};
-use super::spec::{ScenarioFileSpec, ScenarioSpec};
+use super::spec::ScenarioSpec;
 use super::validate::validate;
 use crate::error::{Error, Result};
 
@@ -33,16 +33,27 @@ fn toml_error(source: &Source, doc: Option<&Table>, span: Option<Range<usize>>, 
     }
 }
 
-/// Parse one file and check it against [`ScenarioFileSpec`] (types, unknown fields), so
-/// every mistake is reported in the file that makes it, even in a table the scenario
-/// overrides. Returns the parsed document for the merge.
+/// Parse one file and check it against [`ScenarioSpec`] (types, unknown fields), so every
+/// mistake is reported in the file that makes it, even in a table the scenario overrides.
+/// Returns the parsed document for the merge.
 fn parse(source: &Source) -> Result<ImDocument<String>> {
     let doc = ImDocument::parse(source.text.clone())
         .map_err(|e| toml_error(source, None, e.span(), e.message()))?;
-    if let Err(e) = ScenarioFileSpec::deserialize(doc.clone().into_deserializer()) {
-        return Err(toml_error(source, Some(doc.as_table()), e.span(), e.message()));
+    match ScenarioSpec::deserialize(doc.clone().into_deserializer()) {
+        Err(e) if !left_to_the_other_file(&e, &doc) => {
+            Err(toml_error(source, Some(doc.as_table()), e.span(), e.message()))
+        }
+        _ => Ok(doc),
     }
-    Ok(doc)
+}
+
+/// Whether `e`, from one file read alone, is only a required top-level entry missing, which
+/// the other file may give (the merge checks that one of them does). serde reports a missing
+/// field after every entry present has deserialised, so nothing else is wrong in the file;
+/// toml_edit locates a missing field at the table that lacks it, so a nested one
+/// (`target.duration_s`) has its table's span, a top-level one the document's.
+fn left_to_the_other_file(e: &toml_edit::de::Error, doc: &ImDocument<String>) -> bool {
+    e.message().starts_with("missing field `") && e.span() == doc.as_item().span()
 }
 
 fn holds(span: Option<Range<usize>>, pos: usize) -> bool {

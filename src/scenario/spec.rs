@@ -27,70 +27,19 @@ fn all_laws() -> Vec<String> {
     crate::laws::registry::names().into_iter().map(String::from).collect()
 }
 
-/// One scenario file as written (before the include is merged in).
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ScenarioFileSpec {
-    /// A file (relative to this one) supplying the tables this file leaves out.
-    pub include: Option<PathBuf>,
-    /// Scenario name (defaults to the file stem).
-    pub name: Option<String>,
-    /// What the scenario is for.
-    pub description: Option<String>,
-    /// Simulated time (s).
-    pub duration_s: Option<f64>,
-    /// Laws to run: any of `6dvs`, `ibvs`, `pbvs`, `2.5dvs`, `g6dvs`.
-    pub laws: Option<Vec<String>>,
-    /// The robot.
-    pub robot: Option<RobotSpec>,
-    /// The marker on the flange.
-    pub marker: Option<MarkerSpec>,
-    /// The stereo rig.
-    pub rig: Option<RigSpec>,
-    /// Table I pixels.
-    pub table_px: Option<TablePxSpec>,
-    /// Periods of the multi-rate loop.
-    pub timing: Option<TimingSpec>,
-    /// Pixel noise.
-    pub noise: Option<NoiseSpec>,
-    /// Camera faults: dropped frames, occlusions.
-    pub faults: Option<FaultSpec>,
-    /// The controller-side camera model error (Test 2).
-    pub camera_error: Option<CameraErrorSpec>,
-    /// A later change of the setpoint (Test 4).
-    pub setpoint_change: Option<SetpointChangeSpec>,
-    /// Controller gains (defaults filled in by the program).
-    pub controller: Option<ControllerSpec>,
-    /// Per-law settings.
-    pub law_settings: Option<LawSettings>,
-    /// Extra runs sweeping a law setting.
-    pub law_variants: Option<LawVariantsSpec>,
-    /// The feature Kalman filter.
-    pub filter: Option<FeatureFilterSpec>,
-    /// What counts as converged.
-    pub convergence: Option<ConvergenceSpec>,
-    /// The physics plant.
-    pub plant: Option<PlantConfig>,
-    /// The controller's dynamic model: how its starting θ̂ departs from the plant.
-    pub model: Option<NominalModelSpec>,
-    /// The paper's findings, as measurable claims.
-    pub claims: Option<Vec<ClaimSpec>>,
-    /// A moving target to track instead of a fixed goal (Sec. V).
-    pub target: Option<crate::target::TargetSpec>,
-    /// Safety fields after the law (Sec. V).
-    pub safety: Option<crate::safety::SafetySpec>,
-    /// Online estimation of the left camera → base transform (issue 14).
-    pub calibration: Option<CalibrationSpec>,
-    /// The true rig moved during the run (issue 14).
-    pub rig_move: Option<RigMoveSpec>,
-}
-
-/// A scenario with the include merged and the defaults filled in.
+/// A scenario: every table's fields, declared once.
 ///
-/// Deserialised once from the merged top-level tables of the scenario and its include; the
-/// `serde(default)`s are the defaults of the fields neither file gives.
+/// Each file is read into it alone first (`load`'s check of types and unknown fields, which
+/// lets a file leave required top-level entries to the other), then the merged top-level
+/// tables of the scenario and its include once; the `serde(default)`s are the defaults of
+/// the fields neither file gives.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ScenarioSpec {
+    /// A file (relative to this one) supplying the tables this file leaves out; `None` once
+    /// merged.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub include: Option<PathBuf>,
     /// Scenario name.
     pub name: String,
     /// What the scenario is for.
