@@ -93,7 +93,7 @@ pub fn analyse(
     let mut settings = scenario.spec.law_settings.clone();
     settings.ibvs_interaction = interaction(&args.interaction);
     let law = registry::build(&args.law, &settings).with_context(|| {
-        format!("--law {}: no such law (registered: {})", args.law, registry::names().join(", "))
+        format!("--law {}: no such law (registered: {})", args.law, registry::known_list())
     })?;
     let goal = solved.endpoint("desired").context("the scenario has no desired endpoint")?.base_from_marker;
     let flow = Flow::new(law, &solved.rig, &solved.marker, &goal, scenario.spec.controller.pinv_damping)?;

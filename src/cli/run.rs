@@ -102,7 +102,7 @@ fn fmt_opt(x: Option<f64>) -> String {
 
 /// The `--laws` list checked: no empty names, only known laws, none twice.
 pub fn laws_override(laws: &[String]) -> anyhow::Result<Vec<String>> {
-    let known = registry::names().join(", ");
+    let known = registry::known_list();
     if laws.iter().all(|l| l.trim().is_empty()) {
         bail!("--laws: the list is empty; name at least one of {known}");
     }

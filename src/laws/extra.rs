@@ -23,7 +23,7 @@ impl ExtraLaws {
         let problem = if name.trim().is_empty() {
             Some("the name is empty".to_string())
         } else if registry::entry(name).is_some() {
-            Some(format!("{name:?} is a registered law (registered: {})", registry::names().join(", ")))
+            Some(format!("{name:?} is a registered law (registered: {})", registry::known_list()))
         } else if self.contains(name) {
             Some(format!("{name:?} is given twice"))
         } else {

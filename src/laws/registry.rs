@@ -132,6 +132,11 @@ pub fn names() -> Vec<&'static str> {
     LAWS.iter().map(|l| l.name).collect()
 }
 
+/// The registered names as error messages list them: `6dvs, ibvs, …`.
+pub fn known_list() -> String {
+    names().join(", ")
+}
+
 /// The entry of the law called `name`.
 pub fn entry(name: &str) -> Option<&'static LawEntry> {
     LAWS.iter().find(|l| l.name == name)
@@ -171,8 +176,7 @@ pub fn build(name: &str, settings: &LawSettings) -> Option<Box<dyn Law>> {
 
 /// [`build`], or [`Error::UnknownLaw`] naming the registered laws.
 pub fn build_known(name: &str, settings: &LawSettings) -> Result<Box<dyn Law>> {
-    build(name, settings)
-        .ok_or_else(|| Error::UnknownLaw { name: name.to_string(), known: names().join(", ") })
+    build(name, settings).ok_or_else(|| Error::UnknownLaw { name: name.to_string(), known: known_list() })
 }
 
 /// The index in s of the Euler pitch of the law called `name` ([`Law::euler_pitch_index`]):

@@ -89,7 +89,7 @@ fn plant(plant: &crate::physics::PlantConfig) -> FieldCheck {
 /// What is wrong with a list of law names, if anything: the entry at fault (0-based; None for
 /// the list as a whole) and why, naming the known laws. Shared by the file's `laws` and `--laws`.
 pub fn law_list_problem(laws: &[String]) -> Option<(Option<usize>, String)> {
-    let known = registry::names().join(", ");
+    let known = registry::known_list();
     if laws.is_empty() {
         return Some((None, format!("the list is empty; name at least one of {known}")));
     }
