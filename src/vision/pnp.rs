@@ -376,24 +376,58 @@ mod tests {
             x in -0.15f64..0.15, y in -0.1f64..0.1, distance in 0.6f64..1.2,
             tilt in 0.0f64..1.1, azimuth in 0.0f64..6.3, seed in 0u64..1000,
         ) {
-            let camera = test_camera();
-            let marker = Marker::square(0.1);
             let truth = marker_pose(x, y, distance, tilt, azimuth, 0.4);
-            let pixels = pixels_of(&camera, &marker, &truth, &mut PixelNoise::new(0.5, false, seed));
+            let pixels = pixels_of(&test_camera(), &Marker::square(0.1), &truth, &mut PixelNoise::new(0.5, false, seed));
             prop_assume!(pixels.iter().all(Option::is_some));
-            let all = solve_pnp_all(&camera, &marker, &pixels).unwrap();
-            // The best fit is at most as far from the pixels as the truth is.
-            let truth_fit = Problem { camera: &camera, model: &marker.corners, observed: &pixels.map(|p| p.unwrap()) }
-                .evaluate(&truth).unwrap();
-            prop_assert!(all[0].rms_px <= truth_fit.rms_px + 1e-9);
-            prop_assert!(all[0].rms_px < 1.5);
-            // One of the minima is near the truth. Depth is poorly determined, σ_z ≈ z·σ/(marker
-            // size in px) ≈ 1 cm here; so is the tilt of a near-frontal 70 px marker, whose
-            // first-order effect on the image vanishes: 0.5 px noise can move it by ~15°.
-            let nearest = all.iter().map(|s| pose_error(&s.cam_from_marker, &truth))
-                .min_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
-            prop_assert!(nearest.0 < 0.05 * distance && nearest.1 < 0.4, "nearest {nearest:?} of {all:?}");
+            check_noisy_fit(&truth, &pixels.map(|p| p.unwrap()))?;
         }
+    }
+
+    /// What a fit to pixels with 0.5 px noise must satisfy, whatever the noise did.
+    fn check_noisy_fit(
+        truth: &Isometry3<f64>,
+        observed: &[Vector2<f64>; 4],
+    ) -> std::result::Result<(), TestCaseError> {
+        let camera = test_camera();
+        let marker = Marker::square(0.1);
+        let all = solve_pnp_all(&camera, &marker, &observed.map(Some)).unwrap();
+        let problem = Problem { camera: &camera, model: &marker.corners, observed };
+        // The best fit is at most as far from the pixels as the truth is.
+        prop_assert!(all[0].rms_px <= problem.evaluate(truth).unwrap().rms_px + 1e-9);
+        prop_assert!(all[0].rms_px < 1.5);
+        // The solver misses no minimum the truth could belong to: refining from the truth
+        // itself lands on one of the returned poses. How far that minimum is from the truth
+        // is the noise's business, not the solver's: the tilt of a near-frontal 70 px marker
+        // has almost no first-order effect on the image, so 0.5 px noise can move it by 20°
+        // or more (see `near_frontal_tilt_is_poorly_determined`).
+        let from_truth = problem.refine(truth);
+        let (dt, dr) = all
+            .iter()
+            .map(|s| pose_error(&s.cam_from_marker, &from_truth))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap();
+        let distance = truth.translation.vector.norm();
+        prop_assert!(
+            dt < SAME_MINIMUM * distance && dr < SAME_MINIMUM,
+            "the minimum below the truth, {from_truth:?}, is not among {all:?} ({dt} m, {dr} rad)"
+        );
+        // Depth is better determined, σ_z ≈ z·σ/(marker size in px) ≈ 1 cm here.
+        prop_assert!(pose_error(&from_truth, truth).0 < 0.05 * distance);
+        Ok(())
+    }
+
+    /// A case proptest once drew: a 15° tilt, 0.5 px noise, and the only minimum is 23° from
+    /// the truth while fitting the pixels better than the truth does.
+    #[test]
+    fn near_frontal_tilt_is_poorly_determined() {
+        let truth = marker_pose(-0.0215066, 0.0999366, 1.0827712, 0.2673487, 3.9113375, 0.4);
+        let pixels =
+            pixels_of(&test_camera(), &Marker::square(0.1), &truth, &mut PixelNoise::new(0.5, false, 569));
+        let observed = pixels.map(|p| p.unwrap());
+        check_noisy_fit(&truth, &observed).unwrap();
+        let all = solve_pnp_all(&test_camera(), &Marker::square(0.1), &pixels).unwrap();
+        let off = all.iter().map(|s| pose_error(&s.cam_from_marker, &truth).1).fold(f64::INFINITY, f64::min);
+        assert!(off > 0.3, "nearest minimum only {off} rad from the truth");
     }
 
     #[test]
