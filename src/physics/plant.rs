@@ -202,6 +202,18 @@ impl Plant {
     /// enabled), subtract friction (if enabled), apply, integrate. Reports which joints
     /// saturated and which are at a position limit.
     pub fn step(&mut self, tau_command: &JointVector) -> StepReport {
+        self.step_with_external(tau_command, None)
+    }
+
+    /// Like [`Plant::step`], with generalized torques `external` (N·m) from forces the world
+    /// exerts on the arm added after saturation and friction: they are no motor's, so no
+    /// drive clips them, and [`Plant::applied_torque`] leaves them out. None steps exactly as
+    /// [`Plant::step`].
+    pub fn step_with_external(
+        &mut self,
+        tau_command: &JointVector,
+        external: Option<&JointVector>,
+    ) -> StepReport {
         assert!(
             tau_command.iter().all(|t| t.is_finite()),
             "torque command must be finite, got {:?}",
@@ -219,7 +231,10 @@ impl Plant {
             }
             (explicit[k], damping[k]) = self.friction[k].linearised(qd0[k]);
         }
-        let tau = tau_sat - explicit;
+        let mut tau = tau_sat - explicit;
+        if let Some(external) = external {
+            tau += external;
+        }
 
         match (self.config.route, self.config.coriolis) {
             (PlantRoute::Pipeline, _) => self.step_pipeline(&tau, &damping),

@@ -31,15 +31,21 @@ fn metadata_fields(bytes: &[u8]) -> std::result::Result<BTreeMap<String, String>
     Ok(fields)
 }
 
-/// Every message of the file, each read into its channel's part (unknown topics skipped).
+/// Every message of the file, each read into its channel's part; a topic the channel table
+/// does not know is a world feature's channel.
 fn read_parts(bytes: &[u8]) -> std::result::Result<Parts, String> {
     let mut parts = Parts::default();
     for message in mcap::MessageStream::new(bytes).map_err(|e| format!("cannot read messages: {e}"))? {
         let message = message.map_err(|e| format!("cannot read a message: {e}"))?;
         let topic = message.channel.topic.as_str();
-        if let Some(channel) = channel_of_topic(topic) {
-            (channel.read)(&message.data, &mut parts).map_err(|e| format!("{topic}: bad message: {e}"))?;
-        }
+        let read = match channel_of_topic(topic) {
+            Some(channel) => (channel.read)(&message.data, &mut parts),
+            None => {
+                let schema = message.channel.schema.as_ref().map(|s| (s.name.as_str(), s.data.as_ref()));
+                parts.feature_message(topic, schema, &message.data)
+            }
+        };
+        read.map_err(|e| format!("{topic}: bad message: {e}"))?;
     }
     Ok(parts)
 }

@@ -19,6 +19,7 @@ pub use super::input::RunRecordInput;
 use super::recorder::{record_error, Recorder, MEMORY};
 use super::table::{channels_of, schema_document, Channel};
 use crate::error::{Error, Result};
+use crate::feature::FeatureTrack;
 
 /// Name of the metadata record that describes the run.
 pub const METADATA_NAME: &str = "vs6d-sim";
@@ -57,8 +58,13 @@ fn mcap_error(e: mcap::McapError) -> Error {
     record_error(Path::new(MEMORY), e)
 }
 
-/// Register `channels` (each schema once, under its name), returning their ids in order.
-fn register(writer: &mut Writer<Cursor<Vec<u8>>>, channels: &[&Channel]) -> Result<Vec<u16>> {
+/// Register `channels` (each schema once, under its name), then each world feature's
+/// channel, returning their ids in that order.
+fn register(
+    writer: &mut Writer<Cursor<Vec<u8>>>,
+    channels: &[&Channel],
+    features: &[FeatureTrack],
+) -> Result<Vec<u16>> {
     let mut schema_ids: BTreeMap<&str, u16> = BTreeMap::new();
     let mut ids = Vec::with_capacity(channels.len());
     for c in channels {
@@ -73,6 +79,11 @@ fn register(writer: &mut Writer<Cursor<Vec<u8>>>, channels: &[&Channel]) -> Resu
             }
         };
         ids.push(writer.add_channel(id, c.def.topic, "json", &BTreeMap::new()).map_err(mcap_error)?);
+    }
+    for f in features {
+        let bytes = serde_json::to_vec(&f.schema).map_err(|e| record_error(Path::new(MEMORY), e))?;
+        let id = writer.add_schema(&f.schema_name, "jsonschema", &bytes).map_err(mcap_error)?;
+        ids.push(writer.add_channel(id, &f.topic, "json", &BTreeMap::new()).map_err(mcap_error)?);
     }
     Ok(ids)
 }
@@ -98,7 +109,7 @@ pub fn encode_run(input: &RunRecordInput) -> Result<Vec<u8>> {
         })
         .map_err(mcap_error)?;
     let channels = channels_of(input.trajectory);
-    let ids = register(&mut writer, &channels)?;
+    let ids = register(&mut writer, &channels, &input.trajectory.features)?;
     let mut rec = Recorder::new(writer, ids);
     write_messages(&mut rec, &channels, input)?;
     let mut writer = rec.writer;
@@ -106,8 +117,8 @@ pub fn encode_run(input: &RunRecordInput) -> Result<Vec<u8>> {
     Ok(writer.into_inner().into_inner())
 }
 
-/// Every message of the run: each sample on every channel in table order, then what the
-/// channels write after the last sample.
+/// Every message of the run: each sample on every channel in table order and on each world
+/// feature's channel, then what the channels write after the last sample.
 fn write_messages(rec: &mut Recorder, channels: &[&Channel], input: &RunRecordInput) -> Result<()> {
     let traj = input.trajectory;
     let samples = &traj.samples;
@@ -126,6 +137,11 @@ fn write_messages(rec: &mut Recorder, channels: &[&Channel], input: &RunRecordIn
         };
         for (slot, c) in channels.iter().enumerate() {
             (c.write)(&mut rec.out(slot), &frame)?;
+        }
+        for (j, track) in traj.features.iter().enumerate() {
+            if let Some(message) = track.messages.get(i) {
+                rec.out(channels.len() + j).put(frame.ns, message)?;
+            }
         }
     }
     for (slot, c) in channels.iter().enumerate() {

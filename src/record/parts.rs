@@ -7,6 +7,7 @@ use super::messages::{ControllerMsg, JointStateMsg, LawErrorMsg, LawOutputMsg, M
 use super::safety_messages::ConstraintsMsg;
 use super::target_messages::{target_sample, TargetFeaturesMsg};
 use crate::calibration::EstimateSample;
+use crate::feature::FeatureTrack;
 use crate::robot::JointVector;
 use crate::sim::trajectory::TargetSample;
 use crate::sim::{Event, Goal, Sample, Stop, Trajectory};
@@ -42,11 +43,42 @@ pub struct Parts {
     pub estimates: Vec<EstimateSample>,
     /// `/constraints`.
     pub constraints: Vec<ConstraintsMsg>,
+    /// Each world feature's channel (any topic the channel table does not know), in the
+    /// order its first message came.
+    pub features: Vec<FeatureTrack>,
     /// The left camera's image size [width, height] (px), from its last calibration message.
     pub image_size_px: Option<[f64; 2]>,
 }
 
 impl Parts {
+    /// Take one message of a world feature's channel `topic` (schema `schema_name`,
+    /// document `schema`).
+    pub fn feature_message(
+        &mut self,
+        topic: &str,
+        schema: Option<(&str, &[u8])>,
+        data: &[u8],
+    ) -> serde_json::Result<()> {
+        let message: serde_json::Value = serde_json::from_slice(data)?;
+        let i = match self.features.iter().position(|f| f.topic == topic) {
+            Some(i) => i,
+            None => {
+                let (name, doc) = schema.unwrap_or(("", b"null"));
+                let schema = serde_json::from_slice(doc).unwrap_or(serde_json::Value::Null);
+                let track = FeatureTrack {
+                    topic: topic.to_string(),
+                    schema_name: name.to_string(),
+                    schema,
+                    ..FeatureTrack::default()
+                };
+                self.features.push(track);
+                self.features.len() - 1
+            }
+        };
+        self.features[i].messages.push(message);
+        Ok(())
+    }
+
     /// The trajectory the messages were written from, named `law` and `variant`, stopped by
     /// `stop`; Err with the reason when the channels disagree.
     pub fn trajectory(self, law: String, variant: String, stop: Option<Stop>) -> Result<Trajectory, String> {
@@ -69,6 +101,7 @@ impl Parts {
                 .unwrap_or_default(),
             constraints: self.constraints.iter().map(ConstraintsMsg::sample).collect(),
             calibration: self.estimates,
+            features: self.features,
         })
     }
 

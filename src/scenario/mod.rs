@@ -6,7 +6,7 @@ pub mod camera_spec;
 pub mod catalog;
 pub mod claim_spec;
 pub mod faults;
-pub mod field_check;
+pub use crate::field_check;
 pub mod load;
 pub mod paper;
 pub mod solve;

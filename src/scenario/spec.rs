@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 use crate::calibration::{CalibrationSpec, RigMoveSpec};
 use crate::control::feature_filter::FeatureFilterSpec;
 use crate::control::ControllerSpec;
+use crate::feature::FeatureSpec;
 use crate::laws::dvs25::ReferencePoint;
 use crate::laws::ibvs::Interaction;
 use crate::laws::registry::LawSettings;
@@ -104,6 +105,18 @@ pub struct ScenarioSpec {
     pub calibration: CalibrationSpec,
     /// A move of the true rig, if any.
     pub rig_move: Option<RigMoveSpec>,
+    /// A force pushing the marker, if any (a world feature).
+    pub disturbance: Option<crate::disturbance::DisturbanceSpec>,
+}
+
+impl ScenarioSpec {
+    /// The scenario's world features ([`crate::feature`]), in the order their channels are
+    /// recorded: a new one is its field above and one entry here.
+    pub fn features(&self) -> Vec<&dyn FeatureSpec> {
+        let mut features: Vec<&dyn FeatureSpec> = Vec::new();
+        features.extend(self.disturbance.as_ref().map(|d| d as &dyn FeatureSpec));
+        features
+    }
 }
 
 /// The controller's nominal dynamic model (scenario `[model]` table): the plant's URDF with

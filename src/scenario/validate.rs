@@ -33,8 +33,13 @@ fn check(spec: &ScenarioSpec) -> FieldCheck {
     spec.convergence.check()?;
     plant(&spec.plant)?;
     spec.model.check()?;
+    let features = spec.features();
+    for f in &features {
+        f.check()?;
+    }
+    let feature_metrics: Vec<&str> = features.iter().flat_map(|f| f.metric_names().iter().copied()).collect();
     for (i, c) in spec.claims.iter().enumerate() {
-        c.check(i)?;
+        c.check(i, &feature_metrics)?;
     }
     crate::calibration::spec::check(&spec.calibration, spec.rig_move.as_ref(), spec.duration_s)?;
     spec.setpoint_change.as_ref().map_or(Ok(()), |c| c.check(spec.duration_s))

@@ -89,7 +89,10 @@ impl Drive {
         events: &mut Vec<Event>,
     ) -> std::result::Result<(), Stop> {
         let (k, t) = (now.k, now.t);
-        let report = plant.step(&self.tau_command);
+        // The world's inputs are no motor's torques: past saturation, and not what the trips read.
+        let at = crate::feature::Instant { model: &run.plant_model, q: &now.q, t };
+        let external = crate::feature::world_torques(&run.features, &at);
+        let report = plant.step_with_external(&self.tau_command, external.as_ref());
         if report.any_saturated() {
             let since = *self.saturated_since.get_or_insert_with(|| {
                 let detail = format!("torque saturated on joints {:?}", joints(&report.saturated));

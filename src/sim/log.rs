@@ -1,19 +1,24 @@
 //! Log, the loop's last subsystem: the [`Trajectory`] so far. Every record period one sample
 //! of the truth (state, true image, true twist) with the servo's and the drive's latest
 //! outputs, and the truth-side samples of the run's features: the online estimate against the
-//! true rig, the safety constraints' margins, the moving target's intended and held poses.
+//! true rig, the safety constraints' margins, the moving target's intended and held poses,
+//! each world feature's message (and, at the end, its metrics).
+
+use std::sync::Arc;
 
 use nalgebra::Vector6;
 
 use super::drive::Drive;
 use super::instant::Instant;
 use super::markers::Markers;
+use super::pixel_error::pixel_error;
 use super::rates::Rates;
 use super::sensing::Sensing;
 use super::servo::Servo;
 use super::setup::RunSetup;
 use super::stop::Stop;
 use super::trajectory::{ConstraintSample, Event, Sample, TargetSample, Trajectory};
+use crate::feature::{Feature, FeatureTrack, RunView};
 use crate::physics::Plant;
 use crate::robot::kinematics::{frame_jacobian, frame_pose, link_poses};
 use crate::safety::Safety;
@@ -22,6 +27,8 @@ use crate::vision::{observe, PixelNoise};
 /// The log of one run in progress.
 pub struct Log {
     traj: Trajectory,
+    /// The run's world features, whose messages and metrics the log takes.
+    features: Vec<Arc<dyn Feature>>,
     /// Start of a moving target's tracking-error window (s), when the run tracks one.
     track_from_s: Option<f64>,
 }
@@ -30,12 +37,14 @@ impl Log {
     /// An empty trajectory of `run`, with room for its samples.
     pub fn start(run: &RunSetup, rates: &Rates) -> Log {
         let constraint_names = run.safety.as_ref().map(Safety::constraint_names).unwrap_or_default();
+        let capacity = rates.total / rates.record + 2;
         Log {
+            features: run.features.clone(),
             traj: Trajectory {
                 law: run.law.clone(),
                 variant: run.variant.clone(),
                 goals: run.goals.clone(),
-                samples: Vec::with_capacity(rates.total / rates.record + 2),
+                samples: Vec::with_capacity(capacity),
                 events: Vec::new(),
                 stop: None,
                 hold_s: 0.0,
@@ -44,6 +53,7 @@ impl Log {
                 constraint_names,
                 constraints: Vec::new(),
                 calibration: Vec::new(),
+                features: run.features.iter().map(|f| FeatureTrack::of(f.as_ref(), capacity)).collect(),
             },
             track_from_s: run.target.as_ref().map(|t| t.spec.track_from()),
         }
@@ -100,6 +110,10 @@ impl Log {
             theta_drift: drive.theta_drift(),
             goal: servo.goal(),
         });
+        let at = crate::feature::Instant { model, q: &q, t };
+        for (feature, track) in self.features.iter().zip(&mut self.traj.features) {
+            track.messages.push(feature.message(&at));
+        }
         if let Some(safety) = &run.safety {
             let state = safety.evaluate(model, &q, t);
             self.traj.constraints.push(ConstraintSample {
@@ -124,8 +138,18 @@ impl Log {
     }
 
     /// The trajectory of the run ended by `stop` (None: it ran its course or was decided),
-    /// with the servo's hold time and the drive's final θ̂.
+    /// with the servo's hold time, the drive's final θ̂ and each world feature's metrics.
     pub fn finish(self, stop: Option<Stop>, hold_s: f64, theta_hat: Vec<f64>) -> Trajectory {
-        Trajectory { stop, hold_s, theta_hat, ..self.traj }
+        let mut traj = Trajectory { stop, hold_s, theta_hat, ..self.traj };
+        if !self.features.is_empty() {
+            let t: Vec<f64> = traj.samples.iter().map(|s| s.t).collect();
+            let errors: Vec<f64> =
+                traj.samples.iter().enumerate().map(|(i, s)| pixel_error(&traj, i, s.goal)).collect();
+            let run = RunView { t: &t, pixel_error_px: &errors };
+            for (feature, track) in self.features.iter().zip(&mut traj.features) {
+                track.metrics = feature.metrics(&run);
+            }
+        }
+        traj
     }
 }

@@ -75,6 +75,9 @@ pub struct Metrics {
     /// The online camera estimate's final errors and settling time (null when it is off).
     #[serde(flatten)]
     pub estimate: EstimateMetrics,
+    /// Each world feature's metrics by name (none without any).
+    #[serde(flatten)]
+    pub features: BTreeMap<String, f64>,
 }
 
 fn segment_distance(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
@@ -117,6 +120,7 @@ impl Metrics {
             tracking: TrackingMetrics::default(),
             constraints: BTreeMap::new(),
             estimate: EstimateMetrics::default(),
+            features: BTreeMap::new(),
         }
     }
 }
@@ -296,5 +300,6 @@ pub fn evaluate(traj: &Trajectory, spec: &ConvergenceSpec, width: f64, height: f
             spec.estimate_tolerance_deg,
             spec.estimate_tolerance_mm,
         ),
+        features: traj.features.iter().flat_map(|f| f.metrics.clone()).collect(),
     }
 }

@@ -3,12 +3,15 @@
 //! the runtime objects a run needs (its safety fields, its target's path, its online
 //! calibration) built here once, so nothing is rebuilt later and no error waits for a run.
 
+use std::sync::Arc;
+
 use super::setup::{RunSetup, TargetSetup};
 use super::target_goal::target_goal;
 use super::trajectory::Goal;
 
 use crate::calibration::{CalibrationSetup, RigMove};
 use crate::error::{Error, Result};
+use crate::feature::Feature;
 use crate::laws::registry::{self, LawSettings};
 use crate::robot::{JointVector, RobotModel};
 use crate::safety::{Safety, SafetySpec};
@@ -136,6 +139,7 @@ struct Shared {
     rig_move: Option<RigMove>,
     controller_model: RobotModel,
     q0: JointVector,
+    features: Vec<Arc<dyn Feature>>,
 }
 
 impl Shared {
@@ -160,7 +164,12 @@ impl Shared {
         let m = &spec.model;
         let controller_model =
             solved.model.with_scaled_dynamics(m.mass_scale, m.inertia_scale, m.armature_scale);
-        Ok(Shared { goals, rig_move, controller_model, q0: initial.q })
+        let features = spec
+            .features()
+            .iter()
+            .map(|f| f.build(&solved.model).map_err(|reason| scenario.error(f.table(), reason)))
+            .collect::<Result<_>>()?;
+        Ok(Shared { goals, rig_move, controller_model, q0: initial.q, features })
     }
 }
 
@@ -241,6 +250,7 @@ fn run_setup(scenario: &Scenario, solved: &Solved, shared: &Shared, c: Choice) -
         safety: c.safety.clone(),
         calibration: CalibrationSetup::plan(&spec.calibration, &c.model_rig),
         rig_move: shared.rig_move,
+        features: shared.features.clone(),
     }
 }
 

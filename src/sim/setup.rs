@@ -3,10 +3,14 @@
 //! fields, a target's path, the online estimator's initial guess); a run's start builds only
 //! its own state from them (filters, the target's stream, the estimator).
 
+use std::sync::Arc;
+
 use super::trajectory::Goal;
+
 use crate::calibration::{CalibrationSetup, RigMove};
 use crate::control::feature_filter::FeatureFilterSpec;
 use crate::control::ControllerSpec;
+use crate::feature::Feature;
 use crate::laws::registry::LawSettings;
 use crate::physics::PlantConfig;
 use crate::robot::{JointVector, RobotModel};
@@ -66,6 +70,9 @@ pub struct RunSetup {
     /// Safety fields after the law, and the constraints they measure (built from the
     /// scenario's `[safety]`, checked); None: none.
     pub safety: Option<Safety>,
+    /// The scenario's optional world features (`ScenarioSpec::features`), built once;
+    /// empty: none.
+    pub features: Vec<Arc<dyn Feature>>,
 }
 
 /// A run's moving target: the scenario's `[target]` and its path.

@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::stop::Stop;
 use crate::calibration::EstimateSample;
+use crate::feature::FeatureTrack;
 use crate::robot::JointVector;
 
 /// One recorded instant.
@@ -211,6 +212,9 @@ pub struct Trajectory {
     /// With safety fields: every constraint's margin at each sample (the same length as
     /// `samples`); empty otherwise.
     pub constraints: Vec<ConstraintSample>,
+    /// Each world feature's channel and metrics ([`crate::feature`]), in the scenario's
+    /// order; empty without any.
+    pub features: Vec<FeatureTrack>,
 }
 
 /// The constraints at one recorded instant, in [`Trajectory::constraint_names`] order.

@@ -1,0 +1,106 @@
+//! Optional world features: a scenario table that acts on the plant as a world input, records
+//! its own channel and reports its own metrics, plugged into the loop through two traits so
+//! that a new one lives in its own module (see `src/disturbance/` and
+//! `examples/custom_table.rs`).
+//!
+//! A feature's spec ([`FeatureSpec`]) is a field of the scenario listed by
+//! `ScenarioSpec::features`; `validate` checks every one and `plan` builds every one once
+//! into a [`Feature`]. In the run, drive adds each feature's joint torques to the plant's
+//! (past saturation: they are no motor's), log records each feature's message at every
+//! recorded sample, and at the end each feature turns the run into its metrics. The
+//! recording writes each feature's messages on its own channel, which the reader reads back
+//! as a [`FeatureTrack`]; the metrics go into `summary.json` by name.
+
+use std::collections::BTreeMap;
+use std::fmt::Debug;
+use std::sync::Arc;
+
+use serde_json::Value;
+
+use crate::field_check::FieldCheck;
+use crate::robot::{JointVector, RobotModel};
+
+/// A feature's scenario table, deserialized.
+pub trait FeatureSpec: Debug + Send + Sync {
+    /// Its table's name in the scenario (e.g. `disturbance`), where errors of its build point.
+    fn table(&self) -> &'static str;
+    /// Its fields' validity; a failing field is named from the top of the scenario (e.g.
+    /// `disturbance.duration_s`).
+    fn check(&self) -> FieldCheck;
+    /// The names of the metrics its runs report (claims may test them).
+    fn metric_names(&self) -> &'static [&'static str];
+    /// The runtime object of one run on the plant's `model`; Err with the reason (the
+    /// scenario's model lacks a frame it needs, say).
+    fn build(&self, model: &RobotModel) -> std::result::Result<Arc<dyn Feature>, String>;
+}
+
+/// One instant of a run as a feature sees it.
+#[derive(Debug, Clone, Copy)]
+pub struct Instant<'a> {
+    /// The plant's own model (the truth, not the controller's nominal one).
+    pub model: &'a RobotModel,
+    /// Joint angles (rad).
+    pub q: &'a JointVector,
+    /// Simulated time (s).
+    pub t: f64,
+}
+
+/// What a whole run gives a feature's metrics, one entry per recorded sample.
+#[derive(Debug, Clone, Copy)]
+pub struct RunView<'a> {
+    /// Sample times (s).
+    pub t: &'a [f64],
+    /// The image error at each sample against the goal then in force: the largest
+    /// coordinate difference, over both images' corners, of a true pixel from its goal (px;
+    /// ∞ while a corner is unseen).
+    pub pixel_error_px: &'a [f64],
+}
+
+/// A feature of one run, built once by `plan` and shared read-only by the loop.
+pub trait Feature: Debug + Send + Sync {
+    /// The topic of its channel (e.g. `/disturbance`).
+    fn topic(&self) -> &'static str;
+    /// Its message's schema name (e.g. `vs6d.Disturbance`) and JSON Schema document.
+    fn schema(&self) -> (&'static str, Value);
+    /// The generalized joint torques the world exerts through it now (N·m); None when it
+    /// does not act, and the plant then steps exactly as without it.
+    fn joint_torques(&self, at: &Instant) -> Option<JointVector>;
+    /// Its message at one recorded sample.
+    fn message(&self, at: &Instant) -> Value;
+    /// Its metrics over the whole run, by the names of [`FeatureSpec::metric_names`].
+    fn metrics(&self, run: &RunView) -> BTreeMap<String, f64>;
+}
+
+/// What one feature recorded in a run: its channel and its metrics.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct FeatureTrack {
+    /// The channel's topic.
+    pub topic: String,
+    /// The schema name.
+    pub schema_name: String,
+    /// The JSON Schema document.
+    pub schema: Value,
+    /// One message per recorded sample.
+    pub messages: Vec<Value>,
+    /// Its metrics (empty when read back from a recording: they are in `summary.json`).
+    pub metrics: BTreeMap<String, f64>,
+}
+
+impl FeatureTrack {
+    /// The empty track of `feature`, with room for `samples` messages.
+    pub fn of(feature: &dyn Feature, samples: usize) -> FeatureTrack {
+        let (schema_name, schema) = feature.schema();
+        FeatureTrack {
+            topic: feature.topic().to_string(),
+            schema_name: schema_name.to_string(),
+            schema,
+            messages: Vec::with_capacity(samples),
+            metrics: BTreeMap::new(),
+        }
+    }
+}
+
+/// The generalized torques of every feature acting at `at`, summed; None when none acts.
+pub fn world_torques(features: &[Arc<dyn Feature>], at: &Instant) -> Option<JointVector> {
+    features.iter().filter_map(|f| f.joint_torques(at)).reduce(|a, b| a + b)
+}
