@@ -88,17 +88,9 @@ fn a_push_moves_the_marker_with_the_force_and_the_arm_recovers() {
 #[test]
 fn a_bad_disturbance_field_is_named() {
     let dir = tempfile::tempdir().unwrap();
-    let text = std::fs::read_to_string("scenarios/exp3_disturbance.toml").unwrap();
-    let common_toml = std::fs::read_to_string("scenarios/common.toml").unwrap();
-    let urdf = std::fs::canonicalize("urdf/tx90.urdf").unwrap();
-    std::fs::write(
-        dir.path().join("common.toml"),
-        common_toml.replace("../urdf/tx90.urdf", &urdf.display().to_string()),
-    )
-    .unwrap();
-    let bad = text.replace("duration_s = 0.5", "duration_s = -0.5");
+    let text = common::standalone("scenarios/exp3_disturbance.toml");
     let path = dir.path().join("case.toml");
-    std::fs::write(&path, bad).unwrap();
+    std::fs::write(&path, text.replace("duration_s = 0.5", "duration_s = -0.5")).unwrap();
     let msg = vs6d_sim::scenario::load(&path).expect_err("rejected").to_string();
     assert!(msg.contains("disturbance.duration_s"), "{msg}");
     assert!(msg.contains("case.toml:"), "{msg}");
@@ -108,21 +100,15 @@ fn a_bad_disturbance_field_is_named() {
 #[test]
 fn a_claim_may_test_the_feature_metric_where_the_feature_is() {
     let dir = tempfile::tempdir().unwrap();
-    let common_toml = std::fs::read_to_string("scenarios/common.toml").unwrap();
-    let urdf = std::fs::canonicalize("urdf/tx90.urdf").unwrap();
-    std::fs::write(
-        dir.path().join("common.toml"),
-        common_toml.replace("../urdf/tx90.urdf", &urdf.display().to_string()),
-    )
-    .unwrap();
     let claim = "\n[[claims]]\ntext = \"the push shows\"\nlaw = \"6dvs\"\nmetric = \"disturbance_peak_error_px\"\nabove = 1.0\n";
-    let text = std::fs::read_to_string("scenarios/exp3_disturbance.toml").unwrap();
-    let (table, rest) = text.split_at(text.find("[disturbance]").unwrap());
+    let text = common::standalone("scenarios/exp3_disturbance.toml") + claim;
     let with = dir.path().join("with.toml");
-    std::fs::write(&with, format!("{table}{claim}{rest}")).unwrap();
+    std::fs::write(&with, &text).unwrap();
     vs6d_sim::scenario::load(&with).expect("a claim on the feature's metric is valid");
+    let table = "[disturbance]\nforce_n = [20.0, 0.0, 0.0]\nstart_s = 20.0\nduration_s = 0.5\n";
+    assert!(text.contains(table));
     let without = dir.path().join("without.toml");
-    std::fs::write(&without, format!("{table}{claim}")).unwrap();
+    std::fs::write(&without, text.replace(table, "")).unwrap();
     let msg = vs6d_sim::scenario::load(&without).expect_err("no [disturbance], no metric").to_string();
     assert!(msg.contains("claims[0].metric") && msg.contains("unknown metric"), "{msg}");
 }
@@ -133,24 +119,14 @@ fn the_disturbance_channel_is_recorded_and_reads_back() {
     use std::path::Path;
     use vs6d_sim::record::mcap_reader::read_run_bytes;
     use vs6d_sim::record::mcap_writer::{encode_run, RunRecordInput};
+
     let mut run = common::run_spec("6dvs", 1.0);
     run.q0 = common::q_ref();
     let spec = DisturbanceSpec { force_n: [0.0, 15.0, -5.0], start_s: 0.3, duration_s: 0.2 };
     run.features = vec![spec.build(&run.plant_model).unwrap()];
     let traj = simulate(&run).unwrap();
     let urdf = std::fs::read_to_string("urdf/tx90.urdf").unwrap();
-    let input = RunRecordInput {
-        trajectory: &traj,
-        robot: &run.plant_model,
-        rig: &run.true_rig,
-        marker: &run.marker,
-        scenario_name: "disturbance",
-        scenario_toml: "",
-        include_toml: None,
-        urdf_text: &urdf,
-        git_revision: "test",
-        safety: None,
-    };
+    let input = common::record_input(&traj, &run, &urdf, "");
     let bytes = encode_run(&input).unwrap();
     let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
     let ch = summary.channels.values().find(|ch| ch.topic == "/disturbance").expect("the channel is there");
@@ -165,8 +141,9 @@ fn the_disturbance_channel_is_recorded_and_reads_back() {
         a.messages.iter().any(|m| m["active"] == true) && a.messages.iter().any(|m| m["active"] == false)
     );
     // Without the feature there is no such channel.
-    run.features.clear();
-    let plain = simulate(&run).unwrap();
+    let mut plain_run = run.clone();
+    plain_run.features.clear();
+    let plain = simulate(&plain_run).unwrap();
     let bytes = encode_run(&RunRecordInput { trajectory: &plain, ..input }).unwrap();
     let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
     assert!(summary.channels.values().all(|ch| ch.topic != "/disturbance"));

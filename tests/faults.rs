@@ -13,7 +13,7 @@ use vs6d_sim::error::Result;
 use vs6d_sim::laws::ibvs::Interaction;
 use vs6d_sim::laws::registry::build;
 use vs6d_sim::laws::{Law, LawContext, LawEval};
-use vs6d_sim::record::{encode_run, read_run_bytes, RunRecordInput};
+use vs6d_sim::record::{encode_run, read_run_bytes};
 use vs6d_sim::scenario::spec::ConvergenceSpec;
 use vs6d_sim::sim::metrics::{evaluate, Metrics};
 use vs6d_sim::sim::{simulate, simulate_with, EventKind, RunSetup, Status, Trajectory};
@@ -117,18 +117,7 @@ fn assert_bounded(traj: &Trajectory, max_speed: f64) {
 /// The recording of `traj` read back: its events as (kind, detail).
 fn recorded_events(run: &RunSetup, traj: &Trajectory) -> Vec<(String, String)> {
     let urdf = std::fs::read_to_string("urdf/tx90.urdf").unwrap();
-    let input = RunRecordInput {
-        trajectory: traj,
-        robot: &run.plant_model,
-        rig: &run.true_rig,
-        marker: &run.marker,
-        scenario_name: "faults",
-        scenario_toml: "",
-        include_toml: None,
-        urdf_text: &urdf,
-        git_revision: "test",
-        safety: None,
-    };
+    let input = common::record_input(traj, run, &urdf, "");
     let bytes = encode_run(&input).expect("the recording encodes");
     let rec = read_run_bytes(&bytes, Path::new("faults.mcap")).expect("the recording reads back");
     rec.trajectory.events.into_iter().map(|e| (e.kind.as_str().to_string(), e.detail)).collect()

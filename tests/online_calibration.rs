@@ -110,18 +110,7 @@ fn the_estimate_is_recorded_and_reads_back() {
     run.duration_s = 1.0;
     let traj = simulate(&run).unwrap();
     let urdf = std::fs::read_to_string("urdf/tx90.urdf").unwrap();
-    let input = RunRecordInput {
-        trajectory: &traj,
-        robot: &run.plant_model,
-        rig: &run.true_rig,
-        marker: &run.marker,
-        scenario_name: "uncalibrated_start",
-        scenario_toml: &scenario.source.text,
-        include_toml: None,
-        urdf_text: &urdf,
-        git_revision: "test",
-        safety: None,
-    };
+    let input = common::record_input(&traj, &run, &urdf, &scenario.source.text);
     let bytes = encode_run(&input).unwrap();
     let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
     for c in CALIBRATION_CHANNELS {
@@ -140,8 +129,9 @@ fn the_estimate_is_recorded_and_reads_back() {
         assert!(a.left_from_base.rotation.angle_to(&b.left_from_base.rotation) < 1e-12);
     }
     // A run without the estimator records no calibration channel.
-    run.calibration = None;
-    let plain = simulate(&run).unwrap();
+    let mut plain_run = run.clone();
+    plain_run.calibration = None;
+    let plain = simulate(&plain_run).unwrap();
     assert!(plain.calibration.is_empty());
     let bytes = encode_run(&RunRecordInput { trajectory: &plain, ..input }).unwrap();
     let summary = mcap::Summary::read(&bytes).unwrap().unwrap();

@@ -11,10 +11,11 @@ use vs6d_sim::control::ControllerSpec;
 use vs6d_sim::laws::registry::LawSettings;
 use vs6d_sim::laws::virtual_cameras::VirtualCameras;
 use vs6d_sim::physics::PlantConfig;
+use vs6d_sim::record::RunRecordInput;
 use vs6d_sim::robot::kinematics::{frame_pose, link_poses};
 use vs6d_sim::robot::{JointVector, RobotModel};
 use vs6d_sim::scenario::spec::{FaultSpec, NoiseSpec, TimingSpec};
-use vs6d_sim::sim::{Goal, RunSetup};
+use vs6d_sim::sim::{Goal, RunSetup, Trajectory};
 use vs6d_sim::vision::{cam_from_base_looking_at, observe, Camera, Marker, PixelNoise, StereoRig};
 
 /// The shipped TX90 model (`urdf/tx90.urdf`).
@@ -90,6 +91,28 @@ pub fn run_spec(law: &str, duration_s: f64) -> RunSetup {
         calibration: None,
         rig_move: None,
         features: Vec::new(),
+    }
+}
+
+/// The recording input of `traj`, a run of `run`, made from `scenario_toml` and the URDF text
+/// `urdf` (scenario name `test`, no include, no safety fields).
+pub fn record_input<'a>(
+    traj: &'a Trajectory,
+    run: &'a RunSetup,
+    urdf: &'a str,
+    scenario_toml: &'a str,
+) -> RunRecordInput<'a> {
+    RunRecordInput {
+        trajectory: traj,
+        robot: &run.plant_model,
+        rig: &run.true_rig,
+        marker: &run.marker,
+        scenario_name: "test",
+        scenario_toml,
+        include_toml: None,
+        urdf_text: urdf,
+        git_revision: "test",
+        safety: None,
     }
 }
 
