@@ -1,7 +1,8 @@
 //! Drive, the loop's third subsystem (DESIGN §1's "joint torque controller"): every control
 //! period a torque command tracking q̇_r, and every physics step the plant advanced under it,
 //! with what a real drive does about it — tripping on over-speed, sustained torque saturation
-//! or a position limit.
+//! or a position limit. The world features' joint torques ([`crate::feature`]) join the
+//! plant's input there, past saturation.
 
 use super::instant::Instant;
 use super::rates::Rates;

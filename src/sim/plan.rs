@@ -1,7 +1,8 @@
 //! A solved scenario → the list of runs: each law under every combination of the variant
 //! axes (camera model × the law's own setting × target feed-forward × safety fields off), with
 //! the runtime objects a run needs (its safety fields, its target's path, its online
-//! calibration) built here once, so nothing is rebuilt later and no error waits for a run.
+//! calibration, its world features) built here once, so nothing is rebuilt later and no error
+//! waits for a run.
 
 use std::sync::Arc;
 

@@ -1,7 +1,8 @@
 //! Everything one run needs, as runtime values: what `plan` builds from a solved scenario and
 //! what `simulate` consumes. The objects runs share are built by `plan` once (the safety
-//! fields, a target's path, the online estimator's initial guess); a run's start builds only
-//! its own state from them (filters, the target's stream, the estimator).
+//! fields, a target's path, the online estimator's initial guess, the world features); a
+//! run's start builds only its own state from them (filters, the target's stream, the
+//! estimator).
 
 use std::sync::Arc;
 
