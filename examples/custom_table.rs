@@ -28,7 +28,8 @@ fn main() -> anyhow::Result<()> {
     for run in plan(&scenario, &solved)? {
         let traj = simulate(&run)?;
         let m = evaluate(&traj, &scenario.spec.convergence, width, height);
-        let peak = m.features.get("disturbance_peak_error_px").map_or("—".into(), |p| format!("{p:.2} px"));
+        let peak = m.features.get("disturbance_peak_error_px").copied().flatten();
+        let peak = peak.map_or("—".into(), |p| format!("{p:.2} px"));
         println!(
             "{:8} {:?}  disturbance_peak_error_px = {peak}  final_error_px = {:.3}",
             run.law, m.status, m.final_error_px

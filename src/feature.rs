@@ -24,10 +24,11 @@ use crate::robot::{JointVector, RobotModel};
 pub trait FeatureSpec: Debug + Send + Sync {
     /// Its table's name in the scenario (e.g. `disturbance`), where errors of its build point.
     fn table(&self) -> &'static str;
-    /// Its fields' validity; a failing field is named from the top of the scenario (e.g.
-    /// `disturbance.duration_s`).
-    fn check(&self) -> FieldCheck;
-    /// The names of the metrics its runs report (claims may test them).
+    /// Its fields' validity in a scenario of `duration_s` simulated seconds; a failing field
+    /// is named from the top of the scenario (e.g. `disturbance.duration_s`).
+    fn check(&self, duration_s: f64) -> FieldCheck;
+    /// The names of the metrics its runs report (claims may test them). Each must be new to
+    /// `summary.json`'s run line (`validate` refuses one that is not).
     fn metric_names(&self) -> &'static [&'static str];
     /// The runtime object of one run on the plant's `model`; Err with the reason (the
     /// scenario's model lacks a frame it needs, say).
@@ -65,10 +66,14 @@ pub trait Feature: Debug + Send + Sync {
     /// The generalized joint torques the world exerts through it now (N·m); None when it
     /// does not act, and the plant then steps exactly as without it.
     fn joint_torques(&self, at: &Instant) -> Option<JointVector>;
+    /// The time after which it no longer acts (s; ∞ if it may act to the end): a run that
+    /// may stop once its outcome is decided (a sweep's) runs at least this long.
+    fn acts_until(&self) -> f64;
     /// Its message at one recorded sample.
     fn message(&self, at: &Instant) -> Value;
-    /// Its metrics over the whole run, by the names of [`FeatureSpec::metric_names`].
-    fn metrics(&self, run: &RunView) -> BTreeMap<String, f64>;
+    /// Its metrics over the whole run: every name of [`FeatureSpec::metric_names`], None
+    /// for one the run has no value of (it ended before the feature acted, say).
+    fn metrics(&self, run: &RunView) -> BTreeMap<String, Option<f64>>;
 }
 
 /// What one feature recorded in a run: its channel and its metrics.
@@ -80,10 +85,10 @@ pub struct FeatureTrack {
     pub schema_name: String,
     /// The JSON Schema document.
     pub schema: Value,
-    /// One message per recorded sample.
+    /// One message per recorded sample (the writer and the reader check the count).
     pub messages: Vec<Value>,
     /// Its metrics (empty when read back from a recording: they are in `summary.json`).
-    pub metrics: BTreeMap<String, f64>,
+    pub metrics: BTreeMap<String, Option<f64>>,
 }
 
 impl FeatureTrack {
@@ -98,6 +103,16 @@ impl FeatureTrack {
             metrics: BTreeMap::new(),
         }
     }
+}
+
+/// The key of a feature channel's MCAP channel metadata that marks it as one (its value is
+/// `"true"`): the reader takes only marked channels as features and skips other unknown
+/// topics, as it always has.
+pub const CHANNEL_MARK: &str = "vs6d.feature";
+
+/// The time until which any of `features` may act (s; 0 without any).
+pub fn acting_until(features: &[Arc<dyn Feature>]) -> f64 {
+    features.iter().map(|f| f.acts_until()).fold(0.0, f64::max)
 }
 
 /// The generalized torques of every feature acting at `at`, summed; None when none acts.

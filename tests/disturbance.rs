@@ -70,18 +70,21 @@ fn a_push_moves_the_marker_with_the_force_and_the_arm_recovers() {
     let end = traj.samples.len() - 1;
     assert!(pixel_error(&traj, end, 0) < tol, "{} px at the end", pixel_error(&traj, end, 0));
     let m = evaluate(&traj, &ConvergenceSpec::default(), 640.0, 480.0);
-    let peak = *m.features.get("disturbance_peak_error_px").expect("a run with a disturbance has the metric");
+    let peak = m.features["disturbance_peak_error_px"].expect("the run went past the onset");
     // The same run without the push: its error over the same window is the floor.
     run.features.clear();
     let plain = simulate(&run).expect("runs");
-    assert!(plain.features.is_empty());
     let plain_peak = (onset..plain.samples.len()).map(|i| pixel_error(&plain, i, 0)).fold(0.0, f64::max);
     // 20 N moves the marker about half a millimetre at ~1 m from the cameras: ~0.4 px.
     assert!(
         peak > 0.1 && plain_peak < 0.01,
         "the push must show in the image: {peak} px against {plain_peak} px"
     );
-    assert!(evaluate(&plain, &ConvergenceSpec::default(), 640.0, 480.0).features.is_empty());
+    // A run that ends before the onset has the metric, without a value.
+    let mut short = common::run_spec("6dvs", 0.3);
+    short.features = vec![spec.build(&short.plant_model).unwrap()];
+    let m = evaluate(&simulate(&short).unwrap(), &ConvergenceSpec::default(), 640.0, 480.0);
+    assert_eq!(m.features.get("disturbance_peak_error_px"), Some(&None));
 }
 
 /// A bad `[disturbance]` field is one error naming the file, line and field.
@@ -131,6 +134,21 @@ fn the_disturbance_channel_is_recorded_and_reads_back() {
     let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
     let ch = summary.channels.values().find(|ch| ch.topic == "/disturbance").expect("the channel is there");
     assert_eq!(ch.schema.as_ref().unwrap().name, "vs6d.Disturbance");
+    assert_eq!(ch.metadata.get("vs6d.feature").map(String::as_str), Some("true"));
+    // Every message is valid under the schema the channel declares.
+    let doc: serde_json::Value = serde_json::from_slice(&ch.schema.as_ref().unwrap().data).unwrap();
+    jsonschema::meta::validate(&doc).expect("a valid JSON Schema");
+    let validator = jsonschema::validator_for(&doc).unwrap();
+    let mut seen = 0;
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        if m.channel.topic == "/disturbance" {
+            let value: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+            assert!(validator.validate(&value).is_ok(), "{value}");
+            seen += 1;
+        }
+    }
+    assert_eq!(seen, traj.samples.len());
     let back = read_run_bytes(&bytes, Path::new("memory")).unwrap().trajectory;
     let (a, b) = (&back.features[0], &traj.features[0]);
     assert_eq!(
@@ -140,11 +158,103 @@ fn the_disturbance_channel_is_recorded_and_reads_back() {
     assert!(
         a.messages.iter().any(|m| m["active"] == true) && a.messages.iter().any(|m| m["active"] == false)
     );
-    // Without the feature there is no such channel.
-    let mut plain_run = run.clone();
-    plain_run.features.clear();
-    let plain = simulate(&plain_run).unwrap();
-    let bytes = encode_run(&RunRecordInput { trajectory: &plain, ..input }).unwrap();
-    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
-    assert!(summary.channels.values().all(|ch| ch.topic != "/disturbance"));
+    // A track whose messages do not match the samples is refused, not written short.
+    let mut short = traj.clone();
+    short.features[0].messages.pop();
+    let err = encode_run(&RunRecordInput { trajectory: &short, ..input }).unwrap_err().to_string();
+    assert!(err.contains("/disturbance has"), "{err}");
+}
+
+/// `bytes`' messages copied (no metadata) with `extra` messages on one more channel `topic`
+/// (message encoding `encoding`, channel metadata `mark`), each at a sample's time.
+fn with_extra_channel(bytes: &[u8], topic: &str, encoding: &str, mark: bool, extra: usize) -> Vec<u8> {
+    use std::collections::{BTreeMap, HashMap};
+    let mut w = mcap::Writer::new(std::io::Cursor::new(Vec::new())).unwrap();
+    let mut ids: HashMap<u16, u16> = HashMap::new();
+    let mut times = Vec::new();
+    for m in mcap::MessageStream::new(bytes).unwrap() {
+        let m = m.unwrap();
+        let id = *ids.entry(m.channel.id).or_insert_with(|| {
+            let s = m.channel.schema.as_ref().unwrap();
+            let schema = w.add_schema(&s.name, &s.encoding, &s.data).unwrap();
+            w.add_channel(schema, &m.channel.topic, &m.channel.message_encoding, &m.channel.metadata).unwrap()
+        });
+        if m.channel.topic == "/joint_state" {
+            times.push(m.log_time);
+        }
+        let header = mcap::records::MessageHeader {
+            channel_id: id,
+            sequence: m.sequence,
+            log_time: m.log_time,
+            publish_time: m.publish_time,
+        };
+        w.write_to_known_channel(&header, &m.data).unwrap();
+    }
+    let schema = match encoding {
+        "json" => w.add_schema("other.Thing", "jsonschema", b"{}").unwrap(),
+        _ => w.add_schema("other.Thing", "protobuf", b"\x0a\x01x").unwrap(),
+    };
+    let metadata =
+        if mark { BTreeMap::from([("vs6d.feature".into(), "true".into())]) } else { BTreeMap::new() };
+    let id = w.add_channel(schema, topic, encoding, &metadata).unwrap();
+    for (i, t) in times.iter().take(extra).enumerate() {
+        let header = mcap::records::MessageHeader {
+            channel_id: id,
+            sequence: i as u32,
+            log_time: *t,
+            publish_time: *t,
+        };
+        let data: &[u8] = if encoding == "json" { b"{\"x\": 1}" } else { b"\x08\x96\x01" };
+        w.write_to_known_channel(&header, data).unwrap();
+    }
+    w.finish().unwrap();
+    w.into_inner().into_inner()
+}
+
+/// The reader takes only channels the writer marked as a feature's: another tool's channel
+/// (here protobuf, unmarked) is skipped as before, and a marked channel short of messages is
+/// an error naming it.
+#[test]
+fn only_marked_channels_read_back_as_features() {
+    use std::path::Path;
+    use vs6d_sim::record::mcap_reader::read_run_bytes;
+    use vs6d_sim::record::mcap_writer::encode_run;
+    let run = common::run_spec("6dvs", 0.2);
+    let traj = simulate(&run).unwrap();
+    let urdf = std::fs::read_to_string("urdf/tx90.urdf").unwrap();
+    let bytes = encode_run(&common::record_input(&traj, &run, &urdf, "")).unwrap();
+    let n = traj.samples.len();
+    let foreign = with_extra_channel(&bytes, "/other", "protobuf", false, n);
+    let back = read_run_bytes(&foreign, Path::new("foreign.mcap")).expect("a foreign channel is skipped");
+    assert!(back.trajectory.features.is_empty());
+    assert_eq!(back.trajectory.samples.len(), n);
+    let full = with_extra_channel(&bytes, "/pushed", "json", true, n);
+    let back = read_run_bytes(&full, Path::new("full.mcap")).unwrap().trajectory;
+    assert_eq!((back.features.len(), back.features[0].messages.len()), (1, n));
+    let short = with_extra_channel(&bytes, "/pushed", "json", true, n - 1);
+    let err = read_run_bytes(&short, Path::new("short.mcap")).unwrap_err().to_string();
+    assert!(err.contains(&format!("/pushed has {} messages but /joint_state has {n}", n - 1)), "{err}");
+}
+
+/// A run that may end once its outcome is decided (a sweep's) is not decided while the
+/// force may still act: converged from the start, it would stop after settling, before the
+/// push; with the push it runs past the push's end.
+#[test]
+fn a_run_that_may_stop_early_still_takes_the_push() {
+    let c = ConvergenceSpec::default();
+    let mut run = common::run_spec("6dvs", 5.0);
+    run.q0 = common::q_ref();
+    run.early_stop = Some(vs6d_sim::sim::EarlyStop {
+        tolerance_px: c.tolerance_px,
+        settle_s: 0.2,
+        still_rad_s: c.still_rad_s,
+        local_minimum_command_ratio: c.local_minimum_command_ratio,
+        local_minimum_decay_per_s: c.local_minimum_decay_per_s,
+    });
+    let end = |run: &vs6d_sim::sim::RunSetup| simulate(run).unwrap().samples.last().unwrap().t;
+    let plain_end = end(&run);
+    let spec = DisturbanceSpec { force_n: [20.0, 0.0, 0.0], start_s: 1.0, duration_s: 0.5 };
+    run.features = vec![spec.build(&run.plant_model).unwrap()];
+    let pushed_end = end(&run);
+    assert!(plain_end < 1.0 && (1.5..5.0).contains(&pushed_end), "{plain_end} s, {pushed_end} s");
 }

@@ -112,4 +112,23 @@ mod tests {
         assert_eq!(metric_value(&r, "min_constraint_margin"), MetricValue::Number(Some(0.25)));
         assert_eq!(metric_value(&r, "no_such_metric"), MetricValue::Number(None));
     }
+
+    #[test]
+    fn a_world_feature_metric_is_new_to_the_line_and_read_by_name() {
+        use crate::feature::FeatureSpec;
+        let mut r = full_run();
+        let json = serde_json::to_value(&r).unwrap();
+        let spec =
+            crate::disturbance::DisturbanceSpec { force_n: [1.0, 0.0, 0.0], start_s: 0.0, duration_s: 1.0 };
+        for name in spec.metric_names() {
+            assert!(json.get(name).is_none() && !DERIVED.iter().any(|(n, _)| n == name), "{name} is taken");
+            assert_eq!(metric_value(&r, name), MetricValue::Number(None));
+            r.metrics.features.insert(name.to_string(), Some(2.5));
+            assert_eq!(metric_value(&r, name), MetricValue::Number(Some(2.5)));
+            assert_eq!(serde_json::to_value(&r).unwrap()[name], 2.5);
+            r.metrics.features.insert(name.to_string(), None);
+            assert_eq!(metric_value(&r, name), MetricValue::Number(None));
+            assert!(serde_json::to_value(&r).unwrap()[name].is_null());
+        }
+    }
 }

@@ -64,6 +64,10 @@ impl Feature for Disturbance {
         Disturbance::joint_torques(self, at.model, at.q, at.t)
     }
 
+    fn acts_until(&self) -> f64 {
+        self.end_s
+    }
+
     fn message(&self, at: &Instant) -> Value {
         let tau = self.joint_torques(at.model, at.q, at.t);
         let force = if tau.is_some() { self.force_n } else { Vector3::zeros() };
@@ -76,9 +80,8 @@ impl Feature for Disturbance {
         serde_json::to_value(msg).expect("a disturbance message serializes")
     }
 
-    fn metrics(&self, run: &RunView) -> BTreeMap<String, f64> {
-        let peak = peak_error_px(run, self.start_s);
-        peak.map(|p| (METRICS[0].to_string(), p)).into_iter().collect()
+    fn metrics(&self, run: &RunView) -> BTreeMap<String, Option<f64>> {
+        BTreeMap::from([(METRICS[0].to_string(), peak_error_px(run, self.start_s))])
     }
 }
 

@@ -28,8 +28,8 @@ impl FeatureSpec for DisturbanceSpec {
         "disturbance"
     }
 
-    /// A finite force, a start at or after 0 and a positive duration.
-    fn check(&self) -> FieldCheck {
+    /// A finite force, a start at or after 0 and before the run's end, a positive duration.
+    fn check(&self, duration_s: f64) -> FieldCheck {
         for (i, f) in self.force_n.iter().enumerate() {
             if !f.is_finite() {
                 return fail(
@@ -40,6 +40,12 @@ impl FeatureSpec for DisturbanceSpec {
         }
         if !(self.start_s.is_finite() && self.start_s >= 0.0) {
             return fail("disturbance.start_s", format!("must be a finite number ≥ 0, got {}", self.start_s));
+        }
+        if self.start_s >= duration_s {
+            return fail(
+                "disturbance.start_s",
+                format!("must be before the run's end (duration_s = {duration_s} s), got {}", self.start_s),
+            );
         }
         positive("disturbance.duration_s", self.duration_s)
     }
@@ -65,13 +71,24 @@ mod tests {
     }
 
     #[test]
+    fn a_model_without_a_marker_frame_is_refused() {
+        let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/tx90.urdf");
+        let mut model = RobotModel::from_urdf_file(std::path::Path::new(urdf)).unwrap();
+        assert!(spec().build(&model).is_ok());
+        model.frames.retain(|f| f.name != "marker");
+        let err = spec().build(&model).unwrap_err();
+        assert!(err.contains("marker"), "{err}");
+    }
+
+    #[test]
     fn each_bad_field_is_named() {
-        assert_eq!(spec().check(), Ok(()));
+        assert_eq!(spec().check(10.0), Ok(()));
         let bad = DisturbanceSpec { force_n: [0.0, f64::NAN, 0.0], ..spec() };
-        assert_eq!(bad.check().unwrap_err().0, "disturbance.force_n.1");
+        assert_eq!(bad.check(10.0).unwrap_err().0, "disturbance.force_n.1");
         let bad = DisturbanceSpec { start_s: -1.0, ..spec() };
-        assert_eq!(bad.check().unwrap_err().0, "disturbance.start_s");
+        assert_eq!(bad.check(10.0).unwrap_err().0, "disturbance.start_s");
+        assert_eq!(spec().check(1.0).unwrap_err().0, "disturbance.start_s");
         let bad = DisturbanceSpec { duration_s: 0.0, ..spec() };
-        assert_eq!(bad.check().unwrap_err().0, "disturbance.duration_s");
+        assert_eq!(bad.check(10.0).unwrap_err().0, "disturbance.duration_s");
     }
 }

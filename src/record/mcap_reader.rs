@@ -10,6 +10,7 @@ use super::parts::Parts;
 use super::recording::{Recording, RunMetadata};
 use super::table::channel_of_topic;
 use crate::error::{Error, Result};
+use crate::feature::CHANNEL_MARK;
 use crate::sim::Stop;
 
 /// Read a run's MCAP file.
@@ -31,19 +32,24 @@ fn metadata_fields(bytes: &[u8]) -> std::result::Result<BTreeMap<String, String>
     Ok(fields)
 }
 
-/// Every message of the file, each read into its channel's part; a topic the channel table
-/// does not know is a world feature's channel.
+/// Every message of the file, each read into its channel's part: a topic the channel table
+/// does not know is a world feature's channel if the writer marked it so, and skipped
+/// otherwise.
 fn read_parts(bytes: &[u8]) -> std::result::Result<Parts, String> {
     let mut parts = Parts::default();
     for message in mcap::MessageStream::new(bytes).map_err(|e| format!("cannot read messages: {e}"))? {
         let message = message.map_err(|e| format!("cannot read a message: {e}"))?;
         let topic = message.channel.topic.as_str();
+        let channel = &message.channel;
         let read = match channel_of_topic(topic) {
-            Some(channel) => (channel.read)(&message.data, &mut parts),
-            None => {
-                let schema = message.channel.schema.as_ref().map(|s| (s.name.as_str(), s.data.as_ref()));
+            Some(row) => (row.read)(&message.data, &mut parts),
+            None if channel.metadata.get(CHANNEL_MARK).is_some_and(|v| v == "true")
+                && channel.message_encoding == "json" =>
+            {
+                let schema = channel.schema.as_ref().map(|s| (s.name.as_str(), s.data.as_ref()));
                 parts.feature_message(topic, schema, &message.data)
             }
+            None => Ok(()),
         };
         read.map_err(|e| format!("{topic}: bad message: {e}"))?;
     }

@@ -19,7 +19,7 @@ pub use super::input::RunRecordInput;
 use super::recorder::{record_error, Recorder, MEMORY};
 use super::table::{channels_of, schema_document, Channel};
 use crate::error::{Error, Result};
-use crate::feature::FeatureTrack;
+use crate::feature::{FeatureTrack, CHANNEL_MARK};
 
 /// Name of the metadata record that describes the run.
 pub const METADATA_NAME: &str = "vs6d-sim";
@@ -59,7 +59,7 @@ fn mcap_error(e: mcap::McapError) -> Error {
 }
 
 /// Register `channels` (each schema once, under its name), then each world feature's
-/// channel, returning their ids in that order.
+/// channel (marked as one in its metadata), returning their ids in that order.
 fn register(
     writer: &mut Writer<Cursor<Vec<u8>>>,
     channels: &[&Channel],
@@ -80,10 +80,11 @@ fn register(
         };
         ids.push(writer.add_channel(id, c.def.topic, "json", &BTreeMap::new()).map_err(mcap_error)?);
     }
+    let mark = BTreeMap::from([(CHANNEL_MARK.to_string(), "true".to_string())]);
     for f in features {
         let bytes = serde_json::to_vec(&f.schema).map_err(|e| record_error(Path::new(MEMORY), e))?;
         let id = writer.add_schema(&f.schema_name, "jsonschema", &bytes).map_err(mcap_error)?;
-        ids.push(writer.add_channel(id, &f.topic, "json", &BTreeMap::new()).map_err(mcap_error)?);
+        ids.push(writer.add_channel(id, &f.topic, "json", &mark).map_err(mcap_error)?);
     }
     Ok(ids)
 }
@@ -122,6 +123,10 @@ pub fn encode_run(input: &RunRecordInput) -> Result<Vec<u8>> {
 fn write_messages(rec: &mut Recorder, channels: &[&Channel], input: &RunRecordInput) -> Result<()> {
     let traj = input.trajectory;
     let samples = &traj.samples;
+    if let Some(f) = traj.features.iter().find(|f| f.messages.len() != samples.len()) {
+        let reason = format!("{} has {} messages for {} samples", f.topic, f.messages.len(), samples.len());
+        return Err(record_error(Path::new(MEMORY), reason));
+    }
     let record_dt = if samples.len() > 1 { samples[1].t - samples[0].t } else { DISPLAY_PERIOD_S };
     let stride = |period: f64| ((period / record_dt).round() as usize).max(1);
     let (display, fixed) = (stride(DISPLAY_PERIOD_S), stride(STATIC_PERIOD_S));
@@ -139,9 +144,7 @@ fn write_messages(rec: &mut Recorder, channels: &[&Channel], input: &RunRecordIn
             (c.write)(&mut rec.out(slot), &frame)?;
         }
         for (j, track) in traj.features.iter().enumerate() {
-            if let Some(message) = track.messages.get(i) {
-                rec.out(channels.len() + j).put(frame.ns, message)?;
-            }
+            rec.out(channels.len() + j).put(frame.ns, &track.messages[i])?;
         }
     }
     for (slot, c) in channels.iter().enumerate() {

@@ -64,7 +64,7 @@ impl Parts {
             Some(i) => i,
             None => {
                 let (name, doc) = schema.unwrap_or(("", b"null"));
-                let schema = serde_json::from_slice(doc).unwrap_or(serde_json::Value::Null);
+                let schema = serde_json::from_slice(doc)?;
                 let track = FeatureTrack {
                     topic: topic.to_string(),
                     schema_name: name.to_string(),
@@ -84,6 +84,7 @@ impl Parts {
     pub fn trajectory(self, law: String, variant: String, stop: Option<Stop>) -> Result<Trajectory, String> {
         let samples = self.samples()?;
         let target = target_samples(samples.len(), &self.held, &self.intended, &self.target_features)?;
+        let samples_len = samples.len();
         Ok(Trajectory {
             law,
             variant,
@@ -101,7 +102,7 @@ impl Parts {
                 .unwrap_or_default(),
             constraints: self.constraints.iter().map(ConstraintsMsg::sample).collect(),
             calibration: self.estimates,
-            features: self.features,
+            features: feature_tracks(self.features, samples_len)?,
         })
     }
 
@@ -176,4 +177,12 @@ fn target_samples(
         ));
     }
     Ok(held.iter().zip(intended).zip(features).map(|((h, i), f)| target_sample(h, i, f)).collect())
+}
+
+/// The world features' tracks, each of which must have one message per sample.
+fn feature_tracks(tracks: Vec<FeatureTrack>, n: usize) -> Result<Vec<FeatureTrack>, String> {
+    match tracks.iter().find(|f| f.messages.len() != n) {
+        Some(f) => Err(format!("{} has {} messages but /joint_state has {n}", f.topic, f.messages.len())),
+        None => Ok(tracks),
+    }
 }

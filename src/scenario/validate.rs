@@ -5,8 +5,10 @@ use super::field_check::{fail, positive, FieldCheck};
 use super::source::Scenario;
 use super::spec::ScenarioSpec;
 use crate::error::Result;
+use crate::feature::FeatureSpec;
 use crate::laws::registry;
 use crate::limits::MAX_DURATION_S;
+use crate::metric_names::is_claim_metric;
 
 /// Validate every field of a loaded scenario.
 pub fn validate(s: &Scenario) -> Result<()> {
@@ -14,6 +16,18 @@ pub fn validate(s: &Scenario) -> Result<()> {
 }
 
 /// Every table of `spec`, the first failure first.
+/// World features' metric names must be new: not a claim metric (every field of the run line
+/// a claim may test, and the derived ones) and not another feature's.
+fn feature_metric_names(features: &[&dyn FeatureSpec], names: &[&str]) -> FieldCheck {
+    for (i, name) in names.iter().enumerate() {
+        if is_claim_metric(name) || names[..i].contains(name) {
+            let table = features.iter().find(|f| f.metric_names().contains(name)).map_or("", |f| f.table());
+            return fail(table, format!("its metric {name:?} is already a metric of the run"));
+        }
+    }
+    Ok(())
+}
+
 fn check(spec: &ScenarioSpec) -> FieldCheck {
     duration(spec.duration_s)?;
     if let Some((entry, why)) = law_list_problem(&spec.laws) {
@@ -35,9 +49,10 @@ fn check(spec: &ScenarioSpec) -> FieldCheck {
     spec.model.check()?;
     let features = spec.features();
     for f in &features {
-        f.check()?;
+        f.check(spec.duration_s)?;
     }
     let feature_metrics: Vec<&str> = features.iter().flat_map(|f| f.metric_names().iter().copied()).collect();
+    feature_metric_names(&features, &feature_metrics)?;
     for (i, c) in spec.claims.iter().enumerate() {
         c.check(i, &feature_metrics)?;
     }
@@ -107,4 +122,45 @@ pub fn law_list_problem(laws: &[String]) -> Option<(Option<usize>, String)> {
         }
     }
     None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::Arc;
+
+    /// A feature that reports `names`.
+    #[derive(Debug)]
+    struct Names(&'static [&'static str]);
+
+    impl FeatureSpec for Names {
+        fn table(&self) -> &'static str {
+            "names"
+        }
+        fn check(&self, _: f64) -> FieldCheck {
+            Ok(())
+        }
+        fn metric_names(&self) -> &'static [&'static str] {
+            self.0
+        }
+        fn build(
+            &self,
+            _: &crate::robot::RobotModel,
+        ) -> std::result::Result<Arc<dyn crate::feature::Feature>, String> {
+            Err("not built here".into())
+        }
+    }
+
+    #[test]
+    fn a_feature_metric_name_must_be_new() {
+        let check = |names: &'static [&'static str]| {
+            let f = Names(names);
+            feature_metric_names(&[&f], names)
+        };
+        assert_eq!(check(&["pushed_px", "pulled_px"]), Ok(()));
+        let (field, why) = check(&["final_error_px"]).unwrap_err();
+        assert_eq!(field, "names");
+        assert!(why.contains("\"final_error_px\" is already a metric"), "{why}");
+        assert!(check(&["pushed_px", "pushed_px"]).is_err());
+    }
 }

@@ -75,9 +75,11 @@ pub struct Metrics {
     /// The online camera estimate's final errors and settling time (null when it is off).
     #[serde(flatten)]
     pub estimate: EstimateMetrics,
-    /// Each world feature's metrics by name (none without any).
+    /// Each world feature's metrics by name (null: the run has no value; no key without the
+    /// feature). Computed by the run (`Trajectory::features`), so a trajectory read back from
+    /// a recording gives none.
     #[serde(flatten)]
-    pub features: BTreeMap<String, f64>,
+    pub features: BTreeMap<String, Option<f64>>,
 }
 
 fn segment_distance(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
@@ -234,7 +236,8 @@ fn outcome(
     }
 }
 
-/// Compute the metrics of a trajectory.
+/// Compute the metrics of a trajectory. The world features' metrics are the ones the run
+/// computed (`Trajectory::features`); a trajectory read back from a recording has none.
 pub fn evaluate(traj: &Trajectory, spec: &ConvergenceSpec, width: f64, height: f64) -> Metrics {
     let n = traj.samples.len();
     let last_goal = traj.goals.len() - 1;

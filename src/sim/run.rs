@@ -60,6 +60,7 @@ fn simulate_inner(
 ) -> Result<Trajectory> {
     let mut sim = Simulation::start(run, law)?;
     let mut streak = Streak::default();
+    let features_until = crate::feature::acting_until(&run.features);
     let mut stop = None;
     for k in 0..=sim.rates.total {
         if sim.rates.progress_tick(k) {
@@ -73,7 +74,11 @@ fn simulate_inner(
             break;
         }
         if let Some(rule) = &run.early_stop {
-            if sim.rates.record_tick(k) && streak.decided(sim.log.trajectory(), rule) {
+            // Not decided while a world feature may still act (the streak is kept all along).
+            if sim.rates.record_tick(k)
+                && streak.decided(sim.log.trajectory(), rule)
+                && sim.rates.time(k) >= features_until
+            {
                 break;
             }
         }
