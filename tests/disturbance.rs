@@ -258,3 +258,18 @@ fn a_run_that_may_stop_early_still_takes_the_push() {
     let pushed_end = end(&run);
     assert!(plain_end < 1.0 && (1.5..5.0).contains(&pushed_end), "{plain_end} s, {pushed_end} s");
 }
+
+/// `vs6d-sim run` on the example scenario: the metric is in summary.json for each run and in
+/// a third table of the printout.
+#[test]
+fn the_cli_reports_the_feature_metric() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = ["scenarios/exp3_disturbance.toml", "--duration", "21", "--no-mcap"];
+    let (out, summary) = common::run_summary(&args, dir.path());
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("disturbance_peak_error_px"), "{stdout}");
+    for r in summary["runs"].as_array().unwrap() {
+        let peak = r["disturbance_peak_error_px"].as_f64().expect("a number");
+        assert!(peak > 1.0, "the 20 N push shows: {r}");
+    }
+}

@@ -112,7 +112,13 @@ pub fn run_with(batch: &Batch, observer: &dyn Observer, extra: &ExtraLaws) -> Re
                     observer.simulated(i, r, &traj)?;
                     (evaluate(&traj, &spec.convergence, width, height), Some(RunPaths::of(&traj)))
                 }
-                Err(e) => (Metrics::failed(format!("could not start: {e}")), None),
+                Err(e) => {
+                    let mut m = Metrics::failed(format!("could not start: {e}"));
+                    // Every run line has its features' metrics, null when there is no value.
+                    let names = spec.features().into_iter().flat_map(|f| f.metric_names().iter());
+                    m.features = names.map(|n| (n.to_string(), None)).collect();
+                    (m, None)
+                }
             };
             observer.finished(i, r, &metrics);
             Ok((metrics, paths))

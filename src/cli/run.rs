@@ -321,6 +321,26 @@ fn print_runs(summary: &Summary) {
             m.reason
         );
     }
+    print_feature_metrics(summary);
+}
+
+/// A third table when the scenario has world features: each run's feature metrics.
+fn print_feature_metrics(summary: &Summary) {
+    let Some(first) = summary.runs.first() else { return };
+    let names: Vec<&String> = first.metrics.features.keys().collect();
+    if names.is_empty() {
+        return;
+    }
+    // The names carry their units (STYLE).
+    let heads: Vec<String> = names.iter().map(|n| format!("{n:>28}")).collect();
+    println!("{:<22} {}", "run", heads.join(" "));
+    for r in &summary.runs {
+        let cells: Vec<String> = names
+            .iter()
+            .map(|n| format!("{:>28}", fmt_opt(r.metrics.features.get(*n).copied().flatten())))
+            .collect();
+        println!("{:<22} {}", run_stem(&r.law, &r.variant), cells.join(" "));
+    }
 }
 
 /// One line per claim: its verdict, its finding and the evidence.
