@@ -18,3 +18,21 @@ pub fn positive(field: &str, v: f64) -> FieldCheck {
         fail(field, format!("must be a positive number, got {v}"))
     }
 }
+
+/// `v` must be a finite number, zero or above.
+pub fn non_negative(field: &str, v: f64) -> FieldCheck {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        fail(field, format!("must be zero or positive, got {v}"))
+    }
+}
+
+/// `v` must be a finite number.
+pub fn finite(field: &str, v: f64) -> FieldCheck {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        fail(field, format!("must be a finite number, got {v}"))
+    }
+}

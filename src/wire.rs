@@ -4,7 +4,7 @@
 //! It sits below every module that records, so a sample type can say how its pose is
 //! written (`#[serde(with = "crate::wire::isometry")]`) without depending on the recorder.
 
-use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
+use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -18,6 +18,12 @@ pub struct Vector3Msg {
     pub y: f64,
     /// z (m).
     pub z: f64,
+}
+
+impl From<&Vector3<f64>> for Vector3Msg {
+    fn from(v: &Vector3<f64>) -> Vector3Msg {
+        Vector3Msg { x: v.x, y: v.y, z: v.z }
+    }
 }
 
 /// A unit quaternion, as Foxglove spells it.
@@ -50,7 +56,7 @@ impl PoseMsg {
         let t = pose.translation.vector;
         let q = pose.rotation.quaternion();
         PoseMsg {
-            position: Vector3Msg { x: t.x, y: t.y, z: t.z },
+            position: Vector3Msg::from(&t),
             orientation: QuaternionMsg { x: q.i, y: q.j, z: q.k, w: q.w },
         }
     }

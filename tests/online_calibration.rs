@@ -10,7 +10,7 @@ use std::path::Path;
 
 use nalgebra::Point3;
 use vs6d_sim::calibration::FitState;
-use vs6d_sim::record::calibration::{CALIBRATION_CHANNELS, CONDITION, ESTIMATE};
+use vs6d_sim::record::calibration::{CONDITION, ESTIMATE};
 use vs6d_sim::record::{encode_run, read_run_bytes, RunRecordInput};
 use vs6d_sim::scenario::load;
 use vs6d_sim::scenario::solve::solve;
@@ -113,7 +113,7 @@ fn the_estimate_is_recorded_and_reads_back() {
     let input = common::record_input(&traj, &run, &urdf, &scenario.source.text);
     let bytes = encode_run(&input).unwrap();
     let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
-    for c in CALIBRATION_CHANNELS {
+    for c in [ESTIMATE, CONDITION] {
         let ch = summary.channels.values().find(|ch| ch.topic == c.topic).expect("the channel is there");
         assert_eq!(ch.schema.as_ref().unwrap().name, c.schema);
     }

@@ -1,6 +1,8 @@
 //! Planning a scenario's runs and running them all: in parallel on the caller's rayon pool,
 //! results in plan order whatever the thread count.
 
+use std::collections::BTreeMap;
+
 use rayon::prelude::*;
 
 use super::claims::evaluate_claim;
@@ -94,6 +96,9 @@ pub fn run(batch: &Batch, observer: &dyn Observer) -> Result<Summary> {
 pub fn run_with(batch: &Batch, observer: &dyn Observer, extra: &ExtraLaws) -> Result<Summary> {
     let spec = &batch.scenario.spec;
     let [width, height] = batch.image_size_px();
+    // A run that could not start has its features' metrics too, null.
+    let no_feature_values: BTreeMap<String, Option<f64>> =
+        spec.feature_metric_names().into_iter().map(|n| (n.to_string(), None)).collect();
     let results: Vec<(Metrics, Option<RunPaths>)> = longest_first(
         &batch.runs,
         |r| r.duration_s,
@@ -114,9 +119,7 @@ pub fn run_with(batch: &Batch, observer: &dyn Observer, extra: &ExtraLaws) -> Re
                 }
                 Err(e) => {
                     let mut m = Metrics::failed(format!("could not start: {e}"));
-                    // Every run line has its features' metrics, null when there is no value.
-                    let names = spec.features().into_iter().flat_map(|f| f.metric_names().iter());
-                    m.features = names.map(|n| (n.to_string(), None)).collect();
+                    m.features = no_feature_values.clone();
                     (m, None)
                 }
             };

@@ -44,25 +44,6 @@ pub struct EstimateSample {
     pub left_from_base: Isometry3<f64>,
 }
 
-/// Every fit state, in declaration order (the names serde reads and writes).
-const FIT_STATES: [FitState; 4] = [FitState::Guess, FitState::Fitted, FitState::Degenerate, FitState::TooFew];
-
-impl Serialize for FitState {
-    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        serializer.serialize_str(self.as_str())
-    }
-}
-
-impl<'de> Deserialize<'de> for FitState {
-    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        let name = String::deserialize(deserializer)?;
-        FIT_STATES
-            .into_iter()
-            .find(|s| s.as_str() == name)
-            .ok_or_else(|| serde::de::Error::custom(format!("unknown state {name:?}")))
-    }
-}
-
 impl EstimateSample {
     /// The sample at `t` of the estimate `estimate` (with its `condition`) against the true rig
     /// `truth` in force at `t`.
@@ -134,6 +115,10 @@ mod tests {
             error_mm,
         }
     }
+
+    /// Every fit state, in declaration order.
+    const FIT_STATES: [FitState; 4] =
+        [FitState::Guess, FitState::Fitted, FitState::Degenerate, FitState::TooFew];
 
     #[test]
     fn every_fit_state_is_listed_once_and_reads_back_from_its_name() {

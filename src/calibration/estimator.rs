@@ -17,8 +17,9 @@ use super::window::{PairWindow, PointPair};
 use crate::vision::kabsch::{weighted_rigid_fit, weighted_spread};
 use crate::vision::{corners_from_stereo, Marker, StereoObservation, StereoRig};
 
-/// What the last fit attempt made of the window.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// What the last fit attempt made of the window (recorded by its [`FitState::as_str`] name).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum FitState {
     /// No fit has been made: the estimate is the initial guess.
     Guess,

@@ -24,6 +24,7 @@
 use nalgebra::{DVector, SVector};
 use serde::{Deserialize, Serialize};
 
+use crate::field_check::{non_negative, positive};
 use crate::robot::dynamics::{gravity_torque, mass_matrix_diagonal};
 use crate::robot::friction_regressor::{friction_products, FrictionParameters};
 use crate::robot::regressor::{regressor_products, N_PARAMS};
@@ -126,20 +127,7 @@ impl Default for ControllerSpec {
 impl ControllerSpec {
     /// Check every gain; the error names the field.
     pub fn check(&self) -> Result<(), (String, String)> {
-        let pos = |name: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err((name.to_string(), format!("must be a positive number, got {v}")))
-            }
-        };
-        let nonneg = |name: &str, v: f64| {
-            if v.is_finite() && v >= 0.0 {
-                Ok(())
-            } else {
-                Err((name.to_string(), format!("must be zero or positive, got {v}")))
-            }
-        };
+        let (pos, nonneg) = (positive, non_negative);
         pos("controller.alpha_per_s", self.alpha_per_s)?;
         pos("controller.kappa_per_s", self.kappa_per_s)?;
         nonneg("controller.gamma_per_s2", self.gamma_per_s2)?;

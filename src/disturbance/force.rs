@@ -74,7 +74,7 @@ impl Feature for Disturbance {
         let msg = DisturbanceMsg {
             t: at.t,
             active: tau.is_some(),
-            force_n: Vector3Msg { x: force.x, y: force.y, z: force.z },
+            force_n: Vector3Msg::from(&force),
             tau_ext_nm: tau.unwrap_or_else(JointVector::zeros).into(),
         };
         serde_json::to_value(msg).expect("a disturbance message serializes")

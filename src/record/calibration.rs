@@ -16,8 +16,6 @@ pub const ESTIMATE: ChannelDef =
 /// `/calibration/condition`: the estimator's state, its window and the estimate's true error.
 pub const CONDITION: ChannelDef =
     ChannelDef { topic: "/calibration/condition", schema: "vs6d.CalibrationCondition" };
-/// The channels of a run with online calibration, after the channels every run has.
-pub const CALIBRATION_CHANNELS: [ChannelDef; 2] = [ESTIMATE, CONDITION];
 
 /// The `/calibration/estimate` message of a sample at `ns` nanoseconds.
 pub fn estimate_msg(ns: u64, s: &EstimateSample) -> PoseInFrame {

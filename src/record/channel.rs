@@ -3,7 +3,6 @@
 pub use crate::schema::schema_of;
 
 use super::input::RunRecordInput;
-use crate::safety::Safety;
 use crate::sim::Sample;
 
 /// One channel: its topic and the name of its schema.
@@ -20,8 +19,6 @@ pub struct ChannelDef {
 pub struct Frame<'a> {
     /// What the recording is made from.
     pub input: &'a RunRecordInput<'a>,
-    /// The run's safety fields, built once for the recording; None without.
-    pub safety: Option<&'a Safety>,
     /// Index of the sample in the trajectory.
     pub i: usize,
     /// The sample.

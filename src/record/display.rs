@@ -95,7 +95,7 @@ pub fn write_scene(out: &mut Out, f: &Frame) -> Result<()> {
         }
         out.put(f.ns, &update)?;
     }
-    if let Some(safety) = f.safety.filter(|_| f.display) {
+    if let Some(safety) = f.input.safety.filter(|_| f.display) {
         let primitives = safety.scene(f.input.robot, &f.sample.q, f.sample.t);
         let update = SceneUpdate { deletions: Vec::new(), entities: vec![safety_scene(stamp, &primitives)] };
         out.put(f.ns, &update)?;

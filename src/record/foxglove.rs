@@ -331,7 +331,7 @@ fn transform(timestamp: Time, child: &str, base_from_child: &Isometry3<f64>) -> 
         timestamp,
         parent_frame_id: BASE_FRAME.to_string(),
         child_frame_id: child.to_string(),
-        translation: Vector3Msg { x: t.x, y: t.y, z: t.z },
+        translation: Vector3Msg::from(&t),
         rotation: QuaternionMsg { x: q.x, y: q.y, z: q.z, w: q.w },
     }
 }
@@ -444,10 +444,6 @@ fn entity(timestamp: Time, frame_id: &str, id: &str) -> SceneEntity {
     }
 }
 
-fn v3(v: &Vector3<f64>) -> Vector3Msg {
-    Vector3Msg { x: v.x, y: v.y, z: v.z }
-}
-
 /// The frustum of a camera at depth `FRUSTUM_DEPTH_M`, in its optical frame, as a line list:
 /// four rays from the centre and the image rectangle.
 pub fn frustum(timestamp: Time, cam: &Camera, frame_id: &str, color: Color) -> SceneEntity {
@@ -457,7 +453,12 @@ pub fn frustum(timestamp: Time, cam: &Camera, frame_id: &str, color: Color) -> S
     let c = [ray(0.0, 0.0), ray(w, 0.0), ray(w, h), ray(0.0, h)];
     let mut points = Vec::with_capacity(16);
     for i in 0..4 {
-        points.extend([v3(&Vector3::zeros()), v3(&c[i]), v3(&c[i]), v3(&c[(i + 1) % 4])]);
+        points.extend([
+            Vector3Msg::from(&Vector3::zeros()),
+            Vector3Msg::from(&c[i]),
+            Vector3Msg::from(&c[i]),
+            Vector3Msg::from(&c[(i + 1) % 4]),
+        ]);
     }
     SceneEntity {
         lines: vec![LinePrimitive {
@@ -488,7 +489,7 @@ pub fn marker_plate(timestamp: Time, marker: &Marker) -> SceneEntity {
             pose: PoseMsg::from_isometry(&Isometry3::translation(0.0, 0.0, 0.0005)),
             thickness: 3.0,
             scale_invariant: true,
-            points: marker.corners.iter().map(v3).collect(),
+            points: marker.corners.iter().map(Vector3Msg::from).collect(),
             color: Color { r: 0.1, g: 0.1, b: 0.1, a: 1.0 },
             colors: Vec::new(),
             indices: Vec::new(),

@@ -17,7 +17,7 @@ pub use super::channel::nanoseconds;
 use super::channel::Frame;
 pub use super::input::RunRecordInput;
 use super::recorder::{record_error, Recorder, MEMORY};
-use super::table::{channels_of, schema_document, Channel};
+use super::table::{channels_of, Channel};
 use crate::error::{Error, Result};
 use crate::feature::{FeatureTrack, CHANNEL_MARK};
 
@@ -71,8 +71,8 @@ fn register(
         let id = match schema_ids.get(c.def.schema) {
             Some(id) => *id,
             None => {
-                let doc = schema_document(c.def.schema).expect("every channel's schema is defined");
-                let bytes = serde_json::to_vec(&doc).map_err(|e| record_error(Path::new(MEMORY), e))?;
+                let bytes =
+                    serde_json::to_vec(&(c.schema)()).map_err(|e| record_error(Path::new(MEMORY), e))?;
                 let id = writer.add_schema(c.def.schema, "jsonschema", &bytes).map_err(mcap_error)?;
                 schema_ids.insert(c.def.schema, id);
                 id
@@ -133,7 +133,6 @@ fn write_messages(rec: &mut Recorder, channels: &[&Channel], input: &RunRecordIn
     for (i, sample) in samples.iter().enumerate() {
         let frame = Frame {
             input,
-            safety: input.safety,
             i,
             sample,
             ns: nanoseconds(sample.t),

@@ -43,8 +43,8 @@ pub struct Parts {
     pub estimates: Vec<EstimateSample>,
     /// `/constraints`.
     pub constraints: Vec<ConstraintsMsg>,
-    /// Each world feature's channel (any topic the channel table does not know), in the
-    /// order its first message came.
+    /// Each world feature's channel (a topic the channel table does not know, marked as a
+    /// feature's by the writer), in the order its first message came.
     pub features: Vec<FeatureTrack>,
     /// The left camera's image size [width, height] (px), from its last calibration message.
     pub image_size_px: Option<[f64; 2]>,
@@ -84,7 +84,6 @@ impl Parts {
     pub fn trajectory(self, law: String, variant: String, stop: Option<Stop>) -> Result<Trajectory, String> {
         let samples = self.samples()?;
         let target = target_samples(samples.len(), &self.held, &self.intended, &self.target_features)?;
-        let samples_len = samples.len();
         Ok(Trajectory {
             law,
             variant,
@@ -102,12 +101,12 @@ impl Parts {
                 .unwrap_or_default(),
             constraints: self.constraints.iter().map(ConstraintsMsg::sample).collect(),
             calibration: self.estimates,
-            features: feature_tracks(self.features, samples_len)?,
+            features: self.features,
         })
     }
 
     /// The samples of the seven per-sample channels, which must have one message per sample
-    /// each.
+    /// each, as must every world feature's channel.
     fn samples(&self) -> Result<Vec<Sample>, String> {
         let n = self.joints.len();
         let lengths = [
@@ -118,7 +117,8 @@ impl Parts {
             ("/law/output", self.outputs.len()),
             ("/controller", self.controller.len()),
         ];
-        if let Some((topic, len)) = lengths.iter().find(|(_, len)| *len != n) {
+        let features = self.features.iter().map(|f| (f.topic.as_str(), f.messages.len()));
+        if let Some((topic, len)) = lengths.into_iter().chain(features).find(|(_, len)| *len != n) {
             return Err(format!("{topic} has {len} messages but /joint_state has {n}"));
         }
         if self.poses.iter().zip(&self.joints).any(|(p, j)| p.t != j.t) {
@@ -177,12 +177,4 @@ fn target_samples(
         ));
     }
     Ok(held.iter().zip(intended).zip(features).map(|((h, i), f)| target_sample(h, i, f)).collect())
-}
-
-/// The world features' tracks, each of which must have one message per sample.
-fn feature_tracks(tracks: Vec<FeatureTrack>, n: usize) -> Result<Vec<FeatureTrack>, String> {
-    match tracks.iter().find(|f| f.messages.len() != n) {
-        Some(f) => Err(format!("{} has {} messages but /joint_state has {n}", f.topic, f.messages.len())),
-        None => Ok(tracks),
-    }
 }

@@ -26,8 +26,6 @@ pub const TARGET_INTENDED_POSE: ChannelDef =
 /// `/target/features`: the desired pixels the law was given, and the intended pose's.
 pub const TARGET_FEATURES: ChannelDef =
     ChannelDef { topic: "/target/features", schema: "vs6d.TargetFeatures" };
-/// The channels a run with a moving target adds, after the channels every run has.
-pub const TARGET_CHANNELS: [ChannelDef; 3] = [TARGET_POSE, TARGET_INTENDED_POSE, TARGET_FEATURES];
 
 /// `/target/features`: the target's pixels, corners 1–4 per camera.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]

@@ -6,6 +6,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::field_check::{finite, non_negative, positive};
+
 /// Potential fields added after the law (scenario `[safety]` table). Default: nothing measured.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -172,30 +174,6 @@ impl ObstacleSpec {
     /// The name of this obstacle's reading, given its 0-based index in the list.
     pub fn reading_name(&self, index: usize) -> String {
         self.name.clone().unwrap_or_else(|| format!("obstacle_{}", index + 1))
-    }
-}
-
-fn positive(field: &str, v: f64) -> Result<(), (String, String)> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err((field.to_string(), format!("must be a positive number, got {v}")))
-    }
-}
-
-fn non_negative(field: &str, v: f64) -> Result<(), (String, String)> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(())
-    } else {
-        Err((field.to_string(), format!("must be zero or positive, got {v}")))
-    }
-}
-
-fn finite(field: &str, v: f64) -> Result<(), (String, String)> {
-    if v.is_finite() {
-        Ok(())
-    } else {
-        Err((field.to_string(), format!("must be a finite number, got {v}")))
     }
 }
 

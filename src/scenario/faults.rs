@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::camera_spec::RigSpec;
-use super::field_check::{fail, positive, FieldCheck};
+use super::field_check::{fail, non_negative, positive, FieldCheck};
 
 /// Camera faults injected into a run (all off by default), and how long a run may go
 /// without a usable law output before it is given up as diverged.
@@ -80,9 +80,7 @@ impl NoiseSpec {
     /// A standard deviation of zero or more, below the smaller image side of `rig`.
     pub fn check(&self, rig: &RigSpec) -> FieldCheck {
         let sigma = self.sigma_px;
-        if !(sigma.is_finite() && sigma >= 0.0) {
-            return fail("noise.sigma_px", format!("must be zero or positive, got {sigma}"));
-        }
+        non_negative("noise.sigma_px", sigma)?;
         let image_side = rig.smallest_image_side_px();
         if sigma >= image_side {
             return fail(

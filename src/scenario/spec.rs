@@ -117,6 +117,11 @@ impl ScenarioSpec {
         features.extend(self.disturbance.as_ref().map(|d| d as &dyn FeatureSpec));
         features
     }
+
+    /// The names of the metrics the world features report, in their order.
+    pub fn feature_metric_names(&self) -> Vec<&'static str> {
+        self.features().iter().flat_map(|f| f.metric_names().iter().copied()).collect()
+    }
 }
 
 /// The controller's nominal dynamic model (scenario `[model]` table): the plant's URDF with

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::field_check::{fail, positive, FieldCheck};
+use super::field_check::{fail, non_negative, positive, FieldCheck};
 use crate::limits::{MAX_PHYSICS_STEPS, MAX_RECORDED_SAMPLES, MULTIPLE_TOLERANCE};
 use crate::physics::DEFAULT_DT_S;
 
@@ -71,9 +71,7 @@ impl TimingSpec {
     /// The latency: zero or positive, shorter than the run, whole steps.
     fn latency(&self, duration: f64) -> FieldCheck {
         let latency = self.latency_s;
-        if !(latency.is_finite() && latency >= 0.0) {
-            return fail("timing.latency_s", format!("must be zero or positive, got {latency}"));
-        }
+        non_negative("timing.latency_s", latency)?;
         if latency >= duration {
             return fail(
                 "timing.latency_s",

@@ -1,7 +1,7 @@
 //! Checks of a merged scenario that serde's types cannot express: a list of each table's own
 //! `check()`, in the order a file is read. The first failure names the file, line and field.
 
-use super::field_check::{fail, positive, FieldCheck};
+use super::field_check::{fail, non_negative, positive, FieldCheck};
 use super::source::Scenario;
 use super::spec::ScenarioSpec;
 use crate::error::Result;
@@ -51,7 +51,7 @@ fn check(spec: &ScenarioSpec) -> FieldCheck {
     for f in &features {
         f.check(spec.duration_s)?;
     }
-    let feature_metrics: Vec<&str> = features.iter().flat_map(|f| f.metric_names().iter().copied()).collect();
+    let feature_metrics = spec.feature_metric_names();
     feature_metric_names(&features, &feature_metrics)?;
     for (i, c) in spec.claims.iter().enumerate() {
         c.check(i, &feature_metrics)?;
@@ -100,10 +100,7 @@ fn plant(plant: &crate::physics::PlantConfig) -> FieldCheck {
         );
     }
     positive("plant.coulomb_smoothing_rad_s", plant.coulomb_smoothing_rad_s)?;
-    if !(plant.payload_kg.is_finite() && plant.payload_kg >= 0.0) {
-        return fail("plant.payload_kg", format!("must be zero or positive, got {}", plant.payload_kg));
-    }
-    Ok(())
+    non_negative("plant.payload_kg", plant.payload_kg)
 }
 
 /// What is wrong with a list of law names, if anything: the entry at fault (0-based; None for

@@ -91,8 +91,7 @@ impl Drive {
     ) -> std::result::Result<(), Stop> {
         let (k, t) = (now.k, now.t);
         // The world's inputs are no motor's torques: past saturation, and not what the trips read.
-        let at = crate::feature::Instant { model: &run.plant_model, q: &now.q, t };
-        let external = crate::feature::world_torques(&run.features, &at);
+        let external = crate::feature::world_torques(&run.features, &now.world(&run.plant_model));
         let report = plant.step_with_external(&self.tau_command, external.as_ref());
         if report.any_saturated() {
             let since = *self.saturated_since.get_or_insert_with(|| {

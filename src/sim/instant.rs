@@ -1,6 +1,7 @@
 //! The instant of one physics step, as every subsystem of the loop reads it.
 
-use crate::robot::JointVector;
+use crate::feature;
+use crate::robot::{JointVector, RobotModel};
 
 /// Physics step `k` at time `t`, with the plant's joint state at its start.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -13,4 +14,11 @@ pub struct Instant {
     pub q: JointVector,
     /// Joint velocities (rad/s).
     pub qd: JointVector,
+}
+
+impl Instant {
+    /// This instant as a world feature sees it, on the plant's `model`.
+    pub fn world<'a>(&'a self, model: &'a RobotModel) -> feature::Instant<'a> {
+        feature::Instant { model, q: &self.q, t: self.t }
+    }
 }

@@ -27,8 +27,6 @@ use crate::vision::{observe, PixelNoise};
 /// The log of one run in progress.
 pub struct Log {
     traj: Trajectory,
-    /// The run's world features, whose messages and metrics the log takes.
-    features: Vec<Arc<dyn Feature>>,
     /// Start of a moving target's tracking-error window (s), when the run tracks one.
     track_from_s: Option<f64>,
 }
@@ -39,7 +37,6 @@ impl Log {
         let constraint_names = run.safety.as_ref().map(Safety::constraint_names).unwrap_or_default();
         let capacity = rates.total / rates.record + 2;
         Log {
-            features: run.features.clone(),
             traj: Trajectory {
                 law: run.law.clone(),
                 variant: run.variant.clone(),
@@ -110,8 +107,8 @@ impl Log {
             theta_drift: drive.theta_drift(),
             goal: servo.goal(),
         });
-        let at = crate::feature::Instant { model, q: &q, t };
-        for (feature, track) in self.features.iter().zip(&mut self.traj.features) {
+        let at = now.world(model);
+        for (feature, track) in run.features.iter().zip(&mut self.traj.features) {
             track.messages.push(feature.message(&at));
         }
         if let Some(safety) = &run.safety {
@@ -138,15 +135,22 @@ impl Log {
     }
 
     /// The trajectory of the run ended by `stop` (None: it ran its course or was decided),
-    /// with the servo's hold time, the drive's final θ̂ and each world feature's metrics.
-    pub fn finish(self, stop: Option<Stop>, hold_s: f64, theta_hat: Vec<f64>) -> Trajectory {
+    /// with the servo's hold time, the drive's final θ̂ and the metrics of each of the run's
+    /// world `features`.
+    pub fn finish(
+        self,
+        stop: Option<Stop>,
+        hold_s: f64,
+        theta_hat: Vec<f64>,
+        features: &[Arc<dyn Feature>],
+    ) -> Trajectory {
         let mut traj = Trajectory { stop, hold_s, theta_hat, ..self.traj };
-        if !self.features.is_empty() {
+        if !features.is_empty() {
             let t: Vec<f64> = traj.samples.iter().map(|s| s.t).collect();
             let errors: Vec<f64> =
                 traj.samples.iter().enumerate().map(|(i, s)| pixel_error(&traj, i, s.goal)).collect();
             let run = RunView { t: &t, pixel_error_px: &errors };
-            for (feature, track) in self.features.iter().zip(&mut traj.features) {
+            for (feature, track) in features.iter().zip(&mut traj.features) {
                 track.metrics = feature.metrics(&run);
             }
         }

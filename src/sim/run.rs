@@ -84,7 +84,7 @@ fn simulate_inner(
         }
     }
     let (hold_s, theta_hat) = (sim.servo.hold_s(), sim.drive.theta_hat());
-    Ok(sim.log.finish(stop, hold_s, theta_hat))
+    Ok(sim.log.finish(stop, hold_s, theta_hat, &run.features))
 }
 
 /// One run in progress: the plant and the four subsystems around it.

@@ -2,6 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::field_check::{non_negative, positive};
 use crate::limits::MAX_DURATION_S;
 
 /// When the desired features are made.
@@ -167,20 +168,8 @@ impl TargetSpec {
 
     /// Check every field; the error names it (`target.segment.2.axis`).
     pub fn check(&self) -> Result<(), (String, String)> {
-        let nonneg = |name: &str, v: f64| {
-            if v.is_finite() && v >= 0.0 {
-                Ok(())
-            } else {
-                Err((format!("target.{name}"), format!("must be zero or positive, got {v}")))
-            }
-        };
-        let pos = |name: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err((format!("target.{name}"), format!("must be a positive number, got {v}")))
-            }
-        };
+        let nonneg = |name: &str, v: f64| non_negative(&format!("target.{name}"), v);
+        let pos = |name: &str, v: f64| positive(&format!("target.{name}"), v);
         nonneg("start_s", self.start_s)?;
         if let Some(t) = self.track_from_s {
             nonneg("track_from_s", t)?;
