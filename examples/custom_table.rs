@@ -1,16 +1,16 @@
-//! A new optional feature end to end: `scenarios/exp3_disturbance.toml`'s `[disturbance]`
+//! A new optional effect end to end: `scenarios/exp3_disturbance.toml`'s `[disturbance]`
 //! (a 20 N push on the marker), run through the library and its metric printed per law.
 //!
 //!     cargo run --release --example custom_table
 //!
-//! The feature lives in `src/disturbance/`: its spec (`DisturbanceSpec`, a `FeatureSpec`: its
-//! `check()`, its metric names, its build), its runtime object (`Disturbance`, a `Feature`:
+//! The effect lives in `src/disturbance/`: its spec (`DisturbanceSpec`, a `EffectSpec`: its
+//! `check()`, its metric names, its build), its runtime object (`Disturbance`, an `Effect`:
 //! joint torques τ_ext = J_pᵀF, its `/disturbance` message, its metric). Outside it the
-//! feature touched two files:
+//! effect touched two files:
 //!   src/lib.rs            `pub mod disturbance;`
 //!   src/scenario/spec.rs  the `disturbance` field of `ScenarioSpec` and its entry in
-//!                         `ScenarioSpec::features`
-//! The loop takes any world feature through `src/feature.rs`: `validate` checks it (and lets
+//!                         `ScenarioSpec::effects`
+//! The loop takes any world effect through `src/effect.rs`: `validate` checks it (and lets
 //! claims test its metrics), `plan` builds it once, drive adds its torques past saturation
 //! (`Plant::step_with_external`), log records its message at each sample and its metrics at
 //! the end, the recording writes and reads back its channel, `summary.json` has its metrics
@@ -28,7 +28,7 @@ fn main() -> anyhow::Result<()> {
     for run in plan(&scenario, &solved)? {
         let traj = simulate(&run)?;
         let m = evaluate(&traj, &scenario.spec.convergence, width, height);
-        let peak = m.features.get("disturbance_peak_error_px").copied().flatten();
+        let peak = m.effects.get("disturbance_peak_error_px").copied().flatten();
         let peak = peak.map_or("—".into(), |p| format!("{p:.2} px"));
         println!(
             "{:8} {:?}  disturbance_peak_error_px = {peak}  final_error_px = {:.3}",

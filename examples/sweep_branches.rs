@@ -13,7 +13,7 @@ use vs6d_sim::robot::ik::{solve_all, IkBranch};
 use vs6d_sim::robot::{JointVector, RobotModel};
 use vs6d_sim::sweep::load_sweep;
 use vs6d_sim::sweep::runs::Prepared;
-use vs6d_sim::sweep::table::Row;
+use vs6d_sim::sweep::table::CsvRow;
 
 fn branch_of(model: &RobotModel, q: &JointVector) -> Option<IkBranch> {
     let frame = model.frame("marker")?;
@@ -34,7 +34,7 @@ fn name(b: Option<IkBranch>) -> String {
 }
 
 /// Success and failure mechanisms per law, for the samples whose branch change is `change`.
-fn split(rows: &[Row], same: &BTreeMap<usize, bool>, change: bool) {
+fn split(rows: &[CsvRow], same: &BTreeMap<usize, bool>, change: bool) {
     let mut laws: BTreeMap<String, (usize, usize, BTreeMap<String, usize>)> = BTreeMap::new();
     for r in rows {
         let Some(&s) = r.get("sample").parse().ok().and_then(|i: usize| same.get(&i)) else { continue };
@@ -87,7 +87,7 @@ fn main() -> anyhow::Result<()> {
         return Ok(());
     };
     let csv = std::fs::read_to_string(Path::new(dir).join("sweep.csv"))?;
-    let rows: Vec<Row> = csv.lines().skip(1).filter_map(Row::parse).collect();
+    let rows: Vec<CsvRow> = csv.lines().skip(1).filter_map(CsvRow::parse).collect();
     let changed = same.values().filter(|s| !**s).count();
     println!("{} samples, {changed} with the goal in another IK branch than the start", same.len());
     split(&rows, &same, false);

@@ -15,7 +15,7 @@ use vs6d_sim::robot::{JointVector, RobotModel};
 use vs6d_sim::sweep::load_sweep;
 use vs6d_sim::sweep::merge::figures;
 use vs6d_sim::sweep::runs::Prepared;
-use vs6d_sim::sweep::table::Row;
+use vs6d_sim::sweep::table::CsvRow;
 
 fn branch_of(model: &RobotModel, q: &JointVector) -> Option<IkBranch> {
     let frame = model.frame("marker")?;
@@ -28,7 +28,7 @@ const CLASSES: [(&str, &str); 3] =
     [("marker_normal", "marker normal"), ("optical_axis", "optical axis"), ("other", "other")];
 
 /// One Markdown table: a row per (class, law), a column per 30° bin; `keep` picks the samples.
-fn table(rows: &[Row], laws: &[String], keep: impl Fn(usize) -> bool) -> String {
+fn table(rows: &[CsvRow], laws: &[String], keep: impl Fn(usize) -> bool) -> String {
     let mut cells: BTreeMap<(String, String, usize), (usize, usize)> = BTreeMap::new();
     for r in rows {
         let Ok(sample) = r.get("sample").parse::<usize>() else { continue };
@@ -60,7 +60,7 @@ fn table(rows: &[Row], laws: &[String], keep: impl Fn(usize) -> bool) -> String 
 }
 
 /// Success per 10° bin, every pair of every class, a column per law.
-fn fine_table(rows: &[Row], laws: &[String]) -> String {
+fn fine_table(rows: &[CsvRow], laws: &[String]) -> String {
     let mut cells: BTreeMap<(String, usize), (usize, usize)> = BTreeMap::new();
     for r in rows {
         let Some(angle) = r.number("rotation_deg") else { continue };
@@ -86,12 +86,12 @@ fn main() -> anyhow::Result<()> {
     }
     let sweep = load_sweep(Path::new(&args[0]))?;
     let out = Path::new(&args[1]);
-    let mut rows: Vec<Row> = Vec::new();
+    let mut rows: Vec<CsvRow> = Vec::new();
     let mut draws: BTreeMap<usize, (String, String, String)> = BTreeMap::new();
     for dir in &args[2..] {
         let file = Path::new(dir).join("sweep.csv");
         let text = std::fs::read_to_string(&file).with_context(|| format!("{}", file.display()))?;
-        for r in text.lines().skip(1).filter_map(Row::parse) {
+        for r in text.lines().skip(1).filter_map(CsvRow::parse) {
             let i: usize = r.get("sample").parse()?;
             let draw = (
                 r.get("seed").to_string(),
@@ -108,7 +108,7 @@ fn main() -> anyhow::Result<()> {
             rows.push(r);
         }
     }
-    rows.sort_by(Row::order);
+    rows.sort_by(CsvRow::order);
     let mut laws: Vec<String> = Vec::new();
     for r in &rows {
         if !laws.iter().any(|l| l == r.get("law")) {

@@ -8,7 +8,7 @@ use nalgebra::Vector3;
 use vs6d_sim::disturbance::force::joint_torques;
 use vs6d_sim::disturbance::message::DisturbanceMsg;
 use vs6d_sim::disturbance::DisturbanceSpec;
-use vs6d_sim::feature::FeatureSpec;
+use vs6d_sim::effect::EffectSpec;
 use vs6d_sim::robot::JointVector;
 use vs6d_sim::scenario::spec::ConvergenceSpec;
 use vs6d_sim::sim::metrics::{evaluate, pixel_error};
@@ -43,15 +43,15 @@ fn joint_torques_are_the_virtual_work_of_the_force() {
 /// force (its displacement has a positive component along F, as the arm's mobility
 /// J M⁻¹ Jᵀ is positive definite; a flipped sign would move it against F), then the arm brings
 /// the image back within tolerance after the force ends. The message and the metric are the
-/// feature's own.
+/// effect's own.
 #[test]
 fn a_push_moves_the_marker_with_the_force_and_the_arm_recovers() {
     let mut run = common::run_spec("6dvs", 5.0);
     run.q0 = common::q_ref();
     let spec = DisturbanceSpec { force_n: [20.0, 0.0, 0.0], start_s: 0.5, duration_s: 0.5 };
-    run.features = vec![spec.build(&run.plant_model).expect("the model has a marker frame")];
+    run.effects = vec![spec.build(&run.plant_model).expect("the model has a marker frame")];
     let traj = simulate(&run).expect("runs");
-    let track = &traj.features[0];
+    let track = &traj.effects[0];
     assert_eq!((track.topic.as_str(), track.messages.len()), ("/disturbance", traj.samples.len()));
     let msgs: Vec<DisturbanceMsg> =
         track.messages.iter().map(|m| serde_json::from_value(m.clone()).unwrap()).collect();
@@ -70,9 +70,9 @@ fn a_push_moves_the_marker_with_the_force_and_the_arm_recovers() {
     let end = traj.samples.len() - 1;
     assert!(pixel_error(&traj, end, 0) < tol, "{} px at the end", pixel_error(&traj, end, 0));
     let m = evaluate(&traj, &ConvergenceSpec::default(), 640.0, 480.0);
-    let peak = m.features["disturbance_peak_error_px"].expect("the run went past the onset");
+    let peak = m.effects["disturbance_peak_error_px"].expect("the run went past the onset");
     // The same run without the push: its error over the same window is the floor.
-    run.features.clear();
+    run.effects.clear();
     let plain = simulate(&run).expect("runs");
     let plain_peak = (onset..plain.samples.len()).map(|i| pixel_error(&plain, i, 0)).fold(0.0, f64::max);
     // 20 N moves the marker about half a millimetre at ~1 m from the cameras: ~0.4 px.
@@ -82,9 +82,9 @@ fn a_push_moves_the_marker_with_the_force_and_the_arm_recovers() {
     );
     // A run that ends before the onset has the metric, without a value.
     let mut short = common::run_spec("6dvs", 0.3);
-    short.features = vec![spec.build(&short.plant_model).unwrap()];
+    short.effects = vec![spec.build(&short.plant_model).unwrap()];
     let m = evaluate(&simulate(&short).unwrap(), &ConvergenceSpec::default(), 640.0, 480.0);
-    assert_eq!(m.features.get("disturbance_peak_error_px"), Some(&None));
+    assert_eq!(m.effects.get("disturbance_peak_error_px"), Some(&None));
 }
 
 /// A bad `[disturbance]` field is one error naming the file, line and field.
@@ -99,15 +99,15 @@ fn a_bad_disturbance_field_is_named() {
     assert!(msg.contains("case.toml:"), "{msg}");
 }
 
-/// A claim may test the feature's metric in a scenario that has the feature, and only there.
+/// A claim may test the effect's metric in a scenario that has the effect, and only there.
 #[test]
-fn a_claim_may_test_the_feature_metric_where_the_feature_is() {
+fn a_claim_may_test_the_effect_metric_where_the_effect_is() {
     let dir = tempfile::tempdir().unwrap();
     let claim = "\n[[claims]]\ntext = \"the push shows\"\nlaw = \"6dvs\"\nmetric = \"disturbance_peak_error_px\"\nabove = 1.0\n";
     let text = common::standalone("scenarios/exp3_disturbance.toml") + claim;
     let with = dir.path().join("with.toml");
     std::fs::write(&with, &text).unwrap();
-    vs6d_sim::scenario::load(&with).expect("a claim on the feature's metric is valid");
+    vs6d_sim::scenario::load(&with).expect("a claim on the effect's metric is valid");
     let table = "[disturbance]\nforce_n = [20.0, 0.0, 0.0]\nstart_s = 20.0\nduration_s = 0.5\n";
     assert!(text.contains(table));
     let without = dir.path().join("without.toml");
@@ -116,7 +116,7 @@ fn a_claim_may_test_the_feature_metric_where_the_feature_is() {
     assert!(msg.contains("claims[0].metric") && msg.contains("unknown metric"), "{msg}");
 }
 
-/// The feature's channel is recorded under its schema and reads back message for message.
+/// The effect's channel is recorded under its schema and reads back message for message.
 #[test]
 fn the_disturbance_channel_is_recorded_and_reads_back() {
     use std::path::Path;
@@ -126,7 +126,7 @@ fn the_disturbance_channel_is_recorded_and_reads_back() {
     let mut run = common::run_spec("6dvs", 1.0);
     run.q0 = common::q_ref();
     let spec = DisturbanceSpec { force_n: [0.0, 15.0, -5.0], start_s: 0.3, duration_s: 0.2 };
-    run.features = vec![spec.build(&run.plant_model).unwrap()];
+    run.effects = vec![spec.build(&run.plant_model).unwrap()];
     let traj = simulate(&run).unwrap();
     let urdf = std::fs::read_to_string("urdf/tx90.urdf").unwrap();
     let input = common::record_input(&traj, &run, &urdf, "");
@@ -134,7 +134,7 @@ fn the_disturbance_channel_is_recorded_and_reads_back() {
     let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
     let ch = summary.channels.values().find(|ch| ch.topic == "/disturbance").expect("the channel is there");
     assert_eq!(ch.schema.as_ref().unwrap().name, "vs6d.Disturbance");
-    assert_eq!(ch.metadata.get("vs6d.feature").map(String::as_str), Some("true"));
+    assert_eq!(ch.metadata.get("vs6d.effect").map(String::as_str), Some("true"));
     // Every message is valid under the schema the channel declares.
     let doc: serde_json::Value = serde_json::from_slice(&ch.schema.as_ref().unwrap().data).unwrap();
     jsonschema::meta::validate(&doc).expect("a valid JSON Schema");
@@ -150,7 +150,7 @@ fn the_disturbance_channel_is_recorded_and_reads_back() {
     }
     assert_eq!(seen, traj.samples.len());
     let back = read_run_bytes(&bytes, Path::new("memory")).unwrap().trajectory;
-    let (a, b) = (&back.features[0], &traj.features[0]);
+    let (a, b) = (&back.effects[0], &traj.effects[0]);
     assert_eq!(
         (&a.topic, &a.schema_name, &a.schema, &a.messages),
         (&b.topic, &b.schema_name, &b.schema, &b.messages)
@@ -160,7 +160,7 @@ fn the_disturbance_channel_is_recorded_and_reads_back() {
     );
     // A track whose messages do not match the samples is refused, not written short.
     let mut short = traj.clone();
-    short.features[0].messages.pop();
+    short.effects[0].messages.pop();
     let err = encode_run(&RunRecordInput { trajectory: &short, ..input }).unwrap_err().to_string();
     assert!(err.contains("/disturbance has"), "{err}");
 }
@@ -195,7 +195,7 @@ fn with_extra_channel(bytes: &[u8], topic: &str, encoding: &str, mark: bool, ext
         _ => w.add_schema("other.Thing", "protobuf", b"\x0a\x01x").unwrap(),
     };
     let metadata =
-        if mark { BTreeMap::from([("vs6d.feature".into(), "true".into())]) } else { BTreeMap::new() };
+        if mark { BTreeMap::from([("vs6d.effect".into(), "true".into())]) } else { BTreeMap::new() };
     let id = w.add_channel(schema, topic, encoding, &metadata).unwrap();
     for (i, t) in times.iter().take(extra).enumerate() {
         let header = mcap::records::MessageHeader {
@@ -211,11 +211,11 @@ fn with_extra_channel(bytes: &[u8], topic: &str, encoding: &str, mark: bool, ext
     w.into_inner().into_inner()
 }
 
-/// The reader takes only channels the writer marked as a feature's: another tool's channel
+/// The reader takes only channels the writer marked as an effect's: another tool's channel
 /// (here protobuf, unmarked) is skipped as before, and a marked channel short of messages is
 /// an error naming it.
 #[test]
-fn only_marked_channels_read_back_as_features() {
+fn only_marked_channels_read_back_as_effects() {
     use std::path::Path;
     use vs6d_sim::record::mcap_reader::read_run_bytes;
     use vs6d_sim::record::mcap_writer::encode_run;
@@ -226,11 +226,11 @@ fn only_marked_channels_read_back_as_features() {
     let n = traj.samples.len();
     let foreign = with_extra_channel(&bytes, "/other", "protobuf", false, n);
     let back = read_run_bytes(&foreign, Path::new("foreign.mcap")).expect("a foreign channel is skipped");
-    assert!(back.trajectory.features.is_empty());
+    assert!(back.trajectory.effects.is_empty());
     assert_eq!(back.trajectory.samples.len(), n);
     let full = with_extra_channel(&bytes, "/pushed", "json", true, n);
     let back = read_run_bytes(&full, Path::new("full.mcap")).unwrap().trajectory;
-    assert_eq!((back.features.len(), back.features[0].messages.len()), (1, n));
+    assert_eq!((back.effects.len(), back.effects[0].messages.len()), (1, n));
     let short = with_extra_channel(&bytes, "/pushed", "json", true, n - 1);
     let err = read_run_bytes(&short, Path::new("short.mcap")).unwrap_err().to_string();
     assert!(err.contains(&format!("/pushed has {} messages but /joint_state has {n}", n - 1)), "{err}");
@@ -254,7 +254,7 @@ fn a_run_that_may_stop_early_still_takes_the_push() {
     let end = |run: &vs6d_sim::sim::RunSetup| simulate(run).unwrap().samples.last().unwrap().t;
     let plain_end = end(&run);
     let spec = DisturbanceSpec { force_n: [20.0, 0.0, 0.0], start_s: 1.0, duration_s: 0.5 };
-    run.features = vec![spec.build(&run.plant_model).unwrap()];
+    run.effects = vec![spec.build(&run.plant_model).unwrap()];
     let pushed_end = end(&run);
     assert!(plain_end < 1.0 && (1.5..5.0).contains(&pushed_end), "{plain_end} s, {pushed_end} s");
 }
@@ -262,7 +262,7 @@ fn a_run_that_may_stop_early_still_takes_the_push() {
 /// `vs6d-sim run` on the example scenario: the metric is in summary.json for each run and in
 /// a third table of the printout.
 #[test]
-fn the_cli_reports_the_feature_metric() {
+fn the_cli_reports_the_effect_metric() {
     let dir = tempfile::tempdir().unwrap();
     let args = ["scenarios/exp3_disturbance.toml", "--duration", "21", "--no-mcap"];
     let (out, summary) = common::run_summary(&args, dir.path());

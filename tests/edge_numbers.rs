@@ -348,7 +348,7 @@ fn noise_near_the_image_size_fails_to_start_without_faking_numbers() {
     assert_truthful_failure(&runs[0]);
     assert_eq!(runs[0]["status"], "diverged", "{}", runs[0]);
     assert!(runs[0]["reason"].as_str().unwrap().contains("not visible at the start"), "{}", runs[0]);
-    // A world feature's metric is in its line too, as null.
+    // A world effect's metric is in its line too, as null.
     let pushed = "[disturbance]\nforce_n = [5.0, 0.0, 0.0]\nstart_s = 0.1\nduration_s = 0.1\n";
     let case = write(&format!("{}\n[noise]\nsigma_px = 400.0\n{pushed}", test1()));
     let runs = short_run(&case, "6dvs", "0.3");

@@ -125,7 +125,8 @@ fn noise_and_latency_grids_are_variants_with_their_own_columns() {
     let out = tmp.path().join("out");
     ok(&["sweep", file.to_str().unwrap(), "--samples", "1", "--out", out.to_str().unwrap()]);
     let csv = std::fs::read_to_string(out.join("shard-0-of-1.csv")).unwrap();
-    let rows: Vec<_> = csv.lines().skip(1).map(|l| vs6d_sim::sweep::table::Row::parse(l).unwrap()).collect();
+    let rows: Vec<_> =
+        csv.lines().skip(1).map(|l| vs6d_sim::sweep::table::CsvRow::parse(l).unwrap()).collect();
     assert_eq!(rows.len(), 5 * 2, "5 laws × 2 latencies");
     for r in &rows {
         assert_eq!(r.number("noise_px"), Some(0.3));

@@ -8,7 +8,7 @@ use pyo3::types::PyTuple;
 use vs6d_sim::sweep::load_sweep;
 use vs6d_sim::sweep::runs::Prepared;
 use vs6d_sim::sweep::shard::shard_samples;
-use vs6d_sim::sweep::table::{csv_text, Row};
+use vs6d_sim::sweep::table::{csv_text, CsvRow};
 
 use crate::arg;
 use crate::errors::{argument, to_py};
@@ -38,7 +38,7 @@ pub fn sweep(py: Python<'_>, args: &Bound<'_, PyTuple>) -> PyResult<Py<PyAny>> {
     let indices = shard_samples(file.spec.samples, k, n);
     let stop = StopFlag::default();
     let ran = run_interruptible(py, &stop, || {
-        pool.install(|| -> vs6d_sim::Result<(Vec<Row>, Vec<String>)> {
+        pool.install(|| -> vs6d_sim::Result<(Vec<CsvRow>, Vec<String>)> {
             let prepared = Prepared::new(file)?;
             let (mut rows, mut undrawn) = (Vec::new(), Vec::new());
             for block in indices.chunks(2 * threads) {
@@ -49,7 +49,7 @@ pub fn sweep(py: Python<'_>, args: &Bound<'_, PyTuple>) -> PyResult<Py<PyAny>> {
                 rows.extend(ran.rows);
                 undrawn.extend(ran.undrawn.iter().map(ToString::to_string));
             }
-            rows.sort_by(Row::order);
+            rows.sort_by(CsvRow::order);
             Ok((rows, undrawn))
         })
     })?;

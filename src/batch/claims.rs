@@ -168,7 +168,7 @@ pub fn evaluate_claim(claim: &ClaimSpec, scenario_runs: &[RunId], runs: &[RunSum
 mod tests {
     use super::*;
     use crate::sim::metrics::Metrics;
-    use crate::sim::path_shift::PathShift;
+    use crate::sim::metrics::PathShift;
     use crate::sim::Status;
 
     fn id(law: &str, variant: &str) -> RunId {

@@ -54,9 +54,9 @@ pub fn metric_value(r: &RunSummary, name: &str) -> MetricValue {
 mod tests {
     use super::*;
     use crate::metric_names::CLAIM_METRICS;
-    use crate::sim::constraint_metrics::ConstraintMetrics;
+    use crate::sim::metrics::ConstraintMetrics;
     use crate::sim::metrics::Metrics;
-    use crate::sim::path_shift::PathShift;
+    use crate::sim::metrics::PathShift;
 
     /// A run whose every optional metric has a value.
     fn full_run() -> RunSummary {
@@ -115,7 +115,7 @@ mod tests {
 
     #[test]
     fn a_world_feature_metric_is_new_to_the_line_and_read_by_name() {
-        use crate::feature::FeatureSpec;
+        use crate::effect::EffectSpec;
         let mut r = full_run();
         let json = serde_json::to_value(&r).unwrap();
         let spec =
@@ -123,10 +123,10 @@ mod tests {
         for name in spec.metric_names() {
             assert!(json.get(name).is_none() && !DERIVED.iter().any(|(n, _)| n == name), "{name} is taken");
             assert_eq!(metric_value(&r, name), MetricValue::Number(None));
-            r.metrics.features.insert(name.to_string(), Some(2.5));
+            r.metrics.effects.insert(name.to_string(), Some(2.5));
             assert_eq!(metric_value(&r, name), MetricValue::Number(Some(2.5)));
             assert_eq!(serde_json::to_value(&r).unwrap()[name], 2.5);
-            r.metrics.features.insert(name.to_string(), None);
+            r.metrics.effects.insert(name.to_string(), None);
             assert_eq!(metric_value(&r, name), MetricValue::Number(None));
             assert!(serde_json::to_value(&r).unwrap()[name].is_null());
         }

@@ -15,7 +15,7 @@ use crate::laws::registry;
 use crate::scenario::solve::{solve, Solved};
 use crate::scenario::Scenario;
 use crate::sim::metrics::{evaluate, Metrics};
-use crate::sim::path_shift::{path_shift, PathShift, RunPaths};
+use crate::sim::metrics::{path_shift, PathShift, RunPaths};
 use crate::sim::plan::{camera_error_references, plan, plan_laws, RunId};
 use crate::sim::{simulate_cancellable, RunSetup, Trajectory};
 
@@ -96,9 +96,9 @@ pub fn run(batch: &Batch, observer: &dyn Observer) -> Result<Summary> {
 pub fn run_with(batch: &Batch, observer: &dyn Observer, extra: &ExtraLaws) -> Result<Summary> {
     let spec = &batch.scenario.spec;
     let [width, height] = batch.image_size_px();
-    // A run that could not start has its features' metrics too, null.
-    let no_feature_values: BTreeMap<String, Option<f64>> =
-        spec.feature_metric_names().into_iter().map(|n| (n.to_string(), None)).collect();
+    // A run that could not start has its effects' metrics too, null.
+    let no_effect_values: BTreeMap<String, Option<f64>> =
+        spec.effect_metric_names().into_iter().map(|n| (n.to_string(), None)).collect();
     let results: Vec<(Metrics, Option<RunPaths>)> = longest_first(
         &batch.runs,
         |r| r.duration_s,
@@ -119,7 +119,7 @@ pub fn run_with(batch: &Batch, observer: &dyn Observer, extra: &ExtraLaws) -> Re
                 }
                 Err(e) => {
                     let mut m = Metrics::failed(format!("could not start: {e}"));
-                    m.features = no_feature_values.clone();
+                    m.effects = no_effect_values.clone();
                     (m, None)
                 }
             };

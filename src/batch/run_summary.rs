@@ -3,7 +3,7 @@
 use serde::Serialize;
 
 use crate::sim::metrics::Metrics;
-use crate::sim::path_shift::PathShift;
+use crate::sim::metrics::PathShift;
 use crate::sim::plan::RunId;
 
 /// One run's line of `summary.json`: its identity, its metrics (the §11 run fields) and how

@@ -32,7 +32,7 @@ impl Summary {
 mod tests {
     use super::*;
     use crate::sim::metrics::Metrics;
-    use crate::sim::path_shift::PathShift;
+    use crate::sim::metrics::PathShift;
 
     #[test]
     fn the_json_has_the_section_11_keys_sorted() {

@@ -321,13 +321,13 @@ fn print_runs(summary: &Summary) {
             m.reason
         );
     }
-    print_feature_metrics(summary);
+    print_effect_metrics(summary);
 }
 
-/// A third table when the scenario has world features: each run's feature metrics.
-fn print_feature_metrics(summary: &Summary) {
+/// A third table when the scenario has world effects: each run's effect metrics.
+fn print_effect_metrics(summary: &Summary) {
     let Some(first) = summary.runs.first() else { return };
-    let names: Vec<&String> = first.metrics.features.keys().collect();
+    let names: Vec<&String> = first.metrics.effects.keys().collect();
     if names.is_empty() {
         return;
     }
@@ -337,7 +337,7 @@ fn print_feature_metrics(summary: &Summary) {
     for r in &summary.runs {
         let cells: Vec<String> = names
             .iter()
-            .map(|n| format!("{:>28}", fmt_opt(r.metrics.features.get(*n).copied().flatten())))
+            .map(|n| format!("{:>28}", fmt_opt(r.metrics.effects.get(*n).copied().flatten())))
             .collect();
         println!("{:<22} {}", run_stem(&r.law, &r.variant), cells.join(" "));
     }

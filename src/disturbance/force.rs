@@ -7,7 +7,7 @@ use serde_json::Value;
 
 use super::message::{DisturbanceMsg, SCHEMA, TOPIC};
 use super::metric::{peak_error_px, METRICS};
-use crate::feature::{Feature, Instant, RunView};
+use crate::effect::{Effect, RunView, WorldInstant};
 use crate::robot::kinematics::{frame_jacobian, link_poses};
 use crate::robot::model::FixedFrame;
 use crate::robot::{JointVector, RobotModel};
@@ -51,7 +51,7 @@ impl Disturbance {
     }
 }
 
-impl Feature for Disturbance {
+impl Effect for Disturbance {
     fn topic(&self) -> &'static str {
         TOPIC
     }
@@ -60,7 +60,7 @@ impl Feature for Disturbance {
         (SCHEMA, schema_of::<DisturbanceMsg>())
     }
 
-    fn joint_torques(&self, at: &Instant) -> Option<JointVector> {
+    fn joint_torques(&self, at: &WorldInstant) -> Option<JointVector> {
         Disturbance::joint_torques(self, at.model, at.q, at.t)
     }
 
@@ -68,7 +68,7 @@ impl Feature for Disturbance {
         self.end_s
     }
 
-    fn message(&self, at: &Instant) -> Value {
+    fn message(&self, at: &WorldInstant) -> Value {
         let tau = self.joint_torques(at.model, at.q, at.t);
         let force = if tau.is_some() { self.force_n } else { Vector3::zeros() };
         let msg = DisturbanceMsg {

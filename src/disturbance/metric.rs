@@ -1,6 +1,6 @@
 //! The disturbance's metric: how far the push drove the image from its goal.
 
-use crate::feature::RunView;
+use crate::effect::RunView;
 
 /// The names of its metrics.
 pub const METRICS: [&str; 1] = ["disturbance_peak_error_px"];

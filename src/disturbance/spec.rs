@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use super::force::Disturbance;
 use super::metric::METRICS;
-use crate::feature::{Feature, FeatureSpec};
+use crate::effect::{Effect, EffectSpec};
 use crate::field_check::{fail, positive, FieldCheck};
 use crate::robot::RobotModel;
 
@@ -23,7 +23,7 @@ pub struct DisturbanceSpec {
     pub duration_s: f64,
 }
 
-impl FeatureSpec for DisturbanceSpec {
+impl EffectSpec for DisturbanceSpec {
     fn table(&self) -> &'static str {
         "disturbance"
     }
@@ -55,7 +55,7 @@ impl FeatureSpec for DisturbanceSpec {
     }
 
     /// The force acts at the plant model's `marker` frame.
-    fn build(&self, model: &RobotModel) -> std::result::Result<Arc<dyn Feature>, String> {
+    fn build(&self, model: &RobotModel) -> std::result::Result<Arc<dyn Effect>, String> {
         let d = Disturbance::new(self.force_n, self.start_s, self.duration_s, model)
             .ok_or("the robot model has no `marker` frame to push")?;
         Ok(Arc::new(d))

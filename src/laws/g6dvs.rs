@@ -33,11 +33,12 @@ pub const HALF_TURN_BAND_RAD: f64 = 5.0 * std::f64::consts::PI / 180.0;
 pub struct G6Dvs {
     /// X_s's virtual cameras (the 6DVS part of the law).
     position: SixDvs,
-    goal: Option<Goal>,
+    goal: Option<GeodesicGoal>,
 }
 
+/// The goal in the frame of the law: its 3D visual position and orientation.
 #[derive(Debug, Clone, PartialEq)]
-struct Goal {
+struct GeodesicGoal {
     x_s: Vector3<f64>,
     rotation: UnitQuaternion<f64>,
 }
@@ -79,7 +80,7 @@ impl Law for G6Dvs {
 
     fn set_goal(&mut self, ctx: &LawContext, desired: &StereoObservation) -> Result<()> {
         let p = self.position.visual_pose(ctx, desired)?;
-        self.goal = Some(Goal { x_s: p.x_s, rotation: p.rotation });
+        self.goal = Some(GeodesicGoal { x_s: p.x_s, rotation: p.rotation });
         Ok(())
     }
 

@@ -9,8 +9,8 @@ use super::mcap_writer::METADATA_NAME;
 use super::parts::Parts;
 use super::recording::{Recording, RunMetadata};
 use super::table::channel_of_topic;
+use crate::effect;
 use crate::error::{Error, Result};
-use crate::feature::CHANNEL_MARK;
 use crate::sim::Stop;
 
 /// Read a run's MCAP file.
@@ -33,7 +33,7 @@ fn metadata_fields(bytes: &[u8]) -> std::result::Result<BTreeMap<String, String>
 }
 
 /// Every message of the file, each read into its channel's part: a topic the channel table
-/// does not know is a world feature's channel if the writer marked it so, and skipped
+/// does not know is a world effect's channel if the writer marked it so, and skipped
 /// otherwise.
 fn read_parts(bytes: &[u8]) -> std::result::Result<Parts, String> {
     let mut parts = Parts::default();
@@ -43,11 +43,9 @@ fn read_parts(bytes: &[u8]) -> std::result::Result<Parts, String> {
         let channel = &message.channel;
         let read = match channel_of_topic(topic) {
             Some(row) => (row.read)(&message.data, &mut parts),
-            None if channel.metadata.get(CHANNEL_MARK).is_some_and(|v| v == "true")
-                && channel.message_encoding == "json" =>
-            {
+            None if effect::is_marked(&channel.metadata) && channel.message_encoding == "json" => {
                 let schema = channel.schema.as_ref().map(|s| (s.name.as_str(), s.data.as_ref()));
-                parts.feature_message(topic, schema, &message.data)
+                parts.effect_message(topic, schema, &message.data)
             }
             None => Ok(()),
         };

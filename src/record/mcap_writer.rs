@@ -18,8 +18,8 @@ use super::channel::Frame;
 pub use super::input::RunRecordInput;
 use super::recorder::{record_error, Recorder, MEMORY};
 use super::table::{channels_of, Channel};
+use crate::effect::{EffectTrack, CHANNEL_MARK};
 use crate::error::{Error, Result};
-use crate::feature::{FeatureTrack, CHANNEL_MARK};
 
 /// Name of the metadata record that describes the run.
 pub const METADATA_NAME: &str = "vs6d-sim";
@@ -58,12 +58,12 @@ fn mcap_error(e: mcap::McapError) -> Error {
     record_error(Path::new(MEMORY), e)
 }
 
-/// Register `channels` (each schema once, under its name), then each world feature's
+/// Register `channels` (each schema once, under its name), then each world effect's
 /// channel (marked as one in its metadata), returning their ids in that order.
 fn register(
     writer: &mut Writer<Cursor<Vec<u8>>>,
     channels: &[&Channel],
-    features: &[FeatureTrack],
+    effects: &[EffectTrack],
 ) -> Result<Vec<u16>> {
     let mut schema_ids: BTreeMap<&str, u16> = BTreeMap::new();
     let mut ids = Vec::with_capacity(channels.len());
@@ -81,7 +81,7 @@ fn register(
         ids.push(writer.add_channel(id, c.def.topic, "json", &BTreeMap::new()).map_err(mcap_error)?);
     }
     let mark = BTreeMap::from([(CHANNEL_MARK.to_string(), "true".to_string())]);
-    for f in features {
+    for f in effects {
         let bytes = serde_json::to_vec(&f.schema).map_err(|e| record_error(Path::new(MEMORY), e))?;
         let id = writer.add_schema(&f.schema_name, "jsonschema", &bytes).map_err(mcap_error)?;
         ids.push(writer.add_channel(id, &f.topic, "json", &mark).map_err(mcap_error)?);
@@ -110,7 +110,7 @@ pub fn encode_run(input: &RunRecordInput) -> Result<Vec<u8>> {
         })
         .map_err(mcap_error)?;
     let channels = channels_of(input.trajectory);
-    let ids = register(&mut writer, &channels, &input.trajectory.features)?;
+    let ids = register(&mut writer, &channels, &input.trajectory.effects)?;
     let mut rec = Recorder::new(writer, ids);
     write_messages(&mut rec, &channels, input)?;
     let mut writer = rec.writer;
@@ -119,11 +119,11 @@ pub fn encode_run(input: &RunRecordInput) -> Result<Vec<u8>> {
 }
 
 /// Every message of the run: each sample on every channel in table order and on each world
-/// feature's channel, then what the channels write after the last sample.
+/// effect's channel, then what the channels write after the last sample.
 fn write_messages(rec: &mut Recorder, channels: &[&Channel], input: &RunRecordInput) -> Result<()> {
     let traj = input.trajectory;
     let samples = &traj.samples;
-    if let Some(f) = traj.features.iter().find(|f| f.messages.len() != samples.len()) {
+    if let Some(f) = traj.effects.iter().find(|f| f.messages.len() != samples.len()) {
         let reason = format!("{} has {} messages for {} samples", f.topic, f.messages.len(), samples.len());
         return Err(record_error(Path::new(MEMORY), reason));
     }
@@ -142,7 +142,7 @@ fn write_messages(rec: &mut Recorder, channels: &[&Channel], input: &RunRecordIn
         for (slot, c) in channels.iter().enumerate() {
             (c.write)(&mut rec.out(slot), &frame)?;
         }
-        for (j, track) in traj.features.iter().enumerate() {
+        for (j, track) in traj.effects.iter().enumerate() {
             rec.out(channels.len() + j).put(frame.ns, &track.messages[i])?;
         }
     }

@@ -7,7 +7,7 @@ use super::messages::{ControllerMsg, JointStateMsg, LawErrorMsg, LawOutputMsg, M
 use super::safety_messages::ConstraintsMsg;
 use super::target_messages::{target_sample, TargetFeaturesMsg};
 use crate::calibration::EstimateSample;
-use crate::feature::FeatureTrack;
+use crate::effect::EffectTrack;
 use crate::robot::JointVector;
 use crate::sim::trajectory::TargetSample;
 use crate::sim::{Event, Goal, Sample, Stop, Trajectory};
@@ -43,39 +43,39 @@ pub struct Parts {
     pub estimates: Vec<EstimateSample>,
     /// `/constraints`.
     pub constraints: Vec<ConstraintsMsg>,
-    /// Each world feature's channel (a topic the channel table does not know, marked as a
-    /// feature's by the writer), in the order its first message came.
-    pub features: Vec<FeatureTrack>,
+    /// Each world effect's channel (a topic the channel table does not know, marked as a
+    /// effect's by the writer), in the order its first message came.
+    pub effects: Vec<EffectTrack>,
     /// The left camera's image size [width, height] (px), from its last calibration message.
     pub image_size_px: Option<[f64; 2]>,
 }
 
 impl Parts {
-    /// Take one message of a world feature's channel `topic` (schema `schema_name`,
+    /// Take one message of a world effect's channel `topic` (schema `schema_name`,
     /// document `schema`).
-    pub fn feature_message(
+    pub fn effect_message(
         &mut self,
         topic: &str,
         schema: Option<(&str, &[u8])>,
         data: &[u8],
     ) -> serde_json::Result<()> {
         let message: serde_json::Value = serde_json::from_slice(data)?;
-        let i = match self.features.iter().position(|f| f.topic == topic) {
+        let i = match self.effects.iter().position(|f| f.topic == topic) {
             Some(i) => i,
             None => {
                 let (name, doc) = schema.unwrap_or(("", b"null"));
                 let schema = serde_json::from_slice(doc)?;
-                let track = FeatureTrack {
+                let track = EffectTrack {
                     topic: topic.to_string(),
                     schema_name: name.to_string(),
                     schema,
-                    ..FeatureTrack::default()
+                    ..EffectTrack::default()
                 };
-                self.features.push(track);
-                self.features.len() - 1
+                self.effects.push(track);
+                self.effects.len() - 1
             }
         };
-        self.features[i].messages.push(message);
+        self.effects[i].messages.push(message);
         Ok(())
     }
 
@@ -101,12 +101,12 @@ impl Parts {
                 .unwrap_or_default(),
             constraints: self.constraints.iter().map(ConstraintsMsg::sample).collect(),
             calibration: self.estimates,
-            features: self.features,
+            effects: self.effects,
         })
     }
 
     /// The samples of the seven per-sample channels, which must have one message per sample
-    /// each, as must every world feature's channel.
+    /// each, as must every world effect's channel.
     fn samples(&self) -> Result<Vec<Sample>, String> {
         let n = self.joints.len();
         let lengths = [
@@ -117,8 +117,8 @@ impl Parts {
             ("/law/output", self.outputs.len()),
             ("/controller", self.controller.len()),
         ];
-        let features = self.features.iter().map(|f| (f.topic.as_str(), f.messages.len()));
-        if let Some((topic, len)) = lengths.into_iter().chain(features).find(|(_, len)| *len != n) {
+        let effects = self.effects.iter().map(|f| (f.topic.as_str(), f.messages.len()));
+        if let Some((topic, len)) = lengths.into_iter().chain(effects).find(|(_, len)| *len != n) {
             return Err(format!("{topic} has {len} messages but /joint_state has {n}"));
         }
         if self.poses.iter().zip(&self.joints).any(|(p, j)| p.t != j.t) {

@@ -310,7 +310,7 @@ mod tests {
                 target: Vec::new(),
                 constraint_names: Vec::new(),
                 constraints: Vec::new(),
-                features: Vec::new(),
+                effects: Vec::new(),
             };
             assert_eq!((c.present)(&empty), i < ALWAYS_PRESENT, "{}", c.def.topic);
         }

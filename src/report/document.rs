@@ -17,7 +17,7 @@ pub const README_END: &str = "<!-- report:end -->";
 
 /// A row of a table, with a class naming what it is (`claim reproduced`, `run`).
 #[derive(Debug, Clone, PartialEq)]
-pub struct Row {
+pub struct TableRow {
     /// Class names, space-separated.
     pub class: String,
     /// Cells, as text.
@@ -32,7 +32,7 @@ pub struct Table {
     /// Header cells.
     pub headers: Vec<String>,
     /// Rows.
-    pub rows: Vec<Row>,
+    pub rows: Vec<TableRow>,
 }
 
 /// A figure panel: its image, or a mark that it is missing.
@@ -157,7 +157,7 @@ pub fn claims_table(scenarios: &[ScenarioResult]) -> Table {
     let rows = scenarios
         .iter()
         .flat_map(|s| s.claims.iter().map(move |c| (s, c)))
-        .map(|(s, c)| Row {
+        .map(|(s, c)| TableRow {
             class: format!(
                 "claim {}{}",
                 c.verdict.class(),
@@ -201,7 +201,7 @@ pub fn glance_table(scenarios: &[ScenarioResult]) -> Table {
         .map(|(s, r)| {
             let mut cells = vec![s.stem.clone(), run_name(&r.fields)];
             cells.extend(cols.iter().map(|c| c.cell(&r.fields)));
-            Row { class: "run".into(), cells }
+            TableRow { class: "run".into(), cells }
         })
         .collect();
     Table { class: "runs", headers, rows }
@@ -218,7 +218,7 @@ pub fn runs_table(s: &ScenarioResult) -> Table {
         .map(|f| {
             let mut cells = vec![run_name(f)];
             cells.extend(cols.iter().map(|c| c.cell(f)));
-            Row { class: "run".into(), cells }
+            TableRow { class: "run".into(), cells }
         })
         .collect();
     Table { class: "runs", headers, rows }
@@ -296,7 +296,7 @@ pub fn coverage_table(c: &Map<String, Value>) -> Table {
         .map(|(class, counts)| {
             let mut cells = vec![class.clone()];
             cells.extend(counts.as_array().into_iter().flatten().map(|v| cell(v, 0)));
-            Row { class: "sweep-coverage".into(), cells }
+            TableRow { class: "sweep-coverage".into(), cells }
         })
         .collect();
     Table { class: "sweep", headers, rows }
@@ -346,7 +346,7 @@ pub fn sweep_table(s: &SweepResult) -> Table {
                 keys.iter()
                     .map(|k| f.iter().find(|(fk, _)| fk == k).map_or(NONE.to_string(), |(_, v)| cell(v, 3))),
             );
-            Row { class: "sweep-law".into(), cells }
+            TableRow { class: "sweep-law".into(), cells }
         })
         .collect();
     Table { class: "sweep", headers, rows }
@@ -390,7 +390,7 @@ fn provenance_table(input: &ReportInput) -> Table {
                     }
                 })),
             }
-            Row { class: "provenance".into(), cells }
+            TableRow { class: "provenance".into(), cells }
         })
         .collect();
     Table { class: "provenance", headers, rows }

@@ -21,14 +21,14 @@ use quick_xml::Reader;
 
 /// One joint's drive.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Drive {
+pub struct JointDrive {
     /// Gear ratio N (motor turns per joint turn; its sign is the motor's direction).
     pub reduction: f64,
     /// Rotor inertia J_m of the motor about its own axis (kg·m²).
     pub rotor_inertia_kg_m2: f64,
 }
 
-impl Drive {
+impl JointDrive {
     /// The reflected rotor inertia at the joint, J_m·N² (kg·m²).
     pub fn armature_kg_m2(&self) -> f64 {
         self.rotor_inertia_kg_m2 * self.reduction * self.reduction
@@ -40,7 +40,7 @@ type Partial = (String, Option<String>, Option<f64>, Option<f64>);
 
 /// The drives of a URDF text, by joint name. A transmission without a rotor inertia has
 /// none (armature 0); the error names the transmission and what is wrong.
-pub fn read_drives(text: &str) -> Result<BTreeMap<String, Drive>, String> {
+pub fn read_drives(text: &str) -> Result<BTreeMap<String, JointDrive>, String> {
     let mut reader = Reader::from_str(text);
     let mut path: Vec<String> = Vec::new();
     let mut drives = BTreeMap::new();
@@ -89,7 +89,7 @@ pub fn read_drives(text: &str) -> Result<BTreeMap<String, Drive>, String> {
                     if rotor_inertia_kg_m2 < 0.0 {
                         return Err(format!("transmission {t}: rotorInertia must not be negative"));
                     }
-                    drives.insert(joint, Drive { reduction, rotor_inertia_kg_m2 });
+                    drives.insert(joint, JointDrive { reduction, rotor_inertia_kg_m2 });
                 }
             }
             Event::Eof => break,
@@ -121,7 +121,7 @@ mod tests {
         let d = read_drives(text).unwrap();
         assert_eq!(d.len(), 2);
         assert!((d["joint_1"].armature_kg_m2() - 2.0).abs() < 1e-12);
-        assert_eq!(d["joint_2"], Drive { reduction: 1.0, rotor_inertia_kg_m2: 0.0 });
+        assert_eq!(d["joint_2"], JointDrive { reduction: 1.0, rotor_inertia_kg_m2: 0.0 });
     }
 
     #[test]

@@ -47,21 +47,21 @@ pub struct RelativeSpec {
 
 impl ClaimSpec {
     /// Claim `index` of the file: a known law and metric (a claim metric, or one of
-    /// `feature_metrics`, those the scenario's world features report), exactly one criterion,
+    /// `effect_metrics`, those the scenario's world effects report), exactly one criterion,
     /// and a factor criterion's run of a known law with a positive factor.
-    pub fn check(&self, index: usize, feature_metrics: &[&str]) -> FieldCheck {
+    pub fn check(&self, index: usize, effect_metrics: &[&str]) -> FieldCheck {
         let field = format!("claims.{index}");
         let text = &self.text;
         if self.law != "all" && registry::entry(&self.law).is_none() {
             return fail(&format!("{field}.law"), format!("claim {text:?}: unknown law {:?}", self.law));
         }
-        if !is_claim_metric(&self.metric) && !feature_metrics.contains(&self.metric.as_str()) {
+        if !is_claim_metric(&self.metric) && !effect_metrics.contains(&self.metric.as_str()) {
             return fail(
                 &format!("{field}.metric"),
                 format!(
                     "claim {text:?}: unknown metric {:?}; known: {}",
                     self.metric,
-                    CLAIM_METRICS.iter().chain(feature_metrics).copied().collect::<Vec<_>>().join(", ")
+                    CLAIM_METRICS.iter().chain(effect_metrics).copied().collect::<Vec<_>>().join(", ")
                 ),
             );
         }

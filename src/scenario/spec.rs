@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use crate::calibration::{CalibrationSpec, RigMoveSpec};
 use crate::control::feature_filter::FeatureFilterSpec;
 use crate::control::ControllerSpec;
-use crate::feature::FeatureSpec;
+use crate::effect::EffectSpec;
 use crate::laws::dvs25::ReferencePoint;
 use crate::laws::ibvs::Interaction;
 use crate::laws::registry::LawSettings;
@@ -97,7 +97,7 @@ pub struct ScenarioSpec {
     #[serde(default)]
     pub claims: Vec<ClaimSpec>,
     /// A moving target, if any.
-    pub target: Option<crate::target::TargetSpec>,
+    pub target: Option<crate::moving_target::TargetSpec>,
     /// Safety fields, if any.
     pub safety: Option<crate::safety::SafetySpec>,
     /// Online camera calibration (off by default).
@@ -105,22 +105,22 @@ pub struct ScenarioSpec {
     pub calibration: CalibrationSpec,
     /// A move of the true rig, if any.
     pub rig_move: Option<RigMoveSpec>,
-    /// A force pushing the marker, if any (a world feature).
+    /// A force pushing the marker, if any (a world effect).
     pub disturbance: Option<crate::disturbance::DisturbanceSpec>,
 }
 
 impl ScenarioSpec {
-    /// The scenario's world features ([`crate::feature`]), in the order their channels are
+    /// The scenario's world effects ([`crate::effect`]), in the order their channels are
     /// recorded: a new one is its field above and one entry here.
-    pub fn features(&self) -> Vec<&dyn FeatureSpec> {
-        let mut features: Vec<&dyn FeatureSpec> = Vec::new();
-        features.extend(self.disturbance.as_ref().map(|d| d as &dyn FeatureSpec));
-        features
+    pub fn effects(&self) -> Vec<&dyn EffectSpec> {
+        let mut effects: Vec<&dyn EffectSpec> = Vec::new();
+        effects.extend(self.disturbance.as_ref().map(|d| d as &dyn EffectSpec));
+        effects
     }
 
-    /// The names of the metrics the world features report, in their order.
-    pub fn feature_metric_names(&self) -> Vec<&'static str> {
-        self.features().iter().flat_map(|f| f.metric_names().iter().copied()).collect()
+    /// The names of the metrics the world effects report, in their order.
+    pub fn effect_metric_names(&self) -> Vec<&'static str> {
+        self.effects().iter().flat_map(|f| f.metric_names().iter().copied()).collect()
     }
 }
 

@@ -4,8 +4,8 @@
 use super::field_check::{fail, non_negative, positive, FieldCheck};
 use super::source::Scenario;
 use super::spec::ScenarioSpec;
+use crate::effect::EffectSpec;
 use crate::error::Result;
-use crate::feature::FeatureSpec;
 use crate::laws::registry;
 use crate::limits::MAX_DURATION_S;
 use crate::metric_names::is_claim_metric;
@@ -16,12 +16,12 @@ pub fn validate(s: &Scenario) -> Result<()> {
 }
 
 /// Every table of `spec`, the first failure first.
-/// World features' metric names must be new: not a claim metric (every field of the run line
-/// a claim may test, and the derived ones) and not another feature's.
-fn feature_metric_names(features: &[&dyn FeatureSpec], names: &[&str]) -> FieldCheck {
+/// World effects' metric names must be new: not a claim metric (every field of the run line
+/// a claim may test, and the derived ones) and not another effect's.
+fn effect_metric_names(effects: &[&dyn EffectSpec], names: &[&str]) -> FieldCheck {
     for (i, name) in names.iter().enumerate() {
         if is_claim_metric(name) || names[..i].contains(name) {
-            let table = features.iter().find(|f| f.metric_names().contains(name)).map_or("", |f| f.table());
+            let table = effects.iter().find(|f| f.metric_names().contains(name)).map_or("", |f| f.table());
             return fail(table, format!("its metric {name:?} is already a metric of the run"));
         }
     }
@@ -47,14 +47,14 @@ fn check(spec: &ScenarioSpec) -> FieldCheck {
     spec.convergence.check()?;
     plant(&spec.plant)?;
     spec.model.check()?;
-    let features = spec.features();
-    for f in &features {
+    let effects = spec.effects();
+    for f in &effects {
         f.check(spec.duration_s)?;
     }
-    let feature_metrics = spec.feature_metric_names();
-    feature_metric_names(&features, &feature_metrics)?;
+    let effect_metrics = spec.effect_metric_names();
+    effect_metric_names(&effects, &effect_metrics)?;
     for (i, c) in spec.claims.iter().enumerate() {
-        c.check(i, &feature_metrics)?;
+        c.check(i, &effect_metrics)?;
     }
     crate::calibration::spec::check(&spec.calibration, spec.rig_move.as_ref(), spec.duration_s)?;
     spec.setpoint_change.as_ref().map_or(Ok(()), |c| c.check(spec.duration_s))
@@ -72,7 +72,7 @@ fn duration(duration_s: f64) -> FieldCheck {
     Ok(())
 }
 
-/// The virtual cameras' scales and the feature filter's noise: positive (tables of `laws`
+/// The virtual cameras' scales and the effect filter's noise: positive (tables of `laws`
 /// and `control`, checked here for what a scenario sets in them).
 fn law_settings_and_filter(spec: &ScenarioSpec) -> FieldCheck {
     let vc = &spec.law_settings.virtual_cameras;
@@ -126,11 +126,11 @@ mod tests {
     use super::*;
     use std::sync::Arc;
 
-    /// A feature that reports `names`.
+    /// An effect that reports `names`.
     #[derive(Debug)]
     struct Names(&'static [&'static str]);
 
-    impl FeatureSpec for Names {
+    impl EffectSpec for Names {
         fn table(&self) -> &'static str {
             "names"
         }
@@ -143,7 +143,7 @@ mod tests {
         fn build(
             &self,
             _: &crate::robot::RobotModel,
-        ) -> std::result::Result<Arc<dyn crate::feature::Feature>, String> {
+        ) -> std::result::Result<Arc<dyn crate::effect::Effect>, String> {
             Err("not built here".into())
         }
     }
@@ -152,7 +152,7 @@ mod tests {
     fn a_feature_metric_name_must_be_new() {
         let check = |names: &'static [&'static str]| {
             let f = Names(names);
-            feature_metric_names(&[&f], names)
+            effect_metric_names(&[&f], names)
         };
         assert_eq!(check(&["pushed_px", "pulled_px"]), Ok(()));
         let (field, why) = check(&["final_error_px"]).unwrap_err();

@@ -1,7 +1,7 @@
 //! Drive, the loop's third subsystem (DESIGN §1's "joint torque controller"): every control
 //! period a torque command tracking q̇_r, and every physics step the plant advanced under it,
 //! with what a real drive does about it — tripping on over-speed, sustained torque saturation
-//! or a position limit. The world features' joint torques ([`crate::feature`]) join the
+//! or a position limit. The world effects' joint torques ([`crate::effect`]) join the
 //! plant's input there, past saturation.
 
 use super::instant::Instant;
@@ -80,8 +80,21 @@ impl Drive {
     }
 
     /// Step `plant` under the torque command; sustained saturation or a position limit
-    /// ends the run.
+    /// ends the run. Gives the step's events (a saturation's start, a limit hit) and whether
+    /// it ended the run; an event comes with the stop it explains.
     pub fn advance(
+        &mut self,
+        plant: &mut Plant,
+        run: &RunSetup,
+        rates: &Rates,
+        now: &Instant,
+    ) -> (Vec<Event>, std::result::Result<(), Stop>) {
+        let mut events = Vec::new();
+        let stop = self.step_plant(plant, run, rates, now, &mut events);
+        (events, stop)
+    }
+
+    fn step_plant(
         &mut self,
         plant: &mut Plant,
         run: &RunSetup,
@@ -91,7 +104,7 @@ impl Drive {
     ) -> std::result::Result<(), Stop> {
         let (k, t) = (now.k, now.t);
         // The world's inputs are no motor's torques: past saturation, and not what the trips read.
-        let external = crate::feature::world_torques(&run.features, &now.world(&run.plant_model));
+        let external = crate::effect::world_torques(&run.effects, &now.world(&run.plant_model));
         let report = plant.step_with_external(&self.tau_command, external.as_ref());
         if report.any_saturated() {
             let since = *self.saturated_since.get_or_insert_with(|| {

@@ -1,9 +1,9 @@
 //! Whether a run's outcome is already decided, for a run with an [`EarlyStop`] rule (sweeps):
 //! judged at each record tick from the trajectory so far.
 
-use super::pixel_error::pixel_error;
+use super::metrics::pixel_error;
+use super::metrics::{stalled_under, window_stats};
 use super::setup::EarlyStop;
-use super::stall::{stalled_under, window_stats};
 use super::trajectory::Trajectory;
 
 /// The streak an early stop watches: since when (the first sample of the current streak) the

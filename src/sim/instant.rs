@@ -1,6 +1,6 @@
 //! The instant of one physics step, as every subsystem of the loop reads it.
 
-use crate::feature;
+use crate::effect;
 use crate::robot::{JointVector, RobotModel};
 
 /// Physics step `k` at time `t`, with the plant's joint state at its start.
@@ -17,8 +17,8 @@ pub struct Instant {
 }
 
 impl Instant {
-    /// This instant as a world feature sees it, on the plant's `model`.
-    pub fn world<'a>(&'a self, model: &'a RobotModel) -> feature::Instant<'a> {
-        feature::Instant { model, q: &self.q, t: self.t }
+    /// This instant as a world effect sees it, on the plant's `model`.
+    pub fn world<'a>(&'a self, model: &'a RobotModel) -> effect::WorldInstant<'a> {
+        effect::WorldInstant { model, q: &self.q, t: self.t }
     }
 }

@@ -1,34 +1,37 @@
 //! Log, the loop's last subsystem: the [`Trajectory`] so far. Every record period one sample
 //! of the truth (state, true image, true twist) with the servo's and the drive's latest
-//! outputs, and the truth-side samples of the run's features: the online estimate against the
+//! outputs, and the truth-side samples of the run's effects: the online estimate against the
 //! true rig, the safety constraints' margins, the moving target's intended and held poses,
-//! each world feature's message (and, at the end, its metrics).
+//! each world effect's message (and, at the end, its metrics).
 
 use std::sync::Arc;
 
 use nalgebra::Vector6;
 
+use super::camera_path::rms_error_px;
 use super::drive::Drive;
 use super::instant::Instant;
 use super::markers::Markers;
-use super::pixel_error::pixel_error;
+use super::metrics::pixel_error;
 use super::rates::Rates;
 use super::sensing::Sensing;
 use super::servo::Servo;
 use super::setup::RunSetup;
 use super::stop::Stop;
 use super::trajectory::{ConstraintSample, Event, Sample, TargetSample, Trajectory};
-use crate::feature::{Feature, FeatureTrack, RunView};
+use crate::effect::{Effect, EffectTrack, RunView};
 use crate::physics::Plant;
 use crate::robot::kinematics::{frame_jacobian, frame_pose, link_poses};
 use crate::safety::Safety;
-use crate::vision::{observe, PixelNoise};
+use crate::vision::{observe, PixelNoise, StereoRig};
 
 /// The log of one run in progress.
 pub struct Log {
     traj: Trajectory,
     /// Start of a moving target's tracking-error window (s), when the run tracks one.
     track_from_s: Option<f64>,
+    /// RMS error of the law's input pixels against the true pixels at the last law update.
+    estimate_error_px: f64,
 }
 
 impl Log {
@@ -50,15 +53,31 @@ impl Log {
                 constraint_names,
                 constraints: Vec::new(),
                 calibration: Vec::new(),
-                features: run.features.iter().map(|f| FeatureTrack::of(f.as_ref(), capacity)).collect(),
+                effects: run.effects.iter().map(|f| EffectTrack::of(f.as_ref(), capacity)).collect(),
             },
             track_from_s: run.target.as_ref().map(|t| t.spec.track_from()),
+            estimate_error_px: 0.0,
         }
     }
 
-    /// The events so far, for a subsystem to add to.
-    pub fn events(&mut self) -> &mut Vec<Event> {
-        &mut self.traj.events
+    /// Take the events a subsystem gave (none, one or several), in their order.
+    pub fn events(&mut self, events: impl IntoIterator<Item = Event>) {
+        self.traj.events.extend(events);
+    }
+
+    /// At a law update at `now`: how far the pixels the law read (`law_pixels`) are from the
+    /// true pixels the rig that makes the images (`true_rig`) would give (RMS, px), recorded
+    /// with the samples until the next update.
+    pub fn law_input(
+        &mut self,
+        run: &RunSetup,
+        markers: &Markers,
+        now: &Instant,
+        law_pixels: &[f64],
+        true_rig: &StereoRig,
+    ) {
+        let truth = observe(true_rig, &run.marker, &markers.true_pose(run, &now.q), &mut PixelNoise::none());
+        self.estimate_error_px = rms_error_px(law_pixels, &truth);
     }
 
     /// The trajectory so far.
@@ -67,7 +86,7 @@ impl Log {
     }
 
     /// One sample at `now`: the true state and image, the law's and the controller's latest
-    /// outputs, and each feature's truth-side sample.
+    /// outputs, and each effect's truth-side sample.
     pub fn record(
         &mut self,
         run: &RunSetup,
@@ -97,7 +116,7 @@ impl Log {
             right_px: clean.right,
             s: law.s.clone(),
             e: law.e.clone(),
-            estimate_error_px: sensing.estimate_error_px(),
+            estimate_error_px: self.estimate_error_px,
             qd_r: servo.qd_r_at(t).0,
             xdot_r: law.xdot_r.clone(),
             twist,
@@ -108,8 +127,8 @@ impl Log {
             goal: servo.goal(),
         });
         let at = now.world(model);
-        for (feature, track) in run.features.iter().zip(&mut self.traj.features) {
-            track.messages.push(feature.message(&at));
+        for (effect, track) in run.effects.iter().zip(&mut self.traj.effects) {
+            track.messages.push(effect.message(&at));
         }
         if let Some(safety) = &run.safety {
             let state = safety.evaluate(model, &q, t);
@@ -136,22 +155,22 @@ impl Log {
 
     /// The trajectory of the run ended by `stop` (None: it ran its course or was decided),
     /// with the servo's hold time, the drive's final θ̂ and the metrics of each of the run's
-    /// world `features`.
+    /// world `effects`.
     pub fn finish(
         self,
         stop: Option<Stop>,
         hold_s: f64,
         theta_hat: Vec<f64>,
-        features: &[Arc<dyn Feature>],
+        effects: &[Arc<dyn Effect>],
     ) -> Trajectory {
         let mut traj = Trajectory { stop, hold_s, theta_hat, ..self.traj };
-        if !features.is_empty() {
+        if !effects.is_empty() {
             let t: Vec<f64> = traj.samples.iter().map(|s| s.t).collect();
             let errors: Vec<f64> =
                 traj.samples.iter().enumerate().map(|(i, s)| pixel_error(&traj, i, s.goal)).collect();
             let run = RunView { t: &t, pixel_error_px: &errors };
-            for (feature, track) in features.iter().zip(&mut traj.features) {
-                track.metrics = feature.metrics(&run);
+            for (effect, track) in effects.iter().zip(&mut traj.effects) {
+                track.metrics = effect.metrics(&run);
             }
         }
         traj

@@ -5,7 +5,6 @@
 //! [`drive`] and [`log`]; [`plan`] builds every run's [`RunSetup`] once.
 
 pub mod camera_path;
-pub mod constraint_metrics;
 pub mod drive;
 pub mod early_stop;
 pub mod instant;
@@ -13,21 +12,16 @@ pub mod joint_ramp;
 pub mod law_step;
 pub mod log;
 pub mod markers;
-pub mod mechanism;
 pub mod metrics;
-pub mod path_shift;
-pub mod pixel_error;
 pub mod plan;
 pub mod rates;
 pub mod run;
 pub mod sensing;
 pub mod servo;
 pub mod setup;
-pub mod stall;
 pub mod stop;
 pub mod target_goal;
 pub mod target_servo;
-pub mod tracking;
 pub mod trajectory;
 pub mod turned_goal;
 

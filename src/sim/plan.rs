@@ -1,7 +1,7 @@
 //! A solved scenario → the list of runs: each law under every combination of the variant
 //! axes (camera model × the law's own setting × target feed-forward × safety fields off), with
 //! the runtime objects a run needs (its safety fields, its target's path, its online
-//! calibration, its world features) built here once, so nothing is rebuilt later and no error
+//! calibration, its world effects) built here once, so nothing is rebuilt later and no error
 //! waits for a run.
 
 use std::sync::Arc;
@@ -11,15 +11,15 @@ use super::target_goal::target_goal;
 use super::trajectory::Goal;
 
 use crate::calibration::{CalibrationSetup, RigMove};
+use crate::effect::Effect;
 use crate::error::{Error, Result};
-use crate::feature::Feature;
 use crate::laws::registry::{self, LawSettings};
+use crate::moving_target::{TargetPath, TargetSpec};
 use crate::robot::{JointVector, RobotModel};
 use crate::safety::{Safety, SafetySpec};
 use crate::scenario::solve::{model_rig, Endpoint, Solved};
 use crate::scenario::spec::{CameraModelVariant, LawVariantsSpec};
 use crate::scenario::Scenario;
-use crate::target::{TargetPath, TargetSpec};
 use crate::vision::StereoRig;
 
 fn goal(from_t: f64, ep: &Endpoint) -> Goal {
@@ -140,7 +140,7 @@ struct Shared {
     rig_move: Option<RigMove>,
     controller_model: RobotModel,
     q0: JointVector,
-    features: Vec<Arc<dyn Feature>>,
+    effects: Vec<Arc<dyn Effect>>,
 }
 
 impl Shared {
@@ -165,12 +165,12 @@ impl Shared {
         let m = &spec.model;
         let controller_model =
             solved.model.with_scaled_dynamics(m.mass_scale, m.inertia_scale, m.armature_scale);
-        let features = spec
-            .features()
+        let effects = spec
+            .effects()
             .iter()
             .map(|f| f.build(&solved.model).map_err(|reason| scenario.error(f.table(), reason)))
             .collect::<Result<_>>()?;
-        Ok(Shared { goals, rig_move, controller_model, q0: initial.q, features })
+        Ok(Shared { goals, rig_move, controller_model, q0: initial.q, effects })
     }
 }
 
@@ -251,7 +251,7 @@ fn run_setup(scenario: &Scenario, solved: &Solved, shared: &Shared, c: Choice) -
         safety: c.safety.clone(),
         calibration: CalibrationSetup::plan(&spec.calibration, &c.model_rig),
         rig_move: shared.rig_move,
-        features: shared.features.clone(),
+        effects: shared.effects.clone(),
     }
 }
 

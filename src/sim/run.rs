@@ -1,5 +1,5 @@
 //! The multi-rate loop of one run (DESIGN §1) as four subsystems, each owning its state and
-//! its optional features: [`Sensing`] (camera path, feature filter, pixel motion, target
+//! its optional effects: [`Sensing`] (camera path, effect filter, pixel motion, target
 //! stream, online calibration, rig move), [`Servo`] (law, sliding reference, q̇_r ramp, goal
 //! rate, safety fields, holds), [`Drive`] (torque controller, saturation, trips) and [`Log`]
 //! (the trajectory and the truth-side samples). A plain function from a [`RunSetup`] to a
@@ -60,7 +60,7 @@ fn simulate_inner(
 ) -> Result<Trajectory> {
     let mut sim = Simulation::start(run, law)?;
     let mut streak = Streak::default();
-    let features_until = crate::feature::acting_until(&run.features);
+    let effects_until = crate::effect::acting_until(&run.effects);
     let mut stop = None;
     for k in 0..=sim.rates.total {
         if sim.rates.progress_tick(k) {
@@ -74,17 +74,17 @@ fn simulate_inner(
             break;
         }
         if let Some(rule) = &run.early_stop {
-            // Not decided while a world feature may still act (the streak is kept all along).
+            // Not decided while a world effect may still act (the streak is kept all along).
             if sim.rates.record_tick(k)
                 && streak.decided(sim.log.trajectory(), rule)
-                && sim.rates.time(k) >= features_until
+                && sim.rates.time(k) >= effects_until
             {
                 break;
             }
         }
     }
     let (hold_s, theta_hat) = (sim.servo.hold_s(), sim.drive.theta_hat());
-    Ok(sim.log.finish(stop, hold_s, theta_hat, &run.features))
+    Ok(sim.log.finish(stop, hold_s, theta_hat, &run.effects))
 }
 
 /// One run in progress: the plant and the four subsystems around it.
@@ -122,12 +122,19 @@ impl<'a> Simulation<'a> {
         let now = Instant { k, t: rates.time(k), q: self.plant.q(), qd: self.plant.qd() };
         self.drive.check_state(&now)?;
         self.sensing.predict(&now);
-        self.servo.change_setpoint(run, now.t, self.sensing.model_rig(), self.log.events())?;
-        self.sensing.sense(run, &self.markers, &now, rates.camera_tick(k), self.log.events());
+        let change = self.servo.change_setpoint(run, now.t, self.sensing.model_rig())?;
+        self.log.events(change);
+        let frames = self.sensing.sense(run, &self.markers, &now, rates.camera_tick(k));
+        self.log.events(frames);
         self.calibrate();
         if rates.law_tick(k) {
             self.drive.update_gains(run, &now.q);
-            self.servo.update(run, &rates, &self.markers, &now, &mut self.sensing, self.log.events())?;
+            let robot_jacobian = self.markers.model_jacobian(run, &now.q);
+            let input = self.sensing.law_input(&robot_jacobian);
+            let (pixels, true_rig) = (self.sensing.law_pixels(), self.sensing.true_rig());
+            self.log.law_input(run, &self.markers, &now, pixels, true_rig);
+            let hold = self.servo.update(run, &rates, &now, &robot_jacobian, &input)?;
+            self.log.events(hold);
         }
         if rates.control_tick(k) {
             self.drive.update(run, &rates, &now, self.servo.qd_r_at(now.t))?;
@@ -137,7 +144,9 @@ impl<'a> Simulation<'a> {
             self.log.record(run, &self.markers, &now, parts);
         }
         if k < rates.total {
-            self.drive.advance(&mut self.plant, run, &rates, &now, self.log.events())?;
+            let (events, stepped) = self.drive.advance(&mut self.plant, run, &rates, &now);
+            self.log.events(events);
+            stepped?;
         }
         Ok(())
     }

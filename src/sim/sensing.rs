@@ -6,9 +6,7 @@
 
 use nalgebra::Matrix6;
 
-use super::camera_path::{
-    pixel_motion, pixel_motion_with, rms_error_px, CameraPath, PixelMotion, PixelMotionScratch,
-};
+use super::camera_path::{pixel_motion, pixel_motion_with, CameraPath, PixelMotion, PixelMotionScratch};
 use super::instant::Instant;
 use super::markers::Markers;
 use super::rates::Rates;
@@ -18,9 +16,20 @@ use super::trajectory::Event;
 use crate::calibration::OnlineCalibration;
 use crate::control::feature_filter::FeatureFilter;
 use crate::error::Result;
+use crate::moving_target::TargetStream;
 use crate::robot::JointVector;
-use crate::target::TargetStream;
-use crate::vision::{observe, PixelNoise, StereoObservation, StereoRig};
+use crate::vision::{StereoObservation, StereoRig};
+
+/// What sensing hands the servo at a law update (its output port).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LawInput {
+    /// The filtered corner pixels as the law sees them (None: stale or never seen).
+    pub observation: StereoObservation,
+    /// A moving target's desired features and their rate, when the run tracks one.
+    pub feed: Option<TargetFeed>,
+    /// The rig the law sees (the model rig, or the online estimate).
+    pub rig: StereoRig,
+}
 
 /// The sensing side of one run in progress.
 pub struct Sensing {
@@ -33,8 +42,6 @@ pub struct Sensing {
     q_prev: JointVector,
     /// The filtered pixels at the last law update (a buffer kept between updates).
     pixels: Vec<f64>,
-    /// RMS error of the law's input pixels against the true pixels at the last update.
-    estimate_error_px: f64,
     /// The rig the law sees (`run.model_rig`, or the online estimate) and the rig that makes
     /// the images (`run.true_rig`, until a rig move).
     model_rig: StereoRig,
@@ -89,7 +96,6 @@ impl Sensing {
             pixel_scratch: PixelMotionScratch::default(),
             q_prev: run.q0,
             pixels: Vec::new(),
-            estimate_error_px: 0.0,
             model_rig,
             true_rig: run.true_rig,
             online,
@@ -112,20 +118,21 @@ impl Sensing {
     }
 
     /// The true rig moved when its time has come; a frame exposed when `camera_tick`; the
-    /// frames due delivered to the filters.
+    /// frames due delivered to the filters. Gives the events of the frames (lost corners,
+    /// dropped or stale frames).
     pub fn sense(
         &mut self,
         run: &RunSetup,
         markers: &Markers,
         now: &Instant,
         camera_tick: bool,
-        events: &mut Vec<Event>,
-    ) {
+    ) -> Vec<Event> {
         let (k, t) = (now.k, now.t);
+        let mut events = Vec::new();
         self.move_rig(run, t);
         if camera_tick {
             let pose = markers.true_pose(run, &now.q);
-            self.camera.expose(k, t, &pose, events);
+            self.camera.expose(k, t, &pose, &mut events);
             if let Some(target) = &mut self.target {
                 target.expose(k, t);
             }
@@ -133,10 +140,11 @@ impl Sensing {
                 online.exposed(t, &now.q);
             }
         }
-        self.camera.deliver(k, t, &mut self.filter, events);
+        self.camera.deliver(k, t, &mut self.filter, &mut events);
         if let Some(target) = &mut self.target {
             target.deliver(k);
         }
+        events
     }
 
     /// The true rig moves when the scenario's time for it has come (the controller is not told).
@@ -164,36 +172,34 @@ impl Sensing {
         self.online.as_mut().is_some_and(OnlineCalibration::take_first_fit)
     }
 
-    /// What the law reads at an update at `now`: the filtered pixels as the law sees them
-    /// (stale corners left out). Also measures the estimate against the truth and refreshes the
-    /// pixel motion at the controller's marker Jacobian `robot_jacobian`.
-    pub fn law_input(
-        &mut self,
-        run: &RunSetup,
-        markers: &Markers,
-        now: &Instant,
-        robot_jacobian: &Matrix6<f64>,
-    ) -> StereoObservation {
+    /// Sensing's output at a law update: the filtered pixels as the law sees them (stale
+    /// corners left out), a moving target's feed (which takes its restart flag) and the rig the
+    /// law sees. Also refreshes the pixel motion at the controller's marker Jacobian
+    /// `robot_jacobian`, for the filter's predictions until the next update.
+    pub fn law_input(&mut self, robot_jacobian: &Matrix6<f64>) -> LawInput {
         let mut values = std::mem::take(&mut self.pixels);
         self.filter.values_into(&mut values);
-        let truth =
-            observe(&self.true_rig, &run.marker, &markers.true_pose(run, &now.q), &mut PixelNoise::none());
-        self.estimate_error_px = rms_error_px(&values, &truth);
-        let current = self.camera.observation(&values);
+        let observation = self.camera.observation(&values);
         if let Ok(m) = pixel_motion_with(&self.model_rig, &values, robot_jacobian, &mut self.pixel_scratch) {
             self.pixel_motion = m;
         }
         self.pixels = values;
-        current
+        LawInput { observation, feed: self.target_feed(), rig: self.model_rig }
     }
 
     /// The target's desired features and their rate now, and whether a re-acquisition
     /// restarted its filter since the last call; None without a target.
-    pub fn target_feed(&mut self) -> Option<TargetFeed> {
+    fn target_feed(&mut self) -> Option<TargetFeed> {
         let target = self.target.as_mut()?;
         let restarted = target.take_restart();
         let (desired, rate) = target.desired();
         Some(TargetFeed { restarted, desired, rate })
+    }
+
+    /// The filtered pixels the law read at its last update (16 coordinates, left then right;
+    /// empty before the first).
+    pub fn law_pixels(&self) -> &[f64] {
+        &self.pixels
     }
 
     /// The rig the law sees.
@@ -204,11 +210,6 @@ impl Sensing {
     /// The rig that makes the images now.
     pub fn true_rig(&self) -> &StereoRig {
         &self.true_rig
-    }
-
-    /// RMS error of the law's input pixels against the truth at the last law update (px).
-    pub fn estimate_error_px(&self) -> f64 {
-        self.estimate_error_px
     }
 
     /// The online estimator, when the run has one.

@@ -4,14 +4,13 @@
 //! (setpoint changes, a moving target's goal and its rate), the safety fields added to q̇_r,
 //! and the holds when the law has no usable output live here.
 
-use nalgebra::DVector;
+use nalgebra::{DVector, Matrix6};
 
 use super::instant::Instant;
 use super::joint_ramp::JointRamp;
 use super::law_step::{law_step, LawScratch, LawStep, LawStepInput};
-use super::markers::Markers;
 use super::rates::Rates;
-use super::sensing::Sensing;
+use super::sensing::LawInput;
 use super::setup::RunSetup;
 use super::stop::Stop;
 use super::target_servo::GoalRate;
@@ -106,16 +105,16 @@ impl<'a> Servo<'a> {
 
     /// Move to the next goal when its time has come (Test 4's setpoint change), through the
     /// rig the law sees.
+    /// Gives the event of the change, if one came.
     pub fn change_setpoint(
         &mut self,
         run: &RunSetup,
         t: f64,
         rig: &StereoRig,
-        events: &mut Vec<Event>,
-    ) -> std::result::Result<(), Stop> {
+    ) -> std::result::Result<Option<Event>, Stop> {
         let goals = &run.goals;
         if self.goal + 1 >= goals.len() || t + 1e-12 < goals[self.goal + 1].from_t {
-            return Ok(());
+            return Ok(None);
         }
         self.goal += 1;
         let next = &goals[self.goal];
@@ -126,8 +125,7 @@ impl<'a> Servo<'a> {
             error: e.to_string(),
         })?;
         self.reference.restart();
-        events.push(Event { t, kind: EventKind::SetpointChange, detail: format!("goal → {}", next.name) });
-        Ok(())
+        Ok(Some(Event { t, kind: EventKind::SetpointChange, detail: format!("goal → {}", next.name) }))
     }
 
     /// The goal in force set afresh through a new estimate of the rig (its desired pixels
@@ -142,30 +140,28 @@ impl<'a> Servo<'a> {
         self.reference.restart();
     }
 
-    /// One law update at `now` from what `sensing` hands it; a hold when the law has no
-    /// usable output, a stop when the hold lasts too long.
+    /// One law update at `now` from sensing's output `input`, with the controller's marker
+    /// Jacobian `robot_jacobian` at `now`; a hold when the law has no usable output (its event
+    /// when the hold begins), a stop when the hold lasts too long.
     pub fn update(
         &mut self,
         run: &RunSetup,
         rates: &Rates,
-        markers: &Markers,
         now: &Instant,
-        sensing: &mut Sensing,
-        events: &mut Vec<Event>,
-    ) -> std::result::Result<(), Stop> {
+        robot_jacobian: &Matrix6<f64>,
+        input: &LawInput,
+    ) -> std::result::Result<Option<Event>, Stop> {
         let dt = rates.law_dt_s();
-        let robot_jacobian = markers.model_jacobian(run, &now.q);
-        let current = sensing.law_input(run, markers, now, &robot_jacobian);
-        let feed = sensing.target_feed();
-        let ctx = LawContext { rig: sensing.model_rig(), marker: &run.marker };
-        let goal_rate = match (&mut self.target, &feed) {
-            (Some(target), Some(feed)) => target.update_goal(self.law.as_mut(), &ctx, &current, now.t, feed),
+        let current = &input.observation;
+        let ctx = LawContext { rig: &input.rig, marker: &run.marker };
+        let goal_rate = match (&mut self.target, &input.feed) {
+            (Some(target), Some(feed)) => target.update_goal(self.law.as_mut(), &ctx, current, now.t, feed),
             _ => Ok(None),
         };
         let qd_field = self.safety.map(|s| s.field(&run.controller_model, &now.q, now.t));
         let step = goal_rate.and_then(|goal_rate| {
             let input = LawStepInput {
-                robot_jacobian: &robot_jacobian,
+                robot_jacobian,
                 qd: &now.qd,
                 controller: &run.controller,
                 max_speeds: &self.max_speeds,
@@ -175,13 +171,15 @@ impl<'a> Servo<'a> {
                 goal_rate: goal_rate.as_ref(),
                 qd_field: qd_field.as_ref(),
             };
-            law_step(self.law.as_ref(), &ctx, &current, &self.reference, &input, &mut self.scratch)
+            law_step(self.law.as_ref(), &ctx, current, &self.reference, &input, &mut self.scratch)
         });
         match step {
-            Ok(step) => self.accept(step, now.t, dt),
-            Err(e) => self.hold(run, rates, now, &e, events)?,
+            Ok(step) => {
+                self.accept(step, now.t, dt);
+                Ok(None)
+            }
+            Err(e) => self.hold(run, rates, now, &e),
         }
-        Ok(())
     }
 
     /// Ramp q̇_r from where it is at `t` towards `target` over `dt`, no faster than the rated
@@ -208,18 +206,19 @@ impl<'a> Servo<'a> {
     }
 
     /// No usable step: bring q̇_r to zero over the law period (an event when the hold
-    /// begins); a stop once it has lasted longer than the scenario allows.
+    /// begins); a stop once it has lasted longer than the scenario allows (never at the step
+    /// the hold begins, so no event is lost to a stop).
     fn hold(
         &mut self,
         run: &RunSetup,
         rates: &Rates,
         now: &Instant,
         why: &Error,
-        events: &mut Vec<Event>,
-    ) -> std::result::Result<(), Stop> {
+    ) -> std::result::Result<Option<Event>, Stop> {
         let (k, t, dt) = (now.k, now.t, rates.law_dt_s());
+        let mut event = None;
         let since = *self.hold_since.get_or_insert_with(|| {
-            events.push(Event { t, kind: EventKind::LawHold, detail: why.to_string() });
+            event = Some(Event { t, kind: EventKind::LawHold, detail: why.to_string() });
             k
         });
         self.ramp_to(t, JointVector::zeros(), dt);
@@ -231,7 +230,7 @@ impl<'a> Servo<'a> {
             });
         }
         self.hold_s += dt;
-        Ok(())
+        Ok(event)
     }
 
     /// q̇_r and q̈_r at `t` (the ramp between law updates).

@@ -1,6 +1,6 @@
 //! Everything one run needs, as runtime values: what `plan` builds from a solved scenario and
 //! what `simulate` consumes. The objects runs share are built by `plan` once (the safety
-//! fields, a target's path, the online estimator's initial guess, the world features); a
+//! fields, a target's path, the online estimator's initial guess, the world effects); a
 //! run's start builds only its own state from them (filters, the target's stream, the
 //! estimator).
 
@@ -11,13 +11,13 @@ use super::trajectory::Goal;
 use crate::calibration::{CalibrationSetup, RigMove};
 use crate::control::feature_filter::FeatureFilterSpec;
 use crate::control::ControllerSpec;
-use crate::feature::Feature;
+use crate::effect::Effect;
 use crate::laws::registry::LawSettings;
+use crate::moving_target::{TargetPath, TargetSpec};
 use crate::physics::PlantConfig;
 use crate::robot::{JointVector, RobotModel};
 use crate::safety::Safety;
 use crate::scenario::spec::{FaultSpec, NoiseSpec, TimingSpec};
-use crate::target::{TargetPath, TargetSpec};
 use crate::vision::{Marker, StereoRig};
 
 /// One run, owned, so runs can go to threads independently.
@@ -71,9 +71,9 @@ pub struct RunSetup {
     /// Safety fields after the law, and the constraints they measure (built from the
     /// scenario's `[safety]`, checked); None: none.
     pub safety: Option<Safety>,
-    /// The scenario's optional world features (`ScenarioSpec::features`), built once;
+    /// The scenario's optional world effects (`ScenarioSpec::effects`), built once;
     /// empty: none.
-    pub features: Vec<Arc<dyn Feature>>,
+    pub effects: Vec<Arc<dyn Effect>>,
 }
 
 /// A run's moving target: the scenario's `[target]` and its path.

@@ -5,8 +5,8 @@ use nalgebra::Vector2;
 
 use super::trajectory::Goal;
 use crate::error::Result;
+use crate::moving_target::{TargetPath, TargetSpec};
 use crate::scenario::Scenario;
-use crate::target::{TargetPath, TargetSpec};
 use crate::vision::{observe, Marker, PixelNoise, StereoRig};
 
 /// How often the target's path is checked to stay in view (s).

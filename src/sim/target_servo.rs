@@ -15,8 +15,8 @@ use nalgebra::DVector;
 use crate::error::Result;
 use crate::laws::euler::wrap_angle;
 use crate::laws::{Law, LawContext};
-use crate::target::stream::observation_of;
-use crate::target::TargetSpec;
+use crate::moving_target::stream::observation_of;
+use crate::moving_target::TargetSpec;
 use crate::vision::StereoObservation;
 
 /// The step of the goal's finite difference (s): well below the target's time scales, well

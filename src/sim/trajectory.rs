@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::stop::Stop;
 use crate::calibration::EstimateSample;
-use crate::feature::FeatureTrack;
+use crate::effect::EffectTrack;
 use crate::robot::JointVector;
 
 /// One recorded instant.
@@ -212,9 +212,9 @@ pub struct Trajectory {
     /// With safety fields: every constraint's margin at each sample (the same length as
     /// `samples`); empty otherwise.
     pub constraints: Vec<ConstraintSample>,
-    /// Each world feature's channel and metrics ([`crate::feature`]), in the scenario's
+    /// Each world effect's channel and metrics ([`crate::effect`]), in the scenario's
     /// order; empty without any.
-    pub features: Vec<FeatureTrack>,
+    pub effects: Vec<EffectTrack>,
 }
 
 /// The constraints at one recorded instant, in [`Trajectory::constraint_names`] order.

@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 
 use super::runs::Ran;
 use super::shard::{shard_samples, shard_stem, ShardInfo};
-use super::table::{header, Row};
+use super::table::{header, CsvRow};
 use crate::error::{Error, Result};
 
 /// What a checkpoint belongs to: a rerun resumes it only if every field matches.
@@ -203,7 +203,7 @@ impl Checkpoint {
         shard_samples(self.key.samples_total, self.key.shard, self.key.shards).split_off(self.done.len())
     }
 
-    /// Append sample `sample`'s rows (in [`Row::order`]) and, once they are synced, its
+    /// Append sample `sample`'s rows (in [`CsvRow::order`]) and, once they are synced, its
     /// manifest line. `recordings` is how many MCAP files it wrote (before this call).
     pub fn append(&mut self, sample: usize, ran: &Ran, recordings: usize) -> Result<()> {
         let expected = self.remaining().first().copied();
@@ -269,7 +269,7 @@ fn check_prefix(path: &Path, text: &str, len: u64, done: &[SampleDone]) -> Resul
     }
     for d in done {
         for _ in 0..d.rows {
-            let row = lines.next().and_then(Row::parse);
+            let row = lines.next().and_then(CsvRow::parse);
             if row.as_ref().map(|r| r.get("sample")) != Some(d.sample.to_string().as_str()) {
                 return Err(corrupt(format!("sample {}'s rows", d.sample)));
             }

@@ -12,7 +12,7 @@ use super::axes::{bin_of, bins_of_range, AxisClass, BINS, BIN_DEG};
 use super::checkpoint::partial_files;
 use super::shard::{read_shard, shard_stem, Requested, ShardInfo};
 use super::stats::{percentile, wilson95};
-use super::table::{csv_text, Row};
+use super::table::{csv_text, CsvRow};
 use crate::error::{Error, Result};
 use crate::plot::style::{law_colour, write_png, FONT};
 use crate::record::write_atomically;
@@ -32,7 +32,7 @@ pub struct Coverage {
 }
 
 /// Count the distinct samples per class and bin, and name the requested bins left empty.
-pub fn coverage(rows: &[Row], undrawn: usize, requested: Option<&Requested>) -> Coverage {
+pub fn coverage(rows: &[CsvRow], undrawn: usize, requested: Option<&Requested>) -> Coverage {
     let mut seen = std::collections::BTreeSet::new();
     let mut pairs: BTreeMap<String, Vec<usize>> =
         AxisClass::ALL.iter().map(|c| (c.as_str().to_string(), vec![0; BINS])).collect();
@@ -122,14 +122,14 @@ pub struct SweepSummary {
 }
 
 /// The key of a row in the summary: `law`, or `law-variant` for a non-nominal variant.
-pub fn run_key(row: &Row) -> String {
+pub fn run_key(row: &CsvRow) -> String {
     match row.get("variant") {
         "nominal" => row.get("law").to_string(),
         v => format!("{}-{v}", row.get("law")),
     }
 }
 
-fn failure_counts(rows: &[&Row]) -> BTreeMap<String, usize> {
+fn failure_counts(rows: &[&CsvRow]) -> BTreeMap<String, usize> {
     let mut out = BTreeMap::new();
     for r in rows.iter().filter(|r| !r.get("failure").is_empty()) {
         *out.entry(r.get("failure").to_string()).or_insert(0) += 1;
@@ -142,10 +142,10 @@ pub fn summarise(
     sweep: &str,
     samples: usize,
     shards: usize,
-    rows: &[Row],
+    rows: &[CsvRow],
     coverage: Coverage,
 ) -> SweepSummary {
-    let mut groups: BTreeMap<String, Vec<&Row>> = BTreeMap::new();
+    let mut groups: BTreeMap<String, Vec<&CsvRow>> = BTreeMap::new();
     for r in rows {
         groups.entry(run_key(r)).or_default().push(r);
     }
@@ -153,7 +153,7 @@ pub fn summarise(
         .into_iter()
         .map(|(key, rs)| {
             let count = |s: &str| rs.iter().filter(|r| r.get("status") == s).count();
-            let converged: Vec<&&Row> = rs.iter().filter(|r| r.get("status") == "converged").collect();
+            let converged: Vec<&&CsvRow> = rs.iter().filter(|r| r.get("status") == "converged").collect();
             let spread = |col: &str| {
                 let v: Vec<f64> = converged.iter().filter_map(|r| r.number(col)).collect();
                 Spread { p50: percentile(&v, 0.5), p90: percentile(&v, 0.9) }
@@ -253,7 +253,7 @@ pub fn merge(dir: &Path) -> Result<Merged> {
         ));
     }
     let info = first.expect("n ≥ 1 shards read");
-    rows.sort_by(Row::order);
+    rows.sort_by(CsvRow::order);
     let covered = coverage(&rows, undrawn, info.requested.as_ref());
     let summary = summarise(&info.sweep, info.samples_total, n, &rows, covered);
     let csv = dir.join("sweep.csv");
@@ -267,7 +267,7 @@ pub fn merge(dir: &Path) -> Result<Merged> {
 }
 
 /// Success rate per law against a binned column.
-fn success_by(rows: &[Row], column: &str, edges: &[f64]) -> BTreeMap<String, Vec<Option<f64>>> {
+fn success_by(rows: &[CsvRow], column: &str, edges: &[f64]) -> BTreeMap<String, Vec<Option<f64>>> {
     let mut out: BTreeMap<String, Vec<(usize, usize)>> = BTreeMap::new();
     for r in rows {
         let Some(x) = r.number(column) else { continue };
@@ -323,7 +323,7 @@ fn rate_chart(
     })
 }
 
-fn failure_map(file: &Path, rows: &[Row]) -> Result<()> {
+fn failure_map(file: &Path, rows: &[CsvRow]) -> Result<()> {
     write_png(file, (900, 600), |root| {
         let mut chart = ChartBuilder::on(root)
             .caption("Where runs fail: relative rotation vs rotation about the optical axis", (FONT, 20))
@@ -337,7 +337,7 @@ fn failure_map(file: &Path, rows: &[Row]) -> Result<()> {
             .y_desc("about the optical axis (deg)")
             .label_style((FONT, 15))
             .draw()?;
-        let point = |r: &Row| Some((r.number("rotation_deg")?, r.number("optical_axis_rotation_deg")?));
+        let point = |r: &CsvRow| Some((r.number("rotation_deg")?, r.number("optical_axis_rotation_deg")?));
         chart.draw_series(
             rows.iter()
                 .filter(|r| r.get("status") == "converged")
@@ -355,7 +355,7 @@ fn failure_map(file: &Path, rows: &[Row]) -> Result<()> {
 
 /// The sweep's figures: success rate against the relative rotation and against the rotation
 /// about the optical axis, per law; and where the failures sit.
-pub fn figures(dir: &Path, rows: &[Row]) -> Result<Vec<PathBuf>> {
+pub fn figures(dir: &Path, rows: &[CsvRow]) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(dir).map_err(io(dir))?;
     let rot: Vec<f64> = (0..=12).map(|i| 15.0 * i as f64).collect();
     let oa: Vec<f64> = (0..=12).map(|i| -180.0 + 30.0 * i as f64).collect();
@@ -381,7 +381,7 @@ pub fn figures(dir: &Path, rows: &[Row]) -> Result<Vec<PathBuf>> {
     // Per axis class, in 10° bins (only the classes the sweep drew).
     let bins: Vec<f64> = (0..=BINS).map(|i| BIN_DEG * i as f64).collect();
     for class in AxisClass::ALL {
-        let of_class: Vec<Row> =
+        let of_class: Vec<CsvRow> =
             rows.iter().filter(|r| r.get("axis_class") == class.as_str()).cloned().collect();
         if of_class.is_empty() {
             continue;

@@ -9,7 +9,7 @@ use rayon::prelude::*;
 
 use super::sample::{draw, PoseWorld, SamplePoses, Undrawn};
 use super::spec::SweepFile;
-use super::table::Row;
+use super::table::CsvRow;
 use super::variant::{variants, Variant};
 use crate::error::Result;
 use crate::scenario::solve::{model_rig, solve};
@@ -30,12 +30,12 @@ pub struct Kept {
 }
 
 /// One sample's rows, each with its run when kept; or the sample no draw could make.
-type SampleRuns = std::result::Result<Vec<(Row, Option<Kept>)>, Undrawn>;
+type SampleRuns = std::result::Result<Vec<(CsvRow, Option<Kept>)>, Undrawn>;
 
 /// What a block of samples gave.
 pub struct Ran {
     /// Every row, in order: sample, law, variant.
-    pub rows: Vec<Row>,
+    pub rows: Vec<CsvRow>,
     /// The runs `keep` selected, with their trajectories.
     pub kept: Vec<Kept>,
     /// The samples no draw could make (no rows), in index order.
@@ -142,12 +142,12 @@ impl Prepared {
                 let setup = self.setup(t, &s, v);
                 let traj = simulate(&setup)?;
                 let m = evaluate(&traj, &self.sweep.base.spec.convergence, w, h);
-                let row = Row::new(&s, &setup.law, v, &m);
+                let row = CsvRow::new(&s, &setup.law, v, &m);
                 let name = format!("sample-{i}-{}-{}", setup.law, setup.variant);
                 out.push((row, keep(&m).then_some(Kept { name, setup, trajectory: traj })));
             }
         }
-        out.sort_by(|a, b| Row::order(&a.0, &b.0));
+        out.sort_by(|a, b| CsvRow::order(&a.0, &b.0));
         Ok(Ok(out))
     }
 
@@ -173,7 +173,7 @@ impl Prepared {
         for r in per_sample {
             ran.add(r?);
         }
-        ran.rows.sort_by(Row::order);
+        ran.rows.sort_by(CsvRow::order);
         Ok(ran)
     }
 

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::axes::AxisClass;
-use super::table::{header, Row};
+use super::table::{header, CsvRow};
 use crate::error::{Error, Result};
 
 /// What a shard's `.json` records.
@@ -74,7 +74,7 @@ fn bad(path: &Path, reason: String) -> Error {
 }
 
 /// Read a shard's info and rows, checking that they agree; None if either file is missing.
-pub fn read_shard(dir: &Path, k: usize, n: usize) -> Result<Option<(ShardInfo, Vec<Row>)>> {
+pub fn read_shard(dir: &Path, k: usize, n: usize) -> Result<Option<(ShardInfo, Vec<CsvRow>)>> {
     let stem = shard_stem(dir, k, n);
     let (json, csv) = (stem.with_extension("json"), stem.with_extension("csv"));
     if !json.exists() || !csv.exists() {
@@ -89,7 +89,7 @@ pub fn read_shard(dir: &Path, k: usize, n: usize) -> Result<Option<(ShardInfo, V
     }
     let rows = lines
         .enumerate()
-        .map(|(i, l)| Row::parse(l).ok_or_else(|| bad(&csv, format!("line {}: malformed row", i + 2))))
+        .map(|(i, l)| CsvRow::parse(l).ok_or_else(|| bad(&csv, format!("line {}: malformed row", i + 2))))
         .collect::<Result<Vec<_>>>()?;
     if rows.len() != info.runs || info.shard != k || info.shards != n {
         return Err(bad(

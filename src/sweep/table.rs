@@ -53,7 +53,7 @@ fn metric_cell(fields: &toml_edit::DocumentMut, name: &str) -> String {
 
 /// One run's line.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Row {
+pub struct CsvRow {
     /// The CSV cells, formatted.
     pub cells: Vec<String>,
 }
@@ -78,10 +78,10 @@ fn quote(s: &str) -> String {
     }
 }
 
-impl Row {
+impl CsvRow {
     /// The row of one run: the sample's cells, the run's metric columns read by name from
     /// its serialized metrics ([`METRIC_COLUMNS`]), then the variant's parameters.
-    pub fn new(s: &SamplePoses, law: &str, v: &Variant, m: &Metrics) -> Row {
+    pub fn new(s: &SamplePoses, law: &str, v: &Variant, m: &Metrics) -> CsvRow {
         let sample = [
             s.index.to_string(),
             law.to_string(),
@@ -100,7 +100,7 @@ impl Row {
             v.lambda_m.map(num).unwrap_or_default(),
             v.latency_s.map(num).unwrap_or_default(),
         ];
-        Row { cells: sample.into_iter().chain(metrics).chain(variant).collect() }
+        CsvRow { cells: sample.into_iter().chain(metrics).chain(variant).collect() }
     }
 
     /// The line as written.
@@ -108,8 +108,8 @@ impl Row {
         self.cells.join(",")
     }
 
-    /// Parse a written line (the inverse of [`Row::line`]).
-    pub fn parse(line: &str) -> Option<Row> {
+    /// Parse a written line (the inverse of [`CsvRow::line`]).
+    pub fn parse(line: &str) -> Option<CsvRow> {
         let mut cells = Vec::new();
         let mut cur = String::new();
         let mut chars = line.chars().peekable();
@@ -133,7 +133,7 @@ impl Row {
             }
         }
         cells.push(cur);
-        (cells.len() == COLUMNS.len()).then_some(Row { cells })
+        (cells.len() == COLUMNS.len()).then_some(CsvRow { cells })
     }
 
     /// A cell by column name.
@@ -148,8 +148,8 @@ impl Row {
     }
 
     /// Sort order: sample (numerically), law, variant.
-    pub fn order(a: &Row, b: &Row) -> Ordering {
-        let sample = |r: &Row| r.cells[0].parse::<usize>().unwrap_or(usize::MAX);
+    pub fn order(a: &CsvRow, b: &CsvRow) -> Ordering {
+        let sample = |r: &CsvRow| r.cells[0].parse::<usize>().unwrap_or(usize::MAX);
         sample(a)
             .cmp(&sample(b))
             .then_with(|| a.cells[1].cmp(&b.cells[1]))
@@ -163,7 +163,7 @@ pub fn header() -> String {
 }
 
 /// A whole CSV text: the header and the rows.
-pub fn csv_text(rows: &[Row]) -> String {
+pub fn csv_text(rows: &[CsvRow]) -> String {
     let mut out = header();
     out.push('\n');
     for r in rows {
@@ -198,8 +198,8 @@ mod tests {
     fn quoted_reasons_round_trip() {
         let mut cells: Vec<String> = COLUMNS.iter().map(|c| c.to_string()).collect();
         cells[9] = quote("time ran out, with \"2 px\" error");
-        let row = Row { cells };
-        assert_eq!(Row::parse(&row.line()), Some(row.clone()));
+        let row = CsvRow { cells };
+        assert_eq!(CsvRow::parse(&row.line()), Some(row.clone()));
         assert_eq!(row.get("reason"), "\"time ran out, with \"\"2 px\"\" error\"");
     }
 }

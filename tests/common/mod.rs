@@ -90,7 +90,7 @@ pub fn run_spec(law: &str, duration_s: f64) -> RunSetup {
         safety: None,
         calibration: None,
         rig_move: None,
-        features: Vec::new(),
+        effects: Vec::new(),
     }
 }
 

@@ -131,7 +131,7 @@ impl TargetPath {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::target::spec::SegmentKind;
+    use crate::moving_target::spec::SegmentKind;
 
     fn seg(kind: SegmentKind, duration_s: f64) -> TargetSegmentSpec {
         TargetSegmentSpec::new(kind, duration_s)

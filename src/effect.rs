@@ -1,15 +1,15 @@
-//! Optional world features: a scenario table that acts on the plant as a world input, records
+//! Optional world effects: a scenario table that acts on the plant as a world input, records
 //! its own channel and reports its own metrics, plugged into the loop through two traits so
 //! that a new one lives in its own module (see `src/disturbance/` and
 //! `examples/custom_table.rs`).
 //!
-//! A feature's spec ([`FeatureSpec`]) is a field of the scenario listed by
-//! `ScenarioSpec::features`; `validate` checks every one and `plan` builds every one once
-//! into a [`Feature`]. In the run, drive adds each feature's joint torques to the plant's
-//! (past saturation: they are no motor's), log records each feature's message at every
-//! recorded sample, and at the end each feature turns the run into its metrics. The
-//! recording writes each feature's messages on its own channel, which the reader reads back
-//! as a [`FeatureTrack`]; the metrics go into `summary.json` by name.
+//! An effect's spec ([`EffectSpec`]) is a field of the scenario listed by
+//! `ScenarioSpec::effects`; `validate` checks every one and `plan` builds every one once
+//! into an [`Effect`]. In the run, drive adds each effect's joint torques to the plant's
+//! (past saturation: they are no motor's), log records each effect's message at every
+//! recorded sample, and at the end each effect turns the run into its metrics. The
+//! recording writes each effect's messages on its own channel, which the reader reads back
+//! as a [`EffectTrack`]; the metrics go into `summary.json` by name.
 
 use std::collections::BTreeMap;
 use std::fmt::Debug;
@@ -20,8 +20,8 @@ use serde_json::Value;
 use crate::field_check::FieldCheck;
 use crate::robot::{JointVector, RobotModel};
 
-/// A feature's scenario table, deserialized.
-pub trait FeatureSpec: Debug + Send + Sync {
+/// An effect's scenario table, deserialized.
+pub trait EffectSpec: Debug + Send + Sync {
     /// Its table's name in the scenario (e.g. `disturbance`), where errors of its build point.
     fn table(&self) -> &'static str;
     /// Its fields' validity in a scenario of `duration_s` simulated seconds; a failing field
@@ -32,12 +32,12 @@ pub trait FeatureSpec: Debug + Send + Sync {
     fn metric_names(&self) -> &'static [&'static str];
     /// The runtime object of one run on the plant's `model`; Err with the reason (the
     /// scenario's model lacks a frame it needs, say).
-    fn build(&self, model: &RobotModel) -> std::result::Result<Arc<dyn Feature>, String>;
+    fn build(&self, model: &RobotModel) -> std::result::Result<Arc<dyn Effect>, String>;
 }
 
-/// One instant of a run as a feature sees it.
+/// One instant of a run as an effect sees it.
 #[derive(Debug, Clone, Copy)]
-pub struct Instant<'a> {
+pub struct WorldInstant<'a> {
     /// The plant's own model (the truth, not the controller's nominal one).
     pub model: &'a RobotModel,
     /// Joint angles (rad).
@@ -46,7 +46,7 @@ pub struct Instant<'a> {
     pub t: f64,
 }
 
-/// What a whole run gives a feature's metrics, one entry per recorded sample.
+/// What a whole run gives an effect's metrics, one entry per recorded sample.
 #[derive(Debug, Clone, Copy)]
 pub struct RunView<'a> {
     /// Sample times (s).
@@ -57,28 +57,28 @@ pub struct RunView<'a> {
     pub pixel_error_px: &'a [f64],
 }
 
-/// A feature of one run, built once by `plan` and shared read-only by the loop.
-pub trait Feature: Debug + Send + Sync {
+/// An effect of one run, built once by `plan` and shared read-only by the loop.
+pub trait Effect: Debug + Send + Sync {
     /// The topic of its channel (e.g. `/disturbance`).
     fn topic(&self) -> &'static str;
     /// Its message's schema name (e.g. `vs6d.Disturbance`) and JSON Schema document.
     fn schema(&self) -> (&'static str, Value);
     /// The generalized joint torques the world exerts through it now (N·m); None when it
     /// does not act, and the plant then steps exactly as without it.
-    fn joint_torques(&self, at: &Instant) -> Option<JointVector>;
+    fn joint_torques(&self, at: &WorldInstant) -> Option<JointVector>;
     /// The time after which it no longer acts (s; ∞ if it may act to the end): a run that
     /// may stop once its outcome is decided (a sweep's) runs at least this long.
     fn acts_until(&self) -> f64;
     /// Its message at one recorded sample.
-    fn message(&self, at: &Instant) -> Value;
-    /// Its metrics over the whole run: every name of [`FeatureSpec::metric_names`], None
-    /// for one the run has no value of (it ended before the feature acted, say).
+    fn message(&self, at: &WorldInstant) -> Value;
+    /// Its metrics over the whole run: every name of [`EffectSpec::metric_names`], None
+    /// for one the run has no value of (it ended before the effect acted, say).
     fn metrics(&self, run: &RunView) -> BTreeMap<String, Option<f64>>;
 }
 
-/// What one feature recorded in a run: its channel and its metrics.
+/// What one effect recorded in a run: its channel and its metrics.
 #[derive(Debug, Clone, PartialEq, Default)]
-pub struct FeatureTrack {
+pub struct EffectTrack {
     /// The channel's topic.
     pub topic: String,
     /// The schema name.
@@ -91,12 +91,12 @@ pub struct FeatureTrack {
     pub metrics: BTreeMap<String, Option<f64>>,
 }
 
-impl FeatureTrack {
-    /// The empty track of `feature`, with room for `samples` messages.
-    pub fn of(feature: &dyn Feature, samples: usize) -> FeatureTrack {
-        let (schema_name, schema) = feature.schema();
-        FeatureTrack {
-            topic: feature.topic().to_string(),
+impl EffectTrack {
+    /// The empty track of `effect`, with room for `samples` messages.
+    pub fn of(effect: &dyn Effect, samples: usize) -> EffectTrack {
+        let (schema_name, schema) = effect.schema();
+        EffectTrack {
+            topic: effect.topic().to_string(),
             schema_name: schema_name.to_string(),
             schema,
             messages: Vec::with_capacity(samples),
@@ -105,17 +105,26 @@ impl FeatureTrack {
     }
 }
 
-/// The key of a feature channel's MCAP channel metadata that marks it as one (its value is
-/// `"true"`): the reader takes only marked channels as features and skips other unknown
+/// The key of an effect channel's MCAP channel metadata that marks it as one (its value is
+/// `"true"`): the reader takes only marked channels as effects and skips other unknown
 /// topics, as it always has.
-pub const CHANNEL_MARK: &str = "vs6d.feature";
+pub const CHANNEL_MARK: &str = "vs6d.effect";
 
-/// The time until which any of `features` may act (s; 0 without any).
-pub fn acting_until(features: &[Arc<dyn Feature>]) -> f64 {
-    features.iter().map(|f| f.acts_until()).fold(0.0, f64::max)
+/// The mark recordings written before the world effects had their name carried
+/// (`vs6d.feature`); the reader takes it as [`CHANNEL_MARK`].
+pub const EARLIER_CHANNEL_MARK: &str = "vs6d.feature";
+
+/// Whether an MCAP channel's `metadata` marks it as a world effect's.
+pub fn is_marked(metadata: &std::collections::BTreeMap<String, String>) -> bool {
+    [CHANNEL_MARK, EARLIER_CHANNEL_MARK].iter().any(|k| metadata.get(*k).is_some_and(|v| v == "true"))
 }
 
-/// The generalized torques of every feature acting at `at`, summed; None when none acts.
-pub fn world_torques(features: &[Arc<dyn Feature>], at: &Instant) -> Option<JointVector> {
-    features.iter().filter_map(|f| f.joint_torques(at)).reduce(|a, b| a + b)
+/// The time until which any of `effects` may act (s; 0 without any).
+pub fn acting_until(effects: &[Arc<dyn Effect>]) -> f64 {
+    effects.iter().map(|f| f.acts_until()).fold(0.0, f64::max)
+}
+
+/// The generalized torques of every effect acting at `at`, summed; None when none acts.
+pub fn world_torques(effects: &[Arc<dyn Effect>], at: &WorldInstant) -> Option<JointVector> {
+    effects.iter().filter_map(|f| f.joint_torques(at)).reduce(|a, b| a + b)
 }

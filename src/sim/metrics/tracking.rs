@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use super::trajectory::Trajectory;
+use crate::sim::trajectory::Trajectory;
 
 /// Time after the end of a lost stretch over which the torque is watched for a jump (s).
 pub const REACQUIRE_WINDOW_S: f64 = 0.5;

@@ -13,8 +13,8 @@
 //! local minimum: a slow approach (joints nearly still, error shrinking) is not a stall.
 
 use super::pixel_error::pixel_error;
-use super::trajectory::Trajectory;
 use crate::scenario::spec::ConvergenceSpec;
+use crate::sim::trajectory::Trajectory;
 
 /// What the trailing window of a run shows.
 #[derive(Debug, Clone, Copy, PartialEq)]

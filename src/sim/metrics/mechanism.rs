@@ -3,9 +3,9 @@
 
 use serde::Serialize;
 
-use super::stop::Stop;
-use super::trajectory::{Status, Trajectory};
 use crate::laws::registry;
+use crate::sim::stop::Stop;
+use crate::sim::trajectory::{Status, Trajectory};
 
 /// |cos β| below this on the way counts as passing the ZYX Euler singularity (β within
 /// 2.9° of ±90°).

@@ -1,7 +1,7 @@
 //! The pixel error of a recorded sample against a goal: the one measure of "how far from the
 //! goal" that the metrics, the stall window and the early stop share.
 
-use super::trajectory::Trajectory;
+use crate::sim::trajectory::Trajectory;
 
 /// Max pixel error of a sample against a goal, both images; ∞ if a corner is not seen.
 pub fn pixel_error(traj: &Trajectory, sample: usize, goal: usize) -> f64 {

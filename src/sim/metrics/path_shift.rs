@@ -16,7 +16,7 @@
 use nalgebra::{SVector, Vector2, Vector3};
 use serde::Serialize;
 
-use super::trajectory::Trajectory;
+use crate::sim::trajectory::Trajectory;
 
 /// The step the marker paths are resampled to (m): the shift is within 1.4 × this (0.7 mm)
 /// of the Fréchet distance of the recorded paths (a bound; in Test 2, steps of 0.2 mm and

@@ -5,14 +5,14 @@ use serde::Serialize;
 
 use std::collections::BTreeMap;
 
-use super::constraint_metrics::{constraint_metrics, ConstraintMetrics};
+use super::constraints::{constraint_metrics, ConstraintMetrics};
 use super::mechanism::{failure, Failure};
-pub use super::pixel_error::pixel_error;
+use super::pixel_error::pixel_error;
 use super::stall::{stalled, window_stats, WindowStats};
 use super::tracking::{tracking_metrics, TrackingMetrics};
-use super::trajectory::{Status, Trajectory};
 use crate::calibration::{estimate_metrics, EstimateMetrics};
 use crate::scenario::spec::ConvergenceSpec;
+use crate::sim::trajectory::{Status, Trajectory};
 use crate::vision::border_margin;
 
 /// The §11 metrics of one run.
@@ -75,11 +75,11 @@ pub struct Metrics {
     /// The online camera estimate's final errors and settling time (null when it is off).
     #[serde(flatten)]
     pub estimate: EstimateMetrics,
-    /// Each world feature's metrics by name (null: the run has no value; no key without the
-    /// feature). Computed by the run (`Trajectory::features`), so a trajectory read back from
+    /// Each world effect's metrics by name (null: the run has no value; no key without the
+    /// effect). Computed by the run (`Trajectory::effects`), so a trajectory read back from
     /// a recording gives none.
     #[serde(flatten)]
-    pub features: BTreeMap<String, Option<f64>>,
+    pub effects: BTreeMap<String, Option<f64>>,
 }
 
 fn segment_distance(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
@@ -122,7 +122,7 @@ impl Metrics {
             tracking: TrackingMetrics::default(),
             constraints: BTreeMap::new(),
             estimate: EstimateMetrics::default(),
-            features: BTreeMap::new(),
+            effects: BTreeMap::new(),
         }
     }
 }
@@ -236,8 +236,8 @@ fn outcome(
     }
 }
 
-/// Compute the metrics of a trajectory. The world features' metrics are the ones the run
-/// computed (`Trajectory::features`); a trajectory read back from a recording has none.
+/// Compute the metrics of a trajectory. The world effects' metrics are the ones the run
+/// computed (`Trajectory::effects`); a trajectory read back from a recording has none.
 pub fn evaluate(traj: &Trajectory, spec: &ConvergenceSpec, width: f64, height: f64) -> Metrics {
     let n = traj.samples.len();
     let last_goal = traj.goals.len() - 1;
@@ -262,7 +262,7 @@ pub fn evaluate(traj: &Trajectory, spec: &ConvergenceSpec, width: f64, height: f
     let limit_hits = traj
         .events
         .iter()
-        .filter(|e| matches!(e.kind, super::EventKind::Saturation | super::EventKind::LimitHit))
+        .filter(|e| matches!(e.kind, crate::sim::EventKind::Saturation | crate::sim::EventKind::LimitHit))
         .count();
     let position_disturbance_mm = (traj.goals.len() > 1).then(|| {
         let change = traj.samples.iter().position(|s| s.goal == last_goal).unwrap_or(n - 1);
@@ -303,6 +303,6 @@ pub fn evaluate(traj: &Trajectory, spec: &ConvergenceSpec, width: f64, height: f
             spec.estimate_tolerance_deg,
             spec.estimate_tolerance_mm,
         ),
-        features: traj.features.iter().flat_map(|f| f.metrics.clone()).collect(),
+        effects: traj.effects.iter().flat_map(|f| f.metrics.clone()).collect(),
     }
 }

@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
-use super::trajectory::Trajectory;
+use crate::sim::trajectory::Trajectory;
 
 /// One constraint over a run (`summary.json` runs' `constraints.<name>`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
