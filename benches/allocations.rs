@@ -54,7 +54,7 @@ fn row(what: &str, (allocs, bytes): (f64, f64)) {
 fn main() -> anyhow::Result<()> {
     let scenario = vs6d_sim::scenario::load(Path::new("scenarios/test1_large_motion.toml"))?;
     let solved = vs6d_sim::scenario::solve::solve(&scenario)?;
-    let runs = vs6d_sim::sim::plan::plan(&scenario, &solved)?;
+    let runs = vs6d_sim::sim::plan(&scenario, &solved)?;
     println!("per call, after a warm-up call (Test 1's start state)");
     physics_rows(&runs[0])?;
     controller_and_camera_rows(&runs[0]);

@@ -18,7 +18,7 @@
 
 use vs6d_sim::scenario::{load, solve::solve};
 use vs6d_sim::sim::metrics::evaluate;
-use vs6d_sim::sim::plan::plan;
+use vs6d_sim::sim::plan;
 use vs6d_sim::sim::simulate;
 
 fn main() -> anyhow::Result<()> {

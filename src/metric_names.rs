@@ -3,7 +3,7 @@
 //! are checked against the same names at load time that `batch` evaluates them by.
 
 /// Every metric a claim may test, in the order an error lists them: fields of a run's line
-/// of `summary.json` (DESIGN §11), and the few `batch::metric_values` derives from them
+/// of `summary.json` (docs/outputs.md), and the few `batch::metric_values` derives from them
 /// (`line_deviation_ratio`, `constraint_violations`, `min_constraint_margin`).
 pub const CLAIM_METRICS: [&str; 28] = [
     "status",

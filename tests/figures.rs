@@ -8,7 +8,7 @@ use vs6d_sim::plot::{draw_all, wants};
 use vs6d_sim::record::{Recording, RunMetadata};
 use vs6d_sim::scenario::load;
 use vs6d_sim::scenario::solve::solve;
-use vs6d_sim::sim::plan::plan;
+use vs6d_sim::sim::plan;
 use vs6d_sim::sim::simulate;
 
 /// The runs a figure draws, simulated for `duration_s` (a setpoint change moved to 1 s).

@@ -11,9 +11,15 @@ use vs6d_sim::laws::joint_path::visual_jacobian;
 use vs6d_sim::laws::registry::{build, names, LawSettings, LAWS};
 use vs6d_sim::laws::virtual_cameras::VirtualCameras;
 use vs6d_sim::laws::LawContext;
-use vs6d_sim::robot::JointVector;
-use vs6d_sim::sim::run::marker_jacobian;
+use vs6d_sim::robot::kinematics::{frame_jacobian, link_poses};
+use vs6d_sim::robot::{JointVector, RobotModel};
 use vs6d_sim::vision::{observe, Marker, PixelNoise, StereoObservation};
+
+/// The model's marker Jacobian at q.
+fn marker_jacobian(model: &RobotModel, q: &JointVector) -> nalgebra::Matrix6<f64> {
+    let frame = model.frame("marker").expect("marker frame");
+    frame_jacobian(model, &link_poses(model, q), frame)
+}
 
 fn settings(reference: ReferencePoint) -> LawSettings {
     LawSettings {

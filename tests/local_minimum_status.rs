@@ -8,8 +8,8 @@ use vs6d_sim::scenario::load;
 use vs6d_sim::scenario::solve::solve;
 use vs6d_sim::sim::metrics::evaluate;
 use vs6d_sim::sim::metrics::Failure;
-use vs6d_sim::sim::plan::plan;
-use vs6d_sim::sim::turned_goal::turn_about_normal;
+use vs6d_sim::sim::plan;
+use vs6d_sim::sim::turn_about_normal;
 use vs6d_sim::sim::{simulate, Status};
 
 #[test]

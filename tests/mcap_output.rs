@@ -10,7 +10,7 @@ use serde_json::Value;
 use vs6d_sim::record::{encode_run, read_run, write_run, RunRecordInput, CHANNELS, METADATA_NAME};
 use vs6d_sim::scenario::load;
 use vs6d_sim::scenario::solve::solve;
-use vs6d_sim::sim::plan::plan;
+use vs6d_sim::sim::plan;
 use vs6d_sim::sim::{simulate, RunSetup, Trajectory};
 
 const SCENARIO: &str = "scenarios/test1_large_motion.toml";

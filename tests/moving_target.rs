@@ -17,9 +17,9 @@ use vs6d_sim::record::{encode_run, RunRecordInput};
 use vs6d_sim::robot::JointVector;
 use vs6d_sim::scenario::{load, solve::solve};
 use vs6d_sim::sim::metrics::evaluate;
-use vs6d_sim::sim::plan::plan;
+use vs6d_sim::sim::plan;
 use vs6d_sim::sim::simulate;
-use vs6d_sim::sim::target_servo::goal_rate;
+use vs6d_sim::sim::goal_rate;
 use vs6d_sim::vision::{observe, Marker, PixelNoise};
 
 fn pixels(obs: &vs6d_sim::vision::StereoObservation) -> Vec<f64> {

@@ -15,7 +15,7 @@ use vs6d_sim::record::{encode_run, read_run_bytes, RunRecordInput};
 use vs6d_sim::scenario::load;
 use vs6d_sim::scenario::solve::solve;
 use vs6d_sim::sim::metrics::evaluate;
-use vs6d_sim::sim::plan::plan;
+use vs6d_sim::sim::plan;
 use vs6d_sim::sim::{simulate, RunSetup, Status, Trajectory};
 
 use common::standalone;

@@ -10,7 +10,7 @@ use vs6d_sim::robot::regressor::{regressor, ParameterVector, N_PARAMS};
 use vs6d_sim::robot::JointVector;
 use vs6d_sim::scenario::{load, solve::solve};
 use vs6d_sim::sim::metrics::evaluate;
-use vs6d_sim::sim::plan::plan;
+use vs6d_sim::sim::plan;
 use vs6d_sim::sim::{simulate, RunSetup, Status};
 
 const PAYLOAD_KG: f64 = 7.0;

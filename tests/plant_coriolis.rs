@@ -29,7 +29,7 @@ fn explicit_and_implicit_coriolis_give_closer_closed_loop_runs_than_one_and_four
     for path in vs6d_sim::scenario::PAPER_SCENARIOS {
         let scenario = vs6d_sim::scenario::load(Path::new(path)).unwrap();
         let solved = vs6d_sim::scenario::solve::solve(&scenario).unwrap();
-        for mut run in vs6d_sim::sim::plan::plan(&scenario, &solved).unwrap() {
+        for mut run in vs6d_sim::sim::plan(&scenario, &solved).unwrap() {
             run.duration_s = run.duration_s.min(12.0);
             let with = |coriolis, solver_iterations| RunSetup {
                 plant: PlantConfig { coriolis, solver_iterations, ..run.plant },

@@ -10,7 +10,7 @@ use proptest::prelude::*;
 use vs6d_sim::error::Error;
 use vs6d_sim::scenario::load;
 use vs6d_sim::scenario::solve::solve;
-use vs6d_sim::sim::plan::plan;
+use vs6d_sim::sim::plan;
 
 const BASE: &str = include_str!("../scenarios/test4_decoupling.toml");
 /// A tracking scenario: its `[target]` and segments get mutated too.

@@ -13,7 +13,7 @@ use vs6d_sim::laws::registry;
 use vs6d_sim::provenance::{git_revision, Provenance};
 use vs6d_sim::record::{write_atomically, write_run, RunRecordInput};
 use vs6d_sim::scenario::Scenario;
-use vs6d_sim::sim::plan::run_stem;
+use vs6d_sim::sim::run_stem;
 use vs6d_sim::sim::{RunSetup, Trajectory};
 
 use crate::arg;

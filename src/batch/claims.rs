@@ -7,7 +7,7 @@ use super::metric_values::{metric_value, MetricValue};
 use super::run_summary::RunSummary;
 use crate::laws::registry::is_beyond_paper;
 use crate::scenario::spec::{ClaimSpec, RelativeSpec};
-use crate::sim::plan::RunId;
+use crate::sim::RunId;
 
 /// A claim's verdict, as `summary.json` lists it.
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -12,8 +12,8 @@ use crate::record::golden::{
 };
 use crate::record::Tolerances;
 use crate::scenario::{load, solve::solve};
-use crate::sim::plan::{plan, run_stem};
-use crate::sim::setup::RunSetup;
+use crate::sim::{plan, run_stem};
+use crate::sim::RunSetup;
 use crate::sim::simulate;
 
 /// One run to check: where its golden file is and how to make it.

@@ -1,5 +1,5 @@
 //! A claim's metric read from a run's summary line: a field of the line as it is
-//! serialized (DESIGN §11), or one of the few metrics derived from those fields.
+//! serialized (docs/outputs.md), or one of the few metrics derived from those fields.
 
 use super::run_summary::RunSummary;
 

@@ -16,7 +16,7 @@ use crate::scenario::solve::{solve, Solved};
 use crate::scenario::Scenario;
 use crate::sim::metrics::{evaluate, Metrics};
 use crate::sim::metrics::{path_shift, PathShift, RunPaths};
-use crate::sim::plan::{camera_error_references, plan, plan_laws, RunId};
+use crate::sim::{camera_error_references, plan, plan_laws, RunId};
 use crate::sim::{simulate_cancellable, RunSetup, Trajectory};
 
 /// A scenario solved and expanded into its runs: everything that can reject the scenario

@@ -1,10 +1,10 @@
-//! One run's line of `summary.json` (DESIGN §11 run fields).
+//! One run's line of `summary.json` (docs/outputs.md, run fields).
 
 use serde::Serialize;
 
 use crate::sim::metrics::Metrics;
 use crate::sim::metrics::PathShift;
-use crate::sim::plan::RunId;
+use crate::sim::RunId;
 
 /// One run's line of `summary.json`: its identity, its metrics (the §11 run fields) and how
 /// far its paths moved from the same law's run without camera error.

@@ -1,4 +1,4 @@
-//! `summary.json` (DESIGN §11) as typed values.
+//! `summary.json` (docs/outputs.md) as typed values.
 
 use serde::Serialize;
 

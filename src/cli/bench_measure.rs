@@ -12,7 +12,7 @@ use vs6d_sim::physics::{Coriolis, Plant, PlantConfig, PlantRoute};
 use vs6d_sim::robot::dynamics::{inverse_dynamics, mass_matrix};
 use vs6d_sim::robot::regressor::{regressor, regressor_products, ParameterVector};
 use vs6d_sim::robot::{JointVector, RobotModel};
-use vs6d_sim::sim::law_step::{law_step, LawStepInput};
+use vs6d_sim::sim::{law_step, LawStepInput};
 
 use super::bench_memory::{measure_in_child, slope, MemoryReport};
 
@@ -30,7 +30,7 @@ fn batch_runs() -> anyhow::Result<Vec<BatchRun>> {
     for path in BATCH {
         let scenario = vs6d_sim::scenario::load(std::path::Path::new(path))?;
         let solved = vs6d_sim::scenario::solve::solve(&scenario)?;
-        let runs = vs6d_sim::sim::plan::plan(&scenario, &solved)?;
+        let runs = vs6d_sim::sim::plan(&scenario, &solved)?;
         let scenario = std::sync::Arc::new(scenario);
         all.extend(runs.into_iter().map(|run| BatchRun { run, scenario: scenario.clone() }));
     }
@@ -136,7 +136,7 @@ fn median_us(repeats: usize, calls: usize, mut f: impl FnMut(usize)) -> f64 {
     samples[samples.len() / 2]
 }
 
-/// Every figure `vs6d-sim bench` reports (DESIGN §11 keys; µs are medians of `repeats`).
+/// Every figure `vs6d-sim bench` reports (docs/performance.md keys; µs are medians of `repeats`).
 #[derive(Debug, Clone, Serialize)]
 pub struct BenchReport {
     /// One physics step at the default solver iterations, route and Coriolis term (µs).
@@ -266,7 +266,7 @@ pub fn measure(settings: &BenchSettings) -> anyhow::Result<BenchReport> {
     let solved = vs6d_sim::scenario::solve::solve(&scenario)?;
     let pose = solved.endpoint("initial").expect("initial").base_from_marker;
     let camera_frame_us = camera_frame_us(&solved, &pose, settings.repeats);
-    let runs = vs6d_sim::sim::plan::plan(&scenario, &solved)?;
+    let runs = vs6d_sim::sim::plan(&scenario, &solved)?;
     let (law_update_us, realtime_factor) = law_figures(&runs, &pose, settings)?;
     let throughput = if settings.quick { Throughput::default() } else { throughput(settings)? };
     let loop_us_per_sim_ms = realtime_factor.iter().map(|(law, rt)| (law.clone(), 1000.0 / rt)).collect();
@@ -460,7 +460,7 @@ fn law_update(
     let units = law.units();
     let max_speeds = run.controller_model.max_speeds();
     let reference = vs6d_sim::control::SlidingReference::new(law.dim());
-    let mut scratch = vs6d_sim::sim::law_step::LawScratch::new(law.dim());
+    let mut scratch = vs6d_sim::sim::LawScratch::new(law.dim());
     let dt = run.timing.estimate_dt_s;
     Ok(median_us(repeats, 2_000, |_| {
         let poses = vs6d_sim::robot::kinematics::link_poses(&run.controller_model, &run.q0);

@@ -8,7 +8,7 @@ use anyhow::Context;
 use clap::Args;
 use serde::{Deserialize, Serialize};
 use vs6d_sim::record::{encode_run, RunRecordInput};
-use vs6d_sim::sim::{plan::plan, simulate, Sample, Trajectory};
+use vs6d_sim::sim::{plan, simulate, Sample, Trajectory};
 
 /// Arguments of `vs6d-sim bench-memory`.
 #[derive(Debug, Args)]

@@ -7,7 +7,7 @@ use serde_json::json;
 use vs6d_sim::laws::euler::zyx_angles;
 use vs6d_sim::scenario::load;
 use vs6d_sim::scenario::solve::solve;
-use vs6d_sim::sim::plan::{plan, run_stem};
+use vs6d_sim::sim::{plan, run_stem};
 
 use super::args::{pose_rows, vec6};
 

@@ -12,7 +12,7 @@ use vs6d_sim::plot::{draw_all, wants};
 use vs6d_sim::record::{Recording, RunMetadata};
 use vs6d_sim::scenario::load;
 use vs6d_sim::scenario::solve::solve;
-use vs6d_sim::sim::plan::plan;
+use vs6d_sim::sim::plan;
 use vs6d_sim::sim::simulate;
 
 use super::run::{git_revision, prepare_output_dir};

@@ -17,7 +17,7 @@ use vs6d_sim::record::{write_atomically, write_run, RunRecordInput};
 use vs6d_sim::scenario::validate::{law_list_problem, validate};
 use vs6d_sim::scenario::{load, Scenario};
 use vs6d_sim::sim::metrics::Metrics;
-use vs6d_sim::sim::plan::run_stem;
+use vs6d_sim::sim::run_stem;
 use vs6d_sim::sim::{RunSetup, Trajectory};
 
 /// Arguments of `vs6d-sim run`.

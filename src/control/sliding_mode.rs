@@ -1,4 +1,4 @@
-//! The adaptive second-order sliding-mode controller (DESIGN §7, the paper's ref. [27]),
+//! The adaptive second-order sliding-mode controller (docs/laws.md, the paper's ref. [27]),
 //! split in its two halves: the task-space reference ẋ_r built from the feature error, and
 //! the joint torque law that tracks q̇_r = J_s⁺ ẋ_r.
 //!

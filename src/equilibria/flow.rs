@@ -88,11 +88,6 @@ impl<'a> Flow<'a> {
         Ok(Self { law, rig, marker, damping, goal_pixels: stacked(&desired) })
     }
 
-    /// The law's name.
-    pub fn law_name(&self) -> &'static str {
-        self.law.name()
-    }
-
     /// The rig the flow is seen by.
     pub fn rig(&self) -> &StereoRig {
         self.rig

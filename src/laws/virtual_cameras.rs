@@ -143,7 +143,7 @@ mod tests {
 
     #[test]
     fn the_design_notes_singular_point_is_singular() {
-        // DESIGN §6: λ = 2, o = 0, X_V = (−1.2, 0.8) meets Remark 2 yet J_o is singular.
+        // λ = 2, o = 0, X_V = (−1.2, 0.8) meets the paper's Remark 2, yet J_o is singular.
         let c = VirtualCameras { lambda_m: 2.0, ..Default::default() };
         let p = Vector3::new(-1.2, 0.8, 0.3);
         assert!(c.j_o(&p).determinant().abs() < 1e-12);

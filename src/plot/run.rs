@@ -165,7 +165,7 @@ impl PlotRun {
 
     /// `<law>` for the nominal run, `<law>-<variant>` otherwise (as the run files are named).
     pub fn stem(&self) -> String {
-        crate::sim::plan::run_stem(&self.law, &self.variant)
+        crate::sim::run_stem(&self.law, &self.variant)
     }
 
     /// Index of the goal in force at time `t`.

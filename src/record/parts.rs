@@ -9,7 +9,7 @@ use super::target_messages::{target_sample, TargetFeaturesMsg};
 use crate::calibration::EstimateSample;
 use crate::effect::EffectTrack;
 use crate::robot::JointVector;
-use crate::sim::trajectory::TargetSample;
+use crate::sim::TargetSample;
 use crate::sim::{Event, Goal, Sample, Stop, Trajectory};
 
 /// The messages read so far, in file order per channel.

@@ -15,7 +15,7 @@ use super::foxglove::{Color, CubePrimitive, Duration, LinePrimitive, SceneEntity
 use super::recorder::Out;
 use crate::error::Result;
 use crate::safety::ScenePrimitive;
-use crate::sim::trajectory::ConstraintSample;
+use crate::sim::ConstraintSample;
 use crate::wire::{PoseMsg, Vector3Msg};
 
 /// `/constraints`: each safety constraint's margin and whether its field acts.

@@ -16,7 +16,7 @@ use super::foxglove::{Color, LinePrimitive, SceneEntity, Time, BASE_FRAME};
 use super::messages::{features, pixels, FeaturePointMsg, PoseMsg, Vector3Msg};
 use super::recorder::Out;
 use crate::error::Result;
-use crate::sim::trajectory::TargetSample;
+use crate::sim::TargetSample;
 
 /// `/target/pose`: the moving target's pose as the hand holds it (with tremor), base frame.
 pub const TARGET_POSE: ChannelDef = ChannelDef { topic: "/target/pose", schema: "foxglove.PoseInFrame" };

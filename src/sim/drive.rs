@@ -1,4 +1,4 @@
-//! Drive, the loop's third subsystem (DESIGN §1's "joint torque controller"): every control
+//! Drive, the loop's third subsystem (ARCHITECTURE.md's "drive"): every control
 //! period a torque command tracking q̇_r, and every physics step the plant advanced under it,
 //! with what a real drive does about it — tripping on over-speed, sustained torque saturation
 //! or a position limit. The world effects' joint torques ([`crate::effect`]) join the

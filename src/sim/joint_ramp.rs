@@ -47,11 +47,6 @@ impl JointRamp {
         let slope = (self.to - self.from) / self.period;
         (self.from + slope * tau, slope)
     }
-
-    /// The newest target (the law's last output).
-    pub fn target(&self) -> &JointVector {
-        &self.to
-    }
 }
 
 #[cfg(test)]
@@ -77,7 +72,7 @@ mod tests {
         assert_eq!(r.at(0.002).0, mid);
         assert!((r.at(0.004).0 - (mid + b) / 2.0).norm() < 1e-12);
         assert_eq!(r.at(0.006), (b, JointVector::zeros()));
-        assert_eq!(r.target(), &b);
+        assert_eq!(r.at(1.0), (b, JointVector::zeros()));
     }
 
     #[test]

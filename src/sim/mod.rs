@@ -1,32 +1,37 @@
 //! The simulation core: one run as a plain function returning a [`Trajectory`], and the
 //! metrics computed from it.
 //!
-//! The loop ([`run`]) is four subsystems stepped in DESIGN §1's order: [`sensing`], [`servo`],
-//! [`drive`] and [`log`]; [`plan`] builds every run's [`RunSetup`] once.
+//! The loop ([`simulate`]) is four subsystems stepped in the order ARCHITECTURE.md draws: sensing,
+//! servo, drive and log; [`plan`] builds every run's [`RunSetup`] once. The modules are private:
+//! what the rest of the crate uses is re-exported here.
 
-pub mod camera_path;
-pub mod drive;
-pub mod early_stop;
-pub mod instant;
-pub mod joint_ramp;
-pub mod law_step;
-pub mod log;
-pub mod markers;
+mod camera_path;
+mod drive;
+mod early_stop;
+mod instant;
+mod joint_ramp;
+mod law_step;
+mod log;
+mod markers;
 pub mod metrics;
-pub mod plan;
-pub mod rates;
-pub mod run;
-pub mod sensing;
-pub mod servo;
-pub mod setup;
-pub mod stop;
-pub mod target_goal;
-pub mod target_servo;
-pub mod trajectory;
-pub mod turned_goal;
+mod plan;
+mod rates;
+mod run;
+mod sensing;
+mod servo;
+mod setup;
+mod stop;
+mod target_goal;
+mod target_servo;
+mod trajectory;
+mod turned_goal;
 
+pub use law_step::{command_ratio, law_step, LawScratch, LawStep, LawStepInput};
+pub use plan::{camera_error_references, plan, plan_laws, run_stem, RunId};
 pub use rates::Rates;
 pub use run::{simulate, simulate_cancellable, simulate_observed, simulate_with};
-pub use setup::{EarlyStop, RunSetup};
+pub use setup::{EarlyStop, RunSetup, TargetSetup};
 pub use stop::Stop;
-pub use trajectory::{Event, EventKind, Goal, Sample, Status, Trajectory};
+pub use target_servo::{goal_rate, GOAL_RATE_STEP_S};
+pub use trajectory::{ConstraintSample, Event, EventKind, Goal, Sample, Status, TargetSample, Trajectory};
+pub use turned_goal::turn_about_normal;

@@ -1,4 +1,4 @@
-//! The multi-rate loop of one run (DESIGN §1) as four subsystems, each owning its state and
+//! The multi-rate loop of one run (ARCHITECTURE.md's bird's-eye view) as four subsystems, each owning its state and
 //! its optional effects: [`Sensing`] (camera path, effect filter, pixel motion, target
 //! stream, online calibration, rig move), [`Servo`] (law, sliding reference, q̇_r ramp, goal
 //! rate, safety fields, holds), [`Drive`] (torque controller, saturation, trips) and [`Log`]
@@ -20,8 +20,7 @@ use crate::error::{Error, Result};
 use crate::laws::registry::build_known;
 use crate::laws::Law;
 use crate::physics::Plant;
-use crate::robot::kinematics::{frame_jacobian, link_poses};
-use crate::robot::{JointVector, RobotModel};
+use crate::robot::JointVector;
 
 /// Run one simulation with the law the setup names.
 pub fn simulate(run: &RunSetup) -> Result<Trajectory> {
@@ -114,7 +113,7 @@ impl<'a> Simulation<'a> {
         Ok(Simulation { run, rates, markers, plant, sensing, servo, drive, log })
     }
 
-    /// Physics step `k`, as DESIGN §1 draws it: sense (the filters predicted to now, frames
+    /// Physics step `k`, as ARCHITECTURE.md draws it: sense (the filters predicted to now, frames
     /// exposed and delivered), servo at the law tick, drive at the control tick, log at the
     /// record tick, advance the plant. A [`Stop`] ends the run.
     fn step(&mut self, k: usize) -> std::result::Result<(), Stop> {
@@ -162,10 +161,4 @@ impl<'a> Simulation<'a> {
             self.servo.restart_reference();
         }
     }
-}
-
-/// Used by tests: the model's marker Jacobian at q.
-pub fn marker_jacobian(model: &RobotModel, q: &JointVector) -> nalgebra::Matrix6<f64> {
-    let frame = model.frame("marker").expect("marker frame");
-    frame_jacobian(model, &link_poses(model, q), frame)
 }

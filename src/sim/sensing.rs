@@ -1,5 +1,5 @@
 //! Sensing, the loop's first subsystem: what the controller knows of the world and when
-//! (DESIGN §1's "stereo rig observes" and "pose Kalman filter"). The true rig's frames go
+//! (ARCHITECTURE.md's "sensing"). The true rig's frames go
 //! through the camera path into the feature filter, which predicts every step with the pixel
 //! motion the joints explain; a moving target's stream, the online camera estimate and a move
 //! of the true rig live here too.

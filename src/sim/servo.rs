@@ -1,4 +1,4 @@
-//! Servo, the loop's second subsystem (DESIGN §1's "VS law → joint-velocity reference q̇_r"):
+//! Servo, the loop's second subsystem (ARCHITECTURE.md's "servo": VS law → joint-velocity reference q̇_r):
 //! at every law update the law's error through the sliding reference and the (damped)
 //! inverse becomes q̇_r, which ramps to each new output over the law period. The law's goals
 //! (setpoint changes, a moving target's goal and its rate), the safety fields added to q̇_r,

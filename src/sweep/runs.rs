@@ -15,7 +15,7 @@ use crate::error::Result;
 use crate::scenario::solve::{model_rig, solve};
 use crate::scenario::spec::{CameraErrorSpec, CameraModelVariant};
 use crate::sim::metrics::{evaluate, Metrics};
-use crate::sim::plan::plan;
+use crate::sim::plan;
 use crate::sim::{simulate, EarlyStop, Goal, RunSetup, Trajectory};
 use crate::vision::{observe, PixelNoise};
 

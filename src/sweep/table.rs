@@ -34,7 +34,7 @@ pub const COLUMNS: [&str; 23] = [
     "latency_s",
 ];
 
-/// The columns that are fields of a run's metrics (DESIGN §11 run fields, by the same
+/// The columns that are fields of a run's metrics (`summary.json`'s run fields, docs/outputs.md; by the same
 /// names), from `status` to `final_command_ratio`.
 pub const METRIC_COLUMNS: std::ops::Range<usize> = 8..19;
 

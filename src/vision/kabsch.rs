@@ -1,4 +1,4 @@
-//! Marker pose from its triangulated corners: Kabsch rotation, centre as position (DESIGN §5).
+//! Marker pose from its triangulated corners: Kabsch rotation, centre as position (docs/laws.md, PBVS).
 
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 

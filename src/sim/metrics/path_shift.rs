@@ -131,7 +131,7 @@ pub fn path_shift(run: &RunPaths, reference: &RunPaths) -> PathShift {
 ///
 /// ```
 /// use nalgebra::Vector2;
-/// use vs6d_sim::sim::path_shift::frechet_distance;
+/// use vs6d_sim::sim::metrics::frechet_distance;
 /// let line: Vec<_> = (0..=10).map(|i| Vector2::new(i as f64, 0.0)).collect();
 /// let lifted: Vec<_> = line.iter().map(|p| p + Vector2::new(0.0, 2.0)).collect();
 /// let d = frechet_distance(&line, &lifted, |p, q| (p - q).norm_squared());
