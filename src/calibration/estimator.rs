@@ -14,7 +14,7 @@ use nalgebra::{Isometry3, Vector3};
 use super::pose::{rig_with_left_extrinsics, stereo_in_left};
 use super::spec::{CalibrationSpec, PairPoints};
 use super::window::{PairWindow, PointPair};
-use crate::vision::kabsch::{weighted_rigid_fit, weighted_spread};
+use crate::vision::{weighted_rigid_fit, weighted_spread};
 use crate::vision::{corners_from_stereo, Marker, StereoObservation, StereoRig};
 
 /// What the last fit attempt made of the window (recorded by its [`FitState::as_str`] name).
@@ -175,7 +175,7 @@ mod tests {
     use super::*;
     use crate::calibration::pose::{left_camera_error, moved_rig, turn_about};
     use crate::rng::Rng;
-    use crate::vision::rig::tests::{facing_rig, test_rig};
+    use crate::vision::tests::{facing_rig, test_rig};
     use crate::vision::{observe, PixelNoise};
     use nalgebra::UnitQuaternion;
 

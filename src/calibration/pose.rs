@@ -90,7 +90,7 @@ pub fn left_camera_error(estimate: &StereoRig, truth: &StereoRig) -> (f64, f64) 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::vision::rig::tests::test_rig;
+    use crate::vision::tests::test_rig;
 
     #[test]
     fn a_moved_camera_sees_a_moved_point_where_it_saw_the_point() {

@@ -131,7 +131,7 @@ impl<'a> Flow<'a> {
 mod tests {
     use super::*;
     use crate::laws::ibvs::{Ibvs, Interaction};
-    use crate::vision::rig::tests::test_rig;
+    use crate::vision::tests::test_rig;
 
     fn goal() -> Isometry3<f64> {
         // 0.1 m square at the rig's target, turned to face both cameras (+x).

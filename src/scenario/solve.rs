@@ -347,7 +347,7 @@ mod tests {
         // unrotated, the same optical centre, and the same stereo geometry.
         use crate::calibration::pose::{left_camera_error, stereo_in_left};
         use crate::scenario::spec::{CameraErrorSpec, CameraModelVariant};
-        let rig = crate::vision::rig::tests::test_rig();
+        let rig = crate::vision::tests::test_rig();
         let error = CameraErrorSpec { focal_scale: 1.0, extrinsic_scale: 1.1, variants: Vec::new() };
         let literal = model_rig(&rig, Some(&error), CameraModelVariant::Literal);
         assert!((literal.left.rotation - rig.left.rotation * 1.1).amax() < 1e-15);

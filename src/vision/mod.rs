@@ -4,12 +4,12 @@
 //! camera model turns it back into geometry (`triangulate_corners`, `marker_pose_from_stereo`,
 //! `solve_pnp`). Nothing here assumes the model's rotation is orthonormal.
 
-pub mod camera;
-pub mod kabsch;
-pub mod noise;
-pub mod pnp;
-pub mod rig;
-pub mod triangulate;
+mod camera;
+mod kabsch;
+mod noise;
+mod pnp;
+mod rig;
+mod triangulate;
 
 pub use camera::{border_margin, cam_from_base_looking_at, Camera, MIN_DEPTH, UNSEEN_MARGIN_PX};
 pub use kabsch::{corners_from_stereo, kabsch_rotation, marker_pose_from_points, marker_pose_from_stereo};
@@ -17,3 +17,6 @@ pub use noise::PixelNoise;
 pub use pnp::{solve_pnp, solve_pnp_all, PnpSolution};
 pub use rig::{observe, observe_points, Marker, StereoObservation, StereoRig};
 pub use triangulate::{triangulate, triangulate_corners, triangulate_in_left, MIN_PARALLAX_RAD};
+pub use kabsch::{weighted_rigid_fit, weighted_spread};
+#[cfg(test)]
+pub(crate) use rig::tests;
