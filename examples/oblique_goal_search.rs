@@ -7,8 +7,8 @@
 use std::path::Path;
 
 use nalgebra::{Isometry3, Unit, UnitQuaternion, Vector3};
-use vs6d_sim::equilibria::seeds::in_view;
-use vs6d_sim::equilibria::start_file::left_pixels;
+use vs6d_sim::equilibria::in_view;
+use vs6d_sim::equilibria::left_pixels;
 use vs6d_sim::equilibria::{find, Flow, Kind, Reach, SearchSettings};
 use vs6d_sim::laws::ibvs::Ibvs;
 use vs6d_sim::laws::ibvs::Interaction;

@@ -5,8 +5,8 @@
 mod common;
 
 use nalgebra::Vector3;
-use vs6d_sim::disturbance::force::joint_torques;
-use vs6d_sim::disturbance::message::DisturbanceMsg;
+use vs6d_sim::disturbance::joint_torques;
+use vs6d_sim::disturbance::DisturbanceMsg;
 use vs6d_sim::disturbance::DisturbanceSpec;
 use vs6d_sim::effect::EffectSpec;
 use vs6d_sim::robot::JointVector;

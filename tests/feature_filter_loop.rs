@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use vs6d_sim::batch::{run, Batch, Summary};
-use vs6d_sim::control::feature_filter::FilterMode;
+use vs6d_sim::control::FilterMode;
 use vs6d_sim::scenario::{load, Scenario};
 
 const REALISTIC: &str = "scenarios/test1_realistic_camera.toml";

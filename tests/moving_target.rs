@@ -11,15 +11,15 @@ use std::path::Path;
 use nalgebra::DVector;
 use vs6d_sim::laws::registry::{build, names, LawSettings};
 use vs6d_sim::laws::LawContext;
-use vs6d_sim::moving_target::stream::observation_of;
+use vs6d_sim::moving_target::observation_of;
 use vs6d_sim::record::mcap_reader::read_run_bytes;
 use vs6d_sim::record::{encode_run, RunRecordInput};
 use vs6d_sim::robot::JointVector;
 use vs6d_sim::scenario::{load, solve::solve};
+use vs6d_sim::sim::goal_rate;
 use vs6d_sim::sim::metrics::evaluate;
 use vs6d_sim::sim::plan;
 use vs6d_sim::sim::simulate;
-use vs6d_sim::sim::goal_rate;
 use vs6d_sim::vision::{observe, Marker, PixelNoise};
 
 fn pixels(obs: &vs6d_sim::vision::StereoObservation) -> Vec<f64> {

@@ -12,9 +12,9 @@ use crate::record::golden::{
 };
 use crate::record::Tolerances;
 use crate::scenario::{load, solve::solve};
-use crate::sim::{plan, run_stem};
-use crate::sim::RunSetup;
 use crate::sim::simulate;
+use crate::sim::RunSetup;
+use crate::sim::{plan, run_stem};
 
 /// One run to check: where its golden file is and how to make it.
 #[derive(Debug, Clone)]

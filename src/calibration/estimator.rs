@@ -14,8 +14,8 @@ use nalgebra::{Isometry3, Vector3};
 use super::pose::{rig_with_left_extrinsics, stereo_in_left};
 use super::spec::{CalibrationSpec, PairPoints};
 use super::window::{PairWindow, PointPair};
-use crate::vision::{weighted_rigid_fit, weighted_spread};
 use crate::vision::{corners_from_stereo, Marker, StereoObservation, StereoRig};
+use crate::vision::{weighted_rigid_fit, weighted_spread};
 
 /// What the last fit attempt made of the window (recorded by its [`FitState::as_str`] name).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]

@@ -8,13 +8,13 @@
 //! left). A weighted Kabsch fit over a sliding window of pairs gives R and t once the points
 //! span more than a line; otherwise the estimate is frozen.
 
-pub mod estimate;
-pub mod estimator;
-pub mod online;
-pub mod pose;
-pub mod setup;
-pub mod spec;
-pub mod window;
+mod estimate;
+mod estimator;
+mod online;
+mod pose;
+mod setup;
+mod spec;
+mod window;
 
 pub use estimate::{estimate_metrics, EstimateMetrics, EstimateSample};
 pub use estimator::{Condition, FitState, OnlineEstimator};
@@ -24,5 +24,6 @@ pub use pose::{
     BaseMotion,
 };
 pub use setup::{CalibrationSetup, RigMove};
+pub use spec::check;
 pub use spec::{CalibrationSpec, PairPoints, RigMoveSpec};
 pub use window::{PairWindow, PointPair};

@@ -5,8 +5,8 @@ use std::path::{Component, Path, PathBuf};
 use anyhow::{bail, Context};
 use clap::Args;
 use serde_json::json;
-use vs6d_sim::equilibria::start_file::{left_pixels, scenario_text, start_near, StartFile};
-use vs6d_sim::equilibria::{find, report, Equilibrium, Flow, Reach, SearchSettings};
+use vs6d_sim::equilibria::{find, same_pose, Equilibrium, Flow, Reach, SearchSettings};
+use vs6d_sim::equilibria::{left_pixels, scenario_text, start_near, StartFile};
 use vs6d_sim::laws::ibvs::Interaction;
 use vs6d_sim::laws::registry;
 use vs6d_sim::scenario::solve::{solve, Solved};
@@ -195,7 +195,7 @@ pub fn run(args: &EquilibriaArgs) -> anyhow::Result<()> {
         args.law,
         if args.law == "ibvs" { format!(" ({} interaction)", args.interaction) } else { String::new() },
         args.scenario.display(),
-        vs6d_sim::equilibria::seeds::SYSTEMATIC_SEEDS,
+        vs6d_sim::equilibria::SYSTEMATIC_SEEDS,
         args.seeds
     );
     print_table(&found);
@@ -269,8 +269,8 @@ fn write_scenarios(
                 .with_context(|| format!("{}: cannot write", path.display()))?;
             let back = solve(&load(&path)?)?;
             let pose = |n: &str| back.endpoint(n).map(|p| p.base_from_marker);
-            if pose("initial").is_some_and(|p| report::same(&p, &start))
-                && pose("desired").is_some_and(|p| report::same(&p, &goal))
+            if pose("initial").is_some_and(|p| same_pose(&p, &start))
+                && pose("desired").is_some_and(|p| same_pose(&p, &goal))
             {
                 ok = true;
                 break;

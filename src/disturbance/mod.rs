@@ -4,10 +4,12 @@
 //! — a world input the controller does not know. Its channel is `/disturbance` and its
 //! metric `disturbance_peak_error_px`.
 
-pub mod force;
-pub mod message;
-pub mod metric;
-pub mod spec;
+mod force;
+mod message;
+mod metric;
+mod spec;
 
+pub use force::joint_torques;
 pub use force::Disturbance;
+pub use message::DisturbanceMsg;
 pub use spec::DisturbanceSpec;

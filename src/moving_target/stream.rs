@@ -8,7 +8,7 @@ use nalgebra::Vector2;
 
 use super::path::TargetPath;
 use super::spec::{Reacquire, TargetMode, TargetSpec};
-use crate::control::feature_filter::{FeatureFilter, FeatureFilterSpec, FilterMode};
+use crate::control::{FeatureFilter, FeatureFilterSpec, FilterMode};
 use crate::error::{Error, Result};
 use crate::vision::{observe, Marker, PixelNoise, StereoObservation, StereoRig};
 

@@ -22,14 +22,14 @@
 //! still measured (its readings are reported) but adds nothing to q̇_apf. The field ignores
 //! an obstacle's own velocity (Khatib's static potential); the margin uses its position at t.
 
-pub mod capsules;
-pub mod distance;
-pub mod field;
-pub mod monitor;
-pub mod obstacle;
-pub mod scene;
-pub mod spec;
-pub mod state;
+mod capsules;
+mod distance;
+mod field;
+mod monitor;
+mod obstacle;
+mod scene;
+mod spec;
+mod state;
 
 pub use monitor::Safety;
 pub use scene::ScenePrimitive;

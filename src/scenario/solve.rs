@@ -345,7 +345,7 @@ mod tests {
     fn the_literal_model_keeps_the_left_centre_and_the_stereo_geometry() {
         // Test 2's literal model (every entry of [R|t] × 1.1, the stereo calibration kept):
         // unrotated, the same optical centre, and the same stereo geometry.
-        use crate::calibration::pose::{left_camera_error, stereo_in_left};
+        use crate::calibration::{left_camera_error, stereo_in_left};
         use crate::scenario::spec::{CameraErrorSpec, CameraModelVariant};
         let rig = crate::vision::tests::test_rig();
         let error = CameraErrorSpec { focal_scale: 1.0, extrinsic_scale: 1.1, variants: Vec::new() };

@@ -7,8 +7,8 @@ use std::path::PathBuf;
 use serde::{Deserialize, Serialize};
 
 use crate::calibration::{CalibrationSpec, RigMoveSpec};
-use crate::control::feature_filter::FeatureFilterSpec;
 use crate::control::ControllerSpec;
+use crate::control::FeatureFilterSpec;
 use crate::effect::EffectSpec;
 use crate::laws::dvs25::ReferencePoint;
 use crate::laws::ibvs::Interaction;

@@ -56,7 +56,7 @@ fn check(spec: &ScenarioSpec) -> FieldCheck {
     for (i, c) in spec.claims.iter().enumerate() {
         c.check(i, &effect_metrics)?;
     }
-    crate::calibration::spec::check(&spec.calibration, spec.rig_move.as_ref(), spec.duration_s)?;
+    crate::calibration::check(&spec.calibration, spec.rig_move.as_ref(), spec.duration_s)?;
     spec.setpoint_change.as_ref().map_or(Ok(()), |c| c.check(spec.duration_s))
 }
 

@@ -9,7 +9,7 @@ use std::collections::VecDeque;
 use nalgebra::{DMatrix, Isometry3, Matrix6, SMatrix, Vector2};
 
 use super::trajectory::{Event, EventKind};
-use crate::control::feature_filter::FeatureFilter;
+use crate::control::FeatureFilter;
 use crate::error::{Error, Result};
 use crate::laws::ibvs::interaction_into;
 use crate::rng::Rng;

@@ -3,7 +3,7 @@
 
 use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
 
-use crate::control::sliding_mode::ReferenceOutput;
+use crate::control::ReferenceOutput;
 use crate::control::{ControllerSpec, SlidingReference};
 use crate::error::{Error, Result};
 use crate::laws::joint_path::{joint_reference_with, limit_speed, visual_jacobian_into, InverseScratch};

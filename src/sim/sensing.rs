@@ -14,7 +14,7 @@ use super::setup::RunSetup;
 use super::target_servo::TargetFeed;
 use super::trajectory::Event;
 use crate::calibration::OnlineCalibration;
-use crate::control::feature_filter::FeatureFilter;
+use crate::control::FeatureFilter;
 use crate::error::Result;
 use crate::moving_target::TargetStream;
 use crate::robot::JointVector;

@@ -15,7 +15,7 @@ use super::setup::RunSetup;
 use super::stop::Stop;
 use super::target_servo::GoalRate;
 use super::trajectory::{Event, EventKind, Goal};
-use crate::control::rate_limit::limit_change;
+use crate::control::limit_change;
 use crate::control::SlidingReference;
 use crate::error::{Error, Result};
 use crate::laws::{Law, LawContext};

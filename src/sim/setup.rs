@@ -9,8 +9,8 @@ use std::sync::Arc;
 use super::trajectory::Goal;
 
 use crate::calibration::{CalibrationSetup, RigMove};
-use crate::control::feature_filter::FeatureFilterSpec;
 use crate::control::ControllerSpec;
+use crate::control::FeatureFilterSpec;
 use crate::effect::Effect;
 use crate::laws::registry::LawSettings;
 use crate::moving_target::{TargetPath, TargetSpec};

@@ -15,7 +15,7 @@ use nalgebra::DVector;
 use crate::error::Result;
 use crate::laws::euler::wrap_angle;
 use crate::laws::{Law, LawContext};
-use crate::moving_target::stream::observation_of;
+use crate::moving_target::observation_of;
 use crate::moving_target::TargetSpec;
 use crate::vision::StereoObservation;
 

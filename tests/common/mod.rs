@@ -6,8 +6,8 @@ pub mod mutate;
 use std::path::Path;
 
 use nalgebra::{Isometry3, Vector3};
-use vs6d_sim::control::feature_filter::FeatureFilterSpec;
 use vs6d_sim::control::ControllerSpec;
+use vs6d_sim::control::FeatureFilterSpec;
 use vs6d_sim::laws::registry::LawSettings;
 use vs6d_sim::laws::virtual_cameras::VirtualCameras;
 use vs6d_sim::physics::PlantConfig;
