@@ -7,7 +7,7 @@ use std::path::Path;
 
 use nalgebra::{Isometry3, Vector3, Vector6};
 use vs6d_sim::equilibria::{find, retract, Flow, Kind, Reach, SearchSettings};
-use vs6d_sim::laws::ibvs::{Ibvs, Interaction};
+use vs6d_sim::laws::{Ibvs, Interaction};
 use vs6d_sim::rng::Rng;
 use vs6d_sim::scenario::{load, solve::solve};
 

@@ -6,7 +6,7 @@
 
 use std::path::Path;
 
-use vs6d_sim::laws::g6dvs::{geodesic_error, HALF_TURN_BAND_RAD};
+use vs6d_sim::laws::{geodesic_error, HALF_TURN_BAND_RAD};
 use vs6d_sim::sweep::load_sweep;
 use vs6d_sim::sweep::runs::Prepared;
 

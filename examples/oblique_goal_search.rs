@@ -10,8 +10,8 @@ use nalgebra::{Isometry3, Unit, UnitQuaternion, Vector3};
 use vs6d_sim::equilibria::in_view;
 use vs6d_sim::equilibria::left_pixels;
 use vs6d_sim::equilibria::{find, Flow, Kind, Reach, SearchSettings};
-use vs6d_sim::laws::ibvs::Ibvs;
-use vs6d_sim::laws::ibvs::Interaction;
+use vs6d_sim::laws::Ibvs;
+use vs6d_sim::laws::Interaction;
 use vs6d_sim::robot::ik::solve_all;
 use vs6d_sim::scenario::{load, solve::solve};
 

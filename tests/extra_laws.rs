@@ -3,8 +3,8 @@
 //! `Error::Interrupted` (the Python binding's hooks, tested without Python).
 
 use vs6d_sim::batch::{self, Batch, Observer};
-use vs6d_sim::laws::extra::ExtraLaws;
 use vs6d_sim::laws::registry::{self, LawSettings};
+use vs6d_sim::laws::ExtraLaws;
 use vs6d_sim::scenario::load;
 use vs6d_sim::Error;
 

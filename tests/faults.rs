@@ -10,8 +10,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use nalgebra::{DMatrix, DVector};
 use vs6d_sim::error::Result;
-use vs6d_sim::laws::ibvs::Interaction;
 use vs6d_sim::laws::registry::build;
+use vs6d_sim::laws::Interaction;
 use vs6d_sim::laws::{Law, LawContext, LawEval};
 use vs6d_sim::record::{encode_run, read_run_bytes};
 use vs6d_sim::scenario::spec::ConvergenceSpec;

@@ -5,12 +5,12 @@ mod common;
 
 use nalgebra::DVector;
 use proptest::prelude::*;
-use vs6d_sim::laws::dvs25::ReferencePoint;
-use vs6d_sim::laws::ibvs::Interaction;
-use vs6d_sim::laws::joint_path::visual_jacobian;
 use vs6d_sim::laws::registry::{build, names, LawSettings, LAWS};
-use vs6d_sim::laws::virtual_cameras::VirtualCameras;
+use vs6d_sim::laws::visual_jacobian;
+use vs6d_sim::laws::Interaction;
 use vs6d_sim::laws::LawContext;
+use vs6d_sim::laws::ReferencePoint;
+use vs6d_sim::laws::VirtualCameras;
 use vs6d_sim::robot::kinematics::{frame_jacobian, link_poses};
 use vs6d_sim::robot::{JointVector, RobotModel};
 use vs6d_sim::vision::{observe, Marker, PixelNoise, StereoObservation};

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 use serde_json::json;
-use vs6d_sim::laws::euler::zyx_angles;
+use vs6d_sim::laws::zyx_angles;
 use vs6d_sim::scenario::load;
 use vs6d_sim::scenario::solve::solve;
 use vs6d_sim::sim::{plan, run_stem};

@@ -2,7 +2,7 @@
 //! generator has: over one law period Δt, q̇_r moves from where it is towards the law's
 //! output by at most a_i·Δt on every joint i (a_i the joint's rated acceleration). The whole
 //! change is scaled by one factor, so its direction in joint space is the law's, as the speed
-//! limit ([`crate::laws::joint_path::limit_speed`]) keeps the direction of q̇_r itself.
+//! limit ([`crate::laws::limit_speed`]) keeps the direction of q̇_r itself.
 //!
 //! Without it, the first law update of a large turn asks for its whole q̇_r within one law
 //! period (4 ms): a q̈_r of hundreds of rad/s² that the torque controller follows with an

@@ -10,7 +10,7 @@
 use nalgebra::{DVector, Isometry3, Matrix6, Translation3, UnitQuaternion, Vector2, Vector3, Vector6};
 
 use crate::error::{Error, Result};
-use crate::laws::joint_path::joint_reference;
+use crate::laws::joint_reference;
 use crate::laws::{Inverse, Law, LawContext};
 use crate::vision::{Marker, StereoObservation, StereoRig};
 
@@ -62,7 +62,7 @@ pub fn unbounded_pixels(rig: &StereoRig, marker: &Marker, x: &Isometry3<f64>) ->
 
 /// The 16 stacked pixel coordinates of a complete observation.
 pub fn stacked(obs: &StereoObservation) -> DVector<f64> {
-    crate::laws::ibvs::stacked_pixels(obs).0
+    crate::laws::stacked_pixels(obs).0
 }
 
 impl<'a> Flow<'a> {
@@ -130,7 +130,7 @@ impl<'a> Flow<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::laws::ibvs::{Ibvs, Interaction};
+    use crate::laws::{Ibvs, Interaction};
     use crate::vision::tests::test_rig;
 
     fn goal() -> Isometry3<f64> {

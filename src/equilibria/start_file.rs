@@ -6,7 +6,7 @@ use nalgebra::{Isometry3, Vector3, Vector6};
 use super::flow::{retract, unbounded_pixels};
 use super::report::Reach;
 use super::seeds::in_view;
-use crate::laws::ibvs::Interaction;
+use crate::laws::Interaction;
 use crate::robot::ik::{solve_all, IkBranch};
 use crate::scenario::spec::{DesiredPoseChoice, Quad, ScenarioSpec};
 use crate::vision::{Marker, StereoRig};

@@ -9,23 +9,22 @@
 //! A new law is one new file implementing [`Law`] and one entry in [`registry::LAWS`]; a law
 //! from outside the crate runs by name through [`extra::ExtraLaws`] (`examples/custom_law.rs`).
 
-pub mod dvs25;
-pub mod euler;
-pub mod extra;
-pub mod g6dvs;
-pub mod ibvs;
-pub mod joint_path;
-pub mod layout;
-pub mod pbvs;
+mod dvs25;
+mod euler;
+mod extra;
+mod g6dvs;
+mod ibvs;
+mod joint_path;
+mod layout;
+mod pbvs;
 pub mod registry;
-pub mod sixdvs;
-pub mod virtual_cameras;
+mod sixdvs;
+mod virtual_cameras;
 
 use nalgebra::{DMatrix, DVector};
 
 use crate::error::Result;
 use crate::vision::{Marker, StereoObservation, StereoRig};
-use layout::FeatureBlock;
 
 /// What every law may know: the controller's camera model and the marker geometry.
 #[derive(Debug, Clone, Copy)]
@@ -118,3 +117,14 @@ pub trait Law: LawClone + Send + Sync {
         }
     }
 }
+pub use dvs25::ReferencePoint;
+pub use euler::{wrap_angle, zyx_angles};
+pub use extra::ExtraLaws;
+pub use g6dvs::{geodesic_error, HALF_TURN_BAND_RAD};
+pub use ibvs::{interaction_into, stacked_pixels, Ibvs, Interaction};
+pub use joint_path::{
+    joint_reference, joint_reference_with, limit_speed, visual_jacobian, visual_jacobian_into, InverseScratch,
+};
+pub use layout::{FeatureBlock, DEG};
+pub use pbvs::rotation_vector_rate;
+pub use virtual_cameras::VirtualCameras;

@@ -12,7 +12,7 @@ use super::selection::require;
 use super::series::{draw_time_panel, Curve, TimeChart};
 use super::style::{component_colour, feature_layout, law_colour, law_label};
 use crate::error::{Error, Result};
-use crate::laws::layout::DEG;
+use crate::laws::DEG;
 
 /// The law Fig. 8 shows.
 pub const LAW: &str = "6dvs";

@@ -4,8 +4,8 @@
 use nalgebra::{Isometry3, Vector2, Vector3, Vector6};
 
 use super::style::recorded_law_settings;
-use crate::laws::euler::{wrap_angle, zyx_angles};
 use crate::laws::registry::LawSettings;
+use crate::laws::{wrap_angle, zyx_angles};
 use crate::record::Recording;
 
 /// One goal of a run as the figures show it.

@@ -1,8 +1,8 @@
 //! What every figure shares: the bundled font, colours per law, variant and corner, sizes,
 //! and how each law's error vector e is laid out.
 
-use crate::laws::layout::FeatureBlock;
 use crate::laws::registry::{self, entry, LawSettings};
+use crate::laws::FeatureBlock;
 use crate::record::Recording;
 use std::path::Path;
 use std::sync::Once;

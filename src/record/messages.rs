@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use super::channel::{nanoseconds, ChannelDef, Frame};
 use super::recorder::Out;
 use crate::error::Result;
-use crate::laws::euler::zyx_angles;
+use crate::laws::zyx_angles;
 use crate::sim::{Event, EventKind, Goal, Sample, Trajectory};
 pub use crate::wire::{PoseMsg, QuaternionMsg, Vector3Msg};
 

@@ -10,9 +10,9 @@ use crate::calibration::{CalibrationSpec, RigMoveSpec};
 use crate::control::ControllerSpec;
 use crate::control::FeatureFilterSpec;
 use crate::effect::EffectSpec;
-use crate::laws::dvs25::ReferencePoint;
-use crate::laws::ibvs::Interaction;
 use crate::laws::registry::LawSettings;
+use crate::laws::Interaction;
+use crate::laws::ReferencePoint;
 use crate::physics::PlantConfig;
 use crate::robot::ik::IkBranch;
 

@@ -11,7 +11,7 @@ use nalgebra::{DMatrix, Isometry3, Matrix6, SMatrix, Vector2};
 use super::trajectory::{Event, EventKind};
 use crate::control::FeatureFilter;
 use crate::error::{Error, Result};
-use crate::laws::ibvs::interaction_into;
+use crate::laws::interaction_into;
 use crate::rng::Rng;
 use crate::scenario::spec::{FaultSpec, NoiseSpec};
 use crate::vision::{observe, triangulate_corners, Marker, PixelNoise, StereoObservation, StereoRig};

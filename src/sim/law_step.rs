@@ -6,7 +6,7 @@ use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
 use crate::control::ReferenceOutput;
 use crate::control::{ControllerSpec, SlidingReference};
 use crate::error::{Error, Result};
-use crate::laws::joint_path::{joint_reference_with, limit_speed, visual_jacobian_into, InverseScratch};
+use crate::laws::{joint_reference_with, limit_speed, visual_jacobian_into, InverseScratch};
 use crate::laws::{Inverse, Law, LawContext, LawEval};
 use crate::robot::JointVector;
 use crate::vision::StereoObservation;

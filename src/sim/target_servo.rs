@@ -13,7 +13,7 @@
 use nalgebra::DVector;
 
 use crate::error::Result;
-use crate::laws::euler::wrap_angle;
+use crate::laws::wrap_angle;
 use crate::laws::{Law, LawContext};
 use crate::moving_target::observation_of;
 use crate::moving_target::TargetSpec;

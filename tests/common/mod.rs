@@ -9,7 +9,7 @@ use nalgebra::{Isometry3, Vector3};
 use vs6d_sim::control::ControllerSpec;
 use vs6d_sim::control::FeatureFilterSpec;
 use vs6d_sim::laws::registry::LawSettings;
-use vs6d_sim::laws::virtual_cameras::VirtualCameras;
+use vs6d_sim::laws::VirtualCameras;
 use vs6d_sim::physics::PlantConfig;
 use vs6d_sim::record::RunRecordInput;
 use vs6d_sim::robot::kinematics::{frame_pose, link_poses};
