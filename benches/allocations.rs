@@ -66,7 +66,7 @@ fn main() -> anyhow::Result<()> {
 /// The plant's step on each route and Coriolis term, at rest and moving.
 fn physics_rows(run: &vs6d_sim::sim::RunSetup) -> anyhow::Result<()> {
     let (model, q) = (&run.controller_model, run.q0);
-    let tau = vs6d_sim::robot::dynamics::gravity_torque(model, &q);
+    let tau = vs6d_sim::robot::gravity_torque(model, &q);
     // At rest, and moving at 1.5 rad/s (where rapier's implicit Coriolis solve checks itself
     // for energy injection), on each route and Coriolis term.
     let routes = [

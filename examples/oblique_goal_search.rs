@@ -12,7 +12,7 @@ use vs6d_sim::equilibria::left_pixels;
 use vs6d_sim::equilibria::{find, Flow, Kind, Reach, SearchSettings};
 use vs6d_sim::laws::Ibvs;
 use vs6d_sim::laws::Interaction;
-use vs6d_sim::robot::ik::solve_all;
+use vs6d_sim::robot::solve_all;
 use vs6d_sim::scenario::{load, solve::solve};
 
 fn main() -> anyhow::Result<()> {

@@ -19,7 +19,7 @@ use std::path::Path;
 
 use vs6d_sim::batch;
 use vs6d_sim::batch::Batch;
-use vs6d_sim::robot::dynamics::mass_matrix_diagonal;
+use vs6d_sim::robot::mass_matrix_diagonal;
 use vs6d_sim::robot::JointVector;
 use vs6d_sim::scenario::load;
 use vs6d_sim::scenario::solve::solve;

@@ -10,7 +10,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use anyhow::{bail, Context};
-use vs6d_sim::robot::ik::{solve_all, IkBranch};
+use vs6d_sim::robot::{solve_all, IkBranch};
 use vs6d_sim::robot::{JointVector, RobotModel};
 use vs6d_sim::sweep::load_sweep;
 use vs6d_sim::sweep::merge::figures;
@@ -19,8 +19,7 @@ use vs6d_sim::sweep::table::CsvRow;
 
 fn branch_of(model: &RobotModel, q: &JointVector) -> Option<IkBranch> {
     let frame = model.frame("marker")?;
-    let pose =
-        vs6d_sim::robot::kinematics::frame_pose(&vs6d_sim::robot::kinematics::link_poses(model, q), frame);
+    let pose = vs6d_sim::robot::frame_pose(&vs6d_sim::robot::link_poses(model, q), frame);
     solve_all(model, frame, &pose).ok()?.into_iter().find(|s| (s.q - q).norm() < 1e-6).map(|s| s.branch)
 }
 

@@ -8,7 +8,7 @@
 use std::path::Path;
 
 use nalgebra::Vector3;
-use vs6d_sim::robot::kinematics::{frame_jacobian, link_poses};
+use vs6d_sim::robot::{frame_jacobian, link_poses};
 use vs6d_sim::scenario::load;
 use vs6d_sim::scenario::solve::solve;
 use vs6d_sim::sim::metrics::evaluate;

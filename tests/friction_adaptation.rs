@@ -6,8 +6,8 @@ mod common;
 
 use vs6d_sim::control::{ControllerSpec, FrictionVelocity, JointController};
 use vs6d_sim::physics::{Plant, PlantConfig, DEFAULT_DT_S};
-use vs6d_sim::robot::dynamics::gravity_torque;
-use vs6d_sim::robot::friction_regressor::{coulomb_index, friction_products, model_friction, viscous_index};
+use vs6d_sim::robot::gravity_torque;
+use vs6d_sim::robot::{coulomb_index, friction_products, model_friction, viscous_index};
 use vs6d_sim::robot::{JointVector, DOF};
 
 #[test]

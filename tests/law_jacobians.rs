@@ -11,7 +11,7 @@ use vs6d_sim::laws::Interaction;
 use vs6d_sim::laws::LawContext;
 use vs6d_sim::laws::ReferencePoint;
 use vs6d_sim::laws::VirtualCameras;
-use vs6d_sim::robot::kinematics::{frame_jacobian, link_poses};
+use vs6d_sim::robot::{frame_jacobian, link_poses};
 use vs6d_sim::robot::{JointVector, RobotModel};
 use vs6d_sim::vision::{observe, Marker, PixelNoise, StereoObservation};
 

@@ -9,7 +9,7 @@ mod common;
 use std::path::Path;
 
 use vs6d_sim::physics::{Coriolis, Plant, PlantConfig, DEFAULT_DT_S};
-use vs6d_sim::robot::dynamics::gravity_torque;
+use vs6d_sim::robot::gravity_torque;
 use vs6d_sim::robot::{JointVector, DOF};
 use vs6d_sim::sim::{simulate, RunSetup};
 

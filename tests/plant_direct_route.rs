@@ -8,7 +8,7 @@ mod common;
 use std::path::Path;
 
 use vs6d_sim::physics::{acceleration_under, Coriolis, Plant, PlantConfig, PlantRoute, DEFAULT_DT_S};
-use vs6d_sim::robot::dynamics::{forward_dynamics, gravity_torque};
+use vs6d_sim::robot::{forward_dynamics, gravity_torque};
 use vs6d_sim::robot::{JointVector, RobotModel, DOF};
 
 const Q0: [f64; DOF] = [0.3, -0.5, 1.2, 0.4, -0.7, 0.2];

@@ -5,8 +5,8 @@
 mod common;
 
 use vs6d_sim::physics::{acceleration_under, Plant, PlantConfig, DEFAULT_DT_S, LIMIT_BAND_RAD};
-use vs6d_sim::robot::dynamics::{bias_torque, forward_dynamics, gravity_torque, mass_matrix};
-use vs6d_sim::robot::kinematics::link_poses;
+use vs6d_sim::robot::link_poses;
+use vs6d_sim::robot::{bias_torque, forward_dynamics, gravity_torque, mass_matrix};
 use vs6d_sim::robot::{JointVector, RobotModel};
 
 fn configs() -> [JointVector; 3] {

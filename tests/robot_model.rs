@@ -5,12 +5,12 @@ mod common;
 
 use nalgebra::{Matrix3, Matrix6, Point3, Vector3, Vector6};
 use proptest::prelude::*;
-use vs6d_sim::robot::dynamics::{
+use vs6d_sim::robot::regressor;
+use vs6d_sim::robot::{
     bias_torque, coriolis_matrix, forward_dynamics, gravity_torque, inverse_dynamics, mass_matrix,
     rnea_reference,
 };
-use vs6d_sim::robot::kinematics::{frame_jacobian, frame_pose, jacobian_at, link_poses};
-use vs6d_sim::robot::regressor::regressor;
+use vs6d_sim::robot::{frame_jacobian, frame_pose, jacobian_at, link_poses};
 use vs6d_sim::robot::{JointMatrix, JointVector, RobotModel};
 
 fn flange(m: &RobotModel, q: &JointVector) -> nalgebra::Isometry3<f64> {
@@ -124,7 +124,7 @@ proptest! {
         let m = common::tx90();
         let theta = m.parameters();
         let y = regressor(&m, &q, &qd, &qdr, &qddr);
-        let via_y: JointVector = y * theta.fixed_rows::<{ vs6d_sim::robot::regressor::N_PARAMS }>(0);
+        let via_y: JointVector = y * theta.fixed_rows::<{ vs6d_sim::robot::N_PARAMS }>(0);
         let direct = rnea_reference(&m, &q, &qd, &qdr, &qddr, true);
         prop_assert!((via_y - direct).norm() < 1e-9 * (1.0 + direct.norm()));
         let expected = mass_matrix(&m, &q) * qddr + coriolis_matrix(&m, &q, &qd) * qdr + gravity_torque(&m, &q);

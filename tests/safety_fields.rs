@@ -184,8 +184,8 @@ fn the_obstacle_field_keeps_the_arm_off_a_sphere_in_its_way() {
     // A sphere where the marker will be after turning the base by 0.6 rad.
     let mut q_hit = q0;
     q_hit[0] = 0.6;
-    let poses = vs6d_sim::robot::kinematics::link_poses(&model, &q_hit);
-    let marker = vs6d_sim::robot::kinematics::frame_pose(&poses, model.frame("marker").unwrap());
+    let poses = vs6d_sim::robot::link_poses(&model, &q_hit);
+    let marker = vs6d_sim::robot::frame_pose(&poses, model.frame("marker").unwrap());
     let c = marker.translation.vector;
     let spec = |enabled| SafetySpec {
         obstacle: vec![ObstacleSpec {
@@ -203,8 +203,8 @@ fn the_obstacle_field_keeps_the_arm_off_a_sphere_in_its_way() {
 fn the_obstacle_field_retreats_from_a_moving_box() {
     let model = common::tx90();
     let q0 = JointVector::from([0.0, 0.5, 1.2, 0.0, 0.5, 0.0]);
-    let poses = vs6d_sim::robot::kinematics::link_poses(&model, &q0);
-    let marker = vs6d_sim::robot::kinematics::frame_pose(&poses, model.frame("marker").unwrap());
+    let poses = vs6d_sim::robot::link_poses(&model, &q0);
+    let marker = vs6d_sim::robot::frame_pose(&poses, model.frame("marker").unwrap());
     let c = marker.translation.vector;
     // A box coming at the standing arm's marker along +y at 0.1 m/s, 0.5 m away at t = 0.
     let spec = |enabled| SafetySpec {

@@ -7,8 +7,8 @@ use std::collections::VecDeque;
 use super::estimate::EstimateSample;
 use super::estimator::{FitState, OnlineEstimator};
 use super::setup::CalibrationSetup;
-use crate::robot::kinematics::{frame_pose, link_poses};
-use crate::robot::model::FixedFrame;
+use crate::robot::FixedFrame;
+use crate::robot::{frame_pose, link_poses};
 use crate::robot::{JointVector, RobotModel};
 use crate::vision::{Marker, StereoObservation, StereoRig};
 

@@ -9,8 +9,8 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 use vs6d_sim::physics::{Coriolis, Plant, PlantConfig, PlantRoute};
-use vs6d_sim::robot::dynamics::{inverse_dynamics, mass_matrix};
-use vs6d_sim::robot::regressor::{regressor, regressor_products, ParameterVector};
+use vs6d_sim::robot::{inverse_dynamics, mass_matrix};
+use vs6d_sim::robot::{regressor, regressor_products, ParameterVector};
 use vs6d_sim::robot::{JointVector, RobotModel};
 use vs6d_sim::sim::{law_step, LawStepInput};
 
@@ -358,7 +358,7 @@ impl PhysicsBench<'_> {
         let config = PlantConfig { solver_iterations: iterations, route, coriolis, ..PlantConfig::default() };
         let mut plant = Plant::new(self.model, &config, vs6d_sim::physics::DEFAULT_DT_S)?;
         plant.set_state(&STATE.q, &JointVector::zeros())?;
-        let tau = vs6d_sim::robot::dynamics::gravity_torque(self.model, &STATE.q);
+        let tau = vs6d_sim::robot::gravity_torque(self.model, &STATE.q);
         Ok(median_us(self.repeats, 2_000, |_| {
             black_box(plant.step(&tau));
         }))
@@ -463,8 +463,8 @@ fn law_update(
     let mut scratch = vs6d_sim::sim::LawScratch::new(law.dim());
     let dt = run.timing.estimate_dt_s;
     Ok(median_us(repeats, 2_000, |_| {
-        let poses = vs6d_sim::robot::kinematics::link_poses(&run.controller_model, &run.q0);
-        let j = vs6d_sim::robot::kinematics::frame_jacobian(&run.controller_model, &poses, &frame);
+        let poses = vs6d_sim::robot::link_poses(&run.controller_model, &run.q0);
+        let j = vs6d_sim::robot::frame_jacobian(&run.controller_model, &poses, &frame);
         let input = LawStepInput {
             robot_jacobian: &j,
             qd: &JointVector::zeros(),

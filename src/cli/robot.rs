@@ -6,8 +6,8 @@ use anyhow::Context;
 use clap::Args;
 use serde_json::json;
 use vs6d_sim::physics::{acceleration_under, PlantConfig, DEFAULT_DT_S};
-use vs6d_sim::robot::dynamics::{bias_torque, forward_dynamics, gravity_torque, mass_matrix};
-use vs6d_sim::robot::kinematics::{frame_jacobian, frame_pose, link_poses};
+use vs6d_sim::robot::{bias_torque, forward_dynamics, gravity_torque, mass_matrix};
+use vs6d_sim::robot::{frame_jacobian, frame_pose, link_poses};
 use vs6d_sim::robot::{JointVector, RobotModel};
 
 use super::args::{matrix6_rows, parse_joint_vector, pose_rows, vec6};

@@ -25,9 +25,9 @@ use nalgebra::{DVector, SVector};
 use serde::{Deserialize, Serialize};
 
 use crate::field_check::{non_negative, positive};
-use crate::robot::dynamics::{gravity_torque, mass_matrix_diagonal};
-use crate::robot::friction_regressor::{friction_products, FrictionParameters};
-use crate::robot::regressor::{regressor_products, N_PARAMS};
+use crate::robot::{friction_products, FrictionParameters};
+use crate::robot::{gravity_torque, mass_matrix_diagonal};
+use crate::robot::{regressor_products, N_PARAMS};
 use crate::robot::{JointVector, RobotModel};
 
 /// Which joint torque law closes the inner loop.

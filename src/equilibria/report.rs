@@ -7,8 +7,8 @@ use serde::Serialize;
 use super::classify::{classify, real_parts, Kind};
 use super::flow::{stacked, unbounded_pixels, Flow};
 use super::seeds::in_view;
-use crate::robot::ik::{solve_all, IkBranch};
-use crate::robot::model::{FixedFrame, RobotModel};
+use crate::robot::{solve_all, IkBranch};
+use crate::robot::{FixedFrame, RobotModel};
 use crate::vision::{border_margin, Camera};
 
 /// Two equilibria closer than this in position (mm) and rotation (deg) are one.

@@ -7,7 +7,7 @@ use super::flow::{retract, unbounded_pixels};
 use super::report::Reach;
 use super::seeds::in_view;
 use crate::laws::Interaction;
-use crate::robot::ik::{solve_all, IkBranch};
+use crate::robot::{solve_all, IkBranch};
 use crate::scenario::spec::{DesiredPoseChoice, Quad, ScenarioSpec};
 use crate::vision::{Marker, StereoRig};
 

@@ -1,12 +1,12 @@
 //! The joint-space mass matrix by the composite-rigid-body algorithm, for the plant's explicit
-//! Coriolis step: O(n²) where [`crate::robot::dynamics::mass_matrix`] runs one RNEA per column.
+//! Coriolis step: O(n²) where [`crate::robot::mass_matrix`] runs one RNEA per column.
 
 use nalgebra::Isometry3;
 
-use crate::robot::dynamics::{backward_pass, forward_pass_with};
-use crate::robot::kinematics::parent_from_link;
-use crate::robot::spatial::{Motion, SpatialInertia};
+use crate::robot::parent_from_link;
+use crate::robot::{backward_pass, forward_pass_with};
 use crate::robot::{JointMatrix, JointVector, RobotModel, DOF};
+use crate::robot::{Motion, SpatialInertia};
 
 /// Each link's spatial inertia about its own frame origin (the model's 10 parameters).
 pub(super) fn link_inertias(model: &RobotModel) -> [SpatialInertia; DOF] {
@@ -20,7 +20,7 @@ pub(super) fn parent_transforms(model: &RobotModel, q: &JointVector) -> [Isometr
 
 /// M(q) + diag(armature) by CRBA and the bias torques C(q, q̇)q̇ + g(q) by the model's RNEA
 /// at one q, sharing the link transforms and inertias: the bias torques are
-/// [`crate::robot::dynamics::bias_torque`]'s to the bit, for half the kinematics.
+/// [`crate::robot::bias_torque`]'s to the bit, for half the kinematics.
 pub(super) fn mass_and_bias(
     model: &RobotModel,
     inertias: &[SpatialInertia; DOF],
@@ -79,13 +79,13 @@ mod tests {
         ] {
             let (crba, rnea) = (
                 mass_matrix_with(&model, &inertias, &parent_transforms(&model, &q)),
-                crate::robot::dynamics::mass_matrix(&model, &q),
+                crate::robot::mass_matrix(&model, &q),
             );
             assert!((crba - rnea).norm() < 1e-12 * rnea.norm(), "{crba} vs {rnea}");
             let qd = JointVector::from([0.5, -0.4, 0.8, -1.0, 1.2, -1.5]);
             let (m, bias) = mass_and_bias(&model, &inertias, &q, &qd);
             assert_eq!(m, crba, "the shared transforms give the same M to the bit");
-            assert_eq!(bias, crate::robot::dynamics::bias_torque(&model, &q, &qd), "and the same C q̇ + g");
+            assert_eq!(bias, crate::robot::bias_torque(&model, &q, &qd), "and the same C q̇ + g");
         }
     }
 }

@@ -1,6 +1,6 @@
 //! Joint friction: viscous plus smoothed Coulomb, and its linearisation for a stable step.
 
-use crate::robot::friction_regressor::smoothed_sign;
+use crate::robot::smoothed_sign;
 
 /// Friction coefficients of one joint, already multiplied by the configured scale.
 #[derive(Debug, Clone, Copy, PartialEq)]

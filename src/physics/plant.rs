@@ -27,7 +27,7 @@ use super::crba;
 use super::friction::JointFriction;
 use super::limit_rows::{JointLimit, LimitRows};
 use crate::error::{Error, Result};
-use crate::robot::spatial::SpatialInertia;
+use crate::robot::SpatialInertia;
 use crate::robot::{JointVector, RobotModel, DOF};
 
 /// A joint counts as "at its limit" within this distance of it (rad). rapier's limit is a
@@ -460,7 +460,7 @@ mod tests {
 
     use super::*;
     use crate::physics::DEFAULT_DT_S;
-    use crate::robot::kinematics::link_poses;
+    use crate::robot::link_poses;
 
     fn model() -> RobotModel {
         RobotModel::from_urdf_file(std::path::Path::new(concat!(

@@ -14,7 +14,7 @@ use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vect
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-use crate::robot::kinematics::{frame_pose, link_poses};
+use crate::robot::{frame_pose, link_poses};
 use crate::robot::{JointVector, RobotModel};
 use crate::vision::{Camera, Marker, StereoRig};
 use crate::wire::{PoseMsg, QuaternionMsg, Vector3Msg};

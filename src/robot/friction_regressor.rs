@@ -11,7 +11,7 @@
 //! diagonal per column block, so Y_f·θ and Y_fᵀ·s are O(n) and Y_f itself is only built for
 //! tests.
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::SVector;
 
 use super::model::{RobotModel, DOF};
 use super::JointVector;
@@ -21,9 +21,6 @@ pub const N_FRICTION: usize = 2 * DOF;
 
 /// A vector of friction parameters θ_f (or a covector on them, such as Y_fᵀ·s).
 pub type FrictionParameters = SVector<f64, N_FRICTION>;
-
-/// The 6×12 friction regressor.
-pub type FrictionRegressor = SMatrix<f64, DOF, N_FRICTION>;
 
 /// Index in θ_f of joint i's viscous coefficient.
 pub const fn viscous_index(i: usize) -> usize {
@@ -39,16 +36,6 @@ pub const fn coulomb_index(i: usize) -> usize {
 /// and in the plant.
 pub fn smoothed_sign(v: f64, smoothing: f64) -> f64 {
     (v / smoothing).tanh()
-}
-
-/// Y_f(v) for joint velocities `v` and smoothing velocity `smoothing` (rad/s).
-pub fn friction_regressor(v: &JointVector, smoothing: f64) -> FrictionRegressor {
-    let mut y = FrictionRegressor::zeros();
-    for i in 0..DOF {
-        y[(i, viscous_index(i))] = v[i];
-        y[(i, coulomb_index(i))] = smoothed_sign(v[i], smoothing);
-    }
-    y
 }
 
 /// Y_f(v)·θ_f (N·m) and Y_f(v)ᵀ·s, without Y_f.
@@ -85,6 +72,19 @@ pub fn model_friction(model: &RobotModel) -> FrictionParameters {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The 6×12 friction regressor, built whole: the reference the products are checked by.
+    type FrictionRegressor = nalgebra::SMatrix<f64, DOF, N_FRICTION>;
+
+    /// Y_f(v) for joint velocities `v` and smoothing velocity `smoothing` (rad/s).
+    fn friction_regressor(v: &JointVector, smoothing: f64) -> FrictionRegressor {
+        let mut y = FrictionRegressor::zeros();
+        for i in 0..DOF {
+            y[(i, viscous_index(i))] = v[i];
+            y[(i, coulomb_index(i))] = smoothed_sign(v[i], smoothing);
+        }
+        y
+    }
     use crate::rng::Rng;
 
     fn joint_vector(rng: &mut Rng, scale: f64) -> JointVector {

@@ -4,16 +4,28 @@
 //! Newton–Euler dynamics, the mass matrix, the inertial-parameter regressor and its friction columns. The
 //! controller uses only this model and the measured q, q̇; it never reads rapier's state.
 
-pub mod drives;
-pub mod dynamics;
-pub mod friction_regressor;
-pub mod ik;
-pub mod joints;
-pub mod kinematics;
-pub mod model;
-pub mod regressor;
-pub mod spatial;
+mod drives;
+mod dynamics;
+mod friction_regressor;
+mod ik;
+mod joints;
+mod kinematics;
+mod model;
+mod regressor;
+mod spatial;
 mod urdf;
 
+pub use dynamics::{
+    backward_pass, bias_torque, coriolis_matrix, forward_dynamics, forward_pass_with, gravity_torque,
+    inverse_dynamics, mass_matrix, mass_matrix_diagonal, rnea_reference,
+};
+pub use friction_regressor::{
+    coulomb_index, friction_products, model_friction, smoothed_sign, viscous_index, FrictionParameters,
+};
+pub use ik::{solve_all, solve_branch, IkBranch};
 pub use joints::{wrap_angle, JointMatrix, JointVector};
+pub use kinematics::{frame_jacobian, frame_pose, jacobian_at, link_poses, parent_from_link};
+pub use model::FixedFrame;
 pub use model::{Inertial, Joint, RobotModel, DOF};
+pub use regressor::{regressor, regressor_products, ParameterVector, N_PARAMS};
+pub use spatial::{Motion, SpatialInertia};

@@ -167,7 +167,7 @@ impl LinkCapsule {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::robot::kinematics::link_poses;
+    use crate::robot::link_poses;
     use crate::robot::JointVector;
 
     fn model() -> RobotModel {

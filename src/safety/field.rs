@@ -16,7 +16,7 @@
 
 use nalgebra::{Isometry3, Matrix3x6, Point3, Vector3};
 
-use crate::robot::kinematics::jacobian_at;
+use crate::robot::jacobian_at;
 use crate::robot::{JointVector, RobotModel, DOF};
 
 use super::capsules::{Body, LinkCapsule};

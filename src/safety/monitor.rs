@@ -12,7 +12,7 @@ use super::obstacle::Obstacle;
 use super::spec::{ObstacleShapeSpec, SafetySpec};
 use super::state::{ConstraintReading, PairReading, SafetyState};
 use crate::error::{Error, Result};
-use crate::robot::kinematics::link_poses;
+use crate::robot::link_poses;
 use crate::robot::{JointVector, RobotModel};
 
 /// Index of joint 3 (the elbow) in q.

@@ -4,7 +4,7 @@ use nalgebra::{Point3, Vector3};
 
 use super::monitor::Safety;
 use super::spec::ObstacleShapeSpec;
-use crate::robot::kinematics::link_poses;
+use crate::robot::link_poses;
 use crate::robot::{JointVector, RobotModel};
 
 /// One shape of the safety scene, base frame, SI units.

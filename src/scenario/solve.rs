@@ -9,7 +9,7 @@ use super::spec::{
     CameraErrorSpec, CameraModelVariant, CameraSpec, DesiredPoseChoice, Quad, RigSpec, SetpointChangeKind,
 };
 use crate::error::{Error, Result};
-use crate::robot::ik::solve_branch;
+use crate::robot::solve_branch;
 use crate::robot::{JointVector, RobotModel};
 use crate::vision::{
     border_margin, cam_from_base_looking_at, observe, solve_pnp_all, Camera, Marker, PixelNoise,

@@ -14,7 +14,7 @@ use crate::laws::registry::LawSettings;
 use crate::laws::Interaction;
 use crate::laws::ReferencePoint;
 use crate::physics::PlantConfig;
-use crate::robot::ik::IkBranch;
+use crate::robot::IkBranch;
 
 pub use super::camera_spec::{CameraSpec, RigSpec};
 pub use super::claim_spec::{ClaimSpec, RelativeSpec};

@@ -11,8 +11,8 @@ use super::stop::Stop;
 use super::trajectory::{Event, EventKind};
 use crate::control::JointController;
 use crate::physics::Plant;
-use crate::robot::regressor::ParameterVector;
 use crate::robot::JointVector;
+use crate::robot::ParameterVector;
 
 /// The drive side of one run in progress.
 pub struct Drive {

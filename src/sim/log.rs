@@ -21,7 +21,7 @@ use super::stop::Stop;
 use super::trajectory::{ConstraintSample, Event, Sample, TargetSample, Trajectory};
 use crate::effect::{Effect, EffectTrack, RunView};
 use crate::physics::Plant;
-use crate::robot::kinematics::{frame_jacobian, frame_pose, link_poses};
+use crate::robot::{frame_jacobian, frame_pose, link_poses};
 use crate::safety::Safety;
 use crate::vision::{observe, PixelNoise, StereoRig};
 

@@ -5,8 +5,8 @@ use nalgebra::{Isometry3, Matrix6};
 
 use super::setup::RunSetup;
 use crate::error::{Error, Result};
-use crate::robot::kinematics::{frame_jacobian, frame_pose, link_poses};
-use crate::robot::model::FixedFrame;
+use crate::robot::FixedFrame;
+use crate::robot::{frame_jacobian, frame_pose, link_poses};
 use crate::robot::{JointVector, RobotModel};
 
 /// The marker frame in the controller's model and in the plant's.

@@ -199,7 +199,7 @@ pub struct Trajectory {
     /// Law-hold time (s): how long the law could not be evaluated.
     pub hold_s: f64,
     /// The adaptive controller's parameter estimate θ̂ when the run ended (link inertials,
-    /// then armatures: [`crate::robot::regressor::N_PARAMS`] values); empty when read back
+    /// then armatures: [`crate::robot::N_PARAMS`] values); empty when read back
     /// from a recording.
     pub theta_hat: Vec<f64>,
     /// The online camera estimate at each sample; empty when online calibration is off.

@@ -7,7 +7,7 @@ use nalgebra::{Isometry3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3
 use super::axes::{bins_of_range, classify, twist_about_deg, AxisClass, BIN_DEG};
 use super::spec::PoseSampler;
 use crate::rng::Rng;
-use crate::robot::ik::{solve_all, IkBranch};
+use crate::robot::{solve_all, IkBranch};
 use crate::robot::{JointVector, RobotModel};
 use crate::vision::{border_margin, observe, Marker, PixelNoise, StereoRig};
 

@@ -12,7 +12,7 @@ use vs6d_sim::laws::registry::LawSettings;
 use vs6d_sim::laws::VirtualCameras;
 use vs6d_sim::physics::PlantConfig;
 use vs6d_sim::record::RunRecordInput;
-use vs6d_sim::robot::kinematics::{frame_pose, link_poses};
+use vs6d_sim::robot::{frame_pose, link_poses};
 use vs6d_sim::robot::{JointVector, RobotModel};
 use vs6d_sim::scenario::spec::{FaultSpec, NoiseSpec, TimingSpec};
 use vs6d_sim::sim::{Goal, RunSetup, Trajectory};
