@@ -53,7 +53,7 @@ fn row(what: &str, (allocs, bytes): (f64, f64)) {
 
 fn main() -> anyhow::Result<()> {
     let scenario = vs6d_sim::scenario::load(Path::new("scenarios/test1_large_motion.toml"))?;
-    let solved = vs6d_sim::scenario::solve::solve(&scenario)?;
+    let solved = vs6d_sim::scenario::solve(&scenario)?;
     let runs = vs6d_sim::sim::plan(&scenario, &solved)?;
     println!("per call, after a warm-up call (Test 1's start state)");
     physics_rows(&runs[0])?;
@@ -115,10 +115,7 @@ fn controller_and_camera_rows(run: &vs6d_sim::sim::RunSetup) {
 }
 
 /// One evaluation of each law at Test 1's start.
-fn law_rows(
-    runs: &[vs6d_sim::sim::RunSetup],
-    solved: &vs6d_sim::scenario::solve::Solved,
-) -> anyhow::Result<()> {
+fn law_rows(runs: &[vs6d_sim::sim::RunSetup], solved: &vs6d_sim::scenario::Solved) -> anyhow::Result<()> {
     for r in runs {
         let mut law = vs6d_sim::laws::registry::build(&r.law, &r.law_settings).expect("registered");
         let ctx = vs6d_sim::laws::LawContext { rig: &r.model_rig, marker: &r.marker };

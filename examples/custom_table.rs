@@ -16,7 +16,7 @@
 //! the end, the recording writes and reads back its channel, `summary.json` has its metrics
 //! by name.
 
-use vs6d_sim::scenario::{load, solve::solve};
+use vs6d_sim::scenario::{load, solve};
 use vs6d_sim::sim::metrics::evaluate;
 use vs6d_sim::sim::plan;
 use vs6d_sim::sim::simulate;

@@ -9,7 +9,7 @@ use nalgebra::{Isometry3, Vector3, Vector6};
 use vs6d_sim::equilibria::{find, retract, Flow, Kind, Reach, SearchSettings};
 use vs6d_sim::laws::{Ibvs, Interaction};
 use vs6d_sim::rng::Rng;
-use vs6d_sim::scenario::{load, solve::solve};
+use vs6d_sim::scenario::{load, solve};
 
 /// Where the flow from `x` ends after `steps` Euler steps of `dt`; None if it leaves the
 /// poses where the law can be evaluated.

@@ -13,7 +13,7 @@ use vs6d_sim::equilibria::{find, Flow, Kind, Reach, SearchSettings};
 use vs6d_sim::laws::Ibvs;
 use vs6d_sim::laws::Interaction;
 use vs6d_sim::robot::solve_all;
-use vs6d_sim::scenario::{load, solve::solve};
+use vs6d_sim::scenario::{load, solve};
 
 fn main() -> anyhow::Result<()> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));

@@ -22,7 +22,7 @@ use vs6d_sim::batch::Batch;
 use vs6d_sim::robot::mass_matrix_diagonal;
 use vs6d_sim::robot::JointVector;
 use vs6d_sim::scenario::load;
-use vs6d_sim::scenario::solve::solve;
+use vs6d_sim::scenario::solve;
 use vs6d_sim::sim::metrics::evaluate;
 use vs6d_sim::sim::plan;
 use vs6d_sim::sim::turn_about_normal;

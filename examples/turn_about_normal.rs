@@ -10,7 +10,7 @@ use std::path::Path;
 use nalgebra::Vector3;
 use vs6d_sim::robot::{frame_jacobian, link_poses};
 use vs6d_sim::scenario::load;
-use vs6d_sim::scenario::solve::solve;
+use vs6d_sim::scenario::solve;
 use vs6d_sim::sim::metrics::evaluate;
 use vs6d_sim::sim::plan;
 use vs6d_sim::sim::turn_about_normal;

@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use vs6d_sim::batch::{self, Batch};
-use vs6d_sim::scenario::{load, solve::solve};
+use vs6d_sim::scenario::{load, solve};
 use vs6d_sim::sim::metrics::{path_shift, RunPaths};
 use vs6d_sim::sim::simulate;
 use vs6d_sim::sim::{camera_error_references, plan};

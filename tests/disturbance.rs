@@ -10,7 +10,7 @@ use vs6d_sim::disturbance::DisturbanceMsg;
 use vs6d_sim::disturbance::DisturbanceSpec;
 use vs6d_sim::effect::EffectSpec;
 use vs6d_sim::robot::JointVector;
-use vs6d_sim::scenario::spec::ConvergenceSpec;
+use vs6d_sim::scenario::ConvergenceSpec;
 use vs6d_sim::sim::metrics::{evaluate, pixel_error};
 use vs6d_sim::sim::simulate;
 

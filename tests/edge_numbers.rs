@@ -9,7 +9,7 @@ use std::path::PathBuf;
 
 use serde_json::Value;
 use vs6d_sim::scenario::load;
-use vs6d_sim::scenario::solve::solve;
+use vs6d_sim::scenario::solve;
 
 use common::{standalone, vs6d};
 

@@ -11,8 +11,8 @@ use nalgebra::{Isometry3, Vector6};
 use serde_json::Value;
 use vs6d_sim::equilibria::{find, retract, Flow, Kind, Reach, SearchSettings};
 use vs6d_sim::laws::registry::{self, LawSettings};
-use vs6d_sim::scenario::solve::{solve, Solved};
 use vs6d_sim::scenario::{load, Scenario};
+use vs6d_sim::scenario::{solve, Solved};
 
 const FOUND: &str = "scenarios/test3_found_local_minimum.toml";
 const TEST3: &str = "scenarios/test3_local_minima.toml";

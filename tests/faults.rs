@@ -14,7 +14,7 @@ use vs6d_sim::laws::registry::build;
 use vs6d_sim::laws::Interaction;
 use vs6d_sim::laws::{Law, LawContext, LawEval};
 use vs6d_sim::record::{encode_run, read_run_bytes};
-use vs6d_sim::scenario::spec::ConvergenceSpec;
+use vs6d_sim::scenario::ConvergenceSpec;
 use vs6d_sim::sim::metrics::{evaluate, Metrics};
 use vs6d_sim::sim::{simulate, simulate_with, EventKind, RunSetup, Status, Trajectory};
 use vs6d_sim::vision::StereoObservation;

@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use vs6d_sim::scenario::load;
-use vs6d_sim::scenario::solve::solve;
+use vs6d_sim::scenario::solve;
 use vs6d_sim::sim::metrics::evaluate;
 use vs6d_sim::sim::metrics::Failure;
 use vs6d_sim::sim::plan;

@@ -9,7 +9,7 @@ use std::process::Command;
 use serde_json::Value;
 use vs6d_sim::record::{encode_run, read_run, write_run, RunRecordInput, CHANNELS, METADATA_NAME};
 use vs6d_sim::scenario::load;
-use vs6d_sim::scenario::solve::solve;
+use vs6d_sim::scenario::solve;
 use vs6d_sim::sim::plan;
 use vs6d_sim::sim::{simulate, RunSetup, Trajectory};
 

@@ -15,7 +15,7 @@ use vs6d_sim::moving_target::observation_of;
 use vs6d_sim::record::mcap_reader::read_run_bytes;
 use vs6d_sim::record::{encode_run, RunRecordInput};
 use vs6d_sim::robot::JointVector;
-use vs6d_sim::scenario::{load, solve::solve};
+use vs6d_sim::scenario::{load, solve};
 use vs6d_sim::sim::goal_rate;
 use vs6d_sim::sim::metrics::evaluate;
 use vs6d_sim::sim::plan;

@@ -13,7 +13,7 @@ use vs6d_sim::calibration::FitState;
 use vs6d_sim::record::calibration::{CONDITION, ESTIMATE};
 use vs6d_sim::record::{encode_run, read_run_bytes, RunRecordInput};
 use vs6d_sim::scenario::load;
-use vs6d_sim::scenario::solve::solve;
+use vs6d_sim::scenario::solve;
 use vs6d_sim::sim::metrics::evaluate;
 use vs6d_sim::sim::plan;
 use vs6d_sim::sim::{simulate, RunSetup, Status, Trajectory};

@@ -8,7 +8,7 @@ use std::path::Path;
 use rayon::prelude::*;
 use vs6d_sim::robot::JointVector;
 use vs6d_sim::robot::{regressor, ParameterVector, N_PARAMS};
-use vs6d_sim::scenario::{load, solve::solve};
+use vs6d_sim::scenario::{load, solve};
 use vs6d_sim::sim::metrics::evaluate;
 use vs6d_sim::sim::plan;
 use vs6d_sim::sim::{simulate, RunSetup, Status};

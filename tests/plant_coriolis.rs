@@ -28,7 +28,7 @@ fn explicit_and_implicit_coriolis_give_closer_closed_loop_runs_than_one_and_four
     let (mut worst_coriolis, mut worst_iterations) = (0.0_f64, 0.0_f64);
     for path in vs6d_sim::scenario::PAPER_SCENARIOS {
         let scenario = vs6d_sim::scenario::load(Path::new(path)).unwrap();
-        let solved = vs6d_sim::scenario::solve::solve(&scenario).unwrap();
+        let solved = vs6d_sim::scenario::solve(&scenario).unwrap();
         for mut run in vs6d_sim::sim::plan(&scenario, &solved).unwrap() {
             run.duration_s = run.duration_s.min(12.0);
             let with = |coriolis, solver_iterations| RunSetup {

@@ -98,7 +98,7 @@ fn the_direct_route_is_the_pipeline_bit_for_bit_with_joints_held_at_their_limits
 #[test]
 fn closed_loop_runs_are_the_same_on_both_routes() {
     let scenario = vs6d_sim::scenario::load(Path::new("scenarios/test1_large_motion.toml")).unwrap();
-    let solved = vs6d_sim::scenario::solve::solve(&scenario).unwrap();
+    let solved = vs6d_sim::scenario::solve(&scenario).unwrap();
     for mut run in vs6d_sim::sim::plan(&scenario, &solved).unwrap() {
         run.duration_s = 2.0;
         run.plant.coriolis = Coriolis::Implicit;

@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use rayon::prelude::*;
-use vs6d_sim::scenario::{load, solve::solve};
+use vs6d_sim::scenario::{load, solve};
 use vs6d_sim::sim::metrics::evaluate;
 use vs6d_sim::sim::plan;
 use vs6d_sim::sim::simulate;

@@ -9,7 +9,7 @@ use common::mutate::{apply, mutation};
 use proptest::prelude::*;
 use vs6d_sim::error::Error;
 use vs6d_sim::scenario::load;
-use vs6d_sim::scenario::solve::solve;
+use vs6d_sim::scenario::solve;
 use vs6d_sim::sim::plan;
 
 const BASE: &str = include_str!("../scenarios/test4_decoupling.toml");

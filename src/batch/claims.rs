@@ -6,7 +6,7 @@ use serde::Serialize;
 use super::metric_values::{metric_value, MetricValue};
 use super::run_summary::RunSummary;
 use crate::laws::registry::is_beyond_paper;
-use crate::scenario::spec::{ClaimSpec, RelativeSpec};
+use crate::scenario::{ClaimSpec, RelativeSpec};
 use crate::sim::RunId;
 
 /// A claim's verdict, as `summary.json` lists it.

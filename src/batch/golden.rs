@@ -11,7 +11,7 @@ use crate::record::golden::{
     compare_golden, golden_path, golden_table, parse_golden, Divergence, GoldenTable,
 };
 use crate::record::Tolerances;
-use crate::scenario::{load, solve::solve};
+use crate::scenario::{load, solve};
 use crate::sim::simulate;
 use crate::sim::RunSetup;
 use crate::sim::{plan, run_stem};

@@ -29,7 +29,7 @@ fn batch_runs() -> anyhow::Result<Vec<BatchRun>> {
     let mut all = Vec::new();
     for path in BATCH {
         let scenario = vs6d_sim::scenario::load(std::path::Path::new(path))?;
-        let solved = vs6d_sim::scenario::solve::solve(&scenario)?;
+        let solved = vs6d_sim::scenario::solve(&scenario)?;
         let runs = vs6d_sim::sim::plan(&scenario, &solved)?;
         let scenario = std::sync::Arc::new(scenario);
         all.extend(runs.into_iter().map(|run| BatchRun { run, scenario: scenario.clone() }));
@@ -263,7 +263,7 @@ pub fn measure(settings: &BenchSettings) -> anyhow::Result<BenchReport> {
     let steps = physics.routes()?;
     let control_step_us = control_step_us(&model, settings.repeats);
     let scenario = vs6d_sim::scenario::load(std::path::Path::new(BATCH[0]))?;
-    let solved = vs6d_sim::scenario::solve::solve(&scenario)?;
+    let solved = vs6d_sim::scenario::solve(&scenario)?;
     let pose = solved.endpoint("initial").expect("initial").base_from_marker;
     let camera_frame_us = camera_frame_us(&solved, &pose, settings.repeats);
     let runs = vs6d_sim::sim::plan(&scenario, &solved)?;
@@ -408,7 +408,7 @@ fn control_step_us(model: &RobotModel, repeats: usize) -> f64 {
 
 /// One camera frame: project 4 corners in 2 cameras, triangulate, fit the pose (µs).
 fn camera_frame_us(
-    solved: &vs6d_sim::scenario::solve::Solved,
+    solved: &vs6d_sim::scenario::Solved,
     pose: &nalgebra::Isometry3<f64>,
     repeats: usize,
 ) -> f64 {

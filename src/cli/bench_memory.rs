@@ -73,7 +73,7 @@ pub fn run(args: &BenchMemoryArgs) -> anyhow::Result<()> {
     let mut scenario = vs6d_sim::scenario::load(&args.scenario)?;
     scenario.spec.duration_s = args.duration;
     scenario.spec.laws = vec![args.law.clone()];
-    let solved = vs6d_sim::scenario::solve::solve(&scenario)?;
+    let solved = vs6d_sim::scenario::solve(&scenario)?;
     let runs = plan(&scenario, &solved)?;
     let run =
         runs.first().with_context(|| format!("{}: no run of law {:?}", args.scenario.display(), args.law))?;

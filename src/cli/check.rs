@@ -6,7 +6,7 @@ use clap::Args;
 use serde_json::json;
 use vs6d_sim::laws::zyx_angles;
 use vs6d_sim::scenario::load;
-use vs6d_sim::scenario::solve::solve;
+use vs6d_sim::scenario::solve;
 use vs6d_sim::sim::{plan, run_stem};
 
 use super::args::{pose_rows, vec6};

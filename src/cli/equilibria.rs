@@ -9,9 +9,9 @@ use vs6d_sim::equilibria::{find, same_pose, Equilibrium, Flow, Reach, SearchSett
 use vs6d_sim::equilibria::{left_pixels, scenario_text, start_near, StartFile};
 use vs6d_sim::laws::registry;
 use vs6d_sim::laws::Interaction;
-use vs6d_sim::scenario::solve::{solve, Solved};
-use vs6d_sim::scenario::spec::DesiredPoseChoice;
+use vs6d_sim::scenario::DesiredPoseChoice;
 use vs6d_sim::scenario::{load, Scenario};
+use vs6d_sim::scenario::{solve, Solved};
 
 /// What `vs6d-sim equilibria --help` teaches.
 pub const LONG_ABOUT: &str = "\

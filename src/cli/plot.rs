@@ -11,7 +11,7 @@ use rayon::prelude::*;
 use vs6d_sim::plot::{draw_all, wants};
 use vs6d_sim::record::{Recording, RunMetadata};
 use vs6d_sim::scenario::load;
-use vs6d_sim::scenario::solve::solve;
+use vs6d_sim::scenario::solve;
 use vs6d_sim::sim::plan;
 use vs6d_sim::sim::simulate;
 

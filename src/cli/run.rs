@@ -14,7 +14,7 @@ use vs6d_sim::limits::MAX_DURATION_S;
 use vs6d_sim::metric_names::unit_of;
 use vs6d_sim::provenance::Provenance;
 use vs6d_sim::record::{write_atomically, write_run, RunRecordInput};
-use vs6d_sim::scenario::validate::{law_list_problem, validate};
+use vs6d_sim::scenario::{law_list_problem, validate};
 use vs6d_sim::scenario::{load, Scenario};
 use vs6d_sim::sim::metrics::Metrics;
 use vs6d_sim::sim::run_stem;

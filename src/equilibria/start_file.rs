@@ -8,7 +8,7 @@ use super::report::Reach;
 use super::seeds::in_view;
 use crate::laws::Interaction;
 use crate::robot::{solve_all, IkBranch};
-use crate::scenario::spec::{DesiredPoseChoice, Quad, ScenarioSpec};
+use crate::scenario::{DesiredPoseChoice, Quad, ScenarioSpec};
 use crate::vision::{Marker, StereoRig};
 
 /// How far the start is from the equilibrium: 10 mm and 10°.

@@ -2,22 +2,29 @@
 //! with file/line/field errors, and solving Table I pixels into marker poses and joint
 //! configurations.
 
-pub mod camera_spec;
-pub mod catalog;
-pub mod claim_spec;
-pub mod faults;
+mod camera_spec;
+mod catalog;
+mod claim_spec;
+mod faults;
 pub use crate::field_check;
-pub mod load;
-pub mod paper;
-pub mod solve;
-pub mod source;
-pub mod spec;
-pub mod table_px;
-pub mod timing;
-pub mod validate;
+mod load;
+mod paper;
+mod solve;
+mod source;
+mod spec;
+mod table_px;
+mod timing;
+mod validate;
 
 pub use catalog::{scenario_files, SCENARIO_DIR};
+pub(crate) use load::field_at;
 pub use load::{load, load_text};
 pub use paper::PAPER_SCENARIOS;
+pub use solve::{model_rig, solve, Endpoint, Solved};
 pub use source::Scenario;
 pub use spec::ScenarioSpec;
+pub use spec::{
+    CameraErrorSpec, CameraModelVariant, ClaimSpec, ConvergenceSpec, DesiredPoseChoice, FaultSpec,
+    LawVariantsSpec, NoiseSpec, Quad, RelativeSpec, TimingSpec,
+};
+pub use validate::{law_list_problem, validate};

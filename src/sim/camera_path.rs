@@ -13,7 +13,7 @@ use crate::control::FeatureFilter;
 use crate::error::{Error, Result};
 use crate::laws::interaction_into;
 use crate::rng::Rng;
-use crate::scenario::spec::{FaultSpec, NoiseSpec};
+use crate::scenario::{FaultSpec, NoiseSpec};
 use crate::vision::{observe, triangulate_corners, Marker, PixelNoise, StereoObservation, StereoRig};
 
 /// Corners in both images: left 1…4, then right 1…4.

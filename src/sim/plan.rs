@@ -17,9 +17,9 @@ use crate::laws::registry::{self, LawSettings};
 use crate::moving_target::{TargetPath, TargetSpec};
 use crate::robot::{JointVector, RobotModel};
 use crate::safety::{Safety, SafetySpec};
-use crate::scenario::solve::{model_rig, Endpoint, Solved};
-use crate::scenario::spec::{CameraModelVariant, LawVariantsSpec};
 use crate::scenario::Scenario;
+use crate::scenario::{model_rig, Endpoint, Solved};
+use crate::scenario::{CameraModelVariant, LawVariantsSpec};
 use crate::vision::StereoRig;
 
 fn goal(from_t: f64, ep: &Endpoint) -> Goal {

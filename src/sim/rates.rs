@@ -1,7 +1,7 @@
 //! The loop's clocks in whole physics steps, built once from the scenario's periods: the one
 //! place a period (s) becomes a step count.
 
-use crate::scenario::spec::TimingSpec;
+use crate::scenario::TimingSpec;
 
 /// How often each part of the loop runs, in physics steps, and for how long.
 ///

@@ -17,7 +17,7 @@ use crate::moving_target::{TargetPath, TargetSpec};
 use crate::physics::PlantConfig;
 use crate::robot::{JointVector, RobotModel};
 use crate::safety::Safety;
-use crate::scenario::spec::{FaultSpec, NoiseSpec, TimingSpec};
+use crate::scenario::{FaultSpec, NoiseSpec, TimingSpec};
 use crate::vision::{Marker, StereoRig};
 
 /// One run, owned, so runs can go to threads independently.

@@ -12,8 +12,8 @@ use super::spec::SweepFile;
 use super::table::CsvRow;
 use super::variant::{variants, Variant};
 use crate::error::Result;
-use crate::scenario::solve::{model_rig, solve};
-use crate::scenario::spec::{CameraErrorSpec, CameraModelVariant};
+use crate::scenario::{model_rig, solve};
+use crate::scenario::{CameraErrorSpec, CameraModelVariant};
 use crate::sim::metrics::{evaluate, Metrics};
 use crate::sim::plan;
 use crate::sim::{simulate, EarlyStop, Goal, RunSetup, Trajectory};
@@ -48,7 +48,7 @@ pub struct Prepared {
     pub sweep: SweepFile,
     /// One nominal template run per law, in the base's law order.
     pub templates: Vec<RunSetup>,
-    solved: crate::scenario::solve::Solved,
+    solved: crate::scenario::Solved,
 }
 
 impl Prepared {

@@ -6,7 +6,7 @@ use serde::Deserialize;
 
 use super::axes::AxisClass;
 use crate::error::{Error, Result};
-use crate::scenario::load::field_at;
+use crate::scenario::field_at;
 use crate::scenario::{load, Scenario};
 
 /// How start and goal marker poses are drawn (`[poses]`).

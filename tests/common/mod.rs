@@ -14,7 +14,7 @@ use vs6d_sim::physics::PlantConfig;
 use vs6d_sim::record::RunRecordInput;
 use vs6d_sim::robot::{frame_pose, link_poses};
 use vs6d_sim::robot::{JointVector, RobotModel};
-use vs6d_sim::scenario::spec::{FaultSpec, NoiseSpec, TimingSpec};
+use vs6d_sim::scenario::{FaultSpec, NoiseSpec, TimingSpec};
 use vs6d_sim::sim::{Goal, RunSetup, Trajectory};
 use vs6d_sim::vision::{cam_from_base_looking_at, observe, Camera, Marker, PixelNoise, StereoRig};
 

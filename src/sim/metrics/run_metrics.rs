@@ -11,7 +11,7 @@ use super::pixel_error::pixel_error;
 use super::stall::{stalled, window_stats, WindowStats};
 use super::tracking::{tracking_metrics, TrackingMetrics};
 use crate::calibration::{estimate_metrics, EstimateMetrics};
-use crate::scenario::spec::ConvergenceSpec;
+use crate::scenario::ConvergenceSpec;
 use crate::sim::trajectory::{Status, Trajectory};
 use crate::vision::border_margin;
 

@@ -13,7 +13,7 @@
 //! local minimum: a slow approach (joints nearly still, error shrinking) is not a stall.
 
 use super::pixel_error::pixel_error;
-use crate::scenario::spec::ConvergenceSpec;
+use crate::scenario::ConvergenceSpec;
 use crate::sim::trajectory::Trajectory;
 
 /// What the trailing window of a run shows.
