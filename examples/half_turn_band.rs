@@ -8,7 +8,7 @@ use std::path::Path;
 
 use vs6d_sim::laws::{geodesic_error, HALF_TURN_BAND_RAD};
 use vs6d_sim::sweep::load_sweep;
-use vs6d_sim::sweep::runs::Prepared;
+use vs6d_sim::sweep::Prepared;
 
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();

@@ -12,8 +12,8 @@ use std::path::Path;
 use vs6d_sim::robot::{solve_all, IkBranch};
 use vs6d_sim::robot::{JointVector, RobotModel};
 use vs6d_sim::sweep::load_sweep;
-use vs6d_sim::sweep::runs::Prepared;
-use vs6d_sim::sweep::table::CsvRow;
+use vs6d_sim::sweep::CsvRow;
+use vs6d_sim::sweep::Prepared;
 
 fn branch_of(model: &RobotModel, q: &JointVector) -> Option<IkBranch> {
     let frame = model.frame("marker")?;

@@ -9,8 +9,8 @@ use std::path::Path;
 use vs6d_sim::sim::metrics::{evaluate, pixel_error};
 use vs6d_sim::sim::simulate;
 use vs6d_sim::sweep::load_sweep;
-use vs6d_sim::sweep::runs::Prepared;
-use vs6d_sim::sweep::variant::variants;
+use vs6d_sim::sweep::variants;
+use vs6d_sim::sweep::Prepared;
 
 fn main() -> anyhow::Result<()> {
     let a: Vec<String> = std::env::args().skip(1).collect();

@@ -104,7 +104,7 @@ fn bad_sweep_files_and_shards_name_the_problem() {
 #[test]
 fn a_sample_is_the_same_whichever_samples_are_drawn_around_it() {
     let sweep = vs6d_sim::sweep::load_sweep(Path::new(SMOKE)).unwrap();
-    let p = vs6d_sim::sweep::runs::Prepared::new(sweep).unwrap();
+    let p = vs6d_sim::sweep::Prepared::new(sweep).unwrap();
     let alone = p.sample(5).unwrap();
     let after: Vec<_> = (0..6).map(|i| p.sample(i).unwrap()).collect();
     assert_eq!(after[5], alone);
@@ -125,8 +125,7 @@ fn noise_and_latency_grids_are_variants_with_their_own_columns() {
     let out = tmp.path().join("out");
     ok(&["sweep", file.to_str().unwrap(), "--samples", "1", "--out", out.to_str().unwrap()]);
     let csv = std::fs::read_to_string(out.join("shard-0-of-1.csv")).unwrap();
-    let rows: Vec<_> =
-        csv.lines().skip(1).map(|l| vs6d_sim::sweep::table::CsvRow::parse(l).unwrap()).collect();
+    let rows: Vec<_> = csv.lines().skip(1).map(|l| vs6d_sim::sweep::CsvRow::parse(l).unwrap()).collect();
     assert_eq!(rows.len(), 5 * 2, "5 laws × 2 latencies");
     for r in &rows {
         assert_eq!(r.number("noise_px"), Some(0.3));

@@ -6,9 +6,9 @@ use std::path::Path;
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use vs6d_sim::sweep::load_sweep;
-use vs6d_sim::sweep::runs::Prepared;
-use vs6d_sim::sweep::shard::shard_samples;
-use vs6d_sim::sweep::table::{csv_text, CsvRow};
+use vs6d_sim::sweep::shard_samples;
+use vs6d_sim::sweep::Prepared;
+use vs6d_sim::sweep::{csv_text, CsvRow};
 
 use crate::arg;
 use crate::errors::{argument, to_py};

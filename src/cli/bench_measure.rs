@@ -46,7 +46,7 @@ const REGIONS_SAMPLES: usize = 100;
 fn sweep_rate(path: &str, max_samples: usize, threads: usize) -> anyhow::Result<f64> {
     let sweep = vs6d_sim::sweep::load_sweep(std::path::Path::new(path))?;
     let samples: Vec<usize> = (0..sweep.spec.samples.min(max_samples)).collect();
-    let prepared = vs6d_sim::sweep::runs::Prepared::new(sweep)?;
+    let prepared = vs6d_sim::sweep::Prepared::new(sweep)?;
     let (pool, _) = super::args::thread_pool(Some(threads))?;
     let start = Instant::now();
     let rows = pool.install(|| prepared.run_samples(&samples, &|_| false, &|| {}))?.rows;

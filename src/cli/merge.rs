@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use vs6d_sim::sweep::merge::merge;
+use vs6d_sim::sweep::merge;
 
 /// Arguments of `vs6d-sim merge`.
 #[derive(Debug, Args)]

@@ -8,11 +8,11 @@ use anyhow::{bail, Context};
 use clap::Args;
 use vs6d_sim::record::{write_run, RunRecordInput};
 use vs6d_sim::sim::Status;
-use vs6d_sim::sweep::checkpoint::{partial_files, Checkpoint, CheckpointKey};
-use vs6d_sim::sweep::runs::{Kept, Prepared};
-use vs6d_sim::sweep::shard::{read_shard, shard_samples, Requested, ShardInfo};
-use vs6d_sim::sweep::variant::variants;
+use vs6d_sim::sweep::variants;
 use vs6d_sim::sweep::{load_sweep, SweepFile};
+use vs6d_sim::sweep::{partial_files, Checkpoint, CheckpointKey};
+use vs6d_sim::sweep::{read_shard, shard_samples, Requested, ShardInfo};
+use vs6d_sim::sweep::{Kept, Prepared};
 
 use super::progress::Progress;
 use super::run::git_revision;

@@ -5,15 +5,21 @@
 //! Sample i is a pure function of (sweep seed, i), so shards are independent and the merged
 //! result does not depend on how the samples were split.
 
-pub mod axes;
-pub mod checkpoint;
-pub mod merge;
-pub mod runs;
-pub mod sample;
-pub mod shard;
-pub mod spec;
-pub mod stats;
-pub mod table;
-pub mod variant;
+mod axes;
+mod checkpoint;
+mod merge;
+mod runs;
+mod sample;
+mod shard;
+mod spec;
+mod stats;
+mod table;
+mod variant;
 
+pub use checkpoint::{partial_files, Checkpoint, CheckpointKey};
+pub use merge::{figures, merge};
+pub use runs::{Kept, Prepared};
+pub use shard::{read_shard, shard_samples, Requested, ShardInfo};
 pub use spec::{load_sweep, SweepFile, SweepSpec};
+pub use table::{csv_text, CsvRow};
+pub use variant::variants;
