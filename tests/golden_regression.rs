@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use vs6d_sim::batch::golden::{compare_with_file, golden_jobs, golden_tables, orphan_files, GoldenOutcome};
+use vs6d_sim::batch::{compare_with_file, golden_jobs, golden_tables, orphan_files, GoldenOutcome};
 use vs6d_sim::scenario::{scenario_files, SCENARIO_DIR};
 
 const GOLDEN_DIR: &str = "tests/golden";

@@ -4,13 +4,15 @@
 //! shows progress through an [`Observer`]. Only [`golden`] touches files, reading the golden
 //! tables it compares with.
 
-pub mod claims;
-pub mod golden;
-pub mod metric_values;
-pub mod run;
-pub mod run_summary;
-pub mod schedule;
-pub mod summary;
+mod claims;
+mod golden;
+mod metric_values;
+mod run;
+mod run_summary;
+mod schedule;
+mod summary;
 
+pub use golden::{compare_with_file, golden_jobs, golden_tables, orphan_files, GoldenOutcome};
 pub use run::{run, run_with, Batch, Observer};
+pub use schedule::longest_first;
 pub use summary::{ClaimVerdict, RunSummary, Summary};

@@ -75,7 +75,7 @@ fn batch_wall_s(
         let start = Instant::now();
         let bytes: Vec<usize> = pool.install(|| {
             if longest_first {
-                vs6d_sim::batch::schedule::longest_first(all, |b| b.run.duration_s, one)
+                vs6d_sim::batch::longest_first(all, |b| b.run.duration_s, one)
             } else {
                 all.par_iter().enumerate().map(|(i, b)| one(i, b)).collect::<anyhow::Result<Vec<_>>>()
             }
