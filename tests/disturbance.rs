@@ -120,8 +120,8 @@ fn a_claim_may_test_the_effect_metric_where_the_effect_is() {
 #[test]
 fn the_disturbance_channel_is_recorded_and_reads_back() {
     use std::path::Path;
-    use vs6d_sim::record::mcap_reader::read_run_bytes;
-    use vs6d_sim::record::mcap_writer::{encode_run, RunRecordInput};
+    use vs6d_sim::record::read_run_bytes;
+    use vs6d_sim::record::{encode_run, RunRecordInput};
 
     let mut run = common::run_spec("6dvs", 1.0);
     run.q0 = common::q_ref();
@@ -217,8 +217,8 @@ fn with_extra_channel(bytes: &[u8], topic: &str, encoding: &str, mark: bool, ext
 #[test]
 fn only_marked_channels_read_back_as_effects() {
     use std::path::Path;
-    use vs6d_sim::record::mcap_reader::read_run_bytes;
-    use vs6d_sim::record::mcap_writer::encode_run;
+    use vs6d_sim::record::encode_run;
+    use vs6d_sim::record::read_run_bytes;
     let run = common::run_spec("6dvs", 0.2);
     let traj = simulate(&run).unwrap();
     let urdf = std::fs::read_to_string("urdf/tx90.urdf").unwrap();

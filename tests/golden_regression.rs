@@ -21,7 +21,7 @@ fn every_run_of_every_scenario_follows_its_golden_trajectory() {
     let mut failures = Vec::new();
     for (job, table) in jobs.iter().zip(&tables) {
         let rows = table.rows.len();
-        let duration_rows = (job.run.duration_s / vs6d_sim::record::golden::GOLDEN_PERIOD_S).round() as usize;
+        let duration_rows = (job.run.duration_s / vs6d_sim::record::GOLDEN_PERIOD_S).round() as usize;
         // A run with its safety fields off is made to break its constraint, which may end it
         // early (straightened at the elbow singularity, the arm overspeeds): its golden file
         // pins that end instead.

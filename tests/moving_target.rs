@@ -12,7 +12,7 @@ use nalgebra::DVector;
 use vs6d_sim::laws::registry::{build, names, LawSettings};
 use vs6d_sim::laws::LawContext;
 use vs6d_sim::moving_target::observation_of;
-use vs6d_sim::record::mcap_reader::read_run_bytes;
+use vs6d_sim::record::read_run_bytes;
 use vs6d_sim::record::{encode_run, RunRecordInput};
 use vs6d_sim::robot::JointVector;
 use vs6d_sim::scenario::{load, solve};

@@ -10,8 +10,8 @@ use std::path::Path;
 
 use nalgebra::Point3;
 use vs6d_sim::calibration::FitState;
-use vs6d_sim::record::calibration::{CONDITION, ESTIMATE};
 use vs6d_sim::record::{encode_run, read_run_bytes, RunRecordInput};
+use vs6d_sim::record::{CONDITION, ESTIMATE};
 use vs6d_sim::scenario::load;
 use vs6d_sim::scenario::solve;
 use vs6d_sim::sim::metrics::evaluate;

@@ -7,10 +7,8 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 
 use crate::error::Result;
-use crate::record::golden::{
-    compare_golden, golden_path, golden_table, parse_golden, Divergence, GoldenTable,
-};
 use crate::record::Tolerances;
+use crate::record::{compare_golden, golden_path, golden_table, parse_golden, Divergence, GoldenTable};
 use crate::scenario::{load, solve};
 use crate::sim::simulate;
 use crate::sim::RunSetup;

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use anyhow::{bail, Context};
 use clap::Args;
 use vs6d_sim::batch::{compare_with_file, golden_jobs, golden_tables, orphan_files, GoldenOutcome};
-use vs6d_sim::record::golden::table_text;
+use vs6d_sim::record::table_text;
 use vs6d_sim::scenario::{scenario_files, SCENARIO_DIR};
 
 /// Arguments of `vs6d-sim golden`.

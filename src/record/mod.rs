@@ -6,28 +6,30 @@
 //! same trajectory always gives the same message payloads. Every channel is one row of the
 //! channel [`TABLE`]: its schema, when a run has it, how it is written and read.
 
-pub mod calibration;
-pub mod channel;
-pub mod display;
-pub mod files;
-pub mod foxglove;
-pub mod golden;
-pub mod input;
-pub mod mcap_reader;
-pub mod mcap_writer;
-pub mod messages;
-pub mod parts;
-pub mod recorder;
-pub mod recording;
-pub mod safety_messages;
-pub mod table;
-pub mod target_messages;
+mod calibration;
+mod channel;
+mod display;
+mod files;
+mod foxglove;
+mod golden;
+mod input;
+mod mcap_reader;
+mod mcap_writer;
+mod messages;
+mod parts;
+mod recorder;
+mod recording;
+mod safety_messages;
+mod table;
+mod target_messages;
 
+pub use calibration::{CONDITION, ESTIMATE};
 pub use channel::ChannelDef;
 pub use files::write_atomically;
 pub use golden::{
     compare_golden, golden_path, golden_table, golden_text, parse_golden, Divergence, GoldenTable, Tolerances,
 };
+pub use golden::{table_text, GOLDEN_PERIOD_S};
 pub use input::RunRecordInput;
 pub use mcap_reader::{read_run, read_run_bytes};
 pub use mcap_writer::{encode_run, write_run, METADATA_NAME};
