@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The Python package's CI step (run by .ci/run after `make test`): `pip install ./python` in a
 # fresh venv, reusing the cargo target directory so that only the binding crate is compiled;
-# then pytest, the numpy IBVS example and the tour notebook, executed headless.
+# then pytest (with mypy: the stubs and the types), the numpy IBVS example and the tour
+# notebook, executed headless.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$PWD/target}"
@@ -11,7 +12,7 @@ start=$SECONDS
 python3 -m venv "$venv"
 "$venv/bin/pip" install --quiet ./python
 echo "python: pip install ./python took $((SECONDS - start)) s"
-"$venv/bin/pip" install --quiet pytest matplotlib nbclient nbformat ipykernel
+"$venv/bin/pip" install --quiet pytest mypy matplotlib nbclient nbformat ipykernel
 "$venv/bin/python" -m pytest python/tests -q -p no:cacheprovider
 "$venv/bin/python" python/examples/ibvs_numpy.py
 "$venv/bin/python" - <<'PY'

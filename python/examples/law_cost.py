@@ -17,7 +17,7 @@ import vs6d_sim
 from ibvs_numpy import IbvsNumpy
 
 TEST1 = "scenarios/test1_large_motion.toml"
-CALLS = []  # (seconds inside evaluate) per law update, across deep copies
+CALLS: list[float] = []  # (seconds inside evaluate) per law update, across deep copies
 
 
 class Timed(IbvsNumpy):

@@ -31,6 +31,15 @@ fn registered_laws(py: Python<'_>, _args: &Bound<'_, PyTuple>) -> PyResult<Py<Py
     Ok(vs6d_sim::laws::registry::names().into_pyobject(py)?.into_any().unbind())
 }
 
+/// The scenario files directly in a folder, as `make` and the golden test find them (the
+/// `*.toml` files no other file there includes), sorted: list of paths.
+fn scenario_files(py: Python<'_>, args: &Bound<'_, PyTuple>) -> PyResult<Py<PyAny>> {
+    let dir: std::path::PathBuf = arg(args, 0)?;
+    let files = vs6d_sim::scenario::scenario_files(&dir).map_err(errors::to_py)?;
+    let files: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
+    Ok(files.into_pyobject(py)?.into_any().unbind())
+}
+
 /// The module's definition: CPython takes only a module made from one as an extension's.
 static mut MODULE_DEF: pyo3::ffi::PyModuleDef = pyo3::ffi::PyModuleDef {
     m_base: pyo3::ffi::PyModuleDef_HEAD_INIT,
@@ -52,12 +61,13 @@ fn module(py: Python<'_>) -> PyResult<Bound<'_, PyModule>> {
         Bound::from_owned_ptr_or_err(py, ptr)?.cast_into::<PyModule>()?
     };
     errors::register(&m)?;
-    let functions: [(&'static std::ffi::CStr, Function); 5] = [
+    let functions: [(&'static std::ffi::CStr, Function); 6] = [
         (c"run", run::run),
         (c"check", check::check),
         (c"sweep", sweep::sweep),
         (c"read_recording", recording::read_recording),
         (c"registered_laws", registered_laws),
+        (c"scenario_files", scenario_files),
     ];
     for (name, f) in functions {
         let closure = move |args: &Bound<'_, PyTuple>, _kw: Option<&Bound<'_, PyDict>>| f(args.py(), args);

@@ -52,7 +52,7 @@ def test_missing_file_and_bad_arguments():
     with pytest.raises(ValueError, match="shard"):
         vs6d_sim.sweep("scenarios/sweeps/smoke.toml", shard="3/2")
     with pytest.raises(TypeError, match="scenario: expected a path"):
-        vs6d_sim.run(42)
+        vs6d_sim.run(42)  # type: ignore[arg-type]
     with pytest.raises(ValueError, match="scenario dict"):
         vs6d_sim.check({"duration_s": None})
     with pytest.raises(vs6d_sim.Vs6dError, match="no summary section|cannot read"):

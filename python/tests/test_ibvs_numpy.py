@@ -7,6 +7,7 @@ from conftest import REPO, TEST1
 
 def load_example():
     spec = importlib.util.spec_from_file_location("ibvs_numpy", REPO / "python/examples/ibvs_numpy.py")
+    assert spec is not None and spec.loader is not None
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
@@ -22,7 +23,7 @@ def test_the_comparison_can_fail():
     """A numpy IBVS with its J_img's sign flipped does not servo like the built-in one."""
     example = load_example()
 
-    class Flipped(example.IbvsNumpy):
+    class Flipped(example.IbvsNumpy):  # type: ignore[name-defined]
         def j_img(self, ctx, obs):
             return -super().j_img(ctx, obs)
 

@@ -13,7 +13,9 @@ def test_summary_and_recordings_round_trip(tmp_path):
     assert r.summary == json.loads((tmp_path / "summary.json").read_text())
     assert [x["law"] for x in r.summary["runs"]] == ["pbvs", "6dvs"]
     for run, summary in zip(r.runs, r.summary["runs"]):
+        assert run is not None
         assert (run.law, run.variant) == (summary["law"], summary["variant"])
+        assert list(run.arrays) == list(vs6d_sim.result.ARRAYS)
         rec = vs6d_sim.read_recording(tmp_path / f"{run.name}.mcap")
         meta = rec["metadata"]["vs6d-sim"]
         assert (meta["law"], meta["variant"], meta["scenario"]) == (run.law, run.variant, "test1_large_motion")
@@ -33,7 +35,8 @@ def test_summary_and_recordings_round_trip(tmp_path):
 def test_tidy_frames_hold_the_arrays():
     r = vs6d_sim.run(TEST1, laws=["pbvs"], jobs=1)
     (df,) = r.to_pandas()
-    run = r.runs[0]
+    assert df is not None
+    run = r.run("pbvs")
     assert len(df) == len(run.t)
     assert (df["law"] == "pbvs").all() and (df["variant"] == "nominal").all()
     np.testing.assert_array_equal(df["q3"].to_numpy(), run.q[:, 2])
@@ -53,4 +56,5 @@ def test_jobs_do_not_change_results():
     b = vs6d_sim.run(TEST1, laws=["2.5dvs", "pbvs"], jobs=2)
     assert a.summary["runs"] == b.summary["runs"]
     for x, y in zip(a.runs, b.runs):
+        assert x is not None and y is not None
         np.testing.assert_array_equal(x.q, y.q)

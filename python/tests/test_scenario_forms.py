@@ -16,7 +16,7 @@ def test_dict_scenario_equals_its_file():
     from_file = vs6d_sim.run(TEST1, laws=["pbvs"], jobs=1)
     from_dict = vs6d_sim.run(table, laws=["pbvs"], jobs=1, base=TEST1)
     assert without_provenance(from_dict.summary) == without_provenance(from_file.summary)
-    assert (from_dict.runs[0].q == from_file.runs[0].q).all()
+    assert (from_dict.run("pbvs").q == from_file.run("pbvs").q).all()
 
 
 def test_toml_text_equals_its_file():

@@ -1,6 +1,20 @@
 """A visual-servoing law written in Python, with the shape of the Rust ``Law`` trait."""
 
+from __future__ import annotations
+
+from typing import Any, Optional, Union
+
 import numpy as np
+import numpy.typing as npt
+
+#: The ``ctx`` dict: ``left`` and ``right`` (each ``K``, ``R``, ``t``, ``width``, ``height``)
+#: and ``marker_corners``.
+Context = dict[str, Any]
+#: What :meth:`Law.evaluate` returns: (s, e, J_img) or (s, e, J_img, unused_corners).
+Evaluation = Union[
+    tuple[npt.ArrayLike, npt.ArrayLike, npt.ArrayLike],
+    tuple[npt.ArrayLike, npt.ArrayLike, npt.ArrayLike, list[int]],
+]
 
 
 class Law:
@@ -24,30 +38,34 @@ class Law:
     """
 
     #: Number of features.
-    dim = None
+    dim: Optional[int] = None
+    #: The goal's features, set by :meth:`set_goal` (shape (dim,)).
+    s_goal: npt.NDArray[np.float64]
 
-    def features(self, ctx, obs):
+    def features(self, ctx: Context, obs: npt.NDArray[np.float64]) -> npt.ArrayLike:
         """The feature vector s, shape (dim,)."""
         raise NotImplementedError("a vs6d_sim.Law implements features(ctx, obs)")
 
-    def j_img(self, ctx, obs):
+    def j_img(self, ctx: Context, obs: npt.NDArray[np.float64]) -> npt.ArrayLike:
         """J_img = ∂e/∂V at ``obs``, shape (dim, 6), V = [v; ω] of the marker centre in the
         base frame."""
         raise NotImplementedError("a vs6d_sim.Law implements j_img(ctx, obs)")
 
-    def error(self, ctx, s):
+    def error(self, ctx: Context, s: npt.NDArray[np.float64]) -> npt.ArrayLike:
         """The error e from the features s (default s − s_goal)."""
         return s - self.s_goal
 
-    def units(self):
+    def units(self) -> npt.ArrayLike:
         """A typical magnitude of each feature, to scale the sliding-mode terms (default 1)."""
+        if self.dim is None:
+            raise NotImplementedError("a vs6d_sim.Law sets dim, its number of features")
         return np.ones(self.dim)
 
-    def set_goal(self, ctx, desired):
+    def set_goal(self, ctx: Context, desired: npt.NDArray[np.float64]) -> None:
         """Fix the goal from the desired observation (default: s_goal = features(desired))."""
         self.s_goal = np.asarray(self.features(ctx, desired), dtype=float)
 
-    def evaluate(self, ctx, obs):
+    def evaluate(self, ctx: Context, obs: npt.NDArray[np.float64]) -> Evaluation:
         """(s, e, J_img) at the current observation, or (s, e, J_img, unused_corners)."""
         s = np.asarray(self.features(ctx, obs), dtype=float)
         return s, self.error(ctx, s), self.j_img(ctx, obs)

@@ -1,7 +1,15 @@
 """A batch's result: the summary (summary.json as dicts) and each run's arrays."""
 
+from __future__ import annotations
+
+from typing import Any, Optional
+
 import numpy as np
+import numpy.typing as npt
 import pandas as pd
+
+#: A float64 numpy array (shapes are in each array's description).
+FloatArray = npt.NDArray[np.float64]
 
 # The arrays of a run, by name: (what it is, per-sample column names or None for a law-sized
 # vector). One row per recorded instant.
@@ -27,9 +35,51 @@ ARRAYS = {
 
 class Run:
     """One run's trajectory as numpy arrays (see ``ARRAYS`` for names and units), with its
-    ``law`` and ``variant``."""
+    ``law`` and ``variant``. n is the number of recorded instants, dim the law's number of
+    features."""
 
-    def __init__(self, arrays):
+    law: str
+    """The law's name, e.g. ``"6dvs"``."""
+    variant: str
+    """The variant's name, ``"nominal"`` for the scenario as written."""
+    arrays: dict[str, FloatArray]
+    """Every array below, by name."""
+
+    # One attribute per entry of ARRAYS, with the same description (tests/test_typing.py).
+    t: FloatArray
+    """simulated time (s), shape (n,)"""
+    q: FloatArray
+    """joint angles (rad), (n, 6)"""
+    qd: FloatArray
+    """joint velocities q̇ (rad/s), (n, 6)"""
+    tau: FloatArray
+    """torque the plant applied (N·m), (n, 6)"""
+    tau_command: FloatArray
+    """commanded torque (N·m), (n, 6)"""
+    qd_r: FloatArray
+    """joint-velocity reference q̇_r (rad/s), (n, 6)"""
+    left_px: FloatArray
+    """true pixels of corners 1–4, left camera (px), (n, 4, 2), NaN when out"""
+    right_px: FloatArray
+    """true pixels, right camera (px), (n, 4, 2)"""
+    marker_position: FloatArray
+    """marker centre in the base frame (m), (n, 3)"""
+    marker_orientation: FloatArray
+    """marker orientation, quaternion x y z w, (n, 4)"""
+    twist: FloatArray
+    """marker twist [v; ω] in the base frame, (n, 6)"""
+    s: FloatArray
+    """the law's features at its last update, (n, dim)"""
+    e: FloatArray
+    """the law's error e at its last update, (n, dim)"""
+    xdot_r: FloatArray
+    """the task-space reference ẋ_r, (n, dim)"""
+    command_ratio: FloatArray
+    """ρ = ‖J_s J_s⁺ e‖/‖e‖ at the last law update, (n,)"""
+    goal: FloatArray
+    """index of the goal in force, (n,)"""
+
+    def __init__(self, arrays: dict[str, Any]) -> None:
         self.law = arrays.pop("law")
         self.variant = arrays.pop("variant")
         # Each array arrives as (native-endian float64 bytes, shape): a view, no copy.
@@ -40,15 +90,15 @@ class Run:
             setattr(self, name, value)
 
     @property
-    def name(self):
+    def name(self) -> str:
         """The run's file stem: ``law`` for the nominal run, ``law-variant`` otherwise."""
         return self.law if self.variant == "nominal" else f"{self.law}-{self.variant}"
 
-    def to_pandas(self):
+    def to_pandas(self) -> pd.DataFrame:
         """One row per recorded instant: t, q1…q6, qd1…, tau1…, tau_command1…, qd_r1…,
         left_u1, left_v1 … right_v4, marker x y z qx qy qz qw, twist vx … wz, s1…, e1…,
         xdot_r1…, command_ratio, goal; plus constant law and variant columns."""
-        cols = {"t": self.t}
+        cols: dict[str, Any] = {"t": self.t}
         for name in ["q", "qd", "tau", "tau_command", "qd_r"]:
             for j in range(6):
                 cols[f"{name}{j + 1}"] = self.arrays[name][:, j]
@@ -74,7 +124,7 @@ class Run:
         df.insert(0, "law", self.law)
         return df
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"Run({self.name!r}, {len(self.t)} samples)"
 
 
@@ -82,11 +132,17 @@ class Result:
     """A batch: ``summary`` (the data of summary.json, as dicts and lists) and ``runs`` (one
     :class:`Run` per summary run, in its order; None for a run that could not start)."""
 
-    def __init__(self, summary, runs):
+    summary: dict[str, Any]
+    """summary.json's data: ``scenario``, ``runs`` (one dict of metrics per run), ``claims``
+    (each with ``text``, ``law``, ``reproduced`` …), ``provenance``."""
+    runs: list[Optional[Run]]
+    """One :class:`Run` per entry of ``summary["runs"]``, in its order."""
+
+    def __init__(self, summary: dict[str, Any], runs: list[Optional[Run]]) -> None:
         self.summary = summary
         self.runs = runs
 
-    def run(self, law, variant="nominal"):
+    def run(self, law: str, variant: str = "nominal") -> Run:
         """The run of ``law`` and ``variant``."""
         for r in self.runs:
             if r is not None and r.law == law and r.variant == variant:
@@ -94,9 +150,9 @@ class Result:
         names = [r.name for r in self.runs if r is not None]
         raise KeyError(f"no run {law}/{variant}; runs: {', '.join(names)}")
 
-    def to_pandas(self):
+    def to_pandas(self) -> list[Optional[pd.DataFrame]]:
         """One tidy DataFrame per run (see :meth:`Run.to_pandas`), in the summary's order."""
         return [None if r is None else r.to_pandas() for r in self.runs]
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"Result({self.summary['scenario']!r}, {len(self.runs)} runs)"
