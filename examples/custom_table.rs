@@ -1,9 +1,9 @@
-//! A new optional effect end to end: `scenarios/exp3_disturbance.toml`'s `[disturbance]`
+//! A new optional world effect end to end: `scenarios/exp3_disturbance.toml`'s `[disturbance]`
 //! (a 20 N push on the marker), run through the library and its metric printed per law.
 //!
 //!     cargo run --release --example custom_table
 //!
-//! The effect lives in `src/disturbance/`: its spec (`DisturbanceSpec`, a `EffectSpec`: its
+//! The effect lives in `src/disturbance/`: its spec (`DisturbanceSpec`, an `EffectSpec`: its
 //! `check()`, its metric names, its build), its runtime object (`Disturbance`, an `Effect`:
 //! joint torques τ_ext = J_pᵀF, its `/disturbance` message, its metric). Outside it the
 //! effect touched two files:

@@ -167,7 +167,13 @@ fn the_disturbance_channel_is_recorded_and_reads_back() {
 
 /// `bytes`' messages copied (no metadata) with `extra` messages on one more channel `topic`
 /// (message encoding `encoding`, channel metadata `mark`), each at a sample's time.
-fn with_extra_channel(bytes: &[u8], topic: &str, encoding: &str, mark: bool, extra: usize) -> Vec<u8> {
+fn with_extra_channel(
+    bytes: &[u8],
+    topic: &str,
+    encoding: &str,
+    mark: Option<&str>,
+    extra: usize,
+) -> Vec<u8> {
     use std::collections::{BTreeMap, HashMap};
     let mut w = mcap::Writer::new(std::io::Cursor::new(Vec::new())).unwrap();
     let mut ids: HashMap<u16, u16> = HashMap::new();
@@ -194,8 +200,10 @@ fn with_extra_channel(bytes: &[u8], topic: &str, encoding: &str, mark: bool, ext
         "json" => w.add_schema("other.Thing", "jsonschema", b"{}").unwrap(),
         _ => w.add_schema("other.Thing", "protobuf", b"\x0a\x01x").unwrap(),
     };
-    let metadata =
-        if mark { BTreeMap::from([("vs6d.effect".into(), "true".into())]) } else { BTreeMap::new() };
+    let metadata = match mark {
+        Some(key) => BTreeMap::from([(key.to_string(), "true".to_string())]),
+        None => BTreeMap::new(),
+    };
     let id = w.add_channel(schema, topic, encoding, &metadata).unwrap();
     for (i, t) in times.iter().take(extra).enumerate() {
         let header = mcap::records::MessageHeader {
@@ -224,14 +232,18 @@ fn only_marked_channels_read_back_as_effects() {
     let urdf = std::fs::read_to_string("urdf/tx90.urdf").unwrap();
     let bytes = encode_run(&common::record_input(&traj, &run, &urdf, "")).unwrap();
     let n = traj.samples.len();
-    let foreign = with_extra_channel(&bytes, "/other", "protobuf", false, n);
+    let foreign = with_extra_channel(&bytes, "/other", "protobuf", None, n);
     let back = read_run_bytes(&foreign, Path::new("foreign.mcap")).expect("a foreign channel is skipped");
     assert!(back.trajectory.effects.is_empty());
     assert_eq!(back.trajectory.samples.len(), n);
-    let full = with_extra_channel(&bytes, "/pushed", "json", true, n);
+    let full = with_extra_channel(&bytes, "/pushed", "json", Some("vs6d.effect"), n);
     let back = read_run_bytes(&full, Path::new("full.mcap")).unwrap().trajectory;
     assert_eq!((back.effects.len(), back.effects[0].messages.len()), (1, n));
-    let short = with_extra_channel(&bytes, "/pushed", "json", true, n - 1);
+    // A recording written before the rename marks its channel `vs6d.feature`: still read.
+    let earlier = with_extra_channel(&bytes, "/pushed", "json", Some("vs6d.feature"), n);
+    let back = read_run_bytes(&earlier, Path::new("earlier.mcap")).unwrap().trajectory;
+    assert_eq!((back.effects.len(), back.effects[0].messages.len()), (1, n));
+    let short = with_extra_channel(&bytes, "/pushed", "json", Some("vs6d.effect"), n - 1);
     let err = read_run_bytes(&short, Path::new("short.mcap")).unwrap_err().to_string();
     assert!(err.contains(&format!("/pushed has {} messages but /joint_state has {n}", n - 1)), "{err}");
 }

@@ -17,7 +17,7 @@ pub type BaseMotion = Isometry3<f64>;
 ///
 /// ```
 /// use nalgebra::Vector3;
-/// use vs6d_sim::calibration::pose::turn_about;
+/// use vs6d_sim::calibration::turn_about;
 /// let g = turn_about(&Vector3::new(1.0, 0.0, 0.0), [0.0, 0.0, 90.0], [0.0, 0.0, 0.5]);
 /// let p = g * nalgebra::Point3::new(2.0, 0.0, 0.0);
 /// assert!((p.coords - Vector3::new(1.0, 1.0, 0.5)).norm() < 1e-12);

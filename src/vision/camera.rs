@@ -52,7 +52,7 @@ impl Camera {
     ///
     /// ```
     /// use nalgebra::{Isometry3, Vector3};
-    /// use vs6d_sim::vision::camera::Camera;
+    /// use vs6d_sim::vision::Camera;
     /// let cam = Camera::from_pose(800.0, 800.0, 320.0, 240.0, 640, 480, &Isometry3::identity());
     /// let px = cam.project(&Vector3::new(0.0, 0.0, 2.0)).unwrap();
     /// assert_eq!((px.x, px.y), (320.0, 240.0));
@@ -83,7 +83,7 @@ impl Camera {
     ///
     /// ```
     /// use nalgebra::Isometry3;
-    /// use vs6d_sim::vision::camera::Camera;
+    /// use vs6d_sim::vision::Camera;
     /// let cam = Camera::centred(800.0, 640, 480, &Isometry3::identity());
     /// assert_eq!((cam.cx, cam.cy), (320.0, 240.0));
     /// ```
@@ -165,7 +165,7 @@ impl Camera {
 ///
 /// ```
 /// use nalgebra::Vector3;
-/// use vs6d_sim::vision::camera::{cam_from_base_looking_at, Camera};
+/// use vs6d_sim::vision::{cam_from_base_looking_at, Camera};
 /// let pose = cam_from_base_looking_at(
 ///     &Vector3::new(2.0, 0.0, 1.0), &Vector3::zeros(), &Vector3::z());
 /// let cam = Camera::centred(800.0, 640, 480, &pose);

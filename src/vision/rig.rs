@@ -41,7 +41,7 @@ impl Marker {
     /// top-left, top-right, bottom-right, bottom-left: clockwise.
     ///
     /// ```
-    /// use vs6d_sim::vision::rig::Marker;
+    /// use vs6d_sim::vision::Marker;
     /// let m = Marker::square(0.1);
     /// assert_eq!(m.corners[0].x, -0.05);
     /// assert_eq!(m.corners.iter().sum::<nalgebra::Vector3<f64>>().norm(), 0.0);
