@@ -61,7 +61,7 @@ impl std::ops::Add for Motion {
 
 impl Force {
     /// Express in the parent frame a force given in the child frame.
-    pub fn to_parent(&self, parent_from_child: &Isometry3<f64>) -> Self {
+    pub fn to_parent(self, parent_from_child: &Isometry3<f64>) -> Self {
         let f = parent_from_child.rotation * self.f;
         let p = parent_from_child.translation.vector;
         Self { f, n: parent_from_child.rotation * self.n + p.cross(&f) }
