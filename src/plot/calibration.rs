@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use super::series::{draw_time_panel, Curve, TimeChart};
-use super::style::{law_colour, run_label};
+use super::style::{run_label, run_look};
 use crate::error::Result;
 use crate::record::Recording;
 
@@ -32,15 +32,9 @@ pub fn draw_calibration(scenario_name: &str, runs: &[Recording], out_dir: &Path)
         let t: Vec<f64> = traj.calibration.iter().map(|s| s.t).collect();
         t_end = t_end.max(t.last().copied().unwrap_or(0.0));
         let label = run_label(&traj.law, &traj.variant);
-        let colour = law_colour(&traj.law);
-        let dashed = traj.variant != "nominal";
+        let look = run_look(&traj.law, &traj.variant);
         let curve = |values: Vec<Option<f64>>| {
-            let c = Curve::from_samples(label.clone(), colour, &t, values);
-            if dashed {
-                c.dashed()
-            } else {
-                c
-            }
+            Curve::from_samples(label.clone(), look.colour, &t, values).with_look(look)
         };
         deg.push(curve(traj.calibration.iter().map(|s| Some(s.error_deg)).collect()));
         mm.push(curve(traj.calibration.iter().map(|s| Some(s.error_mm)).collect()));

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use super::panels::{cartesian_3d, image_corners, label_of, pixel_errors, pose_errors};
 use super::run::PlotRun;
 use super::selection::{nominal_runs, require};
-use super::style::law_colour;
+use super::style::law_look;
 use crate::error::Result;
 
 /// The laws of Fig. 3, in the paper's order.
@@ -18,7 +18,7 @@ pub fn draw_fig3(runs: &[PlotRun], out_dir: &Path) -> Result<Vec<PathBuf>> {
     require("fig3", &runs)?;
     let mut files = Vec::new();
     let file = out_dir.join("fig3_1_cartesian_3d.png");
-    let all: Vec<_> = runs.iter().map(|r| (*r, law_colour(&r.law), label_of(r), false)).collect();
+    let all: Vec<_> = runs.iter().map(|r| (*r, law_look(&r.law), label_of(r))).collect();
     cartesian_3d(&file, "Fig. 3(1) Test 1: marker-centre trajectory X_b, all laws", &all)?;
     files.push(file);
     for run in &runs {

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use super::panels::{cartesian_3d, image_overlay};
 use super::run::PlotRun;
 use super::selection::require;
-use super::style::{law_label, variant_colour};
+use super::style::{law_label, variant_look};
 use crate::error::Result;
 
 /// The laws of Fig. 4 (rows a, b, c).
@@ -26,7 +26,7 @@ fn variant_label(variant: &str) -> String {
 pub fn draw_fig4(runs: &[PlotRun], out_dir: &Path) -> Result<Vec<PathBuf>> {
     let mut files = Vec::new();
     for (row, law) in ["a", "b", "c"].iter().zip(LAWS) {
-        // Nominal first, so it is the solid line and the erroneous models are dashed.
+        // Nominal first: listed first, and drawn on top in the 3D panel.
         let mut of_law: Vec<&PlotRun> = runs.iter().filter(|r| r.law == law).collect();
         of_law.sort_by_key(|r| r.variant != "nominal");
         if of_law.is_empty() {
@@ -34,7 +34,7 @@ pub fn draw_fig4(runs: &[PlotRun], out_dir: &Path) -> Result<Vec<PathBuf>> {
         }
         let name = law_label(law);
         let overlay: Vec<_> =
-            of_law.iter().map(|r| (*r, variant_colour(&r.variant), variant_label(&r.variant))).collect();
+            of_law.iter().map(|r| (*r, variant_look(&r.variant), variant_label(&r.variant))).collect();
         let file = out_dir.join(format!("fig4_1_image_{law}.png"));
         image_overlay(
             &file,
@@ -42,11 +42,7 @@ pub fn draw_fig4(runs: &[PlotRun], out_dir: &Path) -> Result<Vec<PathBuf>> {
             &overlay,
         )?;
         files.push(file);
-        let space: Vec<_> = of_law
-            .iter()
-            .enumerate()
-            .map(|(k, r)| (*r, variant_colour(&r.variant), variant_label(&r.variant), k > 0))
-            .collect();
+        let space = overlay;
         let file = out_dir.join(format!("fig4_2_cartesian_3d_{law}.png"));
         cartesian_3d(&file, &format!("Fig. 4({row}2) Test 2: {name} marker-centre trajectory X_b"), &space)?;
         files.push(file);

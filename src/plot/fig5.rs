@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use super::panels::{cartesian_3d, feature_errors, image_corners, label_of, velocities};
 use super::run::PlotRun;
 use super::selection::{nominal_runs, require};
-use super::style::law_colour;
+use super::style::law_look;
 use crate::error::Result;
 
 /// The laws of Fig. 5 (rows a, b).
@@ -45,7 +45,7 @@ pub fn draw_fig5(scenario_name: &str, runs: &[PlotRun], out_dir: &Path) -> Resul
         velocities(&file, &format!("Fig. 5({row}3) {test}: {law} marker-centre velocity, base frame"), run)?;
         files.push(file);
         let file = out_dir.join(format!("{prefix}4_cartesian_3d_{name}.png"));
-        let path = [(*run, law_colour(&run.law), law.clone(), false)];
+        let path = [(*run, law_look(&run.law), law.clone())];
         cartesian_3d(&file, &format!("Fig. 5({row}4) {test}: {law} marker-centre trajectory X_b"), &path)?;
         files.push(file);
     }

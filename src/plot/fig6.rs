@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use super::panels::{cartesian_3d, desired_pose, image_reference_points, label_of, pose_errors};
 use super::run::PlotRun;
 use super::selection::{nominal_runs, require};
-use super::style::law_colour;
+use super::style::law_look;
 use crate::error::Result;
 
 /// The laws of Fig. 6 (rows a, b).
@@ -27,7 +27,7 @@ pub fn draw_fig6(runs: &[PlotRun], out_dir: &Path) -> Result<Vec<PathBuf>> {
         pose_errors(&file, &format!("Fig. 6({row}2) Test 4: {law} marker pose errors"), run)?;
         files.push(file);
         let file = out_dir.join(format!("fig6_3_cartesian_3d_{name}.png"));
-        let path = [(*run, law_colour(&run.law), law.clone(), false)];
+        let path = [(*run, law_look(&run.law), law.clone())];
         cartesian_3d(&file, &format!("Fig. 6({row}3) Test 4: {law} marker-centre trajectory X_b"), &path)?;
         files.push(file);
         let file = out_dir.join(format!("fig6_4_image_reference_{name}.png"));

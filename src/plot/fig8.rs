@@ -10,7 +10,7 @@ use plotters::style::RGBColor;
 use super::run::{PlotRun, PlotTarget};
 use super::selection::require;
 use super::series::{draw_time_panel, Curve, TimeChart};
-use super::style::{component_colour, feature_layout, law_colour, law_label};
+use super::style::{component_colour, feature_layout, law_label, law_look};
 use crate::error::{Error, Result};
 use crate::laws::layout::DEG;
 
@@ -120,7 +120,8 @@ fn visual_position(run: &PlotRun) -> Result<Vec<TimeChart>> {
                 y_axis: format!("{name} (px)"),
                 curves: vec![
                     Curve::from_samples(format!("{name} desired (taught)"), HAND, &run.t, desired),
-                    Curve::from_samples(format!("{name} robot"), law_colour(LAW), &run.t, actual),
+                    Curve::from_samples(format!("{name} robot"), law_look(LAW).colour, &run.t, actual)
+                        .with_look(law_look(LAW)),
                 ],
                 marks_s: Vec::new(),
             }

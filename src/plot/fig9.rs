@@ -12,6 +12,7 @@ use super::fig8::{hand_and_robot_positions, HAND};
 use super::run::PlotRun;
 use super::selection::require;
 use super::series::{draw_time_panel, Curve, TimeChart};
+use super::stroke::{Dash, Look, Marker};
 use super::style::law_label;
 use crate::error::{Error, Result};
 
@@ -32,6 +33,12 @@ pub const PANELS: [(&str, &str, &str); 6] = [
 
 const FIELD_ON: RGBColor = RGBColor(31, 119, 180);
 const FIELD_OFF: RGBColor = RGBColor(214, 39, 40);
+
+/// Field off: dashed with squares, so where it runs with the field on (before the field
+/// acts) both show.
+fn field_off_look() -> Look {
+    Look { colour: FIELD_OFF, dash: Dash::Dashed, marker: Some(Marker::Square), phase_px: 40.0 }
+}
 
 fn t_range(run: &PlotRun) -> (f64, f64) {
     match (run.t.first(), run.t.last()) {
@@ -80,13 +87,14 @@ pub fn draw_fig9(scenario: &str, runs: &[PlotRun], out_dir: &Path) -> Result<Vec
                         margins.iter().map(|m| Some(*m)),
                     ),
                     Curve::from_samples("violation below 0", HAND, &run.t, run.t.iter().map(|_| Some(0.0)))
-                        .dashed(),
+                        .with_look(Look::solid(HAND).with_dash(Dash::Dotted)),
                 ];
                 let off_margins =
                     off.and_then(|o| Some((o, &o.constraints.iter().find(|(n, _)| n == name)?.1)));
                 if let Some((o, m)) = off_margins {
                     let values = m.iter().map(|v| Some(*v));
-                    curves.push(Curve::from_samples(format!("{name}, field off"), FIELD_OFF, &o.t, values));
+                    let curve = Curve::from_samples(format!("{name}, field off"), FIELD_OFF, &o.t, values);
+                    curves.push(curve.with_look(field_off_look()));
                 }
                 TimeChart { y_axis: format!("{name} margin ({unit})"), curves, marks_s: Vec::new() }
             })

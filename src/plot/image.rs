@@ -5,7 +5,9 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::style::{emptiest_corner, legend_line, write_png, FONT, IMAGE_PANEL_PX, LABEL_PX, TITLE_PX};
+use super::legend::{beside_legend, legend_width, LegendEntry, Swatch};
+use super::stroke::{Look, StyledPath};
+use super::style::{write_png, FONT, IMAGE_PANEL_PX, LABEL_PX, TITLE_PX};
 use crate::error::Result;
 
 /// The path of one image point over a run, split where the point is not seen.
@@ -13,16 +15,14 @@ use crate::error::Result;
 pub struct PixelPath {
     /// Legend name (`None`: not in the legend).
     pub label: Option<String>,
-    /// Colour.
-    pub colour: RGBColor,
-    /// Dashed instead of solid.
-    pub dashed: bool,
+    /// Colour, dash and marker.
+    pub look: Look,
     /// Continuous stretches of (u, v) (px).
     pub segments: Vec<Vec<(f64, f64)>>,
 }
 
 impl PixelPath {
-    /// A path from per-sample pixels, broken where a pixel is `None`.
+    /// A solid path of `colour` from per-sample pixels, broken where a pixel is `None`.
     pub fn from_pixels(
         label: Option<String>,
         colour: RGBColor,
@@ -37,7 +37,7 @@ impl PixelPath {
             }
         }
         segments.retain(|s| !s.is_empty());
-        PixelPath { label, colour, dashed: false, segments }
+        PixelPath { label, look: Look::solid(colour), segments }
     }
 }
 
@@ -80,7 +80,8 @@ pub fn mark_element<DB: DrawingBackend>(
 }
 
 /// Draw an image panel of `size_px` = [width, height] into `file`: `paths` drawn in
-/// order, then `marks`; `legend_marks` adds legend entries for mark shapes.
+/// order, then `marks`; the legend, at the right, names the labelled paths and then the
+/// mark shapes of `legend_marks`.
 pub fn draw_image_panel(
     file: &Path,
     title: &str,
@@ -89,13 +90,22 @@ pub fn draw_image_panel(
     marks: &[PixelMark],
     legend_marks: &[(MarkShape, String)],
 ) -> Result<()> {
-    write_png(file, IMAGE_PANEL_PX, |root| {
+    let mut entries: Vec<LegendEntry> =
+        paths.iter().filter_map(|p| Some(LegendEntry::new(p.label.clone()?, Swatch::Line(p.look)))).collect();
+    entries.extend(
+        legend_marks
+            .iter()
+            .map(|(shape, label)| LegendEntry::new(label.clone(), Swatch::Mark(*shape, BLACK))),
+    );
+    let width = legend_width(&entries);
+    write_png(file, (IMAGE_PANEL_PX.0 + width, IMAGE_PANEL_PX.1), |root| {
         let root = root.titled(title, (FONT, TITLE_PX))?;
+        let root = beside_legend(&root, &entries, width)?;
         let (w, h) = (size_px[0], size_px[1]);
         // The reversed v range puts v = 0 at the top, as in the image.
         let mut chart = ChartBuilder::on(&root)
             .margin(12)
-            .margin_right(28)
+            .margin_right(16)
             .x_label_area_size(44)
             .y_label_area_size(62)
             .build_cartesian_2d(0.0..w, h..0.0)?;
@@ -112,19 +122,8 @@ pub fn draw_image_panel(
             .bold_line_style(RGBColor(215, 215, 215))
             .draw()?;
         for path in paths {
-            let style = path.colour.stroke_width(2);
-            let mut first = true;
             for seg in &path.segments {
-                let anno = if path.dashed {
-                    chart.draw_series(DashedLineSeries::new(seg.iter().copied(), 8, 5, style))?
-                } else {
-                    chart.draw_series(LineSeries::new(seg.iter().copied(), style))?
-                };
-                if let (true, Some(label)) = (first, &path.label) {
-                    let (colour, dashed) = (path.colour, path.dashed);
-                    anno.label(label.as_str()).legend(move |p| legend_line(p, colour, dashed));
-                    first = false;
-                }
+                chart.draw_series(std::iter::once(StyledPath::new(seg.iter().copied(), path.look)))?;
             }
         }
         for m in marks {
@@ -138,22 +137,6 @@ pub fn draw_image_panel(
                 ))?;
             }
         }
-        for (shape, label) in legend_marks {
-            let shape = *shape;
-            chart
-                .draw_series(std::iter::empty::<Circle<(f64, f64), u32>>())?
-                .label(label.as_str())
-                .legend(move |(x, y)| EmptyElement::at((x + 11, y)) + mark_element(shape, (0, 0), BLACK));
-        }
-        let points =
-            paths.iter().flat_map(|p| p.segments.iter().flatten().copied()).chain(marks.iter().map(|m| m.at));
-        chart
-            .configure_series_labels()
-            .position(emptiest_corner(points, (0.0, w), (0.0, h)))
-            .label_font((FONT, LABEL_PX - 2))
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(160, 160, 160))
-            .draw()?;
         Ok(())
     })
 }

@@ -1,7 +1,9 @@
-//! Figures 3–6, 8 and 9 of the paper as PNG files, one per panel, drawn with plotters and a bundled
-//! font. Input is one [`Recording`](crate::record::Recording) per run (a trajectory and its
-//! metadata, read from a file or just simulated); output is files in a directory, nothing
-//! printed.
+//! Figures 3–6, 8 and 9 of the paper, and a sweep's figures, as PNG files, one per panel, drawn
+//! with plotters and a bundled font. Every law has one look (colour, dash, marker; see
+//! [`style::law_look`]) in every figure, and legends sit beside the charts. Input is one
+//! [`Recording`](crate::record::Recording) per run (a trajectory and its metadata, read from a
+//! file or just simulated), or a sweep's binned rates; output is files in a directory,
+//! nothing printed.
 
 pub mod calibration;
 pub(crate) mod fig3;
@@ -12,11 +14,14 @@ pub(crate) mod fig8;
 pub(crate) mod fig9;
 pub mod figure;
 pub mod image;
+pub mod legend;
 pub(crate) mod panels;
+pub mod rates;
 pub(crate) mod run;
 pub(crate) mod selection;
 pub mod series;
 pub mod space;
+pub mod stroke;
 pub mod style;
 
 pub use figure::{draw_all, figure_of, wants};

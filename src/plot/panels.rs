@@ -9,6 +9,7 @@ use super::image::{draw_image_panel, MarkShape, PixelMark, PixelPath};
 use super::run::{diagonal_intersection, PlotRun};
 use super::series::{draw_time_panel, Curve, TimeChart};
 use super::space::{draw_space_panel, SpaceMark, SpacePath};
+use super::stroke::Look;
 use super::style::{component_colour, corner_colour, feature_layout, run_label};
 use crate::error::Result;
 
@@ -81,16 +82,16 @@ pub fn image_corners(file: &Path, title: &str, run: &PlotRun) -> Result<()> {
     draw_image_panel(file, title, run.image_size_px, &paths, &marks, &desired_legend(run))
 }
 
-/// Image-plane trajectories of several runs overlaid (one colour per run, all corners),
+/// Image-plane trajectories of several runs overlaid (one look per run, all corners),
 /// start and desired points marked.
-pub fn image_overlay(file: &Path, title: &str, runs: &[(&PlotRun, RGBColor, String)]) -> Result<()> {
+pub fn image_overlay(file: &Path, title: &str, runs: &[(&PlotRun, Look, String)]) -> Result<()> {
     let mut paths = Vec::new();
     let mut marks = Vec::new();
-    for (k, (run, colour, label)) in runs.iter().enumerate() {
+    for (run, look, label) in runs {
         for c in 0..4 {
             let px = run.left_px.iter().map(|p| p[c].map(tuple));
-            let mut path = PixelPath::from_pixels((c == 0).then(|| label.clone()), *colour, px);
-            path.dashed = k > 0;
+            let mut path = PixelPath::from_pixels((c == 0).then(|| label.clone()), look.colour, px);
+            path.look = *look;
             paths.push(path);
         }
     }
@@ -274,21 +275,20 @@ pub fn desired_pose(file: &Path, title: &str, run: &PlotRun) -> Result<()> {
     draw_time_panel(file, title, t_range(&[run]), &charts)
 }
 
-/// 3D trajectories of the marker centre of several runs (colour and dash per run), with
-/// the start and every goal marked.
-pub fn cartesian_3d(file: &Path, title: &str, runs: &[(&PlotRun, RGBColor, String, bool)]) -> Result<()> {
+/// 3D trajectories of the marker centre of several runs (a look per run), with the start
+/// and every goal marked.
+pub fn cartesian_3d(file: &Path, title: &str, runs: &[(&PlotRun, Look, String)]) -> Result<()> {
     let paths: Vec<SpacePath> = runs
         .iter()
-        .map(|(run, colour, label, dashed)| SpacePath {
+        .map(|(run, look, label)| SpacePath {
             label: label.clone(),
-            colour: *colour,
-            dashed: *dashed,
+            look: *look,
             points: run.position_m.clone(),
         })
         .collect();
     let mut marks = Vec::new();
     let mut legend = vec![(MarkShape::Start, "start".to_string())];
-    if let Some((first, _, _, _)) = runs.first() {
+    if let Some((first, _, _)) = runs.first() {
         if let Some(p) = first.position_m.first() {
             marks.push(SpaceMark { at: *p, shape: MarkShape::Start, colour: RGBColor(0, 0, 0) });
         }

@@ -5,28 +5,27 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
+use super::legend::{beside_legend, legend_width, LegendEntry, Swatch};
+use super::stroke::{Dash, Look, StyledPath};
 use super::style::{
-    emptiest_corner, legend_line, padded_range, tick_format, write_png, DrawResult, FONT, LABEL_PX, PANEL_PX,
-    STACKED_PX, TITLE_PX,
+    padded_range, tick_format, write_png, DrawResult, FONT, LABEL_PX, PANEL_PX, STACKED_PX, TITLE_PX,
 };
 use crate::error::Result;
 
-/// One curve: a legend name, a colour and its points (t, value), split where the value
-/// is unknown.
+/// One curve: a legend name, how it is drawn and its points (t, value), split where the
+/// value is unknown.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Curve {
     /// Legend name.
     pub label: String,
-    /// Colour.
-    pub colour: RGBColor,
-    /// Dashed instead of solid.
-    pub dashed: bool,
+    /// Colour, dash and marker.
+    pub look: Look,
     /// Continuous stretches of (t (s), value).
     pub segments: Vec<Vec<(f64, f64)>>,
 }
 
 impl Curve {
-    /// A curve from samples, broken where a value is `None`.
+    /// A solid curve of `colour` from samples, broken where a value is `None`.
     pub fn from_samples(
         label: impl Into<String>,
         colour: RGBColor,
@@ -42,13 +41,24 @@ impl Curve {
             }
         }
         segments.retain(|s| !s.is_empty());
-        Curve { label: label.into(), colour, dashed: false, segments }
+        Curve { label: label.into(), look: Look::solid(colour), segments }
     }
 
     /// The same curve, dashed.
     pub fn dashed(mut self) -> Self {
-        self.dashed = true;
+        self.look.dash = Dash::Dashed;
         self
+    }
+
+    /// The same curve drawn with `look` (a law's, so it looks as in every other figure).
+    pub fn with_look(mut self, look: Look) -> Self {
+        self.look = look;
+        self
+    }
+
+    /// Its legend entry.
+    pub fn legend_entry(&self) -> LegendEntry {
+        LegendEntry::new(self.label.clone(), Swatch::Line(self.look))
     }
 }
 
@@ -64,18 +74,29 @@ pub struct TimeChart {
 }
 
 /// Draw `charts` stacked top to bottom into `file`, under `title`, sharing a time axis
-/// that spans `t_range` (s).
+/// that spans `t_range` (s). Each chart's legend is in a column at its right, one width for
+/// all, so the time axes stay aligned.
 pub fn draw_time_panel(file: &Path, title: &str, t_range: (f64, f64), charts: &[TimeChart]) -> Result<()> {
-    let size =
+    let entries: Vec<Vec<LegendEntry>> = charts.iter().map(TimeChart::legend).collect();
+    let width = entries.iter().map(|e| legend_width(e)).max().unwrap_or(0);
+    let chart_px =
         if charts.len() > 1 { (STACKED_PX.0, STACKED_PX.1 * charts.len() as u32 / 2) } else { PANEL_PX };
-    write_png(file, size, |root| {
+    write_png(file, (chart_px.0 + width, chart_px.1), |root| {
         let root = root.titled(title, (FONT, TITLE_PX))?;
         let areas = root.split_evenly((charts.len().max(1), 1));
-        for (chart, area) in charts.iter().zip(areas.iter()) {
-            draw_time_chart(area, t_range, chart)?;
+        for ((chart, area), entries) in charts.iter().zip(areas.iter()).zip(&entries) {
+            let area = beside_legend(area, entries, width)?;
+            draw_time_chart(&area, t_range, chart)?;
         }
         Ok(())
     })
+}
+
+impl TimeChart {
+    /// Its legend: one entry per curve, in order.
+    pub fn legend(&self) -> Vec<LegendEntry> {
+        self.curves.iter().map(Curve::legend_entry).collect()
+    }
 }
 
 fn draw_time_chart<DB: DrawingBackend>(
@@ -91,7 +112,7 @@ where
     let t = if t.1 > t.0 { t } else { (t.0, t.0 + 1.0) };
     let mut chart = ChartBuilder::on(area)
         .margin(12)
-        .margin_right(28)
+        .margin_right(16)
         .x_label_area_size(44)
         .y_label_area_size(78)
         .build_cartesian_2d(t.0..t.1, lo..hi)?;
@@ -118,28 +139,9 @@ where
         )))?;
     }
     for curve in &c.curves {
-        let style = curve.colour.stroke_width(2);
-        let mut first = true;
         for seg in &curve.segments {
-            let anno = if curve.dashed {
-                chart.draw_series(DashedLineSeries::new(seg.iter().copied(), 8, 5, style))?
-            } else {
-                chart.draw_series(LineSeries::new(seg.iter().copied(), style))?
-            };
-            if first {
-                let (colour, dashed) = (curve.colour, curve.dashed);
-                anno.label(curve.label.as_str()).legend(move |p| legend_line(p, colour, dashed));
-                first = false;
-            }
+            chart.draw_series(std::iter::once(StyledPath::new(seg.iter().copied(), curve.look)))?;
         }
     }
-    let points = c.curves.iter().flat_map(|k| k.segments.iter().flatten().copied());
-    chart
-        .configure_series_labels()
-        .position(emptiest_corner(points, t, (hi, lo)))
-        .label_font((FONT, LABEL_PX - 2))
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(160, 160, 160))
-        .draw()?;
     Ok(())
 }

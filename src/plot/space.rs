@@ -9,8 +9,10 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use super::image::{mark_element, MarkShape};
+use super::legend::{beside_legend, legend_width, LegendEntry, Swatch};
+use super::stroke::{Look, StyledPath};
 use super::style::{
-    legend_line, padded_range, tick_format, write_png, DrawResult, FONT, LABEL_PX, SPACE_PANEL_PX, TITLE_PX,
+    padded_range, tick_format, write_png, DrawResult, FONT, LABEL_PX, SPACE_PANEL_PX, TITLE_PX,
 };
 use crate::error::Result;
 
@@ -19,10 +21,8 @@ use crate::error::Result;
 pub struct SpacePath {
     /// Legend name.
     pub label: String,
-    /// Colour.
-    pub colour: RGBColor,
-    /// Dashed instead of solid.
-    pub dashed: bool,
+    /// Colour, dash and marker.
+    pub look: Look,
     /// Positions in the base frame (m).
     pub points: Vec<Vector3<f64>>,
 }
@@ -47,8 +47,8 @@ fn to_chart(p: &Vector3<f64>) -> (f64, f64, f64) {
 type SpaceChart<'a, 'b> =
     ChartContext<'a, BitMapBackend<'b>, Cartesian3d<RangedCoordf64, RangedCoordf64, RangedCoordf64>>;
 
-/// Draw the 3D panel into `file`: `paths` then `marks`; `legend_marks` adds legend
-/// entries for the mark shapes.
+/// Draw the 3D panel into `file`: `paths` then `marks`; the legend, at the right, names the
+/// paths and then the mark shapes of `legend_marks`.
 pub fn draw_space_panel(
     file: &Path,
     title: &str,
@@ -57,8 +57,17 @@ pub fn draw_space_panel(
     legend_marks: &[(MarkShape, String)],
 ) -> Result<()> {
     let cube = cube_ranges(paths, marks);
-    write_png(file, SPACE_PANEL_PX, |root| {
+    let mut entries: Vec<LegendEntry> =
+        paths.iter().map(|p| LegendEntry::new(p.label.clone(), Swatch::Line(p.look))).collect();
+    entries.extend(
+        legend_marks
+            .iter()
+            .map(|(shape, label)| LegendEntry::new(label.clone(), Swatch::Mark(*shape, BLACK))),
+    );
+    let width = legend_width(&entries);
+    write_png(file, (SPACE_PANEL_PX.0 + width, SPACE_PANEL_PX.1), |root| {
         let root = root.titled(title, (FONT, TITLE_PX))?;
+        let root = beside_legend(&root, &entries, width)?;
         let (x, y, z) = (cube[0], cube[1], cube[2]);
         let mut chart =
             ChartBuilder::on(&root).margin(20).build_cartesian_3d(x.0..x.1, z.0..z.1, y.0..y.1)?;
@@ -70,14 +79,7 @@ pub fn draw_space_panel(
         });
         draw_axes(&mut chart, &cube)?;
         draw_depth_cues(&mut chart, paths, marks, z.0)?;
-        draw_paths_and_marks(&mut chart, paths, marks, legend_marks)?;
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .label_font((FONT, LABEL_PX - 2))
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(160, 160, 160))
-            .draw()?;
+        draw_paths_and_marks(&mut chart, paths, marks)?;
         Ok(())
     })
 }
@@ -137,7 +139,7 @@ fn draw_depth_cues(
 ) -> DrawResult {
     for path in paths {
         let shadow = path.points.iter().map(|p| (p.x, floor, p.y));
-        chart.draw_series(LineSeries::new(shadow, path.colour.mix(0.3).stroke_width(1)))?;
+        chart.draw_series(LineSeries::new(shadow, path.look.colour.mix(0.3).stroke_width(1)))?;
     }
     for m in marks {
         let drop = vec![to_chart(&m.at), (m.at.x, floor, m.at.y)];
@@ -146,43 +148,21 @@ fn draw_depth_cues(
     Ok(())
 }
 
-/// The paths, their legend entries, the marks and the mark shapes' legend entries.
+/// The paths, then the marks.
 fn draw_paths_and_marks<'a, 'b: 'a>(
     chart: &mut SpaceChart<'a, 'b>,
     paths: &[SpacePath],
     marks: &[SpaceMark],
-    legend_marks: &[(MarkShape, String)],
 ) -> DrawResult {
-    // Drawn last to first so the first run (the paper's own law) lies on top; the
-    // legend still lists the runs in order.
+    // Drawn last to first so the first run (the paper's own law) lies on top.
     for path in paths.iter().rev() {
-        let style = path.colour.stroke_width(2);
-        let pts = path.points.iter().map(to_chart);
-        if path.dashed {
-            chart.draw_series(DashedLineSeries::new(pts, 8, 5, style))?;
-        } else {
-            chart.draw_series(LineSeries::new(pts, style))?;
-        }
-    }
-    for path in paths {
-        let (colour, dashed) = (path.colour, path.dashed);
-        chart
-            .draw_series(std::iter::empty::<Circle<(f64, f64, f64), u32>>())?
-            .label(path.label.as_str())
-            .legend(move |p| legend_line(p, colour, dashed));
+        chart.draw_series(std::iter::once(StyledPath::new(path.points.iter().map(to_chart), path.look)))?;
     }
     for m in marks {
         let (shape, colour) = (m.shape, m.colour);
         chart.draw_series(std::iter::once(
             EmptyElement::at(to_chart(&m.at)) + mark_element(shape, (0, 0), colour),
         ))?;
-    }
-    for (shape, label) in legend_marks {
-        let shape = *shape;
-        chart
-            .draw_series(std::iter::empty::<Circle<(f64, f64, f64), u32>>())?
-            .label(label.as_str())
-            .legend(move |(x, y)| EmptyElement::at((x + 11, y)) + mark_element(shape, (0, 0), BLACK));
     }
     Ok(())
 }

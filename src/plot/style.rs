@@ -1,5 +1,6 @@
-//! What every figure shares: the bundled font, colours per law, variant and corner, sizes,
-//! and how each law's error vector e is laid out.
+//! What every figure shares: the bundled font, the look of each law (colour, dash and
+//! marker) and of each variant, colours per corner and component, sizes, and how each
+//! law's error vector e is laid out.
 
 use crate::laws::layout::FeatureBlock;
 use crate::laws::registry::{self, entry, LawSettings};
@@ -7,28 +8,30 @@ use crate::record::Recording;
 use std::path::Path;
 use std::sync::Once;
 
-use plotters::chart::SeriesLabelPosition;
 use plotters::coord::Shift;
-use plotters::element::{Drawable, PointCollection};
-use plotters::prelude::DrawingBackend;
 use plotters::prelude::{BitMapBackend, DrawingArea, IntoDrawingArea};
-use plotters::style::Color;
 use plotters::style::{FontStyle, RGBColor, WHITE};
-use plotters_backend::DrawingErrorKind;
+
+use super::stroke::{Dash, Look, Marker, MARKER_SPACING_PX};
 
 use crate::error::Error;
 
 /// The font family every text element uses (the bundled DejaVu Sans).
 pub const FONT: &str = "sans-serif";
 
-/// Size of a one-chart panel (px).
+// A panel is as wide as its chart plus the legend column at its right (see `legend`).
+
+/// Size of a one-chart panel without its legend (px).
 pub const PANEL_PX: (u32, u32) = (900, 640);
-/// Size of a two-chart (stacked) panel (px).
+/// Size of a two-chart (stacked) panel without its legend (px).
 pub const STACKED_PX: (u32, u32) = (900, 860);
-/// Size of an image-plane panel (px), so the 640 × 480 image keeps its aspect.
+/// Size of an image-plane panel without its legend (px), so the 640 × 480 image keeps its
+/// aspect.
 pub const IMAGE_PANEL_PX: (u32, u32) = (860, 700);
-/// Size of a 3D panel (px).
+/// Size of a 3D panel without its legend (px).
 pub const SPACE_PANEL_PX: (u32, u32) = (900, 800);
+/// Size of a sweep's chart without its legend (px).
+pub const SWEEP_PANEL_PX: (u32, u32) = (900, 600);
 
 /// Title font size (px).
 pub const TITLE_PX: u32 = 22;
@@ -56,14 +59,58 @@ pub fn law_colour(law: &str) -> RGBColor {
     entry(law).map_or(RGBColor(90, 90, 90), |l| RGBColor(l.colour[0], l.colour[1], l.colour[2]))
 }
 
-/// The colour of a camera-model variant (Fig. 4, where each panel is one law).
-pub fn variant_colour(variant: &str) -> RGBColor {
-    match variant {
-        "nominal" => RGBColor(20, 20, 20),
-        "literal" => RGBColor(214, 39, 40),
-        "consistent" => RGBColor(31, 119, 180),
-        _ => RGBColor(255, 127, 14),
+/// The look of a law in every figure: the registry's colour, and the dash and marker of its
+/// place in the registry, so no two registered laws share colour, dash or marker (G6DVS's
+/// curve over PBVS's shows both). The markers of different laws start at different
+/// offsets along their paths, so where curves coincide their markers interleave. An unknown
+/// law is grey, solid, with a plus.
+pub fn law_look(law: &str) -> Look {
+    match registry::LAWS.iter().position(|l| l.name == law) {
+        Some(i) => Look {
+            colour: law_colour(law),
+            dash: Dash::ALL[i % Dash::ALL.len()],
+            marker: Some(Marker::ALL[i % Marker::ALL.len()]),
+            phase_px: law_phase_px(i),
+        },
+        None => {
+            Look { colour: law_colour(law), dash: Dash::Solid, marker: Some(Marker::Plus), phase_px: 0.0 }
+        }
     }
+}
+
+/// Where the markers of the law at `index` of the registry start: the laws' offsets spread
+/// evenly over one marker spacing.
+fn law_phase_px(index: usize) -> f64 {
+    let n = registry::LAWS.len().max(1);
+    MARKER_SPACING_PX * (0.15 + (index % n) as f64 / n as f64)
+}
+
+/// The look of one run of `law`: the law's for the nominal run; another variant keeps the
+/// law's colour and marker, with a dash of its own (dotted, or dashed for a dotted law) and
+/// its markers half a step on.
+pub fn run_look(law: &str, variant: &str) -> Look {
+    let look = law_look(law);
+    if variant == "nominal" {
+        return look;
+    }
+    let dash = if look.dash == Dash::Dotted { Dash::Dashed } else { Dash::Dotted };
+    Look {
+        dash,
+        phase_px: look.phase_px + 0.5 * MARKER_SPACING_PX / registry::LAWS.len().max(1) as f64,
+        ..look
+    }
+}
+
+/// The look of a camera-model variant (Fig. 4, where each panel is one law): nominal black
+/// and solid, the erroneous models each with their colour, dash and marker.
+pub fn variant_look(variant: &str) -> Look {
+    let (colour, dash, marker, k) = match variant {
+        "nominal" => (RGBColor(20, 20, 20), Dash::Solid, Marker::Circle, 0.0),
+        "literal" => (RGBColor(214, 39, 40), Dash::Dashed, Marker::Triangle, 1.0),
+        "consistent" => (RGBColor(31, 119, 180), Dash::DashDot, Marker::Square, 2.0),
+        _ => (RGBColor(255, 127, 14), Dash::Dotted, Marker::Diamond, 3.0),
+    };
+    Look { colour, dash, marker: Some(marker), phase_px: MARKER_SPACING_PX * (0.15 + k / 4.0) }
 }
 
 /// Colour of corner `i` (0-based) of the marker in image panels.
@@ -170,41 +217,6 @@ pub fn padded_range(values: impl IntoIterator<Item = f64>, min_span: f64) -> (f6
     (lo - pad, hi + pad)
 }
 
-/// The corner of a chart where the legend covers the fewest data points. `x` and `y`
-/// give the value at the left and right, top and bottom of the plotting area.
-pub fn emptiest_corner(
-    points: impl IntoIterator<Item = (f64, f64)>,
-    x: (f64, f64),
-    y_top_bottom: (f64, f64),
-) -> SeriesLabelPosition {
-    // Counts for upper-left, upper-right, lower-left, lower-right boxes of 40 % × 45 %.
-    let mut count = [0usize; 4];
-    for (px, py) in points {
-        let fx = (px - x.0) / (x.1 - x.0);
-        let fy = (py - y_top_bottom.0) / (y_top_bottom.1 - y_top_bottom.0);
-        let (left, right, top, bottom) = (fx < 0.4, fx > 0.6, fy < 0.45, fy > 0.55);
-        for (k, inside) in
-            [left && top, right && top, left && bottom, right && bottom].into_iter().enumerate()
-        {
-            count[k] += inside as usize;
-        }
-    }
-    let order = [
-        SeriesLabelPosition::UpperRight,
-        SeriesLabelPosition::UpperLeft,
-        SeriesLabelPosition::LowerRight,
-        SeriesLabelPosition::LowerLeft,
-    ];
-    let index = |p: &SeriesLabelPosition| match p {
-        SeriesLabelPosition::UpperLeft => 0,
-        SeriesLabelPosition::UpperRight => 1,
-        SeriesLabelPosition::LowerLeft => 2,
-        _ => 3,
-    };
-    // Ties go to the first in `order`: upper right is where a reader looks first.
-    order.into_iter().min_by_key(|p| count[index(p)]).expect("four candidates")
-}
-
 /// A tick-label format for values spanning `range`: as many decimals as a tenth of the
 /// span needs, so labels read `10`, `0.5`, `0.05` rather than `10.0`, `0.50`.
 pub fn tick_format(range: (f64, f64)) -> impl Fn(&f64) -> String {
@@ -221,44 +233,41 @@ pub fn tick_format(range: (f64, f64)) -> impl Fn(&f64) -> String {
     }
 }
 
-/// A legend's line sample: 22 px long from its point, solid or dashed like the curve
-/// it names.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LegendLine {
-    /// Left end (backend px).
-    pub at: (i32, i32),
-    /// Colour.
-    pub colour: RGBColor,
-    /// Dashed instead of solid.
-    pub dashed: bool,
-}
+#[cfg(test)]
+mod tests {
+    use super::*;
 
-/// The legend sample of a curve at `at`.
-pub fn legend_line(at: (i32, i32), colour: RGBColor, dashed: bool) -> LegendLine {
-    LegendLine { at, colour, dashed }
-}
-
-impl<'b> PointCollection<'b, (i32, i32)> for &'b LegendLine {
-    type Point = &'b (i32, i32);
-    type IntoIter = std::iter::Once<&'b (i32, i32)>;
-    fn point_iter(self) -> Self::IntoIter {
-        std::iter::once(&self.at)
-    }
-}
-
-impl<DB: DrawingBackend> Drawable<DB> for LegendLine {
-    fn draw<I: Iterator<Item = (i32, i32)>>(
-        &self,
-        mut pos: I,
-        backend: &mut DB,
-        _parent_dim: (u32, u32),
-    ) -> std::result::Result<(), DrawingErrorKind<DB::ErrorType>> {
-        let Some((x, y)) = pos.next() else { return Ok(()) };
-        let style = self.colour.stroke_width(2);
-        let pieces: &[(i32, i32)] = if self.dashed { &[(0, 8), (14, 22)] } else { &[(0, 22)] };
-        for &(a, b) in pieces {
-            backend.draw_line((x + a, y), (x + b, y), &style)?;
+    #[test]
+    fn every_law_has_its_own_colour_dash_and_marker() {
+        let looks: Vec<(&str, Look)> = registry::LAWS.iter().map(|l| (l.name, law_look(l.name))).collect();
+        for (i, (a, la)) in looks.iter().enumerate() {
+            assert!(la.marker.is_some(), "{a} has no marker");
+            for (b, lb) in &looks[i + 1..] {
+                // Each of the three alone tells them apart: a reader who cannot tell the
+                // colours still has the dash, and a curve hidden under another its markers.
+                assert_ne!(la.colour, lb.colour, "{a} and {b} share a colour");
+                assert_ne!(la.dash, lb.dash, "{a} and {b} share a dash");
+                assert_ne!(la.marker, lb.marker, "{a} and {b} share a marker");
+                assert!((la.phase_px - lb.phase_px).abs() >= 10.0, "{a} and {b}'s markers fall together");
+            }
         }
-        Ok(())
+        // The pair issue 31 found hidden, by name.
+        assert_ne!(
+            (law_look("g6dvs").dash, law_look("g6dvs").marker),
+            (law_look("pbvs").dash, law_look("pbvs").marker)
+        );
+    }
+
+    #[test]
+    fn a_variant_keeps_its_laws_colour_and_marker_with_another_dash() {
+        for l in registry::LAWS {
+            let (nominal, other) = (run_look(l.name, "nominal"), run_look(l.name, "desired"));
+            assert_eq!(nominal, law_look(l.name));
+            assert_eq!((other.colour, other.marker), (nominal.colour, nominal.marker));
+            assert_ne!(other.dash, nominal.dash, "{}", l.name);
+        }
+        let v: Vec<Look> = ["nominal", "literal", "consistent"].iter().map(|v| variant_look(v)).collect();
+        assert!(v[0].dash != v[1].dash && v[1].dash != v[2].dash && v[0].dash != v[2].dash);
+        assert!(v[0].marker != v[1].marker && v[1].marker != v[2].marker && v[0].marker != v[2].marker);
     }
 }

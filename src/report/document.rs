@@ -8,6 +8,7 @@ use serde_json::{Map, Value};
 use super::columns::{columns_for, TableColumn, COLUMNS};
 use super::figures::{caption_of, figure_of, source_of_file};
 use super::input::{FigureFile, ReportInput, ScenarioResult, SweepResult, Verdict};
+use super::matrix::{verdict_matrix, VerdictMatrix};
 use super::values::{cell, NONE};
 
 /// The comment lines around the part of the page README.md holds a copy of.
@@ -70,6 +71,15 @@ pub enum Block {
     Figures(Vec<Figure>),
     /// A comment line (the README markers).
     Comment(&'static str),
+    /// What a reader sees first: the verdict matrix and, beside it, the headline figure.
+    FirstScreen {
+        /// Claims × laws.
+        matrix: VerdictMatrix,
+        /// The headline figure (None when no figure has been drawn).
+        headline: Option<Figure>,
+    },
+    /// The table of contents (the page's sections; HTML only).
+    Contents,
 }
 
 /// The whole page.
@@ -402,6 +412,11 @@ pub fn build(input: &ReportInput, page_dir: &Path) -> Document {
     let title = "vs6d-sim: reproduction report".to_string();
     let mut b = vec![heading(1, title.clone(), "top")];
     b.push(overview(input));
+    b.push(Block::FirstScreen {
+        matrix: verdict_matrix(&input.scenarios),
+        headline: headline(input, page_dir),
+    });
+    b.push(Block::Contents);
     b.extend(at_a_glance(input));
     for s in &input.scenarios {
         b.extend(scenario_section(input, page_dir, s));
@@ -427,6 +442,23 @@ pub fn build(input: &ReportInput, page_dir: &Path) -> Document {
         )));
     }
     Document { title, blocks: b }
+}
+
+/// The figure the report opens with: Fig. 3 (1), every law's marker path in Test 1 (the
+/// paper's first result), else the first figure drawn (a scenario's, else a sweep's).
+pub const HEADLINE: &str = "fig3_1_cartesian_3d.png";
+
+/// The headline figure, if any is drawn.
+fn headline(input: &ReportInput, page_dir: &Path) -> Option<Figure> {
+    let is_png = |f: &&FigureFile| f.bytes.starts_with(PNG_SIGNATURE);
+    let file = input
+        .figure(HEADLINE)
+        .filter(is_png)
+        .or_else(|| input.figures.iter().find(is_png))
+        .or_else(|| input.sweeps.iter().flat_map(|s| &s.figures).find(is_png))?;
+    let name = file_name(&file.path);
+    let f = figure(page_dir, &name, Some(file));
+    Some(Figure { caption: format!("Headline: {}", f.caption), ..f })
 }
 
 /// The opening paragraph: what the results directory holds and how many claims hold.

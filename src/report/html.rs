@@ -3,6 +3,7 @@
 
 use super::base64;
 use super::document::{Block, Document, Figure, Table};
+use super::matrix::{mark, VerdictMatrix, KEY};
 
 /// Text with `&`, `<`, `>` and `"` escaped.
 pub fn escape(text: &str) -> String {
@@ -55,6 +56,19 @@ figure{margin:0;max-width:48%;flex:1 1 30em}\
 figure img{max-width:100%;height:auto;border:1px solid #ddd}\
 figcaption{font-size:.8em;color:#444}code{background:#f3f3f3;padding:0 .2em}\
 .missing{border:2px dashed #c00;color:#c00;padding:2em 1em;font-weight:bold}\
+.first-screen{display:flex;gap:1.5em;align-items:flex-start;margin:.5em 0 1em}\
+.first-screen .verdicts{flex:1 1 60%;min-width:0;overflow-x:auto}\
+table.verdicts{font-size:.72em;line-height:1.25}\
+table.verdicts td.claim{min-width:18em}table.verdicts th.law{white-space:nowrap}\
+table.verdicts td.scenario{white-space:nowrap;background:#f6f6f6}\
+td.v{text-align:center;font-weight:bold;min-width:2.4em}\
+td.v.reproduced{background:#2e8b57;color:#fff}\
+td.v.not-reproduced{background:#d43c3c;color:#fff}\
+td.v.not-evaluated{background:#b4b4b4;color:#222}\
+td.v.na{background:#fbfbfb;color:#c8c8c8;font-weight:normal}\
+p.key{font-size:.75em;color:#444;margin:.3em 0}\
+figure.headline{flex:0 1 40%;max-width:40%}\
+@media (max-width:1000px){.first-screen{flex-direction:column}figure.headline{max-width:100%}}\
 @page{size:A4 landscape;margin:12mm}\
 @media print{body{max-width:none;padding:0;font-size:9pt}nav{display:none}.table{overflow:visible}\
 figure{break-inside:avoid}h2,h3,p{break-after:avoid}tr{break-inside:avoid}}";
@@ -80,8 +94,64 @@ fn table(t: &Table, out: &mut String) {
     out.push_str("</tbody></table></div>\n");
 }
 
+/// The verdict matrix: a row per claim, a coloured cell per law, each cell's claim and
+/// evidence in its tooltip; a scenario's rows share its name's cell, which links to its
+/// section.
+fn verdicts(m: &VerdictMatrix, out: &mut String) {
+    out.push_str(
+        "<div class=\"verdicts\"><table class=\"verdicts\">\n<thead><tr><th>scenario</th><th>claim</th>",
+    );
+    for c in &m.columns {
+        out.push_str(&format!("<th class=\"law\">{}</th>", escape(&c.header)));
+    }
+    out.push_str("</tr></thead>\n<tbody>\n");
+    for (i, r) in m.rows.iter().enumerate() {
+        out.push_str("<tr class=\"verdict-row\">");
+        if i == 0 || m.rows[i - 1].scenario != r.scenario {
+            let span = m.rows[i..].iter().take_while(|o| o.scenario == r.scenario).count();
+            out.push_str(&format!(
+                "<td class=\"scenario\" rowspan=\"{span}\"><a href=\"#scenario-{}\">{}</a></td>",
+                escape(&r.scenario),
+                escape(&r.scenario)
+            ));
+        }
+        out.push_str(&format!("<td class=\"claim\">{}</td>", escape(&r.claim)));
+        for c in &r.cells {
+            match c {
+                Some(c) => out.push_str(&format!(
+                    "<td class=\"v {}\" title=\"{}: {}\">{}</td>",
+                    c.verdict.class(),
+                    escape(&c.claim),
+                    escape(&c.evidence),
+                    mark(Some(c))
+                )),
+                None => out.push_str(&format!("<td class=\"v na\">{}</td>", mark(None))),
+            }
+        }
+        out.push_str("</tr>\n");
+    }
+    out.push_str(&format!("</tbody></table>\n<p class=\"key\">{}</p></div>\n", escape(KEY)));
+}
+
+fn contents(doc: &Document, out: &mut String) {
+    out.push_str("<nav><ul>");
+    for b in &doc.blocks {
+        if let Block::Heading { level: 2, text, id } = b {
+            out.push_str(&format!("<li><a href=\"#{}\">{}</a></li>", escape(id), escape(text)));
+        }
+    }
+    out.push_str("</ul></nav>\n");
+}
+
 fn figure(f: &Figure, out: &mut String) {
-    out.push_str("<figure>");
+    figure_of_class(f, None, out)
+}
+
+fn figure_of_class(f: &Figure, class: Option<&str>, out: &mut String) {
+    match class {
+        Some(c) => out.push_str(&format!("<figure class=\"{c}\">")),
+        None => out.push_str("<figure>"),
+    }
     match (&f.png, &f.missing) {
         (Some(png), _) => out.push_str(&format!(
             "<img src=\"data:image/png;base64,{}\" alt=\"{}\">",
@@ -108,26 +178,20 @@ pub fn render(doc: &Document) -> String {
          <title>{}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n",
         escape(&doc.title)
     );
-    let sections: Vec<(&String, &String)> = doc
-        .blocks
-        .iter()
-        .filter_map(|b| match b {
-            Block::Heading { level: 2, text, id } => Some((text, id)),
-            _ => None,
-        })
-        .collect();
     for b in &doc.blocks {
         match b {
             Block::Heading { level, text, id } => {
                 out.push_str(&format!("<h{level} id=\"{}\">{}</h{level}>\n", escape(id), escape(text)));
-                if *level == 1 {
-                    out.push_str("<nav><ul>");
-                    for (text, id) in &sections {
-                        out.push_str(&format!("<li><a href=\"#{}\">{}</a></li>", escape(id), escape(text)));
-                    }
-                    out.push_str("</ul></nav>\n");
-                }
             }
+            Block::FirstScreen { matrix, headline } => {
+                out.push_str("<div class=\"first-screen\">\n");
+                verdicts(matrix, &mut out);
+                if let Some(f) = headline {
+                    figure_of_class(f, Some("headline"), &mut out);
+                }
+                out.push_str("</div>\n");
+            }
+            Block::Contents => contents(doc, &mut out),
             Block::Paragraph(p) => out.push_str(&format!("<p>{}</p>\n", inline(p))),
             Block::Table(t) => table(t, &mut out),
             Block::Figures(fs) => {

@@ -2,6 +2,7 @@
 //! repository or a supplement.
 
 use super::document::{Block, Document, Figure, Table};
+use super::matrix::{mark, VerdictMatrix, KEY};
 
 /// A table cell: `|` escaped and line breaks folded, so a cell stays in its column.
 pub fn cell(text: &str) -> String {
@@ -18,6 +19,22 @@ pub fn table(t: &Table) -> String {
         out.push_str(&line(&r.cells));
     }
     out
+}
+
+/// The verdict matrix as a pipe table (a mark per cell), with its key.
+pub fn verdicts(m: &VerdictMatrix) -> String {
+    let mut headers = vec!["scenario".to_string(), "claim".to_string()];
+    headers.extend(m.columns.iter().map(|c| c.header.clone()));
+    let rows = m
+        .rows
+        .iter()
+        .map(|r| {
+            let mut cells = vec![r.scenario.clone(), r.claim.clone()];
+            cells.extend(r.cells.iter().map(|c| mark(c.as_ref()).to_string()));
+            super::document::Row { class: "verdict-row".into(), cells }
+        })
+        .collect();
+    format!("{}\n{KEY}\n", table(&Table { class: "verdicts", headers, rows }))
 }
 
 fn figure(f: &Figure) -> String {
@@ -37,6 +54,10 @@ pub fn render(doc: &Document) -> String {
             Block::Table(t) => table(t),
             Block::Figures(fs) => fs.iter().map(figure).collect::<Vec<_>>().join("\n"),
             Block::Comment(c) => format!("{c}\n"),
+            Block::FirstScreen { matrix, headline } => {
+                verdicts(matrix) + &headline.as_ref().map(|f| format!("\n{}", figure(f))).unwrap_or_default()
+            }
+            Block::Contents => continue,
         });
     }
     parts.join("\n")

@@ -1,5 +1,6 @@
-//! `vs6d-sim report`: one page (HTML or Markdown) with every scenario's claims, runs and
-//! figures, the sweeps and what produced them. Reading files is in [`load`]; everything
+//! `vs6d-sim report`: one page (HTML or Markdown) that opens on a verdict matrix (claims ×
+//! laws) and a headline figure, then gives every scenario's claims, runs and figures, the
+//! sweeps and what produced them. Reading files is in [`load`]; everything
 //! else builds the page from data and is pure.
 
 pub mod base64;
@@ -10,6 +11,7 @@ pub mod html;
 pub mod input;
 pub mod load;
 pub mod markdown;
+pub mod matrix;
 pub mod values;
 
 pub use document::{build, Block, Document};

@@ -5,7 +5,6 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use plotters::prelude::*;
 use serde::Serialize;
 
 use super::axes::{bin_of, bins_of_range, AxisClass, BINS, BIN_DEG};
@@ -14,7 +13,8 @@ use super::shard::{read_shard, shard_stem, Requested, ShardInfo};
 use super::stats::{percentile, wilson95};
 use super::table::{csv_text, Row};
 use crate::error::{Error, Result};
-use crate::plot::style::{law_colour, write_png, FONT};
+use crate::plot::rates::{draw_failure_map, draw_rate_chart, FailedRuns, RateBin, RateCurve};
+use crate::plot::style::{law_look, run_label, run_look};
 use crate::record::write_atomically;
 
 /// `sweep_summary.json`'s `coverage`: accepted start/goal pairs per 10° bin of the relative
@@ -266,8 +266,9 @@ pub fn merge(dir: &Path) -> Result<Merged> {
     Ok(Merged { summary, files })
 }
 
-/// Success rate per law against a binned column.
-fn success_by(rows: &[Row], column: &str, edges: &[f64]) -> BTreeMap<String, Vec<Option<f64>>> {
+/// Success rate per law (or law-variant, by [`run_key`]) in the bins with `edges` of a
+/// column, each with its Wilson 95 % interval; None for a bin with no run of the law.
+pub fn success_by(rows: &[Row], column: &str, edges: &[f64]) -> BTreeMap<String, Vec<Option<RateBin>>> {
     let mut out: BTreeMap<String, Vec<(usize, usize)>> = BTreeMap::new();
     for r in rows {
         let Some(x) = r.number(column) else { continue };
@@ -279,8 +280,28 @@ fn success_by(rows: &[Row], column: &str, edges: &[f64]) -> BTreeMap<String, Vec
         }
     }
     out.into_iter()
-        .map(|(k, v)| (k, v.iter().map(|(s, n)| (*n > 0).then(|| *s as f64 / *n as f64)).collect()))
+        .map(|(key, counts)| {
+            let bins = counts
+                .iter()
+                .zip(edges.windows(2))
+                .map(|(&(converged, runs), w)| {
+                    (runs > 0).then(|| RateBin {
+                        x: 0.5 * (w[0] + w[1]),
+                        runs,
+                        converged,
+                        rate: converged as f64 / runs as f64,
+                        ci95: wilson95(converged, runs),
+                    })
+                })
+                .collect();
+            (key, bins)
+        })
         .collect()
+}
+
+/// The law and variant of a summary key (`law` or `law-variant`).
+fn split_key(key: &str) -> (&str, &str) {
+    key.split_once('-').unwrap_or((key, "nominal"))
 }
 
 fn rate_chart(
@@ -288,69 +309,43 @@ fn rate_chart(
     title: &str,
     x_label: &str,
     edges: &[f64],
-    rates: &BTreeMap<String, Vec<Option<f64>>>,
+    rates: &BTreeMap<String, Vec<Option<RateBin>>>,
 ) -> Result<()> {
-    write_png(file, (900, 600), |root| {
-        let (x0, x1) = (edges[0], edges[edges.len() - 1]);
-        let mut chart = ChartBuilder::on(root)
-            .caption(title, (FONT, 22))
-            .margin(15)
-            .x_label_area_size(45)
-            .y_label_area_size(60)
-            .build_cartesian_2d(x0..x1, 0.0..1.05)?;
-        chart.configure_mesh().x_desc(x_label).y_desc("success rate").label_style((FONT, 15)).draw()?;
-        for (key, values) in rates {
-            let law = key.split('-').next().unwrap_or(key);
-            let colour = law_colour(law);
-            let points: Vec<(f64, f64)> = values
-                .iter()
-                .enumerate()
-                .filter_map(|(i, v)| v.map(|v| (0.5 * (edges[i] + edges[i + 1]), v)))
-                .collect();
-            chart
-                .draw_series(LineSeries::new(points.clone(), colour.stroke_width(2)))?
-                .label(key.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
-            chart.draw_series(points.iter().map(|p| Circle::new(*p, 4, colour.filled())))?;
-        }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .label_font((FONT, 15))
-            .draw()?;
-        Ok(())
-    })
+    let curves: Vec<RateCurve> = rates
+        .iter()
+        .map(|(key, bins)| {
+            let (law, variant) = split_key(key);
+            let runs: usize = bins.iter().flatten().map(|b| b.runs).sum();
+            RateCurve {
+                label: format!("{} (n = {runs})", run_label(law, variant)),
+                look: run_look(law, variant),
+                bins: bins.clone(),
+            }
+        })
+        .collect();
+    draw_rate_chart(file, title, x_label, edges, &curves)
 }
 
 fn failure_map(file: &Path, rows: &[Row]) -> Result<()> {
-    write_png(file, (900, 600), |root| {
-        let mut chart = ChartBuilder::on(root)
-            .caption("Where runs fail: relative rotation vs rotation about the optical axis", (FONT, 20))
-            .margin(15)
-            .x_label_area_size(45)
-            .y_label_area_size(60)
-            .build_cartesian_2d(0.0..180.0, -180.0..180.0)?;
-        chart
-            .configure_mesh()
-            .x_desc("relative rotation (deg)")
-            .y_desc("about the optical axis (deg)")
-            .label_style((FONT, 15))
-            .draw()?;
-        let point = |r: &Row| Some((r.number("rotation_deg")?, r.number("optical_axis_rotation_deg")?));
-        chart.draw_series(
-            rows.iter()
-                .filter(|r| r.get("status") == "converged")
-                .filter_map(point)
-                .map(|p| Circle::new(p, 2, RGBColor(180, 180, 180).filled())),
-        )?;
-        for r in rows.iter().filter(|r| r.get("status") != "converged") {
-            if let Some(p) = point(r) {
-                chart.draw_series(std::iter::once(Circle::new(p, 4, law_colour(r.get("law")).filled())))?;
-            }
+    let point = |r: &Row| Some((r.number("rotation_deg")?, r.number("optical_axis_rotation_deg")?));
+    let converged: Vec<(f64, f64)> =
+        rows.iter().filter(|r| r.get("status") == "converged").filter_map(point).collect();
+    let mut by_law: BTreeMap<&str, Vec<(f64, f64)>> = BTreeMap::new();
+    for r in rows.iter().filter(|r| r.get("status") != "converged") {
+        if let Some(p) = point(r) {
+            by_law.entry(r.get("law")).or_default().push(p);
         }
-        Ok(())
-    })
+    }
+    let failed: Vec<FailedRuns> = by_law
+        .into_iter()
+        .map(|(law, points)| FailedRuns { label: run_label(law, "nominal"), look: law_look(law), points })
+        .collect();
+    draw_failure_map(
+        file,
+        "Where runs fail: relative rotation vs rotation about the optical axis",
+        &converged,
+        &failed,
+    )
 }
 
 /// The sweep's figures: success rate against the relative rotation and against the rotation
@@ -397,4 +392,64 @@ pub fn figures(dir: &Path, rows: &[Row]) -> Result<Vec<PathBuf>> {
         files.push(file);
     }
     Ok(files)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::table::COLUMNS;
+    use super::*;
+
+    fn row(sample: usize, law: &str, rotation_deg: f64, status: &str) -> Row {
+        let mut cells = vec![String::new(); COLUMNS.len()];
+        let mut set = |c: &str, v: String| cells[COLUMNS.iter().position(|k| *k == c).unwrap()] = v;
+        set("sample", sample.to_string());
+        set("law", law.into());
+        set("variant", "nominal".into());
+        set("rotation_deg", format!("{rotation_deg:.6}"));
+        set("status", status.into());
+        Row { cells }
+    }
+
+    #[test]
+    fn each_bin_has_its_rate_inside_its_wilson_interval() {
+        // Bin 0–90°: 5 of 10 converge; bin 90–180°: 10 of 10; pbvs only in the first.
+        let mut rows = Vec::new();
+        for i in 0..10 {
+            rows.push(row(i, "6dvs", 10.0 + i as f64, if i < 5 { "converged" } else { "local_minimum" }));
+            rows.push(row(10 + i, "6dvs", 100.0 + i as f64, "converged"));
+            rows.push(row(20 + i, "pbvs", 20.0, "converged"));
+        }
+        let bins = success_by(&rows, "rotation_deg", &[0.0, 90.0, 180.0]);
+        let half = bins["6dvs"][0].expect("runs in 0–90°");
+        assert_eq!((half.x, half.runs, half.converged, half.rate), (45.0, 10, 5, 0.5));
+        // By hand, z = 1.96: p = 0.5, z²/n = 0.38416, centre = 0.5, half-width
+        // = 1.96 √(0.025 + 0.009604) / 1.38416 = 0.26341.
+        assert!((half.ci95[0] - 0.23659).abs() < 2e-4 && (half.ci95[1] - 0.76341).abs() < 2e-4, "{half:?}");
+        let all = bins["6dvs"][1].expect("runs in 90–180°");
+        assert_eq!(all.rate, 1.0);
+        assert!(all.ci95[0] < 0.75 && all.ci95[1] == 1.0, "10 of 10 is not certainty: {all:?}");
+        assert_eq!(bins["pbvs"][1], None, "no pbvs run in 90–180°");
+        for b in bins.values().flatten().flatten() {
+            assert!(b.ci95[0] <= b.rate && b.rate <= b.ci95[1], "{b:?}");
+            assert_eq!(b.ci95, wilson95(b.converged, b.runs));
+        }
+    }
+
+    #[test]
+    fn the_sweep_figures_draw_from_rows() {
+        let rows: Vec<Row> = (0..12)
+            .flat_map(|i| {
+                let s = if i % 3 == 0 { "diverged" } else { "converged" };
+                [row(i, "6dvs", 15.0 * i as f64, s), row(i, "g6dvs", 15.0 * i as f64, "converged")]
+            })
+            .collect();
+        let dir = tempfile::tempdir().unwrap();
+        let files = figures(dir.path(), &rows).unwrap();
+        let names: Vec<String> =
+            files.iter().map(|f| f.file_name().unwrap().to_string_lossy().into()).collect();
+        assert!(names.contains(&"success_vs_rotation.png".to_string()), "{names:?}");
+        for f in &files {
+            assert!(std::fs::read(f).unwrap().starts_with(b"\x89PNG"), "{}", f.display());
+        }
+    }
 }

@@ -1,6 +1,7 @@
 //! Success rates with Wilson intervals, and percentiles.
 
 /// The Wilson score interval at 95 % for `k` successes out of `n` (0..1); [0, 1] for n = 0.
+/// It holds k / n, also where rounding would put a bound a hair inside it (k = n: upper 1).
 pub fn wilson95(k: usize, n: usize) -> [f64; 2] {
     if n == 0 {
         return [0.0, 1.0];
@@ -11,7 +12,7 @@ pub fn wilson95(k: usize, n: usize) -> [f64; 2] {
     let denom = 1.0 + z * z / n;
     let centre = (p + z * z / (2.0 * n)) / denom;
     let half = z * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt() / denom;
-    [(centre - half).max(0.0), (centre + half).min(1.0)]
+    [(centre - half).clamp(0.0, p), (centre + half).clamp(p, 1.0)]
 }
 
 /// The q-quantile (0..1) of `values` by linear interpolation between order statistics;
@@ -39,6 +40,15 @@ mod tests {
         let [lo, hi] = wilson95(0, 10);
         assert!(lo == 0.0 && (hi - 0.2775).abs() < 1e-3, "{hi}");
         assert_eq!(wilson95(0, 0), [0.0, 1.0]);
+        // All or none: the interval still holds the rate, to the last bit.
+        assert_eq!(wilson95(10, 10)[1], 1.0);
+        assert_eq!(wilson95(0, 10)[0], 0.0);
+        for n in 1..60 {
+            for k in 0..=n {
+                let ([lo, hi], p) = (wilson95(k, n), k as f64 / n as f64);
+                assert!(lo <= p && p <= hi, "{k}/{n}: [{lo}, {hi}]");
+            }
+        }
     }
 
     #[test]
