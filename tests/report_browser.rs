@@ -174,7 +174,8 @@ fn the_report_renders_in_chromium_with_every_image_and_claim() {
         .skip(1)
         .map(|rest| &rest[..rest.find('"').expect("a closed attribute")])
         .collect();
-    assert_eq!(images.len(), DRAWN);
+    // The headline figure (Fig. 3 (1)) is shown twice: on the first screen and in its section.
+    assert_eq!(images.len(), DRAWN + 1);
     for data in &images {
         let bytes = vs6d_sim::report::base64::decode(data).expect("base64");
         let (w, h, _) = decode_png(&bytes);
@@ -199,5 +200,44 @@ fn the_report_renders_in_chromium_with_every_image_and_claim() {
     // The last image must be inside the screenshot for the count to mean anything.
     let bottom = pixels[(h as usize - 1) * w as usize..].iter().all(|p| *p == [255, 255, 255]);
     assert!(bottom, "the page is taller than the screenshot; raise --window-size");
-    assert_eq!(patches(w, h, &pixels, MARK_RGB), DRAWN, "images drawn in the screenshot");
+    assert_eq!(patches(w, h, &pixels, MARK_RGB), DRAWN + 1, "images drawn in the screenshot");
+}
+
+/// The colours of the verdict matrix's cells (html.rs's styles).
+const REPRODUCED_RGB: [u8; 3] = [0x2e, 0x8b, 0x57];
+const NOT_REPRODUCED_RGB: [u8; 3] = [0xd4, 0x3c, 0x3c];
+const NOT_EVALUATED_RGB: [u8; 3] = [0xb4, 0xb4, 0xb4];
+
+#[test]
+fn the_first_screen_shows_the_verdict_matrix_and_the_headline_figure() {
+    if !browser_present() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let results = dir.path().join("results");
+    write_results(&results);
+    let o = vs6d(&["report", results.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // A laptop's first screen, as a reader opens the page.
+    let shot = dir.path().join("first.png");
+    let o = headless(
+        &results.join("report.html"),
+        &[&format!("--screenshot={}", shot.display()), "--window-size=1280,900", "--hide-scrollbars"],
+        &dir.path().join("profile-first"),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (w, h, pixels) = decode_png(&std::fs::read(&shot).unwrap());
+    assert_eq!((w, h), (1280, 900));
+    // Each verdict's cells in their colour (the fixture has 3 reproduced, 1 not reproduced and
+    // 1 not evaluated; a cell is some 30 × 18 px, its mark drawn over it).
+    for (name, rgb) in [
+        ("reproduced", REPRODUCED_RGB),
+        ("not reproduced", NOT_REPRODUCED_RGB),
+        ("not evaluated", NOT_EVALUATED_RGB),
+    ] {
+        let n = pixels.iter().filter(|p| **p == rgb).count();
+        assert!(n > 150, "no {name} cell on the first screen ({n} px of its colour)");
+    }
+    // The headline figure: the fixture panel's block, once, on the first screen.
+    assert_eq!(patches(w, h, &pixels, MARK_RGB), 1, "the headline figure on the first screen");
 }

@@ -22,9 +22,11 @@ fn markdown(dir: &Path) -> String {
     String::from_utf8(o.stdout).unwrap()
 }
 
-/// The claims table's row of the claim whose text is `text`.
+/// The claims table's row of the claim whose text is `text` (the claims table comes after the
+/// verdict matrix, whose rows may hold the same text).
 fn claim_row<'a>(md: &'a str, text: &str) -> &'a str {
-    md.lines().find(|l| l.starts_with("| ") && l.contains(&format!("| {text} |"))).unwrap_or_else(|| {
+    let claims = &md[md.find("## Claims and results at a glance").expect("the claims section")..];
+    claims.lines().find(|l| l.starts_with("| ") && l.contains(&format!("| {text} |"))).unwrap_or_else(|| {
         panic!("no claim row for {text:?} in\n{md}");
     })
 }
@@ -48,15 +50,17 @@ fn a_claim_changed_in_a_summary_shows_changed_in_the_report() {
         row.contains("| not reproduced |") && row.contains("status = diverged (= converged, fails)"),
         "{row}"
     );
-    // Only that row changed.
-    // The page's own date aside.
+    // Only that claim changed: the counts line, its cell in the verdict matrix and its row
+    // (the page's own date aside).
     let changed: Vec<(&str, &str)> =
         before.lines().zip(after.lines()).filter(|(a, b)| a != b && !a.starts_with("This page:")).collect();
-    assert_eq!(changed.len(), 2, "{changed:#?}"); // the counts line and the claim row
+    assert_eq!(changed.len(), 3, "{changed:#?}");
     assert!(
         changed[0].1.contains("5 claims (2 reproduced, 2 not reproduced, 1 not evaluated)"),
         "{changed:#?}"
     );
+    assert_eq!(changed[1].0, "| test1_large_motion | ‹law› converges | · | ✓ | ? |", "{changed:#?}");
+    assert_eq!(changed[1].1, "| test1_large_motion | ‹law› converges | · | ✗ | ? |", "{changed:#?}");
 
     // The HTML page marks the row by its verdict.
     let out = dir.path().join("page.html");
@@ -163,7 +167,74 @@ fn a_missing_figure_is_a_visible_mark_in_the_html() {
     assert!(html.contains(&format!("<div class=\"missing\">missing: {LEFT_OUT}</div>")));
     assert!(html.contains("<div class=\"missing\">missing: fig3_2_image_ibvs.png (not a PNG file)</div>"));
     assert!(String::from_utf8_lossy(&o.stderr).contains("2 figure panels are missing"));
-    assert_eq!(html.matches("<img src=\"data:image/png;base64,").count(), report_fixture::DRAWN - 1);
+    // One panel less, and the headline figure (Fig. 3 (1)) once more.
+    assert_eq!(html.matches("<img src=\"data:image/png;base64,").count(), report_fixture::DRAWN - 1 + 1);
+}
+
+#[test]
+fn the_page_opens_on_the_verdict_matrix_and_the_headline_figure() {
+    let dir = tempfile::tempdir().unwrap();
+    write_results(dir.path());
+    let o = report(dir.path(), &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let html = std::fs::read_to_string(dir.path().join("report.html")).unwrap();
+    let at = |what: &str| html.find(what).unwrap_or_else(|| panic!("no {what:?} in the page"));
+    // Title, the counts, the matrix and the headline; then the contents and the long tables.
+    let order = [
+        "<h1 id=\"top\">",
+        "<div class=\"first-screen\">",
+        "<table class=\"verdicts\">",
+        "<figure class=\"headline\">",
+        "<nav>",
+        "<table class=\"claims\">",
+        "<table class=\"runs\">",
+        "<table class=\"provenance\">",
+    ];
+    let places: Vec<usize> = order.iter().map(|w| at(w)).collect();
+    assert!(
+        places.windows(2).all(|w| w[0] < w[1]),
+        "out of order: {:?}",
+        order.iter().zip(&places).collect::<Vec<_>>()
+    );
+    assert!(html[at("<figure class=\"headline\">")..]
+        .starts_with("<figure class=\"headline\"><img src=\"data:image/png;base64,"));
+    assert!(html.contains("<figcaption>Headline: Fig. 3 (1) 3D marker trajectories, all laws — fig3_1_cartesian_3d.png</figcaption>"));
+    // A row per claim (6DVS's and IBVS's "converges" share one, the law's name taken out),
+    // under a line per scenario in the paper's figure order; a coloured cell per verdict with
+    // the claim and its evidence in the tooltip; every claim in one cell.
+    let matrix = &html[at("<table class=\"verdicts\">")..at("<nav>")];
+    assert_eq!(matrix.matches("<tr class=\"verdict-row\">").count(), 4, "{matrix}");
+    assert!(
+        matrix.contains("<th>claim</th><th class=\"law\">all laws</th><th class=\"law\">6DVS</th><th class=\"law\">IBVS</th>"),
+        "{matrix}"
+    );
+    assert!(
+        matrix.contains(
+            "<td class=\"claim\">‹law› converges</td><td class=\"v na\">·</td>\
+             <td class=\"v reproduced\" title=\"6DVS converges: 6dvs/nominal: status = converged\">✓</td>\
+             <td class=\"v not-evaluated\" title=\"IBVS converges: no run of ibvs/literal was made\">?</td>"
+        ),
+        "{matrix}"
+    );
+    assert!(
+        matrix.contains("<td class=\"v not-reproduced\" title=\"All four laws converge on Test 1: "),
+        "{matrix}"
+    );
+    let cells = ["v reproduced", "v not-reproduced", "v not-evaluated"]
+        .map(|c| matrix.matches(&format!("<td class=\"{c}\"")).count());
+    assert_eq!(cells, [3, 1, 1], "{matrix}");
+    let scenarios: Vec<&str> = matrix
+        .split("<tr class=\"scenario-row\"><th colspan=\"4\"><a href=\"#scenario-")
+        .skip(1)
+        .map(|r| &r[..r.find('"').unwrap()])
+        .collect();
+    assert_eq!(scenarios, ["test1_large_motion", "exp1_teach_execute", "uncalibrated_rig"], "{matrix}");
+    // Markdown: the same matrix and headline, before the README's block.
+    let md = markdown(dir.path());
+    let matrix_at = md.find("| scenario | claim | all laws | 6DVS | IBVS |").expect("the matrix in markdown");
+    assert!(md[matrix_at..].contains("| test1_large_motion | ‹law› converges | · | ✓ | ? |"), "{md}");
+    assert!(matrix_at < md.find("![Headline: Fig. 3 (1)").unwrap());
+    assert!(md.find("![Headline: Fig. 3 (1)").unwrap() < md.find("<!-- report:begin -->").unwrap());
 }
 
 fn one_line_error(o: &std::process::Output) -> String {

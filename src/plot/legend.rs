@@ -19,6 +19,8 @@ pub enum Swatch {
     Mark(MarkShape, RGBColor),
     /// A shaded patch (a confidence band).
     Band(RGBColor),
+    /// An error bar with its caps (a confidence interval).
+    ErrorBar(RGBColor),
 }
 
 /// One legend entry.
@@ -121,6 +123,13 @@ fn draw_swatch<DB: DrawingBackend>(
         Swatch::Point(m, colour) => area.draw(&MarkerAt::new(mid, m, colour))?,
         Swatch::Mark(shape, colour) => {
             area.draw(&(EmptyElement::at(mid) + mark_element(shape, (0, 0), colour)))?
+        }
+        Swatch::ErrorBar(colour) => {
+            let (cx, style) = (x + SAMPLE_PX / 2, colour.stroke_width(1));
+            area.draw(&PathElement::new(vec![(cx, y - 8), (cx, y + 8)], style))?;
+            for end in [y - 8, y + 8] {
+                area.draw(&PathElement::new(vec![(cx - 4, end), (cx + 4, end)], style))?;
+            }
         }
         Swatch::Band(colour) => {
             area.draw(&Rectangle::new([(x, y - 6), (x + SAMPLE_PX, y + 6)], colour.mix(0.25).filled()))?

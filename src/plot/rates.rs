@@ -4,11 +4,12 @@
 
 use std::path::Path;
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use super::legend::{beside_legend, legend_width, LegendEntry, Swatch};
 use super::stroke::{Look, Marker, MarkerAt, StyledPath};
-use super::style::{tick_format, write_png, FONT, LABEL_PX, SWEEP_PANEL_PX, TITLE_PX};
+use super::style::{tick_format, write_png, DrawResult, FONT, LABEL_PX, SWEEP_PANEL_PX, TITLE_PX};
 use crate::error::Result;
 
 /// One bin of a success-rate curve.
@@ -37,6 +38,12 @@ pub struct RateCurve {
     pub bins: Vec<Option<RateBin>>,
 }
 
+/// Whether the intervals are also shaded: with more than two curves the bands would pile up
+/// into one grey, and the error bars alone stay readable.
+fn shaded(curves: &[RateCurve]) -> bool {
+    curves.len() <= 2
+}
+
 /// How far apart (in bin widths) the curves' points are drawn in one bin, so that their
 /// intervals do not hide each other; the whole spread stays within half a bin.
 fn dodge(curve: usize, curves: usize, bin_width: f64) -> f64 {
@@ -48,8 +55,9 @@ fn dodge(curve: usize, curves: usize, bin_width: f64) -> f64 {
 }
 
 /// Draw the success rate of `curves` against bins with `edges` into `file`: each curve's
-/// interval as a shaded band and as an error bar per bin, its rate as a line with the law's
-/// dash and a marker per bin; the legend at the right.
+/// interval as an error bar per bin (and as a shaded band, for one or two curves), its points
+/// side by side within a bin, its rate as a line with the law's dash and a marker per bin;
+/// the legend at the right.
 pub fn draw_rate_chart(
     file: &Path,
     title: &str,
@@ -59,7 +67,11 @@ pub fn draw_rate_chart(
 ) -> Result<()> {
     let mut entries: Vec<LegendEntry> =
         curves.iter().map(|c| LegendEntry::new(c.label.clone(), Swatch::Line(c.look))).collect();
-    entries.push(LegendEntry::new("Wilson 95 % interval", Swatch::Band(RGBColor(90, 90, 90))));
+    let grey = RGBColor(90, 90, 90);
+    entries.push(LegendEntry::new("Wilson 95 % interval", Swatch::ErrorBar(grey)));
+    if shaded(curves) {
+        entries.push(LegendEntry::new("the same, shaded", Swatch::Band(grey)));
+    }
     let width = legend_width(&entries);
     write_png(file, (SWEEP_PANEL_PX.0 + width, SWEEP_PANEL_PX.1), |root| {
         let root = root.titled(title, (FONT, TITLE_PX))?;
@@ -77,6 +89,7 @@ pub fn draw_rate_chart(
             .configure_mesh()
             .x_label_formatter(&fx)
             .y_label_formatter(&|v| format!("{v:.1}"))
+            .max_light_lines(1)
             .x_desc(x_label)
             .y_desc("success rate (converged / runs)")
             .label_style((FONT, LABEL_PX - 2))
@@ -84,56 +97,67 @@ pub fn draw_rate_chart(
             .light_line_style(RGBColor(238, 238, 238))
             .bold_line_style(RGBColor(215, 215, 215))
             .draw()?;
-        let placed: Vec<Vec<Vec<(f64, RateBin)>>> = curves
-            .iter()
-            .enumerate()
-            .map(|(i, c)| {
-                let dx = dodge(i, curves.len(), bin_width);
-                runs_of_bins(&c.bins)
-                    .into_iter()
-                    .map(|run| run.into_iter().map(|b| (b.x + dx, b)).collect())
-                    .collect()
-            })
-            .collect();
-        // Bands first, all of them, so no band covers another curve's line.
-        for (c, runs) in curves.iter().zip(&placed) {
-            for run in runs {
-                let band: Vec<(f64, f64)> = run
-                    .iter()
-                    .map(|(x, b)| (*x, b.ci95[1]))
-                    .chain(run.iter().rev().map(|(x, b)| (*x, b.ci95[0])))
-                    .collect();
-                chart.draw_series(std::iter::once(Polygon::new(band, c.look.colour.mix(0.12).filled())))?;
-            }
-        }
-        for (c, runs) in curves.iter().zip(&placed) {
-            let bar = c.look.colour.stroke_width(1);
-            for run in runs {
-                for (x, b) in run {
-                    chart.draw_series(std::iter::once(PathElement::new(
-                        vec![(*x, b.ci95[0]), (*x, b.ci95[1])],
-                        bar,
-                    )))?;
-                    for end in b.ci95 {
-                        chart.draw_series(std::iter::once(
-                            EmptyElement::at((*x, end)) + PathElement::new(vec![(-4, 0), (4, 0)], bar),
-                        ))?;
-                    }
-                }
-                let line = Look { marker: None, ..c.look };
-                chart.draw_series(std::iter::once(StyledPath::new(
-                    run.iter().map(|(x, b)| (*x, b.rate)),
-                    line,
-                )))?;
-                if let Some(m) = c.look.marker {
-                    chart.draw_series(
-                        run.iter().map(|(x, b)| MarkerAt::new((*x, b.rate), m, c.look.colour)),
-                    )?;
-                }
-            }
-        }
+        draw_curves(&mut chart, curves, &placed(curves, bin_width))?;
         Ok(())
     })
+}
+
+/// Each curve's stretches of bins, each bin at its dodged x.
+type Placed = Vec<Vec<Vec<(f64, RateBin)>>>;
+
+fn placed(curves: &[RateCurve], bin_width: f64) -> Placed {
+    curves
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let dx = dodge(i, curves.len(), bin_width);
+            runs_of_bins(&c.bins)
+                .into_iter()
+                .map(|run| run.into_iter().map(|b| (b.x + dx, b)).collect())
+                .collect()
+        })
+        .collect()
+}
+
+/// The chart of a rate figure: x, and the rate from 0 to 1.
+type RateChart<'a, 'b> = ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// The bands, when shaded (all of them first, so no band covers another curve's line), then
+/// per curve its error bars, its line and its markers.
+fn draw_curves(chart: &mut RateChart, curves: &[RateCurve], placed: &Placed) -> DrawResult {
+    for (c, runs) in curves.iter().zip(placed).filter(|_| shaded(curves)) {
+        for run in runs {
+            let band: Vec<(f64, f64)> = run
+                .iter()
+                .map(|(x, b)| (*x, b.ci95[1]))
+                .chain(run.iter().rev().map(|(x, b)| (*x, b.ci95[0])))
+                .collect();
+            chart.draw_series(std::iter::once(Polygon::new(band, c.look.colour.mix(0.12).filled())))?;
+        }
+    }
+    for (c, runs) in curves.iter().zip(placed) {
+        let bar = c.look.colour.stroke_width(1);
+        for run in runs {
+            for (x, b) in run {
+                chart.draw_series(std::iter::once(PathElement::new(
+                    vec![(*x, b.ci95[0]), (*x, b.ci95[1])],
+                    bar,
+                )))?;
+                for end in b.ci95 {
+                    chart.draw_series(std::iter::once(
+                        EmptyElement::at((*x, end)) + PathElement::new(vec![(-4, 0), (4, 0)], bar),
+                    ))?;
+                }
+            }
+            let line = Look { marker: None, ..c.look };
+            chart
+                .draw_series(std::iter::once(StyledPath::new(run.iter().map(|(x, b)| (*x, b.rate)), line)))?;
+            if let Some(m) = c.look.marker {
+                chart.draw_series(run.iter().map(|(x, b)| MarkerAt::new((*x, b.rate), m, c.look.colour)))?;
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The stretches of consecutive bins that hold runs.
@@ -162,7 +186,7 @@ pub struct FailedRuns {
 }
 
 /// Draw where runs fail into `file`: the converged runs' points in grey, each law's failed
-/// runs with its marker.
+/// runs with its marker (a law's a degree or two to the side of the next's).
 pub fn draw_failure_map(
     file: &Path,
     title: &str,
@@ -187,8 +211,12 @@ pub fn draw_failure_map(
             .x_label_area_size(44)
             .y_label_area_size(70)
             .build_cartesian_2d(0.0..180.0, -180.0..180.0)?;
+        let (fx, fy) = (tick_format((0.0, 180.0)), tick_format((-180.0, 180.0)));
         chart
             .configure_mesh()
+            .x_label_formatter(&fx)
+            .y_label_formatter(&fy)
+            .max_light_lines(1)
             .x_desc("relative rotation (deg)")
             .y_desc("about the optical axis (deg)")
             .label_style((FONT, LABEL_PX - 2))
@@ -197,9 +225,11 @@ pub fn draw_failure_map(
             .bold_line_style(RGBColor(215, 215, 215))
             .draw()?;
         chart.draw_series(converged.iter().map(|p| Circle::new(*p, 2, grey.filled())))?;
-        for f in failed {
-            let m = f.look.marker.unwrap_or(Marker::Plus);
-            chart.draw_series(f.points.iter().map(|p| MarkerAt::new(*p, m, f.look.colour)))?;
+        // Several laws often fail at one pair: each law's points a little to the side, so
+        // every marker shows.
+        for (i, f) in failed.iter().enumerate() {
+            let (m, dx) = (f.look.marker.unwrap_or(Marker::Plus), dodge(i, failed.len(), 12.0));
+            chart.draw_series(f.points.iter().map(|p| MarkerAt::new((p.0 + dx, p.1), m, f.look.colour)))?;
         }
         Ok(())
     })

@@ -3,6 +3,7 @@
 
 use super::base64;
 use super::document::{Block, Document, Figure, Table};
+use super::figures::figure_of;
 use super::matrix::{mark, VerdictMatrix, KEY};
 
 /// Text with `&`, `<`, `>` and `"` escaped.
@@ -60,7 +61,7 @@ figcaption{font-size:.8em;color:#444}code{background:#f3f3f3;padding:0 .2em}\
 .first-screen .verdicts{flex:1 1 60%;min-width:0;overflow-x:auto}\
 table.verdicts{font-size:.72em;line-height:1.25}\
 table.verdicts td.claim{min-width:18em}table.verdicts th.law{white-space:nowrap}\
-table.verdicts td.scenario{white-space:nowrap;background:#f6f6f6}\
+table.verdicts tr.scenario-row th{background:#f4f4f4;font-weight:normal;text-align:left;padding-top:.35em}\
 td.v{text-align:center;font-weight:bold;min-width:2.4em}\
 td.v.reproduced{background:#2e8b57;color:#fff}\
 td.v.not-reproduced{background:#d43c3c;color:#fff}\
@@ -95,27 +96,26 @@ fn table(t: &Table, out: &mut String) {
 }
 
 /// The verdict matrix: a row per claim, a coloured cell per law, each cell's claim and
-/// evidence in its tooltip; a scenario's rows share its name's cell, which links to its
+/// evidence in its tooltip; each scenario's rows under a line naming it, which links to its
 /// section.
 fn verdicts(m: &VerdictMatrix, out: &mut String) {
-    out.push_str(
-        "<div class=\"verdicts\"><table class=\"verdicts\">\n<thead><tr><th>scenario</th><th>claim</th>",
-    );
+    out.push_str("<div class=\"verdicts\"><table class=\"verdicts\">\n<thead><tr><th>claim</th>");
     for c in &m.columns {
         out.push_str(&format!("<th class=\"law\">{}</th>", escape(&c.header)));
     }
     out.push_str("</tr></thead>\n<tbody>\n");
     for (i, r) in m.rows.iter().enumerate() {
-        out.push_str("<tr class=\"verdict-row\">");
         if i == 0 || m.rows[i - 1].scenario != r.scenario {
-            let span = m.rows[i..].iter().take_while(|o| o.scenario == r.scenario).count();
+            let figure = figure_of(&r.scenario).map_or(String::new(), |f| format!(" ({})", f.figure));
             out.push_str(&format!(
-                "<td class=\"scenario\" rowspan=\"{span}\"><a href=\"#scenario-{}\">{}</a></td>",
+                "<tr class=\"scenario-row\"><th colspan=\"{}\"><a href=\"#scenario-{}\">{}</a>{}</th></tr>\n",
+                m.columns.len() + 1,
                 escape(&r.scenario),
-                escape(&r.scenario)
+                escape(&r.scenario),
+                escape(&figure)
             ));
         }
-        out.push_str(&format!("<td class=\"claim\">{}</td>", escape(&r.claim)));
+        out.push_str(&format!("<tr class=\"verdict-row\"><td class=\"claim\">{}</td>", escape(&r.claim)));
         for c in &r.cells {
             match c {
                 Some(c) => out.push_str(&format!(

@@ -1,16 +1,19 @@
 //! The verdict matrix the report opens on: one row per claim, one column per law, each cell
 //! the claim's verdict for that law (or nothing, where the claim is not asked of it). Claims
 //! that differ only by the law they name ("6DVS reaches the goal", "G6DVS reaches the goal")
-//! share a row, so a reader sees at a glance which laws a finding holds for.
+//! share a row, so a reader sees at a glance which laws a finding holds for. Scenarios come in
+//! the order of the paper's figures (Test 1 first), then those without a figure.
 
+use super::figures::{figure_of, FIGURES};
 use super::input::{ScenarioResult, Verdict};
 use crate::laws::registry;
 
 /// The column of claims about every law (`law = "all"`: the paper's laws together).
 pub const ALL: &str = "all";
 
-/// What the name of a claim's own law is replaced by in its row's text.
-pub const LAW_PLACEHOLDER: &str = "⟨law⟩";
+/// What the name of a claim's own law is replaced by in the text of a row that several laws
+/// share.
+pub const LAW_PLACEHOLDER: &str = "‹law›";
 
 /// One column: a law, or [`ALL`].
 #[derive(Debug, Clone, PartialEq)]
@@ -35,12 +38,13 @@ pub struct MatrixCell {
     pub evidence: String,
 }
 
-/// One row: a claim (its law's name replaced by [`LAW_PLACEHOLDER`]) of one scenario.
+/// One row: a claim of one scenario.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MatrixRow {
     /// The scenario's results directory (its stem).
     pub scenario: String,
-    /// The claim's text with its own law's name replaced.
+    /// The claim as written when it is asked of one law; when several laws share the row,
+    /// with the law's name replaced by [`LAW_PLACEHOLDER`].
     pub claim: String,
     /// One per column; None: not asked of that law.
     pub cells: Vec<Option<MatrixCell>>,
@@ -110,11 +114,20 @@ fn columns(scenarios: &[ScenarioResult]) -> Vec<MatrixColumn> {
         .collect()
 }
 
+/// Where a scenario's rows go: by its paper figure (Fig. 3 first), those without a figure
+/// last; then by name.
+fn scenario_order(s: &ScenarioResult) -> (usize, &str) {
+    let figure = figure_of(&s.stem).and_then(|f| FIGURES.iter().position(|g| g == f));
+    (figure.unwrap_or(FIGURES.len()), s.stem.as_str())
+}
+
 /// The matrix of every claim of `scenarios`.
 pub fn verdict_matrix(scenarios: &[ScenarioResult]) -> VerdictMatrix {
     let columns = columns(scenarios);
     let mut rows: Vec<MatrixRow> = Vec::new();
-    for s in scenarios {
+    let mut ordered: Vec<&ScenarioResult> = scenarios.iter().collect();
+    ordered.sort_by(|a, b| scenario_order(a).cmp(&scenario_order(b)));
+    for s in ordered {
         let first = rows.len();
         for c in &s.claims {
             let col = columns.iter().position(|k| k.law == c.law).expect("every claim's law is a column");
@@ -133,6 +146,12 @@ pub fn verdict_matrix(scenarios: &[ScenarioResult]) -> VerdictMatrix {
                     rows.push(MatrixRow { scenario: s.stem.clone(), claim: text, cells });
                 }
             }
+        }
+    }
+    for r in &mut rows {
+        let mut filled = r.cells.iter().flatten();
+        if let (Some(only), None) = (filled.next(), filled.next()) {
+            r.claim = only.claim.clone();
         }
     }
     VerdictMatrix { columns, rows }
@@ -193,14 +212,17 @@ mod tests {
     fn claims_differing_only_by_their_law_share_a_row() {
         let s = vec![
             scenario(
-                "test3",
+                "test3_local_minima",
                 vec![
                     claim("IBVS stalls in a local minimum", "ibvs", Verdict::Reproduced),
                     claim("6DVS reaches the goal", "6dvs", Verdict::Reproduced),
                     claim("G6DVS reaches the goal", "g6dvs", Verdict::NotReproduced),
                 ],
             ),
-            scenario("test1", vec![claim("All four laws converge", "all", Verdict::NotEvaluated)]),
+            scenario(
+                "test1_large_motion",
+                vec![claim("All four laws converge", "all", Verdict::NotEvaluated)],
+            ),
         ];
         let m = verdict_matrix(&s);
         let headers: Vec<&str> = m.columns.iter().map(|c| c.header.as_str()).collect();
@@ -212,8 +234,8 @@ mod tests {
         );
         let marks: Vec<Vec<&str>> =
             m.rows.iter().map(|r| r.cells.iter().map(|c| mark(c.as_ref())).collect()).collect();
-        assert_eq!(marks, [["·", "·", "✓", "·"], ["·", "✓", "·", "✗"], ["?", "·", "·", "·"]]);
-        assert_eq!(m.rows[1].cells[3].as_ref().unwrap().claim, "G6DVS reaches the goal");
+        assert_eq!(marks, [["?", "·", "·", "·"], ["·", "·", "✓", "·"], ["·", "✓", "·", "✗"]]);
+        assert_eq!(m.rows[2].cells[3].as_ref().unwrap().claim, "G6DVS reaches the goal");
         // Every claim is in exactly one cell.
         let cells = m.rows.iter().flat_map(|r| r.cells.iter().flatten()).count();
         assert_eq!(cells, 4);

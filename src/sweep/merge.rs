@@ -13,6 +13,7 @@ use super::shard::{read_shard, shard_stem, Requested, ShardInfo};
 use super::stats::{percentile, wilson95};
 use super::table::{csv_text, Row};
 use crate::error::{Error, Result};
+use crate::laws::registry;
 use crate::plot::rates::{draw_failure_map, draw_rate_chart, FailedRuns, RateBin, RateCurve};
 use crate::plot::style::{law_look, run_label, run_look};
 use crate::record::write_atomically;
@@ -311,8 +312,17 @@ fn rate_chart(
     edges: &[f64],
     rates: &BTreeMap<String, Vec<Option<RateBin>>>,
 ) -> Result<()> {
-    let curves: Vec<RateCurve> = rates
-        .iter()
+    // In the registry's order (the paper's laws first), as every figure lists them.
+    let mut keys: Vec<&String> = rates.keys().collect();
+    keys.sort_by_key(|k| {
+        (
+            registry::LAWS.iter().position(|l| l.name == split_key(k).0).unwrap_or(usize::MAX),
+            split_key(k).1 != "nominal",
+        )
+    });
+    let curves: Vec<RateCurve> = keys
+        .into_iter()
+        .map(|k| (k, &rates[k]))
         .map(|(key, bins)| {
             let (law, variant) = split_key(key);
             let runs: usize = bins.iter().flatten().map(|b| b.runs).sum();
@@ -336,6 +346,8 @@ fn failure_map(file: &Path, rows: &[Row]) -> Result<()> {
             by_law.entry(r.get("law")).or_default().push(p);
         }
     }
+    let mut by_law: Vec<(&str, Vec<(f64, f64)>)> = by_law.into_iter().collect();
+    by_law.sort_by_key(|(law, _)| registry::LAWS.iter().position(|l| l.name == *law).unwrap_or(usize::MAX));
     let failed: Vec<FailedRuns> = by_law
         .into_iter()
         .map(|(law, points)| FailedRuns { label: run_label(law, "nominal"), look: law_look(law), points })
