@@ -227,10 +227,11 @@ mod tests {
         let m = verdict_matrix(&s);
         let headers: Vec<&str> = m.columns.iter().map(|c| c.header.as_str()).collect();
         assert_eq!(headers, ["all laws", "6DVS", "IBVS", "G6DVS†"]);
+        // Test 1 (Fig. 3) before Test 3 (Fig. 5); a claim of one law as written.
         let texts: Vec<&str> = m.rows.iter().map(|r| r.claim.as_str()).collect();
         assert_eq!(
             texts,
-            ["⟨law⟩ stalls in a local minimum", "⟨law⟩ reaches the goal", "All four laws converge"]
+            ["All four laws converge", "IBVS stalls in a local minimum", "‹law› reaches the goal"]
         );
         let marks: Vec<Vec<&str>> =
             m.rows.iter().map(|r| r.cells.iter().map(|c| mark(c.as_ref())).collect()).collect();
