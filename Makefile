@@ -47,7 +47,7 @@ report: figures
 golden:
 	$(VS6D) golden --bless
 
-# The scenarios whose cameras are estimated online (issue 14): the README's figures.
+# The scenarios whose cameras are estimated online: the figures docs/findings.md shows.
 CALIBRATION := uncalibrated_start uncalibrated_camera_moved test2_online_calibration
 
 calibration-figures:

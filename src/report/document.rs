@@ -10,10 +10,16 @@ use super::figures::{caption_of, figure_of, source_of_file};
 use super::input::{FigureFile, ReportInput, ScenarioResult, SweepResult, Verdict};
 use super::values::{cell, NONE};
 
-/// The comment lines around the part of the page README.md holds a copy of.
+/// The comment lines around the part of the page README.md holds a copy of: the claims
+/// table (docs/findings.md holds it too).
 pub const README_BEGIN: &str = "<!-- report:begin -->";
 /// See [`README_BEGIN`].
 pub const README_END: &str = "<!-- report:end -->";
+/// The comment lines around the table of every run, which docs/findings.md holds a copy of
+/// after the claims table.
+pub const RUNS_BEGIN: &str = "<!-- runs:begin -->";
+/// See [`RUNS_BEGIN`].
+pub const RUNS_END: &str = "<!-- runs:end -->";
 
 /// A row of a table, with a class naming what it is (`claim reproduced`, `run`).
 #[derive(Debug, Clone, PartialEq)]
@@ -446,7 +452,8 @@ fn overview(input: &ReportInput) -> Block {
     ))
 }
 
-/// The claims and every run in two tables, between the marks of the part README.md copies.
+/// The claims and every run in two tables, each between the marks of the part README.md
+/// (the claims) and docs/findings.md (both) copy.
 fn at_a_glance(input: &ReportInput) -> Vec<Block> {
     vec![
         heading(2, "Claims and results at a glance", "claims"),
@@ -458,13 +465,15 @@ fn at_a_glance(input: &ReportInput) -> Vec<Block> {
                 .into(),
         ),
         Block::Table(claims_table(&input.scenarios)),
+        Block::Comment(README_END),
+        Block::Comment(RUNS_BEGIN),
         Block::Paragraph(
             "Every run: status, convergence time, final errors (max |pixel error| over both images; the true \
              marker pose) and the Cartesian path's largest deviation from the straight line:"
                 .into(),
         ),
         Block::Table(glance_table(&input.scenarios)),
-        Block::Comment(README_END),
+        Block::Comment(RUNS_END),
     ]
 }
 

@@ -1,6 +1,6 @@
 //! Which figure panels belong to which scenario, and what the paper calls them: the one
 //! table the report reads. `make figures` draws Figs. 3–6, 8 and 9: the panels of Figs. 3–6
-//! name their files (README's panel table lists the same files, and a test holds the two
+//! name their files (docs/outputs.md's panel table lists the same files, and a test holds the two
 //! together); those of Figs. 8 and 9 (Sec. V) are mapped by file prefix, shown as drawn.
 
 /// One panel of a paper figure.
@@ -272,11 +272,12 @@ mod tests {
         }
     }
 
-    /// README's panel table and this one list the same files (README's is checked against
-    /// what `make figures` draws by scripts/check_figures.sh).
+    /// docs/outputs.md's panel table and this one list the same files (the page's is checked
+    /// against what `make figures` draws by scripts/check_figures.sh).
     #[test]
-    fn the_table_lists_the_panels_readme_names() {
-        let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    fn the_table_lists_the_panels_the_outputs_page_names() {
+        let readme =
+            std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/outputs.md")).unwrap();
         let mut named: Vec<&str> = readme
             .match_indices("results/figures/")
             .map(|(i, m)| &readme[i + m.len()..])

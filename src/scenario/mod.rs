@@ -18,6 +18,6 @@ pub mod validate;
 
 pub use catalog::{scenario_files, SCENARIO_DIR};
 pub use load::{load, load_text};
-pub use paper::PAPER_SCENARIOS;
+pub use paper::{PaperScenario, PAPER, PAPER_SCENARIOS};
 pub use source::Scenario;
 pub use spec::ScenarioSpec;

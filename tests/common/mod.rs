@@ -1,6 +1,7 @@
 //! Fixtures shared by the behaviour tests.
 #![allow(dead_code)]
 
+pub mod docs;
 pub mod mutate;
 
 use std::path::Path;
