@@ -271,11 +271,11 @@ fn the_front_door_checks_catch_what_they_look_for() {
 /// brace named with its line.
 #[test]
 fn placeholders_fill_from_the_lookup_or_name_what_is_missing() {
-    let data = serde_json::json!({"a": {"x": 3.14159, "y": 2.0, "n": null, "k": 7}});
+    let data = serde_json::json!({"a": {"x": 2.71234, "y": 2.0, "n": null, "k": 7}});
     let look = |key: &str| at_path(&data, key).map(|v| Filled::Json(v.clone()));
     assert_eq!(
         fill("x = {{a/x:2}}, k = {{a/k}}, r = {{a/x / a/y:1}}, n = {{a/n:1}}", &look).unwrap(),
-        "x = 3.14, k = 7, r = 1.6, n = —"
+        "x = 2.71, k = 7, r = 1.4, n = —"
     );
     assert!(fill("one\ntwo {{a/z:1}}", &look).unwrap_err().starts_with("line 2"));
     assert!(fill("{{a/x", &look).unwrap_err().contains("without"));
