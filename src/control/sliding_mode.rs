@@ -81,14 +81,13 @@ pub struct ControllerSpec {
     pub max_speed_fraction: f64,
     /// Add per-joint viscous and smoothed-Coulomb friction parameters θ̂_f to the adaptive
     /// controller's θ̂, starting from zero, and adapt them (default: `true`). On, the paper
-    /// batch keeps every verdict and gains one (Test 2's literal PBVS bend: its nominal line
-    /// deviation falls from 2.6 to 0.7 mm), Test 1's final errors halve (6DVS 0.09 → 0.04 px),
-    /// and Test 4's 6DVS disturbance is 0.25 mm instead of 2.26 (README_35.md).
+    /// batch keeps every verdict and gains one (Test 2's literal PBVS bend, whose nominal line
+    /// deviation was mostly friction), and Test 4's 6DVS disturbance falls by an order of
+    /// magnitude (docs/findings.md has today's figures).
     pub friction_adaptation: bool,
-    /// Γ_f: adaptation gain of the friction parameters (default: `500`). Measured on Test 4
-    /// with the shipped friction, 6DVS's position disturbance is 1.70 / 0.58 / 0.28 / 0.25 /
-    /// 0.14 mm at Γ_f = 20 / 100 / 200 / 500 / 2000 (0.13 mm without any friction); with 1 %
-    /// Coulomb friction on every joint 1.34 mm at 100, 0.62 mm at 500.
+    /// Γ_f: adaptation gain of the friction parameters (default: `500`, chosen on Test 4:
+    /// a larger gain learns the friction faster and leaves less of 6DVS's position
+    /// disturbance; run `test4_decoupling.toml` with another gain to see by how much).
     pub friction_adaptation_gain: f64,
     /// ε of the friction columns' tanh(v/ε) (rad/s) (default: `0.01`, the plant's default
     /// `coulomb_smoothing_rad_s`).
