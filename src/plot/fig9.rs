@@ -12,7 +12,7 @@ use super::fig8::{hand_and_robot_positions, HAND};
 use super::run::PlotRun;
 use super::selection::require;
 use super::series::{draw_time_panel, Curve, TimeChart};
-use super::stroke::{Dash, Look, Marker};
+use super::stroke::{Dash, Look, MarkerShape};
 use super::style::law_label;
 use crate::error::{Error, Result};
 
@@ -37,7 +37,7 @@ const FIELD_OFF: RGBColor = RGBColor(214, 39, 40);
 /// Field off: dashed with squares, so where it runs with the field on (before the field
 /// acts) both show.
 fn field_off_look() -> Look {
-    Look { colour: FIELD_OFF, dash: Dash::Dashed, marker: Some(Marker::Square), phase_px: 40.0 }
+    Look { colour: FIELD_OFF, dash: Dash::Dashed, marker: Some(MarkerShape::Square), phase_px: 40.0 }
 }
 
 fn t_range(run: &PlotRun) -> (f64, f64) {

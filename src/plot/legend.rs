@@ -5,7 +5,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::image::{mark_element, MarkShape};
-use super::stroke::{dash_pieces, Look, Marker, MarkerAt, LINE_WIDTH_PX};
+use super::stroke::{dash_pieces, Look, MarkerAt, MarkerShape, LINE_WIDTH_PX};
 use super::style::{register_font, FONT, LABEL_PX};
 
 /// What an entry shows left of its text.
@@ -14,7 +14,7 @@ pub enum Swatch {
     /// A line sample with its dash and marker.
     Line(Look),
     /// A marker alone (a scatter's points).
-    Point(Marker, RGBColor),
+    Point(MarkerShape, RGBColor),
     /// A mark shape of the image and 3D panels (start, desired).
     Mark(MarkShape, RGBColor),
     /// A shaded patch (a confidence band).

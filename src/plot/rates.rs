@@ -8,7 +8,7 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use super::legend::{beside_legend, legend_width, LegendEntry, Swatch};
-use super::stroke::{Look, Marker, MarkerAt, StyledPath};
+use super::stroke::{Look, MarkerAt, MarkerShape, StyledPath};
 use super::style::{tick_format, write_png, DrawResult, FONT, LABEL_PX, SWEEP_PANEL_PX, TITLE_PX};
 use crate::error::Result;
 
@@ -194,11 +194,11 @@ pub fn draw_failure_map(
     failed: &[FailedRuns],
 ) -> Result<()> {
     let grey = RGBColor(185, 185, 185);
-    let mut entries = vec![LegendEntry::new("converged (any law)", Swatch::Point(Marker::Circle, grey))];
+    let mut entries = vec![LegendEntry::new("converged (any law)", Swatch::Point(MarkerShape::Circle, grey))];
     entries.extend(failed.iter().map(|f| {
         LegendEntry::new(
             format!("{}: failed", f.label),
-            Swatch::Point(f.look.marker.unwrap_or(Marker::Plus), f.look.colour),
+            Swatch::Point(f.look.marker.unwrap_or(MarkerShape::Plus), f.look.colour),
         )
     }));
     let width = legend_width(&entries);
@@ -228,7 +228,7 @@ pub fn draw_failure_map(
         // Several laws often fail at one pair: each law's points a little to the side, so
         // every marker shows.
         for (i, f) in failed.iter().enumerate() {
-            let (m, dx) = (f.look.marker.unwrap_or(Marker::Plus), dodge(i, failed.len(), 12.0));
+            let (m, dx) = (f.look.marker.unwrap_or(MarkerShape::Plus), dodge(i, failed.len(), 12.0));
             chart.draw_series(f.points.iter().map(|p| MarkerAt::new((p.0 + dx, p.1), m, f.look.colour)))?;
         }
         Ok(())

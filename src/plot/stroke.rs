@@ -42,7 +42,7 @@ impl Dash {
 
 /// A marker shape, drawn along a curve and in its legend sample.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Marker {
+pub enum MarkerShape {
     /// Filled circle.
     Circle,
     /// Hollow square.
@@ -57,10 +57,16 @@ pub enum Marker {
     Plus,
 }
 
-impl Marker {
+impl MarkerShape {
     /// Every shape, in the order laws are given them.
-    pub const ALL: [Marker; 6] =
-        [Marker::Circle, Marker::Square, Marker::Triangle, Marker::Diamond, Marker::Cross, Marker::Plus];
+    pub const ALL: [MarkerShape; 6] = [
+        MarkerShape::Circle,
+        MarkerShape::Square,
+        MarkerShape::Triangle,
+        MarkerShape::Diamond,
+        MarkerShape::Cross,
+        MarkerShape::Plus,
+    ];
 }
 
 /// Everything that tells one curve from another: colour, dash, marker and where along the
@@ -72,7 +78,7 @@ pub struct Look {
     /// Dash pattern.
     pub dash: Dash,
     /// Marker shape, or none.
-    pub marker: Option<Marker>,
+    pub marker: Option<MarkerShape>,
     /// Arc length (px) of the first marker; curves of different laws start at different
     /// offsets so that their markers interleave where the curves coincide.
     pub phase_px: f64,
@@ -149,14 +155,14 @@ pub struct MarkerAt<Coord> {
     /// Where.
     pub at: [Coord; 1],
     /// Shape.
-    pub marker: Marker,
+    pub marker: MarkerShape,
     /// Colour.
     pub colour: RGBColor,
 }
 
 impl<Coord> MarkerAt<Coord> {
     /// A `marker` of `colour` at `at`.
-    pub fn new(at: Coord, marker: Marker, colour: RGBColor) -> Self {
+    pub fn new(at: Coord, marker: MarkerShape, colour: RGBColor) -> Self {
         MarkerAt { at: [at], marker, colour }
     }
 }
@@ -246,7 +252,7 @@ pub fn points_along(px: &[(f64, f64)], phase: f64, spacing: f64) -> Vec<(f64, f6
 /// on top of another curve still shows its outline.
 pub fn draw_marker<DB: DrawingBackend>(
     backend: &mut DB,
-    marker: Marker,
+    marker: MarkerShape,
     p: BackendCoord,
     colour: RGBColor,
 ) -> Result<(), DrawingErrorKind<DB::ErrorType>> {
@@ -256,25 +262,27 @@ pub fn draw_marker<DB: DrawingBackend>(
     let fill: ShapeStyle = colour.filled();
     let rim = WHITE.stroke_width(1);
     match marker {
-        Marker::Circle => {
+        MarkerShape::Circle => {
             backend.draw_circle(p, r as u32, &fill, true)?;
             backend.draw_circle(p, (r + 1) as u32, &rim, false)
         }
-        Marker::Square => backend.draw_rect((x - r + 1, y - r + 1), (x + r - 1, y + r - 1), &line, false),
-        Marker::Triangle => {
+        MarkerShape::Square => {
+            backend.draw_rect((x - r + 1, y - r + 1), (x + r - 1, y + r - 1), &line, false)
+        }
+        MarkerShape::Triangle => {
             let tri = [(x, y - r - 1), (x + r + 1, y + r), (x - r - 1, y + r)];
             backend.fill_polygon(tri, &fill)?;
             backend.draw_path([tri[0], tri[1], tri[2], tri[0]], &rim)
         }
-        Marker::Diamond => backend.draw_path(
+        MarkerShape::Diamond => backend.draw_path(
             [(x, y - r - 1), (x + r + 1, y), (x, y + r + 1), (x - r - 1, y), (x, y - r - 1)],
             &line,
         ),
-        Marker::Cross => {
+        MarkerShape::Cross => {
             backend.draw_line((x - r, y - r), (x + r, y + r), &line)?;
             backend.draw_line((x - r, y + r), (x + r, y - r), &line)
         }
-        Marker::Plus => {
+        MarkerShape::Plus => {
             backend.draw_line((x - r - 1, y), (x + r + 1, y), &line)?;
             backend.draw_line((x, y - r - 1), (x, y + r + 1), &line)
         }

@@ -12,7 +12,7 @@ use plotters::coord::Shift;
 use plotters::prelude::{BitMapBackend, DrawingArea, IntoDrawingArea};
 use plotters::style::{FontStyle, RGBColor, WHITE};
 
-use super::stroke::{Dash, Look, Marker, MARKER_SPACING_PX};
+use super::stroke::{Dash, Look, MarkerShape, MARKER_SPACING_PX};
 
 use crate::error::Error;
 
@@ -69,12 +69,15 @@ pub fn law_look(law: &str) -> Look {
         Some(i) => Look {
             colour: law_colour(law),
             dash: Dash::ALL[i % Dash::ALL.len()],
-            marker: Some(Marker::ALL[i % Marker::ALL.len()]),
+            marker: Some(MarkerShape::ALL[i % MarkerShape::ALL.len()]),
             phase_px: law_phase_px(i),
         },
-        None => {
-            Look { colour: law_colour(law), dash: Dash::Solid, marker: Some(Marker::Plus), phase_px: 0.0 }
-        }
+        None => Look {
+            colour: law_colour(law),
+            dash: Dash::Solid,
+            marker: Some(MarkerShape::Plus),
+            phase_px: 0.0,
+        },
     }
 }
 
@@ -105,10 +108,10 @@ pub fn run_look(law: &str, variant: &str) -> Look {
 /// and solid, the erroneous models each with their colour, dash and marker.
 pub fn variant_look(variant: &str) -> Look {
     let (colour, dash, marker, k) = match variant {
-        "nominal" => (RGBColor(20, 20, 20), Dash::Solid, Marker::Circle, 0.0),
-        "literal" => (RGBColor(214, 39, 40), Dash::Dashed, Marker::Triangle, 1.0),
-        "consistent" => (RGBColor(31, 119, 180), Dash::DashDot, Marker::Square, 2.0),
-        _ => (RGBColor(255, 127, 14), Dash::Dotted, Marker::Diamond, 3.0),
+        "nominal" => (RGBColor(20, 20, 20), Dash::Solid, MarkerShape::Circle, 0.0),
+        "literal" => (RGBColor(214, 39, 40), Dash::Dashed, MarkerShape::Triangle, 1.0),
+        "consistent" => (RGBColor(31, 119, 180), Dash::DashDot, MarkerShape::Square, 2.0),
+        _ => (RGBColor(255, 127, 14), Dash::Dotted, MarkerShape::Diamond, 3.0),
     };
     Look { colour, dash, marker: Some(marker), phase_px: MARKER_SPACING_PX * (0.15 + k / 4.0) }
 }
