@@ -11,7 +11,7 @@ use std::path::Path;
 
 use common::docs::{at_path, check_file, fill, Filled};
 use serde_json::Value;
-use vs6d_sim::report::document::{README_BEGIN, README_END};
+use vs6d_sim::report::{README_BEGIN, README_END};
 use vs6d_sim::scenario::PAPER;
 
 const BLESS: &str = "VS6D_BLESS_DOCS";

@@ -18,8 +18,8 @@ use std::sync::OnceLock;
 use common::docs::{at_path, blessing, block, check_file, fill, Filled};
 use serde_json::Value;
 use vs6d_sim::batch::{self, Batch};
-use vs6d_sim::report::document::{claims_table, README_BEGIN, README_END, RUNS_BEGIN, RUNS_END};
-use vs6d_sim::report::markdown;
+use vs6d_sim::report::{claims_table, README_BEGIN, README_END, RUNS_BEGIN, RUNS_END};
+
 use vs6d_sim::report::{self, Format};
 use vs6d_sim::scenario::{load, PAPER};
 
@@ -112,7 +112,9 @@ fn lookup(runs: &Runs, key: &str) -> Result<Filled, String> {
                 .iter()
                 .find(|s| s.stem == stem)
                 .expect("every run scenario is in the input");
-            Ok(Filled::Text(markdown::table(&claims_table(std::slice::from_ref(s))).trim_end().into()))
+            Ok(Filled::Text(
+                vs6d_sim::report::markdown_table(&claims_table(std::slice::from_ref(s))).trim_end().into(),
+            ))
         }
         ["claims", n, "verdict"] => {
             let claim = at_path(summary, &format!("claims/{n}"))?;

@@ -177,7 +177,7 @@ fn the_report_renders_in_chromium_with_every_image_and_claim() {
     // The headline figure (Fig. 3 (1)) is shown twice: on the first screen and in its section.
     assert_eq!(images.len(), DRAWN + 1);
     for data in &images {
-        let bytes = vs6d_sim::report::base64::decode(data).expect("base64");
+        let bytes = vs6d_sim::report::decode(data).expect("base64");
         let (w, h, _) = decode_png(&bytes);
         assert!([(160, 120), (120, 90)].contains(&(w, h)), "{w} × {h}");
     }

@@ -64,11 +64,6 @@ pub fn legend_width(entries: &[LegendEntry]) -> u32 {
     text.map_or(0, |w| w + (SAMPLE_PX + 3 * PAD_PX) as u32)
 }
 
-/// The size of a panel whose chart is `chart_px` with `entries` beside it.
-pub fn with_legend_px(chart_px: (u32, u32), entries: &[LegendEntry]) -> (u32, u32) {
-    (chart_px.0 + legend_width(entries), chart_px.1)
-}
-
 /// Split `width` px off the right of `area`, draw `entries` there and return the rest, where
 /// the chart goes. A `width` of 0 leaves the area whole.
 pub fn beside_legend<DB: DrawingBackend>(

@@ -5,23 +5,25 @@
 //! file or just simulated), or a sweep's binned rates; output is files in a directory,
 //! nothing printed.
 
-pub mod calibration;
+mod calibration;
 pub(crate) mod fig3;
 pub(crate) mod fig4;
 pub(crate) mod fig5;
 pub(crate) mod fig6;
 pub(crate) mod fig8;
 pub(crate) mod fig9;
-pub mod figure;
-pub mod image;
-pub mod legend;
+mod figure;
+mod image;
+mod legend;
 pub(crate) mod panels;
-pub mod rates;
+mod rates;
 pub(crate) mod run;
 pub(crate) mod selection;
-pub mod series;
-pub mod space;
-pub mod stroke;
-pub mod style;
+mod series;
+mod space;
+mod stroke;
+mod style;
 
 pub use figure::{draw_all, figure_of, wants};
+pub use rates::{draw_failure_map, draw_rate_chart, FailedRuns, RateBin, RateCurve};
+pub use style::{law_look, run_label, run_look};

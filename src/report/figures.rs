@@ -206,7 +206,8 @@ impl FigureSource {
         }
     }
 
-    /// Every file `make figures` draws for it, in panel order.
+    /// Every file `make figures` draws for it, in panel order (the tests' view of the table).
+    #[cfg(test)]
     pub fn expected_files(&self) -> impl Iterator<Item = &'static str> + '_ {
         self.panels.iter().flat_map(|p| p.files.iter().copied())
     }

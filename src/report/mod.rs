@@ -3,20 +3,23 @@
 //! sweeps and what produced them. Reading files is in [`load`]; everything
 //! else builds the page from data and is pure.
 
-pub mod base64;
-pub mod columns;
-pub mod document;
-pub mod figures;
-pub mod html;
-pub mod input;
-pub mod load;
-pub mod markdown;
-pub mod matrix;
-pub mod values;
+mod base64;
+mod columns;
+mod document;
+mod figures;
+mod html;
+mod input;
+mod load;
+mod markdown;
+mod matrix;
+mod values;
 
+pub use base64::decode;
 pub use document::{build, Block, Document};
+pub use document::{claims_table, README_BEGIN, README_END, RUNS_BEGIN, RUNS_END};
 pub use input::{ClaimRow, ReportInput, RunRow, ScenarioResult, SweepResult, Verdict};
 pub use load::load;
+pub use markdown::table as markdown_table;
 
 /// The two page formats.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

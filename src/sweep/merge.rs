@@ -14,8 +14,8 @@ use super::stats::{percentile, wilson95};
 use super::table::{csv_text, CsvRow};
 use crate::error::{Error, Result};
 use crate::laws::registry;
-use crate::plot::rates::{draw_failure_map, draw_rate_chart, FailedRuns, RateBin, RateCurve};
-use crate::plot::style::{law_look, run_label, run_look};
+use crate::plot::{draw_failure_map, draw_rate_chart, FailedRuns, RateBin, RateCurve};
+use crate::plot::{law_look, run_label, run_look};
 use crate::record::write_atomically;
 
 /// `sweep_summary.json`'s `coverage`: accepted start/goal pairs per 10° bin of the relative
