@@ -16,25 +16,25 @@ pub enum Dash {
     Solid,
     /// 10 px on, 5 px off.
     Dashed,
-    /// 18 px on, 6 px off.
-    LongDash,
-    /// 10 px on, 4 off, 2 on, 4 off.
-    DashDot,
+    /// Long dashes: 18 px on, 6 px off.
+    Long,
+    /// Dash-dot (a chain line): 10 px on, 4 off, 2 on, 4 off.
+    Chain,
     /// 3 px on, 4 px off.
     Dotted,
 }
 
 impl Dash {
     /// Every pattern, in the order laws are given them.
-    pub const ALL: [Dash; 5] = [Dash::Solid, Dash::LongDash, Dash::DashDot, Dash::Dashed, Dash::Dotted];
+    pub const ALL: [Dash; 5] = [Dash::Solid, Dash::Long, Dash::Chain, Dash::Dashed, Dash::Dotted];
 
     /// The on/off lengths (px) along the path, starting with "on"; empty for solid.
     pub fn pattern(self) -> &'static [f64] {
         match self {
             Dash::Solid => &[],
             Dash::Dashed => &[10.0, 5.0],
-            Dash::LongDash => &[18.0, 6.0],
-            Dash::DashDot => &[10.0, 4.0, 2.0, 4.0],
+            Dash::Long => &[18.0, 6.0],
+            Dash::Chain => &[10.0, 4.0, 2.0, 4.0],
             Dash::Dotted => &[3.0, 4.0],
         }
     }

@@ -110,7 +110,7 @@ pub fn variant_look(variant: &str) -> Look {
     let (colour, dash, marker, k) = match variant {
         "nominal" => (RGBColor(20, 20, 20), Dash::Solid, MarkerShape::Circle, 0.0),
         "literal" => (RGBColor(214, 39, 40), Dash::Dashed, MarkerShape::Triangle, 1.0),
-        "consistent" => (RGBColor(31, 119, 180), Dash::DashDot, MarkerShape::Square, 2.0),
+        "consistent" => (RGBColor(31, 119, 180), Dash::Chain, MarkerShape::Square, 2.0),
         _ => (RGBColor(255, 127, 14), Dash::Dotted, MarkerShape::Diamond, 3.0),
     };
     Look { colour, dash, marker: Some(marker), phase_px: MARKER_SPACING_PX * (0.15 + k / 4.0) }
