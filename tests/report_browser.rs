@@ -130,17 +130,24 @@ fn patches(width: u32, height: u32, pixels: &[[u8; 3]], rgb: [u8; 3]) -> usize {
     count
 }
 
+/// The fixture's results in a temporary directory (kept alive by the first value) with
+/// `vs6d-sim report` written into it: `results/report.html`.
+fn fixture_report() -> (tempfile::TempDir, std::path::PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let results = dir.path().join("results");
+    write_results(&results);
+    let o = vs6d(&["report", results.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    (dir, results)
+}
+
 #[test]
 fn the_report_renders_in_chromium_with_every_image_and_claim() {
     if !browser_present() {
         return;
     }
-    let dir = tempfile::tempdir().unwrap();
-    let results = dir.path().join("results");
-    write_results(&results);
+    let (dir, results) = fixture_report();
     let page = results.join("report.html");
-    let o = vs6d(&["report", results.to_str().unwrap()]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 
     // The page as the browser parsed it, after load.
     let dom = headless(&page, &["--dump-dom"], &dir.path().join("profile-dom"));
@@ -213,11 +220,7 @@ fn the_first_screen_shows_the_verdict_matrix_and_the_headline_figure() {
     if !browser_present() {
         return;
     }
-    let dir = tempfile::tempdir().unwrap();
-    let results = dir.path().join("results");
-    write_results(&results);
-    let o = vs6d(&["report", results.to_str().unwrap()]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (dir, results) = fixture_report();
     // A laptop's first screen, as a reader opens the page.
     let shot = dir.path().join("first.png");
     let o = headless(
