@@ -15,7 +15,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::OnceLock;
 
-use common::docs::{at_path, blessing, block, check_file, fill, Filled};
+use common::docs::{at_path, block, check_file, fill, Filled};
 use serde_json::Value;
 use vs6d_sim::batch::{self, Batch};
 use vs6d_sim::report::{claims_table, README_BEGIN, README_END, RUNS_BEGIN, RUNS_END};
@@ -50,27 +50,27 @@ struct Runs {
 fn runs() -> &'static Runs {
     static RUNS: OnceLock<Runs> = OnceLock::new();
     RUNS.get_or_init(|| {
-        let (paper, all) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+        let dir = tempfile::tempdir().unwrap();
         let mut summaries = BTreeMap::new();
         let stems = PAPER.iter().map(|p| p.stem()).chain(FINDINGS_EXTRA);
         for stem in stems {
             let scenario = load(Path::new(&format!("scenarios/{stem}.toml"))).unwrap();
             let planned = Batch::plan(&scenario).unwrap();
             let json = batch::run(&planned, &()).unwrap().to_json().unwrap();
-            let is_paper = PAPER.iter().any(|p| p.stem() == stem);
-            for dir in [Some(&all), is_paper.then_some(&paper)].into_iter().flatten() {
-                let out = dir.path().join(stem);
-                std::fs::create_dir_all(&out).unwrap();
-                std::fs::write(out.join("summary.json"), &json).unwrap();
-            }
+            let out = dir.path().join(stem);
+            std::fs::create_dir_all(&out).unwrap();
+            std::fs::write(out.join("summary.json"), &json).unwrap();
             summaries.insert(stem.to_string(), serde_json::from_str(&json).unwrap());
         }
-        let input = report::load(paper.path()).unwrap();
+        let all = report::load(dir.path()).unwrap();
+        // The page of the paper's scenarios alone, as `make report` would give it.
+        let mut paper = all.clone();
+        paper.scenarios.retain(|s| PAPER.iter().any(|p| p.stem() == s.stem));
         let page = report::render(
-            &report::build(&input, &input.results_dir.canonicalize().unwrap()),
+            &report::build(&paper, &paper.results_dir.canonicalize().unwrap()),
             Format::Markdown,
         );
-        Runs { summaries, page, all: report::load(all.path()).unwrap() }
+        Runs { summaries, page, all }
     })
 }
 
@@ -157,9 +157,6 @@ fn findings_quote_only_what_the_runs_give() {
 /// naming it, not an empty cell.
 #[test]
 fn a_key_no_run_has_is_an_error() {
-    if blessing(BLESS) {
-        return;
-    }
     let runs = runs();
     let err = |t: &str| fill(t, &|key| lookup(runs, key)).unwrap_err();
     assert!(err("a\n{{test4_decoupling/ibvs/literal/final_error_px:2}}").contains("line 2"));

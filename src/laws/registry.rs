@@ -142,6 +142,11 @@ pub fn entry(name: &str) -> Option<&'static LawEntry> {
     LAWS.iter().find(|l| l.name == name)
 }
 
+/// The paper's name of the law `name` (its label; the name itself when unknown).
+pub fn label(name: &str) -> &str {
+    entry(name).map_or(name, |e| e.label)
+}
+
 /// Whether `name` is a registered law beyond the paper's four.
 pub fn is_beyond_paper(name: &str) -> bool {
     entry(name).is_some_and(|l| l.beyond_paper)

@@ -42,9 +42,12 @@ pub fn draw_fig4(runs: &[PlotRun], out_dir: &Path) -> Result<Vec<PathBuf>> {
             &overlay,
         )?;
         files.push(file);
-        let space = overlay;
         let file = out_dir.join(format!("fig4_2_cartesian_3d_{law}.png"));
-        cartesian_3d(&file, &format!("Fig. 4({row}2) Test 2: {name} marker-centre trajectory X_b"), &space)?;
+        cartesian_3d(
+            &file,
+            &format!("Fig. 4({row}2) Test 2: {name} marker-centre trajectory X_b"),
+            &overlay,
+        )?;
         files.push(file);
     }
     let drawn: Vec<&PlotRun> = runs.iter().filter(|r| LAWS.contains(&r.law.as_str())).collect();

@@ -137,7 +137,7 @@ pub fn component_colour(k: usize) -> RGBColor {
 
 /// The display name of a law, as the paper writes it (the registry's label).
 pub fn law_label(law: &str) -> &str {
-    entry(law).map_or(law, |l| l.label)
+    registry::label(law)
 }
 
 /// Law and variant for a legend or title: `6DVS`, `PBVS (literal)`.

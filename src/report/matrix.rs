@@ -23,8 +23,6 @@ pub struct MatrixColumn {
     /// The header: the paper's name of the law (`6DVS`), `all laws`, with `†` for a law
     /// beyond the paper.
     pub header: String,
-    /// A law beyond the paper.
-    pub beyond_paper: bool,
 }
 
 /// One cell: a claim's verdict for one law.
@@ -58,11 +56,6 @@ pub struct VerdictMatrix {
     pub columns: Vec<MatrixColumn>,
     /// The rows, scenario by scenario, in the order of their first claim.
     pub rows: Vec<MatrixRow>,
-}
-
-/// The paper's name of `law` (the registry's label; the name itself when unknown).
-fn label(law: &str) -> &str {
-    registry::entry(law).map_or(law, |e| e.label)
 }
 
 /// `text` with every whole-word `word` replaced by `by` ("G6DVS" is not "6DVS"; "6DVS's" is).
@@ -103,13 +96,12 @@ fn columns(scenarios: &[ScenarioResult]) -> Vec<MatrixColumn> {
     names
         .into_iter()
         .map(|law| {
-            let beyond_paper = registry::entry(law).is_some_and(|e| e.beyond_paper);
             let header = match law {
                 ALL => "all laws".to_string(),
-                l if beyond_paper => format!("{}†", label(l)),
-                l => label(l).to_string(),
+                l if registry::is_beyond_paper(l) => format!("{}†", registry::label(l)),
+                l => registry::label(l).to_string(),
             };
-            MatrixColumn { law: law.to_string(), header, beyond_paper }
+            MatrixColumn { law: law.to_string(), header }
         })
         .collect()
 }
@@ -134,7 +126,7 @@ pub fn verdict_matrix(scenarios: &[ScenarioResult]) -> VerdictMatrix {
             let text = if c.law == ALL {
                 c.text.clone()
             } else {
-                replace_word(&c.text, label(&c.law), LAW_PLACEHOLDER)
+                replace_word(&c.text, registry::label(&c.law), LAW_PLACEHOLDER)
             };
             let cell = MatrixCell { verdict: c.verdict, claim: c.text.clone(), evidence: c.evidence.clone() };
             // A second claim of the same text and law (a repeat) gets a row of its own.

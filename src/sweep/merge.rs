@@ -269,7 +269,7 @@ pub fn merge(dir: &Path) -> Result<Merged> {
 
 /// Success rate per law (or law-variant, by [`run_key`]) in the bins with `edges` of a
 /// column, each with its Wilson 95 % interval; None for a bin with no run of the law.
-pub fn success_by(rows: &[CsvRow], column: &str, edges: &[f64]) -> BTreeMap<String, Vec<Option<RateBin>>> {
+fn success_by(rows: &[CsvRow], column: &str, edges: &[f64]) -> BTreeMap<String, Vec<Option<RateBin>>> {
     let mut out: BTreeMap<String, Vec<(usize, usize)>> = BTreeMap::new();
     for r in rows {
         let Some(x) = r.number(column) else { continue };
