@@ -13,6 +13,7 @@ python3 -m venv "$venv"
 "$venv/bin/pip" install --quiet ./python
 echo "python: pip install ./python took $((SECONDS - start)) s"
 "$venv/bin/pip" install --quiet pytest mypy matplotlib nbclient nbformat ipykernel
+scripts/imaging/install_python.sh "$venv/bin/pip"
 "$venv/bin/python" -m pytest python/tests -q -p no:cacheprovider
 "$venv/bin/python" python/examples/ibvs_numpy.py
 "$venv/bin/python" - <<'PY'

@@ -376,6 +376,7 @@ fn the_core_touches_no_file() {
         "disturbance",
         "effect",
         "equilibria",
+        "imaging",
         "robot",
     ];
     let io = ["std::fs", "fs::", "File::", "OpenOptions"];

@@ -10,6 +10,7 @@ mod arrays;
 mod check;
 mod errors;
 mod interrupt;
+mod lens;
 mod py_law;
 mod recording;
 mod run;
@@ -61,13 +62,15 @@ fn module(py: Python<'_>) -> PyResult<Bound<'_, PyModule>> {
         Bound::from_owned_ptr_or_err(py, ptr)?.cast_into::<PyModule>()?
     };
     errors::register(&m)?;
-    let functions: [(&'static std::ffi::CStr, Function); 6] = [
+    let functions: [(&'static std::ffi::CStr, Function); 8] = [
         (c"run", run::run),
         (c"check", check::check),
         (c"sweep", sweep::sweep),
         (c"read_recording", recording::read_recording),
         (c"registered_laws", registered_laws),
         (c"scenario_files", scenario_files),
+        (c"project_points", lens::project_points),
+        (c"undistort_points", lens::undistort_points),
     ];
     for (name, f) in functions {
         let closure = move |args: &Bound<'_, PyTuple>, _kw: Option<&Bound<'_, PyDict>>| f(args.py(), args);

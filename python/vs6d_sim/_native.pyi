@@ -59,3 +59,9 @@ def registered_laws() -> list[str]:
 
 def scenario_files(dir: str, /) -> list[str]:
     """The scenario files directly in ``dir`` (those no other file there includes), sorted."""
+
+def project_points(points_cam: list[list[float]], intrinsics: list[float], distortion: list[float], /) -> list[list[float]]:
+    """Pixels [u, v] of camera-frame points through a lens with OpenCV's (k1, k2, p1, p2, k3)."""
+
+def undistort_points(pixels: list[list[float]], intrinsics: list[float], distortion: list[float], /) -> list[list[float]]:
+    """The ideal (pinhole) pixels [u, v] of pixels seen through the lens (iterated to convergence)."""

@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::field_check::{fail, positive, FieldCheck};
+use crate::vision::Distortion;
 
 /// One pinhole camera: intrinsics and its pose in the base frame.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -29,6 +30,30 @@ pub struct CameraSpec {
     /// The base-frame direction that appears "up" in the image (default +z).
     #[serde(default = "default_up")]
     pub up: [f64; 3],
+    /// The lens's radial distortion coefficient of r² (OpenCV's k1; default 0).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub k1: f64,
+    /// Radial coefficient of r⁴ (OpenCV's k2; default 0).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub k2: f64,
+    /// First tangential coefficient (OpenCV's p1; default 0).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub p1: f64,
+    /// Second tangential coefficient (OpenCV's p2; default 0).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub p2: f64,
+    /// Radial coefficient of r⁶ (OpenCV's k3; default 0).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub k3: f64,
+    /// The controller's model of this lens (`[rig.left.controller_lens]`, fields k1, k2, p1,
+    /// p2, k3, each default 0); absent, the controller knows the true lens. A wrong or
+    /// missing distortion here is one more calibration error.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub controller_lens: Option<Distortion>,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 fn default_width() -> u32 {
@@ -61,6 +86,7 @@ impl CameraSpec {
                 ),
             );
         }
+        self.check_lens(field)?;
         let all = self.position_m.iter().chain(&self.look_at_m).chain(&self.up);
         if all.clone().any(|x| !x.is_finite()) {
             return fail(&format!("{field}.position_m"), "position_m, look_at_m and up must be finite");
@@ -73,6 +99,48 @@ impl CameraSpec {
         let up = nalgebra::Vector3::from(self.up);
         if up.norm() < 1e-9 || view.normalize().cross(&up.normalize()).norm() < 1e-3 {
             return fail(&format!("{field}.up"), "up must not be zero or parallel to the viewing direction");
+        }
+        Ok(())
+    }
+}
+
+impl CameraSpec {
+    /// The true lens's distortion.
+    pub fn lens(&self) -> Distortion {
+        Distortion { k1: self.k1, k2: self.k2, p1: self.p1, p2: self.p2, k3: self.k3 }
+    }
+
+    /// Finite coefficients, in the true lens and in the controller's, that keep the
+    /// distortion one-to-one over the image: the radial factor stays positive out to the
+    /// image's corners (past that fold no undistortion exists).
+    fn check_lens(&self, field: &str) -> FieldCheck {
+        let (w, h) = (self.width_px as f64, self.height_px as f64);
+        let corner_x = (self.cx_px.max(w - self.cx_px) / self.fx_px).abs();
+        let corner_y = (self.cy_px.max(h - self.cy_px) / self.fy_px).abs();
+        let r2_max = corner_x * corner_x + corner_y * corner_y;
+        let named = [(String::new(), self.lens())]
+            .into_iter()
+            .chain(self.controller_lens.map(|l| ("controller_lens.".to_string(), l)));
+        for (prefix, lens) in named {
+            let names = ["k1", "k2", "p1", "p2", "k3"];
+            for (name, c) in names.iter().zip(lens.coefficients()) {
+                if !c.is_finite() {
+                    return fail(&format!("{field}.{prefix}{name}"), format!("must be finite, got {c}"));
+                }
+            }
+            // The radial factor and its derivative in r² along [0, r²_max], sampled finely.
+            let folds = (0..=200).map(|i| r2_max * i as f64 / 200.0).any(|r2| {
+                let radial = 1.0 + r2 * (lens.k1 + r2 * (lens.k2 + r2 * lens.k3));
+                let slope = radial + 2.0 * r2 * (lens.k1 + r2 * (2.0 * lens.k2 + 3.0 * r2 * lens.k3));
+                radial <= 0.0 || slope <= 0.0
+            });
+            if folds {
+                return fail(
+                    &format!("{field}.{prefix}k1"),
+                    "the radial distortion folds over inside the image (r·(1 + k1·r² + k2·r⁴ + k3·r⁶) \
+                     must grow out to the image corners)",
+                );
+            }
         }
         Ok(())
     }

@@ -20,7 +20,7 @@ pub use catalog::{scenario_files, SCENARIO_DIR};
 pub(crate) use load::field_at;
 pub use load::{load, load_text};
 pub use paper::{PaperScenario, PAPER, PAPER_SCENARIOS};
-pub use solve::{model_rig, solve, Endpoint, Solved};
+pub use solve::{model_rig, solve, with_controller_lenses, Endpoint, Solved};
 pub use source::Scenario;
 pub use spec::ScenarioSpec;
 pub use spec::{

@@ -22,7 +22,21 @@ pub const PNP_AMBIGUITY_PX: f64 = 0.5;
 /// The true camera described by a spec.
 pub fn camera_from_spec(spec: &CameraSpec) -> Camera {
     let pose = cam_from_base_looking_at(&spec.position_m.into(), &spec.look_at_m.into(), &spec.up.into());
-    Camera::from_pose(spec.fx_px, spec.fy_px, spec.cx_px, spec.cy_px, spec.width_px, spec.height_px, &pose)
+    let camera =
+        Camera::from_pose(spec.fx_px, spec.fy_px, spec.cx_px, spec.cy_px, spec.width_px, spec.height_px, &pose);
+    Camera { distortion: spec.lens(), ..camera }
+}
+
+/// The controller's model rig `model` with the lenses the scenario gives the controller
+/// (`controller_lens`); a camera without one keeps the lens it has (the true one).
+pub fn with_controller_lenses(spec: &RigSpec, model: &StereoRig) -> StereoRig {
+    let mut rig = *model;
+    for (camera, spec) in [(&mut rig.left, &spec.left), (&mut rig.right, &spec.right)] {
+        if let Some(lens) = spec.controller_lens {
+            camera.distortion = lens;
+        }
+    }
+    rig
 }
 
 /// The marker described by a spec: a square whose corner pattern is turned about the normal.

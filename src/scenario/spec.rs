@@ -68,6 +68,9 @@ pub struct ScenarioSpec {
     /// Camera faults.
     #[serde(default)]
     pub faults: FaultSpec,
+    /// What a camera frame is: points (default) or rendered images.
+    #[serde(default, skip_serializing_if = "crate::imaging::SensingSpec::is_points")]
+    pub sensing: crate::imaging::SensingSpec,
     /// Controller-side camera error, if any.
     pub camera_error: Option<CameraErrorSpec>,
     /// Setpoint change, if any.

@@ -39,6 +39,13 @@ fn check(spec: &ScenarioSpec) -> FieldCheck {
     spec.timing.check(spec.duration_s)?;
     spec.noise.check(&spec.rig)?;
     spec.faults.check()?;
+    spec.sensing.check(spec.marker.side_m)?;
+    if !spec.sensing.is_points() && spec.noise.sigma_px > 0.0 {
+        return crate::field_check::fail(
+            "noise.sigma_px",
+            "applies to points mode; in images mode the noise is the image's (sensing.full_well_e, sensing.read_noise_dn)",
+        );
+    }
     spec.camera_error.as_ref().map_or(Ok(()), |e| e.check())?;
     spec.controller.check()?;
     spec.target.as_ref().map_or(Ok(()), |t| t.check())?;

@@ -13,8 +13,9 @@ use crate::control::FeatureFilter;
 use crate::error::{Error, Result};
 use crate::laws::interaction_into;
 use crate::rng::Rng;
-use crate::scenario::{FaultSpec, NoiseSpec};
-use crate::vision::{observe, triangulate_corners, Marker, PixelNoise, StereoObservation, StereoRig};
+use super::sensor::Sensor;
+use crate::scenario::FaultSpec;
+use crate::vision::{triangulate_corners, Marker, StereoObservation, StereoRig};
 
 /// Corners in both images: left 1…4, then right 1…4.
 const POINTS: usize = 8;
@@ -38,7 +39,7 @@ pub struct CameraPath {
     faults: FaultSpec,
     latency_steps: usize,
     stale_limit: usize,
-    noise: PixelNoise,
+    sensor: Sensor,
     drops: Rng,
     drops_left: usize,
     in_flight: VecDeque<InFlight>,
@@ -115,20 +116,19 @@ pub fn flatten(obs: &StereoObservation) -> Vec<Option<f64>> {
 }
 
 impl CameraPath {
-    /// The path of the rig `rig` watching `marker`, and the first frame's pixel coordinates
-    /// (exposed at t = 0, with noise, delivered at once: the filter starts from it). An
-    /// error when a corner is not visible at the start.
+    /// The path of the rig `rig` watching `marker` through `sensor`, and the first frame's
+    /// pixel coordinates (exposed at t = 0, with noise, delivered at once: the filter starts
+    /// from it). An error when a corner is not visible at the start.
     pub fn start(
         rig: &StereoRig,
         marker: &Marker,
-        noise: &NoiseSpec,
+        mut sensor: Sensor,
         faults: &FaultSpec,
         latency_steps: usize,
         stale_limit: usize,
         base_from_marker: &Isometry3<f64>,
     ) -> Result<(CameraPath, Vec<f64>)> {
-        let mut noise = PixelNoise::new(noise.sigma_px, noise.round_to_pixel, noise.seed);
-        let first = flatten(&observe(rig, marker, base_from_marker, &mut noise));
+        let first = flatten(&sensor.observe(rig, marker, base_from_marker));
         let first: Option<Vec<f64>> = first.into_iter().collect();
         let first = first.ok_or_else(|| Error::Numerical {
             what: "first camera frame".into(),
@@ -140,7 +140,7 @@ impl CameraPath {
             faults: faults.clone(),
             latency_steps,
             stale_limit,
-            noise,
+            sensor,
             drops: Rng::seeded(faults.seed),
             drops_left: 0,
             in_flight: VecDeque::new(),
@@ -157,7 +157,7 @@ impl CameraPath {
     pub fn expose(&mut self, k: usize, t: f64, base_from_marker: &Isometry3<f64>, events: &mut Vec<Event>) {
         // The frame is exposed (and its noise drawn) whatever happens to it next, so a
         // fault never shifts the noise sequence of the frames that do arrive.
-        let mut observation = observe(&self.rig, &self.marker, base_from_marker, &mut self.noise);
+        let mut observation = self.sensor.observe(&self.rig, &self.marker, base_from_marker);
         if self.drops_left == 0
             && self.faults.frame_drop_probability > 0.0
             && self.drops.uniform() < self.faults.frame_drop_probability
@@ -203,6 +203,21 @@ impl CameraPath {
     /// time, observation).
     pub fn delivered(&self) -> &[(f64, StereoObservation)] {
         &self.delivered
+    }
+
+    /// The sensor the frames are exposed with.
+    pub fn sensor(&self) -> &Sensor {
+        &self.sensor
+    }
+
+    /// The marker's true pose at a physics step, when the sensor blurs over its exposure.
+    pub fn remember(&mut self, base_from_marker: &Isometry3<f64>) {
+        self.sensor.remember(base_from_marker);
+    }
+
+    /// Whether [`CameraPath::remember`] wants every physics step's pose.
+    pub fn wants_every_pose(&self) -> bool {
+        self.sensor.wants_every_pose()
     }
 
     /// From now on `rig` makes the images (the real rig was moved; frames in flight keep what

@@ -18,6 +18,7 @@ mod plan;
 mod rates;
 mod run;
 mod sensing;
+mod sensor;
 mod servo;
 mod setup;
 mod stop;

@@ -18,7 +18,7 @@ use crate::moving_target::{TargetPath, TargetSpec};
 use crate::robot::{JointVector, RobotModel};
 use crate::safety::{Safety, SafetySpec};
 use crate::scenario::Scenario;
-use crate::scenario::{model_rig, Endpoint, Solved};
+use crate::scenario::{model_rig, with_controller_lenses, Endpoint, Solved};
 use crate::scenario::{CameraModelVariant, LawVariantsSpec};
 use crate::vision::StereoRig;
 
@@ -56,6 +56,7 @@ fn camera_axis(scenario: &Scenario, solved: &Solved) -> Axis<StereoRig> {
         .map(|v| {
             let rig =
                 model_rig(&solved.rig, spec.camera_error.as_ref(), v.unwrap_or(CameraModelVariant::Nominal));
+            let rig = with_controller_lenses(&spec.rig, &rig);
             (v.map(|v| variant_name(v).to_string()), rig)
         })
         .collect()
@@ -241,6 +242,7 @@ fn run_setup(scenario: &Scenario, solved: &Solved, shared: &Shared, c: Choice) -
         goals: shared.goals.clone(),
         timing: spec.timing.clone(),
         noise: spec.noise.clone(),
+        sensing: spec.sensing.clone(),
         faults: spec.faults.clone(),
         filter: spec.filter,
         controller: spec.controller.clone(),

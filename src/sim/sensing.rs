@@ -10,6 +10,7 @@ use super::camera_path::{pixel_motion, pixel_motion_with, CameraPath, PixelMotio
 use super::instant::Instant;
 use super::markers::Markers;
 use super::rates::Rates;
+use super::sensor::Sensor;
 use super::setup::RunSetup;
 use super::target_servo::TargetFeed;
 use super::trajectory::Event;
@@ -70,10 +71,11 @@ impl Sensing {
     ) -> Result<Sensing> {
         let (online, model_rig) = start;
         let start_pose = markers.true_pose(run, &run.q0);
+        let sensor = Sensor::new(&run.sensing, &run.noise, &run.marker, &run.model_rig, rates.dt_s)?;
         let (camera, first) = CameraPath::start(
             &run.true_rig,
             &run.marker,
-            &run.noise,
+            sensor,
             &run.faults,
             rates.latency,
             run.stale_frames,
@@ -130,6 +132,9 @@ impl Sensing {
         let (k, t) = (now.k, now.t);
         let mut events = Vec::new();
         self.move_rig(run, t);
+        if self.camera.wants_every_pose() {
+            self.camera.remember(&markers.true_pose(run, &now.q));
+        }
         if camera_tick {
             let pose = markers.true_pose(run, &now.q);
             self.camera.expose(k, t, &pose, &mut events);

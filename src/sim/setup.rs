@@ -14,6 +14,7 @@ use crate::control::FeatureFilterSpec;
 use crate::effect::Effect;
 use crate::laws::registry::LawSettings;
 use crate::moving_target::{TargetPath, TargetSpec};
+use crate::imaging::SensingSpec;
 use crate::physics::PlantConfig;
 use crate::robot::{JointVector, RobotModel};
 use crate::safety::Safety;
@@ -49,6 +50,8 @@ pub struct RunSetup {
     pub timing: TimingSpec,
     /// Camera noise.
     pub noise: NoiseSpec,
+    /// What a camera frame is: points (default) or rendered images.
+    pub sensing: SensingSpec,
     /// Camera faults.
     pub faults: FaultSpec,
     /// Feature filter.

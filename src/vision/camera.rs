@@ -1,4 +1,5 @@
-//! A pinhole camera fixed in the base frame (OpenCV convention).
+//! A pinhole camera fixed in the base frame (OpenCV convention), with an optional lens
+//! distortion (`distortion`).
 //!
 //! Camera z points forward, x right, y down; pixel u grows to the right, v downwards. The
 //! extrinsics are the paper's T_c^b (eq. 3): X_cam = rotation·X_base + translation. The
@@ -7,6 +8,8 @@
 
 use nalgebra::{Isometry3, Matrix2x3, Matrix3, Matrix3x4, Point3, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
+
+use super::distortion::Distortion;
 
 /// Smallest depth (m) in front of the camera at which a point counts as seen.
 pub const MIN_DEPTH: f64 = 1e-6;
@@ -45,6 +48,10 @@ pub struct Camera {
     pub rotation: Matrix3<f64>,
     /// t_C^b of eq. (3): the base origin in camera coordinates (m).
     pub translation: Vector3<f64>,
+    /// The lens's distortion (none: a pinhole). The projections below are the pinhole's; a
+    /// lens acts on their pixels (`distort_pixel`, `undistort_pixel`).
+    #[serde(default, skip_serializing_if = "Distortion::is_none")]
+    pub distortion: Distortion,
 }
 
 impl Camera {
@@ -75,6 +82,7 @@ impl Camera {
             height,
             rotation: cam_from_base.rotation.to_rotation_matrix().into_inner(),
             translation: cam_from_base.translation.vector,
+            distortion: Distortion::NONE,
         }
     }
 

@@ -5,6 +5,7 @@
 //! `solve_pnp`). Nothing here assumes the model's rotation is orthonormal.
 
 mod camera;
+mod distortion;
 mod kabsch;
 mod noise;
 mod pnp;
@@ -12,6 +13,7 @@ mod rig;
 mod triangulate;
 
 pub use camera::{border_margin, cam_from_base_looking_at, Camera, MIN_DEPTH, UNSEEN_MARGIN_PX};
+pub use distortion::{distort_pixel, undistort_pixel, Distortion, UNDISTORT_MAX_ITERATIONS};
 pub use kabsch::{corners_from_stereo, kabsch_rotation, marker_pose_from_points, marker_pose_from_stereo};
 pub use kabsch::{weighted_rigid_fit, weighted_spread};
 pub use noise::PixelNoise;

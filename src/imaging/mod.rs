@@ -1,0 +1,19 @@
+//! Images mode (`[sensing] kind = "images"`): each camera frame rendered as an 8-bit image
+//! of a tag36h11 AprilTag on its plate, through the camera's lens, and the tag's corners
+//! found by a real detector.
+//!
+//! The scene (`Scene`) prints the tag so that its outer black square's corners are the
+//! marker's corners; `render` samples it over each pixel's area and the exposure's
+//! sub-poses; `TagDetector` finds it and orders its corners as the marker's.
+
+mod detect;
+mod imager;
+mod render;
+mod spec;
+mod tag;
+
+pub use detect::TagDetector;
+pub use imager::{ImageFrame, Imager};
+pub use render::{render, GrayImage, Scene};
+pub use spec::{SensingKind, SensingSpec};
+pub use tag::{TagPattern, TAG_BLACK_CELLS, TAG_CELLS};

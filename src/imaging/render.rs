@@ -1,0 +1,190 @@
+//! Rendering one camera's frame: the tag on its plate over the background, seen through the
+//! camera's lens, each pixel the mean of point samples over its area and over the sub-poses
+//! of the exposure, then shot and read noise.
+//!
+//! Pixel centres are at whole coordinates (OpenCV's and the AprilTag detector's
+//! convention): pixel (u, v) covers [u − ½, u + ½] × [v − ½, v + ½].
+
+use nalgebra::{Isometry3, Matrix3, Point3, Vector2, Vector3};
+
+use super::spec::SensingSpec;
+use super::tag::{TagPattern, TAG_BLACK_CELLS};
+use crate::rng::Rng;
+use crate::vision::{distort_pixel, Camera, Marker, MIN_DEPTH};
+
+/// An 8-bit grey image, row-major, one byte per pixel.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct GrayImage {
+    /// Width (px).
+    pub width: u32,
+    /// Height (px).
+    pub height: u32,
+    /// `width × height` grey levels, row 0 at the top.
+    pub pixels: Vec<u8>,
+}
+
+impl GrayImage {
+    /// The grey level at column `u`, row `v`.
+    pub fn at(&self, u: u32, v: u32) -> u8 {
+        self.pixels[(v * self.width + u) as usize]
+    }
+}
+
+/// What the camera looks at: the tag on its plate, in the marker's frame, and the grey levels.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    pattern: TagPattern,
+    /// The tag's top-left outer black corner (the marker's corner 1), marker frame (m).
+    origin: Vector2<f64>,
+    /// Unit vectors along the tag's columns (corner 1 → 2) and rows (corner 1 → 4).
+    col_axis: Vector2<f64>,
+    row_axis: Vector2<f64>,
+    /// One cell's side (m) and half the plate's side (m).
+    cell_m: f64,
+    half_plate_m: f64,
+    /// The plate's four corners in the marker frame (m).
+    plate_corners: [Vector3<f64>; 4],
+    black: f32,
+    white: f32,
+    background: f32,
+}
+
+impl Scene {
+    /// The tag `pattern` printed so that its outer black square's corners are `marker`'s
+    /// corners 1–4 (top-left, top-right, bottom-right, bottom-left seen from the front), on
+    /// a plate of `spec`'s side.
+    pub fn new(pattern: TagPattern, marker: &Marker, spec: &SensingSpec) -> Scene {
+        let c = marker.corners.map(|c| c.xy());
+        let side = marker.side;
+        let (col_axis, row_axis) = ((c[1] - c[0]) / side, (c[3] - c[0]) / side);
+        let half = spec.plate_side(side) / 2.0;
+        let centre = (c[0] + c[1] + c[2] + c[3]) / 4.0;
+        let corner = |s: f64, t: f64| {
+            let p = centre + col_axis * (s * half) + row_axis * (t * half);
+            Vector3::new(p.x, p.y, 0.0)
+        };
+        Scene {
+            pattern,
+            origin: c[0],
+            col_axis,
+            row_axis,
+            cell_m: side / TAG_BLACK_CELLS as f64,
+            half_plate_m: half,
+            plate_corners: [corner(-1.0, -1.0), corner(1.0, -1.0), corner(1.0, 1.0), corner(-1.0, 1.0)],
+            black: f32::from(spec.black),
+            white: f32::from(spec.white),
+            background: f32::from(spec.background),
+        }
+    }
+
+    /// The grey level of the point (x, y) of the marker's plane (marker frame, m).
+    fn shade(&self, p: Vector2<f64>) -> f32 {
+        let d = p - self.origin;
+        let (along_col, along_row) = (d.dot(&self.col_axis), d.dot(&self.row_axis));
+        // The plate is centred on the tag, four cells from its corner along each axis.
+        let half_tag = 4.0 * self.cell_m;
+        if (along_col - half_tag).abs() > self.half_plate_m || (along_row - half_tag).abs() > self.half_plate_m {
+            return self.background;
+        }
+        if self.pattern.is_black(along_row / self.cell_m + 1.0, along_col / self.cell_m + 1.0) {
+            self.black
+        } else {
+            self.white
+        }
+    }
+}
+
+/// G = H⁻¹, with H the homography from the marker plane (x, y, 1) to the camera's ideal
+/// normalised image: H = [r₁ r₂ t] of `camera`·`base_from_marker`. G of a normalised point
+/// gives the plane point in homogeneous form, third entry positive in front of the camera.
+fn image_to_plane(camera: &Camera, base_from_marker: &Isometry3<f64>) -> Option<Matrix3<f64>> {
+    let a = camera.rotation * base_from_marker.rotation.to_rotation_matrix().into_inner();
+    let b = camera.rotation * base_from_marker.translation.vector + camera.translation;
+    Matrix3::from_columns(&[a.column(0).into_owned(), a.column(1).into_owned(), b]).try_inverse()
+}
+
+/// The pixel rectangle [u0, u1) × [v0, v1) the plate can cover at any of `poses` (with a
+/// margin for the lens and the samples), or the whole image when a plate corner is behind
+/// the camera.
+fn region(camera: &Camera, scene: &Scene, poses: &[Isometry3<f64>]) -> [u32; 4] {
+    let (w, h) = (camera.width, camera.height);
+    let (mut lo, mut hi) = (Vector2::repeat(f64::INFINITY), Vector2::repeat(f64::NEG_INFINITY));
+    for pose in poses {
+        for c in &scene.plate_corners {
+            let p_cam = camera.to_camera(&(pose * Point3::from(*c)).coords);
+            if p_cam.z <= MIN_DEPTH {
+                return [0, w, 0, h];
+            }
+            let px = distort_pixel(camera, &camera.pixel_of_camera_point(&p_cam));
+            lo = lo.inf(&px);
+            hi = hi.sup(&px);
+        }
+    }
+    // Barrel distortion can bow a straight edge outward past its corners' box.
+    let margin = 3.0 + if camera.distortion.is_none() { 0.0 } else { 0.05 * (hi - lo).max() };
+    let clip = |x: f64, n: u32| x.clamp(0.0, f64::from(n)) as u32;
+    [
+        clip((lo.x - margin).floor(), w),
+        clip((hi.x + margin).ceil() + 1.0, w),
+        clip((lo.y - margin).floor(), h),
+        clip((hi.y + margin).ceil() + 1.0, h),
+    ]
+}
+
+/// `camera`'s frame of `scene` over the exposure's sub-poses `poses` (at least one), into
+/// `image` (resized to the camera's resolution); noise drawn from `rng` when `spec` asks.
+pub fn render(
+    camera: &Camera,
+    scene: &Scene,
+    poses: &[Isometry3<f64>],
+    spec: &SensingSpec,
+    rng: &mut Rng,
+    image: &mut GrayImage,
+) {
+    let (w, h) = (camera.width, camera.height);
+    image.width = w;
+    image.height = h;
+    let mut levels = vec![scene.background; (w * h) as usize];
+    let maps: Vec<Option<Matrix3<f64>>> = poses.iter().map(|p| image_to_plane(camera, p)).collect();
+    let [u0, u1, v0, v1] = region(camera, scene, poses);
+    let n = spec.supersampling.max(1);
+    let offsets: Vec<f64> = (0..n).map(|i| (f64::from(i) + 0.5) / f64::from(n) - 0.5).collect();
+    let weight = 1.0 / (n * n) as f32 / maps.len() as f32;
+    for v in v0..v1 {
+        for u in u0..u1 {
+            let mut sum = 0.0f32;
+            for dv in &offsets {
+                for du in &offsets {
+                    let px = Vector2::new(f64::from(u) + du, f64::from(v) + dv);
+                    let ideal = camera.distortion.undistort(&camera.normalise(&px));
+                    let ray = Vector3::new(ideal.x, ideal.y, 1.0);
+                    for map in &maps {
+                        sum += match map.map(|g| g * ray) {
+                            Some(q) if q.z > 0.0 => scene.shade(q.xy() / q.z),
+                            _ => scene.background,
+                        };
+                    }
+                }
+            }
+            levels[(v * w + u) as usize] = sum * weight;
+        }
+    }
+    add_noise(&mut levels, spec, rng);
+    image.pixels.clear();
+    image.pixels.extend(levels.iter().map(|l| l.round().clamp(0.0, 255.0) as u8));
+}
+
+/// Shot noise (Poisson in the electrons, drawn as its Gaussian limit) and read noise, when
+/// `spec` has them; nothing is drawn otherwise.
+fn add_noise(levels: &mut [f32], spec: &SensingSpec, rng: &mut Rng) {
+    let gain = if spec.full_well_e > 0.0 { f64::from(spec.white) / spec.full_well_e } else { 0.0 };
+    let read = spec.read_noise_dn;
+    if gain == 0.0 && read == 0.0 {
+        return;
+    }
+    for l in levels.iter_mut() {
+        let level = f64::from(*l);
+        let sigma = (level.max(0.0) * gain + read * read).sqrt();
+        *l = (level + sigma * rng.gaussian()) as f32;
+    }
+}
