@@ -205,11 +205,6 @@ impl CameraPath {
         &self.delivered
     }
 
-    /// The sensor the frames are exposed with.
-    pub fn sensor(&self) -> &Sensor {
-        &self.sensor
-    }
-
     /// The marker's true pose at a physics step, when the sensor blurs over its exposure.
     pub fn remember(&mut self, base_from_marker: &Isometry3<f64>) {
         self.sensor.remember(base_from_marker);

@@ -100,11 +100,6 @@ impl Sensor {
         }
     }
 
-    /// From now on the controller undistorts through `model`'s lenses.
-    pub fn set_model(&mut self, model: &StereoRig) {
-        self.model = *model;
-    }
-
     /// The last rendered frame, in images mode.
     pub fn image_frame(&self) -> Option<&ImageFrame> {
         match &self.source {

@@ -81,6 +81,7 @@ pub fn run_spec(law: &str, duration_s: f64) -> RunSetup {
         goals: vec![goal],
         timing: TimingSpec { record_dt_s: 0.02, ..TimingSpec::default() },
         noise: NoiseSpec::default(),
+        sensing: Default::default(),
         faults: FaultSpec::default(),
         filter: FeatureFilterSpec::default(),
         controller: ControllerSpec::default(),
