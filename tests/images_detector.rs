@@ -24,7 +24,12 @@ fn pose(distance_m: f64, slant_deg: f64, roll_deg: f64, offset_m: [f64; 2]) -> I
 
 /// The worst corner error (px) of the detection of `marker` at `poses` (the exposure; the
 /// truth is the last pose's projection through the lens), None if not detected.
-fn worst_error(camera: &Camera, marker: &Marker, spec: &SensingSpec, poses: &[Isometry3<f64>]) -> Option<f64> {
+fn worst_error(
+    camera: &Camera,
+    marker: &Marker,
+    spec: &SensingSpec,
+    poses: &[Isometry3<f64>],
+) -> Option<f64> {
     let scene = Scene::new(TagPattern::tag36h11(spec.tag_id).unwrap(), marker, spec);
     let mut image = GrayImage::default();
     render(camera, &scene, poses, spec, &mut Rng::seeded(1), &mut image);
@@ -85,7 +90,8 @@ fn motion_blur_error_is_reported() {
     let marker = Marker::square(0.1);
     let spec = SensingSpec { exposure_s: 0.01, ..SensingSpec::default() };
     // 0.5 m/s sideways over a 10 ms exposure: 5 mm, about 4 px at 0.8 m.
-    let poses: Vec<_> = (0..9).map(|i| pose(0.8, 30.0, 10.0, [-0.005 + 0.005 * i as f64 / 8.0, 0.0])).collect();
+    let poses: Vec<_> =
+        (0..9).map(|i| pose(0.8, 30.0, 10.0, [-0.005 + 0.005 * i as f64 / 8.0, 0.0])).collect();
     let err = worst_error(&camera(), &marker, &spec, &poses).expect("blurred tag detected");
     let mid = worst_error(&camera(), &marker, &spec, &[poses[4]]).unwrap();
     println!("blur of 4 px: worst corner error against the exposure's end {err:.3} px (sharp at mid-exposure {mid:.3} px)");

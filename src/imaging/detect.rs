@@ -1,16 +1,23 @@
 //! The tag detector: kornia-apriltag (a pure-Rust port of the reference AprilTag library)
-//! on a rendered frame, its corners put in the marker's corner order.
+//! on a rendered frame, its corners put in the marker's corner order and refined to
+//! sub-pixel accuracy (`refine`).
 
 use kornia_apriltag::family::TagFamilyKind;
 use kornia_apriltag::{AprilTagDecoder, DecodeTagsConfig};
 use kornia_image::{Image, ImageSize};
 use nalgebra::Vector2;
 
+use super::refine::refine_corners;
 use super::render::GrayImage;
 
 /// The tag-frame coordinates of the marker's corners 1–4: the printed tag's top-left,
 /// top-right, bottom-right and bottom-left (the detector's tag frame has y down the rows).
 const TAG_CORNERS: [(f32, f32); 4] = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
+
+/// Where the detector puts the centre of pixel (0, 0): the reference AprilTag library (and
+/// its port) counts pixel (u, v) as the square [u, u + 1] × [v, v + 1], so its centre is at
+/// (u + ½, v + ½); OpenCV's convention, and this crate's, put it at (u, v).
+const PIXEL_CENTRE: Vector2<f64> = Vector2::new(0.5, 0.5);
 
 /// A tag36h11 detector for images of one size, built on first use (a clone starts afresh:
 /// the decoder keeps only scratch buffers).
@@ -62,16 +69,16 @@ impl TagDetector {
         // The quad's corners keep the order the quad search found them in; the decoded
         // homography knows which is which. Each marker corner is the quad corner nearest
         // the homography's image of its tag-frame corner.
-        let corners = det.quad.corners.map(|c| Vector2::new(f64::from(c.x), f64::from(c.y)));
+        let corners = det.quad.corners.map(|c| Vector2::new(f64::from(c.x), f64::from(c.y)) - PIXEL_CENTRE);
         let mut out = [Vector2::zeros(); 4];
         for (slot, (x, y)) in out.iter_mut().zip(TAG_CORNERS) {
             let h = det.quad.homography_project(x, y);
-            let h = Vector2::new(f64::from(h.x), f64::from(h.y));
+            let h = Vector2::new(f64::from(h.x), f64::from(h.y)) - PIXEL_CENTRE;
             *slot = *corners
                 .iter()
                 .min_by(|a, b| (*a - h).norm().total_cmp(&(*b - h).norm()))
                 .expect("four corners");
         }
-        Some(out)
+        Some(refine_corners(image, &out))
     }
 }

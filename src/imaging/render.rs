@@ -83,7 +83,9 @@ impl Scene {
         let (along_col, along_row) = (d.dot(&self.col_axis), d.dot(&self.row_axis));
         // The plate is centred on the tag, four cells from its corner along each axis.
         let half_tag = 4.0 * self.cell_m;
-        if (along_col - half_tag).abs() > self.half_plate_m || (along_row - half_tag).abs() > self.half_plate_m {
+        if (along_col - half_tag).abs() > self.half_plate_m
+            || (along_row - half_tag).abs() > self.half_plate_m
+        {
             return self.background;
         }
         if self.pattern.is_black(along_row / self.cell_m + 1.0, along_col / self.cell_m + 1.0) {
@@ -131,6 +133,19 @@ fn region(camera: &Camera, scene: &Scene, poses: &[Isometry3<f64>]) -> [u32; 4] 
     ]
 }
 
+/// The n × n sample points of a pixel, offsets from its centre: a grid sheared by a cell's
+/// n-th (an "n-rooks" pattern), so that the n² samples sit at n² distinct columns and rows.
+/// A side along the pixel grid then meets a sample every 1/n² px instead of every 1/n: its
+/// rendered position is off by at most 1/(2n²) px, not 1/(2n).
+fn sample_offsets(n: u32) -> Vec<(f64, f64)> {
+    let n2 = f64::from(n * n);
+    (0..n)
+        .flat_map(|i| (0..n).map(move |j| (i, j)))
+        .map(|(i, j)| (f64::from(i * n + j) + 0.5) / n2 - 0.5)
+        .zip((0..n).flat_map(|i| (0..n).map(move |j| (f64::from(j * n + i) + 0.5) / n2 - 0.5)))
+        .collect()
+}
+
 /// `camera`'s frame of `scene` over the exposure's sub-poses `poses` (at least one), into
 /// `image` (resized to the camera's resolution); noise drawn from `rng` when `spec` asks.
 pub fn render(
@@ -148,13 +163,13 @@ pub fn render(
     let maps: Vec<Option<Matrix3<f64>>> = poses.iter().map(|p| image_to_plane(camera, p)).collect();
     let [u0, u1, v0, v1] = region(camera, scene, poses);
     let n = spec.supersampling.max(1);
-    let offsets: Vec<f64> = (0..n).map(|i| (f64::from(i) + 0.5) / f64::from(n) - 0.5).collect();
+    let offsets = sample_offsets(n);
     let weight = 1.0 / (n * n) as f32 / maps.len() as f32;
     for v in v0..v1 {
         for u in u0..u1 {
             let mut sum = 0.0f32;
-            for dv in &offsets {
-                for du in &offsets {
+            for (du, dv) in &offsets {
+                {
                     let px = Vector2::new(f64::from(u) + du, f64::from(v) + dv);
                     let ideal = camera.distortion.undistort(&camera.normalise(&px));
                     let ray = Vector3::new(ideal.x, ideal.y, 1.0);

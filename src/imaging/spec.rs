@@ -97,7 +97,10 @@ impl SensingSpec {
         if self.plate_side_m != 0.0 && !(self.plate_side_m.is_finite() && self.plate_side_m >= ring - 1e-12) {
             return fail(
                 "plate_side_m",
-                format!("must hold the tag and its white ring ({ring} m for this marker), got {}", self.plate_side_m),
+                format!(
+                    "must hold the tag and its white ring ({ring} m for this marker), got {}",
+                    self.plate_side_m
+                ),
             );
         }
         if self.black >= self.white {

@@ -26,10 +26,8 @@ impl TagPattern {
     /// out: bit i of the code (most significant first) is white at (bit_y[i], bit_x[i]) inside
     /// the black border. An error for an id the family does not have.
     pub fn tag36h11(id: u16) -> Result<TagPattern> {
-        let family = TagFamily::tag36_h11().map_err(|e| Error::Numerical {
-            what: "tag36h11 family".into(),
-            reason: e.to_string(),
-        })?;
+        let family = TagFamily::tag36_h11()
+            .map_err(|e| Error::Numerical { what: "tag36h11 family".into(), reason: e.to_string() })?;
         let code = *family.code_data.get(usize::from(id)).ok_or_else(|| Error::Numerical {
             what: format!("tag36h11 id {id}"),
             reason: format!("the family has ids 0 to {}", family.code_data.len() - 1),
@@ -43,7 +41,8 @@ impl TagPattern {
         let border_start = (TAG_CELLS - family.width_at_border) / 2;
         for i in 0..family.nbits {
             if code & (1 << (family.nbits - 1 - i)) != 0 {
-                let (x, y) = (family.bit_x[i] as usize + border_start, family.bit_y[i] as usize + border_start);
+                let (x, y) =
+                    (family.bit_x[i] as usize + border_start, family.bit_y[i] as usize + border_start);
                 black[y][x] = false;
             }
         }

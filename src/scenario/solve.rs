@@ -22,8 +22,15 @@ pub const PNP_AMBIGUITY_PX: f64 = 0.5;
 /// The true camera described by a spec.
 pub fn camera_from_spec(spec: &CameraSpec) -> Camera {
     let pose = cam_from_base_looking_at(&spec.position_m.into(), &spec.look_at_m.into(), &spec.up.into());
-    let camera =
-        Camera::from_pose(spec.fx_px, spec.fy_px, spec.cx_px, spec.cy_px, spec.width_px, spec.height_px, &pose);
+    let camera = Camera::from_pose(
+        spec.fx_px,
+        spec.fy_px,
+        spec.cx_px,
+        spec.cy_px,
+        spec.width_px,
+        spec.height_px,
+        &pose,
+    );
     Camera { distortion: spec.lens(), ..camera }
 }
 

@@ -8,12 +8,12 @@ use std::collections::VecDeque;
 
 use nalgebra::{DMatrix, Isometry3, Matrix6, SMatrix, Vector2};
 
+use super::sensor::Sensor;
 use super::trajectory::{Event, EventKind};
 use crate::control::FeatureFilter;
 use crate::error::{Error, Result};
 use crate::laws::interaction_into;
 use crate::rng::Rng;
-use super::sensor::Sensor;
 use crate::scenario::FaultSpec;
 use crate::vision::{triangulate_corners, Marker, StereoObservation, StereoRig};
 

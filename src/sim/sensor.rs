@@ -14,7 +14,9 @@ use nalgebra::{Isometry3, Vector2};
 use crate::error::Result;
 use crate::imaging::{ImageFrame, Imager, SensingKind, SensingSpec};
 use crate::scenario::NoiseSpec;
-use crate::vision::{distort_pixel, undistort_pixel, Camera, Marker, PixelNoise, StereoObservation, StereoRig};
+use crate::vision::{
+    distort_pixel, undistort_pixel, Camera, Marker, PixelNoise, StereoObservation, StereoRig,
+};
 
 /// Where a frame's corners come from.
 #[derive(Debug, Clone)]
@@ -49,11 +51,15 @@ impl Sensor {
         dt: f64,
     ) -> Result<Sensor> {
         let source = match sensing.kind {
-            SensingKind::Points => Source::Points(PixelNoise::new(noise.sigma_px, noise.round_to_pixel, noise.seed)),
+            SensingKind::Points => {
+                Source::Points(PixelNoise::new(noise.sigma_px, noise.round_to_pixel, noise.seed))
+            }
             SensingKind::Images => Source::Images(Box::new(Imager::new(sensing, marker, noise.seed)?)),
         };
         let exposure_steps = match sensing.kind {
-            SensingKind::Images if sensing.exposure_s > 0.0 => (sensing.exposure_s / dt).round().max(1.0) as usize,
+            SensingKind::Images if sensing.exposure_s > 0.0 => {
+                (sensing.exposure_s / dt).round().max(1.0) as usize
+            }
             _ => 0,
         };
         Ok(Sensor {
@@ -80,7 +86,12 @@ impl Sensor {
 
     /// What the controller gets of one exposure of `rig` ending with the marker at
     /// `base_from_marker`: corners in the controller's ideal image (None where not seen).
-    pub fn observe(&mut self, rig: &StereoRig, marker: &Marker, base_from_marker: &Isometry3<f64>) -> StereoObservation {
+    pub fn observe(
+        &mut self,
+        rig: &StereoRig,
+        marker: &Marker,
+        base_from_marker: &Isometry3<f64>,
+    ) -> StereoObservation {
         let seen = match &mut self.source {
             Source::Points(noise) => {
                 let corners = marker.corners_in_base(base_from_marker);
@@ -90,7 +101,8 @@ impl Sensor {
                 }
             }
             Source::Images(imager) => {
-                let poses = exposure_poses(&self.recent, base_from_marker, self.exposure_steps, self.blur_samples);
+                let poses =
+                    exposure_poses(&self.recent, base_from_marker, self.exposure_steps, self.blur_samples);
                 imager.observe(rig, &poses)
             }
         };
