@@ -68,7 +68,7 @@ impl Rng {
 ///
 /// x = m·2^e with m in [√½, √2); ln m = 2·atanh(s), s = (m − 1)/(m + 1), |s| < 0.172, whose
 /// odd series reaches double precision in 13 terms.
-fn ln_portable(x: f64) -> f64 {
+pub(crate) fn ln_portable(x: f64) -> f64 {
     debug_assert!(x.is_normal() && x > 0.0, "ln_portable needs a positive normal number");
     let bits = x.to_bits();
     let mut e = ((bits >> 52) & 0x7ff) as i64 - 1023;

@@ -8,6 +8,7 @@
 
 mod detect;
 mod imager;
+mod noise;
 mod refine;
 mod render;
 mod spec;

@@ -7,8 +7,9 @@
 
 use nalgebra::{Isometry3, Matrix3, Point3, Vector2, Vector3};
 
+use super::noise::NormalTable;
 use super::spec::SensingSpec;
-use super::tag::{TagPattern, TAG_BLACK_CELLS};
+use super::tag::{TagPattern, TAG_BLACK_CELLS, TAG_CELLS};
 use crate::rng::Rng;
 use crate::vision::{distort_pixel, Camera, Marker, MIN_DEPTH};
 
@@ -44,6 +45,11 @@ pub struct Scene {
     half_plate_m: f64,
     /// The plate's four corners in the marker frame (m).
     plate_corners: [Vector3<f64>; 4],
+    /// The corners where a region that is not convex turns inward (the plate's, for the
+    /// background, and the tag's white ring's outer corners, for the plate), marker frame (m).
+    reflex_corners: [Vector3<f64>; 8],
+    /// The sensor noise's standard normal draws.
+    normal: NormalTable,
     black: f32,
     white: f32,
     background: f32,
@@ -63,22 +69,36 @@ impl Scene {
             let p = centre + col_axis * (s * half) + row_axis * (t * half);
             Vector3::new(p.x, p.y, 0.0)
         };
+        let ring = |s: f64, t: f64| {
+            let p = centre
+                + (col_axis * s + row_axis * t) * (side * TAG_CELLS as f64 / TAG_BLACK_CELLS as f64 / 2.0);
+            Vector3::new(p.x, p.y, 0.0)
+        };
+        let plate_corners = [corner(-1.0, -1.0), corner(1.0, -1.0), corner(1.0, 1.0), corner(-1.0, 1.0)];
+        let ring_corners = [ring(-1.0, -1.0), ring(1.0, -1.0), ring(1.0, 1.0), ring(-1.0, 1.0)];
+        let mut reflex_corners = [Vector3::zeros(); 8];
+        reflex_corners[..4].copy_from_slice(&plate_corners);
+        reflex_corners[4..].copy_from_slice(&ring_corners);
         Scene {
             pattern,
+            reflex_corners,
+            normal: NormalTable::new(),
             origin: c[0],
             col_axis,
             row_axis,
             cell_m: side / TAG_BLACK_CELLS as f64,
             half_plate_m: half,
-            plate_corners: [corner(-1.0, -1.0), corner(1.0, -1.0), corner(1.0, 1.0), corner(-1.0, 1.0)],
+            plate_corners,
             black: f32::from(spec.black),
             white: f32::from(spec.white),
             background: f32::from(spec.background),
         }
     }
 
-    /// The grey level of the point (x, y) of the marker's plane (marker frame, m).
-    fn shade(&self, p: Vector2<f64>) -> f32 {
+    /// Which region the point (x, y) of the marker's plane (marker frame, m) is in: a cell
+    /// of the tag (row · 10 + column, the white ring's cells included), the plate around it
+    /// ([`PLATE`]) or the background ([`BACKGROUND`]).
+    fn cell(&self, p: Vector2<f64>) -> i32 {
         let d = p - self.origin;
         let (along_col, along_row) = (d.dot(&self.col_axis), d.dot(&self.row_axis));
         // The plate is centred on the tag, four cells from its corner along each axis.
@@ -86,15 +106,39 @@ impl Scene {
         if (along_col - half_tag).abs() > self.half_plate_m
             || (along_row - half_tag).abs() > self.half_plate_m
         {
-            return self.background;
+            return BACKGROUND;
         }
-        if self.pattern.is_black(along_row / self.cell_m + 1.0, along_col / self.cell_m + 1.0) {
-            self.black
+        let (row, col) = (along_row / self.cell_m + 1.0, along_col / self.cell_m + 1.0);
+        let cells = 0.0..TAG_CELLS as f64;
+        if cells.contains(&row) && cells.contains(&col) {
+            (row as i32) * TAG_CELLS as i32 + col as i32
         } else {
-            self.white
+            PLATE
+        }
+    }
+
+    /// The grey level of a region [`Scene::cell`] names.
+    fn shade_of(&self, cell: i32) -> f32 {
+        match cell {
+            BACKGROUND => self.background,
+            PLATE => self.white,
+            c => {
+                let (row, col) = ((c / TAG_CELLS as i32) as usize, (c % TAG_CELLS as i32) as usize);
+                if self.pattern.black[row][col] {
+                    self.black
+                } else {
+                    self.white
+                }
+            }
         }
     }
 }
+
+/// [`Scene::cell`] of a point off the plate.
+const BACKGROUND: i32 = -1;
+
+/// [`Scene::cell`] of a point on the plate but outside the tag.
+const PLATE: i32 = -2;
 
 /// G = H⁻¹, with H the homography from the marker plane (x, y, 1) to the camera's ideal
 /// normalised image: H = [r₁ r₂ t] of `camera`·`base_from_marker`. G of a normalised point
@@ -162,36 +206,84 @@ pub fn render(
     let mut levels = vec![scene.background; (w * h) as usize];
     let maps: Vec<Option<Matrix3<f64>>> = poses.iter().map(|p| image_to_plane(camera, p)).collect();
     let [u0, u1, v0, v1] = region(camera, scene, poses);
+    let ray = |px: Vector2<f64>| {
+        let ideal = camera.distortion.undistort(&camera.normalise(&px));
+        Vector3::new(ideal.x, ideal.y, 1.0)
+    };
+    let cell = |map: &Option<Matrix3<f64>>, ray: &Vector3<f64>| match map.map(|g| g * ray) {
+        Some(q) if q.z > 0.0 => scene.cell(q.xy() / q.z),
+        _ => BACKGROUND,
+    };
+    // The region of every pixel corner (u ± ½, v ± ½) at every sub-pose: a pixel whose four
+    // corners lie in one convex region (a tag cell) lies wholly in it and needs no samples.
+    // The background and the plate are not convex; a pixel near one of their inward corners
+    // is sampled whatever its corners say.
+    let (cw, ch) = ((u1 - u0 + 1) as usize, (v1 - v0 + 1) as usize);
+    let mut corners = vec![BACKGROUND; cw * ch * maps.len()];
+    for j in 0..ch {
+        for i in 0..cw {
+            let r = ray(Vector2::new(f64::from(u0) + i as f64 - 0.5, f64::from(v0) + j as f64 - 0.5));
+            for (m, map) in maps.iter().enumerate() {
+                corners[(m * ch + j) * cw + i] = cell(map, &r);
+            }
+        }
+    }
+    let (pw, ph) = (cw - 1, ch - 1);
+    let mut sample_anyway = vec![false; pw * ph];
+    for pose in poses {
+        for c in &scene.reflex_corners {
+            let p_cam = camera.to_camera(&(pose * Point3::from(*c)).coords);
+            if p_cam.z <= MIN_DEPTH {
+                continue;
+            }
+            let px = distort_pixel(camera, &camera.pixel_of_camera_point(&p_cam));
+            let (cu, cv) = (px.x.round() as i64 - i64::from(u0), px.y.round() as i64 - i64::from(v0));
+            for dv in -1..=1 {
+                for du in -1..=1 {
+                    let (iu, iv) = (cu + du, cv + dv);
+                    if (0..pw as i64).contains(&iu) && (0..ph as i64).contains(&iv) {
+                        sample_anyway[iv as usize * pw + iu as usize] = true;
+                    }
+                }
+            }
+        }
+    }
     let n = spec.supersampling.max(1);
     let offsets = sample_offsets(n);
     let weight = 1.0 / (n * n) as f32 / maps.len() as f32;
     for v in v0..v1 {
         for u in u0..u1 {
-            let mut sum = 0.0f32;
-            for (du, dv) in &offsets {
-                {
-                    let px = Vector2::new(f64::from(u) + du, f64::from(v) + dv);
-                    let ideal = camera.distortion.undistort(&camera.normalise(&px));
-                    let ray = Vector3::new(ideal.x, ideal.y, 1.0);
-                    for map in &maps {
-                        sum += match map.map(|g| g * ray) {
-                            Some(q) if q.z > 0.0 => scene.shade(q.xy() / q.z),
-                            _ => scene.background,
-                        };
+            let (i, j) = ((u - u0) as usize, (v - v0) as usize);
+            let uniform = |m: usize| {
+                let at = |di: usize, dj: usize| corners[(m * ch + j + dj) * cw + i + di];
+                let c = at(0, 0);
+                (at(1, 0) == c && at(0, 1) == c && at(1, 1) == c && c >= 0).then_some(c)
+            };
+            let whole: Option<Vec<i32>> =
+                if sample_anyway[j * pw + i] { None } else { (0..maps.len()).map(uniform).collect() };
+            levels[(v * w + u) as usize] = match whole {
+                Some(cells) => cells.iter().map(|&c| scene.shade_of(c)).sum::<f32>() / maps.len() as f32,
+                None => {
+                    let mut sum = 0.0f32;
+                    for (du, dv) in &offsets {
+                        let r = ray(Vector2::new(f64::from(u) + du, f64::from(v) + dv));
+                        for map in &maps {
+                            sum += scene.shade_of(cell(map, &r));
+                        }
                     }
+                    sum * weight
                 }
-            }
-            levels[(v * w + u) as usize] = sum * weight;
+            };
         }
     }
-    add_noise(&mut levels, spec, rng);
+    add_noise(&mut levels, spec, &scene.normal, rng);
     image.pixels.clear();
     image.pixels.extend(levels.iter().map(|l| l.round().clamp(0.0, 255.0) as u8));
 }
 
 /// Shot noise (Poisson in the electrons, drawn as its Gaussian limit) and read noise, when
-/// `spec` has them; nothing is drawn otherwise.
-fn add_noise(levels: &mut [f32], spec: &SensingSpec, rng: &mut Rng) {
+/// `spec` has them; nothing is drawn otherwise. One draw of `rng` per pixel, through `normal`.
+fn add_noise(levels: &mut [f32], spec: &SensingSpec, normal: &NormalTable, rng: &mut Rng) {
     let gain = if spec.full_well_e > 0.0 { f64::from(spec.white) / spec.full_well_e } else { 0.0 };
     let read = spec.read_noise_dn;
     if gain == 0.0 && read == 0.0 {
@@ -200,6 +292,6 @@ fn add_noise(levels: &mut [f32], spec: &SensingSpec, rng: &mut Rng) {
     for l in levels.iter_mut() {
         let level = f64::from(*l);
         let sigma = (level.max(0.0) * gain + read * read).sqrt();
-        *l = (level + sigma * rng.gaussian()) as f32;
+        *l = (level + sigma * normal.draw(rng)) as f32;
     }
 }

@@ -12,7 +12,7 @@ use std::collections::VecDeque;
 use nalgebra::{Isometry3, Vector2};
 
 use crate::error::Result;
-use crate::imaging::{ImageFrame, Imager, SensingKind, SensingSpec};
+use crate::imaging::{Imager, SensingKind, SensingSpec};
 use crate::scenario::NoiseSpec;
 use crate::vision::{
     distort_pixel, undistort_pixel, Camera, Marker, PixelNoise, StereoObservation, StereoRig,
@@ -109,14 +109,6 @@ impl Sensor {
         StereoObservation {
             left: seen.left.map(|p| p.map(|p| undistort_pixel(&self.model.left, &p))),
             right: seen.right.map(|p| p.map(|p| undistort_pixel(&self.model.right, &p))),
-        }
-    }
-
-    /// The last rendered frame, in images mode.
-    pub fn image_frame(&self) -> Option<&ImageFrame> {
-        match &self.source {
-            Source::Images(imager) => Some(imager.frame()),
-            Source::Points(_) => None,
         }
     }
 }
