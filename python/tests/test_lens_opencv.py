@@ -35,6 +35,13 @@ def camera_matrix(k: list[float]) -> np.ndarray:
     return np.array([[fx, 0.0, cx], [0.0, fy, cy], [0.0, 0.0, 1.0]])
 
 
+def undistort_iterated(src: np.ndarray, k: np.ndarray, d: np.ndarray, p: np.ndarray, criteria: tuple) -> np.ndarray:
+    """cv2.undistortPointsIter (OpenCV 4), which OpenCV 5 folded into undistortPoints."""
+    if hasattr(cv2, "undistortPointsIter"):
+        return cv2.undistortPointsIter(src, k, d, None, p, criteria)
+    return cv2.undistortPoints(src, k, d, None, None, p, criteria)
+
+
 def test_projection_matches_cv2_project_points() -> None:
     rng = np.random.default_rng(34)
     worst = 0.0
@@ -56,7 +63,7 @@ def test_undistortion_matches_cv2_undistort_points() -> None:
         seen = np.array(_native.project_points(points.tolist(), k, d))
         ours = np.array(_native.undistort_points(seen.tolist(), k, d))
         kk = camera_matrix(k)
-        cv = cv2.undistortPointsIter(seen.reshape(-1, 1, 2), kk, np.array(d), None, kk, criteria)
+        cv = undistort_iterated(seen.reshape(-1, 1, 2), kk, np.array(d), kk, criteria)
         worst = max(worst, float(np.abs(ours - cv.reshape(-1, 2)).max()))
         # And the inverse is the inverse: back to the ideal pinhole pixels.
         ideal = points[:, :2] / points[:, 2:] * [k[0], k[1]] + [k[2], k[3]]
