@@ -190,6 +190,66 @@ fn sample_offsets(n: u32) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// The region of every pixel corner (u ± ½, v ± ½) of the `size` grid from pixel `origin`,
+/// at every sub-pose's map (pose-major, then rows): a pixel whose four corners lie in one
+/// convex region (a tag cell) lies wholly in it and needs no samples.
+fn corner_cells(
+    maps: &[Option<Matrix3<f64>>],
+    origin: [u32; 2],
+    size: [usize; 2],
+    ray: &dyn Fn(Vector2<f64>) -> Vector3<f64>,
+    cell: &dyn Fn(&Option<Matrix3<f64>>, &Vector3<f64>) -> i32,
+) -> Vec<i32> {
+    let [cw, ch] = size;
+    let mut corners = vec![BACKGROUND; cw * ch * maps.len()];
+    for j in 0..ch {
+        for i in 0..cw {
+            let r = ray(Vector2::new(
+                f64::from(origin[0]) + i as f64 - 0.5,
+                f64::from(origin[1]) + j as f64 - 0.5,
+            ));
+            for (m, map) in maps.iter().enumerate() {
+                corners[(m * ch + j) * cw + i] = cell(map, &r);
+            }
+        }
+    }
+    corners
+}
+
+/// Which pixels of the `size` block from `origin` lie within a pixel of an inward corner of
+/// the background or the plate (regions that are not convex) at any sub-pose: they are
+/// sampled whatever their corners say.
+fn near_reflex_corners(
+    camera: &Camera,
+    scene: &Scene,
+    poses: &[Isometry3<f64>],
+    origin: [u32; 2],
+    size: [usize; 2],
+) -> Vec<bool> {
+    let [pw, ph] = size;
+    let mut near = vec![false; pw * ph];
+    for pose in poses {
+        for c in &scene.reflex_corners {
+            let p_cam = camera.to_camera(&(pose * Point3::from(*c)).coords);
+            if p_cam.z <= MIN_DEPTH {
+                continue;
+            }
+            let px = distort_pixel(camera, &camera.pixel_of_camera_point(&p_cam));
+            let (cu, cv) =
+                (px.x.round() as i64 - i64::from(origin[0]), px.y.round() as i64 - i64::from(origin[1]));
+            for dv in -1..=1 {
+                for du in -1..=1 {
+                    let (iu, iv) = (cu + du, cv + dv);
+                    if (0..pw as i64).contains(&iu) && (0..ph as i64).contains(&iv) {
+                        near[iv as usize * pw + iu as usize] = true;
+                    }
+                }
+            }
+        }
+    }
+    near
+}
+
 /// `camera`'s frame of `scene` over the exposure's sub-poses `poses` (at least one), into
 /// `image` (resized to the camera's resolution); noise drawn from `rng` when `spec` asks.
 pub fn render(
@@ -214,40 +274,10 @@ pub fn render(
         Some(q) if q.z > 0.0 => scene.cell(q.xy() / q.z),
         _ => BACKGROUND,
     };
-    // The region of every pixel corner (u ± ½, v ± ½) at every sub-pose: a pixel whose four
-    // corners lie in one convex region (a tag cell) lies wholly in it and needs no samples.
-    // The background and the plate are not convex; a pixel near one of their inward corners
-    // is sampled whatever its corners say.
     let (cw, ch) = ((u1 - u0 + 1) as usize, (v1 - v0 + 1) as usize);
-    let mut corners = vec![BACKGROUND; cw * ch * maps.len()];
-    for j in 0..ch {
-        for i in 0..cw {
-            let r = ray(Vector2::new(f64::from(u0) + i as f64 - 0.5, f64::from(v0) + j as f64 - 0.5));
-            for (m, map) in maps.iter().enumerate() {
-                corners[(m * ch + j) * cw + i] = cell(map, &r);
-            }
-        }
-    }
+    let corners = corner_cells(&maps, [u0, v0], [cw, ch], &ray, &cell);
     let (pw, ph) = (cw - 1, ch - 1);
-    let mut sample_anyway = vec![false; pw * ph];
-    for pose in poses {
-        for c in &scene.reflex_corners {
-            let p_cam = camera.to_camera(&(pose * Point3::from(*c)).coords);
-            if p_cam.z <= MIN_DEPTH {
-                continue;
-            }
-            let px = distort_pixel(camera, &camera.pixel_of_camera_point(&p_cam));
-            let (cu, cv) = (px.x.round() as i64 - i64::from(u0), px.y.round() as i64 - i64::from(v0));
-            for dv in -1..=1 {
-                for du in -1..=1 {
-                    let (iu, iv) = (cu + du, cv + dv);
-                    if (0..pw as i64).contains(&iu) && (0..ph as i64).contains(&iv) {
-                        sample_anyway[iv as usize * pw + iu as usize] = true;
-                    }
-                }
-            }
-        }
-    }
+    let sample_anyway = near_reflex_corners(camera, scene, poses, [u0, v0], [pw, ph]);
     let n = spec.supersampling.max(1);
     let offsets = sample_offsets(n);
     let weight = 1.0 / (n * n) as f32 / maps.len() as f32;

@@ -20,7 +20,7 @@ use crate::vision::{
 
 /// Where a frame's corners come from.
 #[derive(Debug, Clone)]
-enum Source {
+enum FrameSource {
     /// Projected corners with Gaussian pixel noise.
     Points(PixelNoise),
     /// A tag detector on rendered images.
@@ -30,7 +30,7 @@ enum Source {
 /// The true rig's sensor and the controller's undistortion of what it delivers.
 #[derive(Debug, Clone)]
 pub struct Sensor {
-    source: Source,
+    source: FrameSource,
     /// The controller's model of each camera (its lens undistorts the delivered corners).
     model: StereoRig,
     /// The marker's poses over the last exposure, one per physics step (images with blur).
@@ -52,9 +52,9 @@ impl Sensor {
     ) -> Result<Sensor> {
         let source = match sensing.kind {
             SensingKind::Points => {
-                Source::Points(PixelNoise::new(noise.sigma_px, noise.round_to_pixel, noise.seed))
+                FrameSource::Points(PixelNoise::new(noise.sigma_px, noise.round_to_pixel, noise.seed))
             }
-            SensingKind::Images => Source::Images(Box::new(Imager::new(sensing, marker, noise.seed)?)),
+            SensingKind::Images => FrameSource::Images(Box::new(Imager::new(sensing, marker, noise.seed)?)),
         };
         let exposure_steps = match sensing.kind {
             SensingKind::Images if sensing.exposure_s > 0.0 => {
@@ -93,14 +93,14 @@ impl Sensor {
         base_from_marker: &Isometry3<f64>,
     ) -> StereoObservation {
         let seen = match &mut self.source {
-            Source::Points(noise) => {
+            FrameSource::Points(noise) => {
                 let corners = marker.corners_in_base(base_from_marker);
                 StereoObservation {
                     left: through_lens(&rig.left, &corners, noise),
                     right: through_lens(&rig.right, &corners, noise),
                 }
             }
-            Source::Images(imager) => {
+            FrameSource::Images(imager) => {
                 let poses =
                     exposure_poses(&self.recent, base_from_marker, self.exposure_steps, self.blur_samples);
                 imager.observe(rig, &poses)
