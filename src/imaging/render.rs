@@ -190,6 +190,9 @@ fn sample_offsets(n: u32) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// The region ([`Scene::cell`]) a ray meets through a sub-pose's image-to-plane map.
+type CellOf<'a> = dyn Fn(&Option<Matrix3<f64>>, &Vector3<f64>) -> i32 + 'a;
+
 /// The region of every pixel corner (u ± ½, v ± ½) of the `size` grid from pixel `origin`,
 /// at every sub-pose's map (pose-major, then rows): a pixel whose four corners lie in one
 /// convex region (a tag cell) lies wholly in it and needs no samples.
@@ -198,7 +201,7 @@ fn corner_cells(
     origin: [u32; 2],
     size: [usize; 2],
     ray: &dyn Fn(Vector2<f64>) -> Vector3<f64>,
-    cell: &dyn Fn(&Option<Matrix3<f64>>, &Vector3<f64>) -> i32,
+    cell: &CellOf<'_>,
 ) -> Vec<i32> {
     let [cw, ch] = size;
     let mut corners = vec![BACKGROUND; cw * ch * maps.len()];
