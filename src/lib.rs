@@ -12,6 +12,7 @@ pub mod effect;
 pub mod equilibria;
 pub mod error;
 pub mod field_check;
+pub mod kinematic;
 pub mod laws;
 pub mod limits;
 pub mod metric_names;

@@ -376,6 +376,7 @@ fn the_core_touches_no_file() {
         "disturbance",
         "effect",
         "equilibria",
+        "kinematic",
         "robot",
     ];
     let io = ["std::fs", "fs::", "File::", "OpenOptions"];

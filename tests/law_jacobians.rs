@@ -26,6 +26,7 @@ fn settings(reference: ReferencePoint) -> LawSettings {
         virtual_cameras: VirtualCameras { lambda_m: 4.0, ..VirtualCameras::default() },
         ibvs_interaction: Interaction::Current,
         dvs25_reference: reference,
+        ..LawSettings::default()
     }
 }
 

@@ -11,7 +11,7 @@ fn rig() -> StereoRig {
     let camera = |eye: Vector3<f64>| {
         Camera::centred(800.0, 640, 480, &cam_from_base_looking_at(&eye, &target, &Vector3::z()))
     };
-    StereoRig { left: camera(Vector3::new(0.8, 1.5, 0.3)), right: camera(Vector3::new(1.2, 1.4, 0.3)) }
+    StereoRig::stereo(camera(Vector3::new(0.8, 1.5, 0.3)), camera(Vector3::new(1.2, 1.4, 0.3)))
 }
 
 fn marker_pose() -> Isometry3<f64> {

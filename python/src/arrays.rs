@@ -39,7 +39,8 @@ fn ragged(traj: &Trajectory, f: impl Fn(&vs6d_sim::sim::Sample) -> &[f64]) -> Ar
     Array { values, shape: vec![traj.samples.len(), width] }
 }
 
-fn pixels(px: &[Option<nalgebra::Vector2<f64>>; 4]) -> [f64; 8] {
+/// Four corners' pixels as u1 v1 … u4 v4, NaN for a corner not seen.
+pub fn pixels(px: &[Option<nalgebra::Vector2<f64>>; 4]) -> [f64; 8] {
     let mut out = [f64::NAN; 8];
     for (i, p) in px.iter().enumerate() {
         if let Some(p) = p {

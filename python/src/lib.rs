@@ -10,6 +10,7 @@ mod arrays;
 mod check;
 mod errors;
 mod interrupt;
+mod kinematic;
 mod py_law;
 mod recording;
 mod run;

@@ -21,7 +21,7 @@ use crate::arrays::RunArrays;
 use crate::errors::{argument, to_py};
 use crate::interrupt::{run_interruptible, StopFlag};
 use crate::py_law::PyLaw;
-use crate::scenario_input::load_given;
+use crate::scenario_input::{kinematic_text, load_given};
 
 /// What the batch hands back while it runs: each run's arrays, and its recording in `out`.
 struct Collect<'a> {
@@ -116,6 +116,10 @@ pub fn run(py: Python<'_>, args: &Bound<'_, PyTuple>) -> PyResult<Py<PyAny>> {
     let jobs: Option<usize> = arg(args, 5)?;
     let extra_laws = args.get_item(6)?;
     let extra_laws = if extra_laws.is_none() { None } else { Some(extra_laws.cast_into::<PyDict>()?) };
+    if let Some((path, text)) = kinematic_text(&kind, &value, base.as_deref()) {
+        let extra = extra_laws.is_some_and(|d| !d.is_empty());
+        return crate::kinematic::run(py, &path, &text, laws, out, jobs, extra);
+    }
     let scenario = load_given(py, &kind, &value, base.as_deref())?;
     let stop = Arc::new(StopFlag::default());
     let mut extra = ExtraLaws::new();

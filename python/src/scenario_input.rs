@@ -12,6 +12,20 @@ use crate::errors::{argument, to_py};
 /// name it and its relative paths (include, URDF) resolve against the working directory.
 const UNNAMED: &str = "scenario.toml";
 
+/// The scenario's TOML text and the file it stands for, when it is a kinematic scenario
+/// (`[plant] kind = "kinematic"`, run by `crate::kinematic`); None otherwise, or when the text
+/// cannot be had here (the arm loader then reports why).
+pub fn kinematic_text(kind: &str, value: &str, base: Option<&str>) -> Option<(PathBuf, String)> {
+    let stands_for = || Some(std::env::current_dir().ok()?.join(base.unwrap_or(UNNAMED)));
+    let (path, text) = match kind {
+        "path" => (PathBuf::from(value), std::fs::read_to_string(value).ok()?),
+        "toml" => (stands_for()?, value.to_string()),
+        "json" => (stands_for()?, toml::to_string(&serde_json::from_str::<toml::Table>(value).ok()?).ok()?),
+        _ => return None,
+    };
+    vs6d_sim::scenario::is_kinematic(&text).then_some((path, text))
+}
+
 /// Load a scenario: `kind` is `path`, `toml` or `json` (a dict, serialised by the Python
 /// side); `base` is the file text or a dict stands for (None: `./scenario.toml`).
 pub fn load_given(py: Python<'_>, kind: &str, value: &str, base: Option<&str>) -> PyResult<Scenario> {

@@ -30,13 +30,23 @@ ARRAYS = {
     "xdot_r": "the task-space reference ẋ_r, (n, dim)",
     "command_ratio": "ρ = ‖J_s J_s⁺ e‖/‖e‖ at the last law update, (n,)",
     "goal": "index of the goal in force, (n,)",
+    "marker_in_camera": "kinematic runs: the marker in the left camera, cMo, x y z qx qy qz qw, one row per law tick, (n, 7)",
+    "camera_twist": "kinematic runs: the left camera's commanded twist [v; ω] in its frame, before the speed limits, (n, 6)",
+    "saturation": "kinematic runs: the scale the speed limits applied to camera_twist (1: none), (n,)",
+    "pixel_error_px": "kinematic runs: the largest corner error against the goal over the images (px), (n,)",
+    "body_pose": "kinematic runs: the moving body (camera eye-in-hand, marker eye-to-hand) in the world, x y z qx qy qz qw, (n, 7)",
 }
+
+#: The arrays only an arm run has (a kinematic run has no joints, torques or controller).
+ARM_ONLY = ["q", "qd", "tau", "tau_command", "qd_r", "marker_position", "marker_orientation", "twist", "xdot_r", "command_ratio", "goal"]
 
 
 class Run:
     """One run's trajectory as numpy arrays (see ``ARRAYS`` for names and units), with its
     ``law`` and ``variant``. n is the number of recorded instants, dim the law's number of
-    features."""
+    features. An arm run has every array but the kinematic ones; a kinematic run
+    (``[plant] kind = "kinematic"``) has t, left_px, right_px, s, e and the kinematic ones, one
+    row per law tick (``ARM_ONLY`` are absent: it has no arm)."""
 
     law: str
     """The law's name, e.g. ``"6dvs"``."""
@@ -78,6 +88,16 @@ class Run:
     """ρ = ‖J_s J_s⁺ e‖/‖e‖ at the last law update, (n,)"""
     goal: FloatArray
     """index of the goal in force, (n,)"""
+    marker_in_camera: FloatArray
+    """kinematic runs: the marker in the left camera, cMo, x y z qx qy qz qw, one row per law tick, (n, 7)"""
+    camera_twist: FloatArray
+    """kinematic runs: the left camera's commanded twist [v; ω] in its frame, before the speed limits, (n, 6)"""
+    saturation: FloatArray
+    """kinematic runs: the scale the speed limits applied to camera_twist (1: none), (n,)"""
+    pixel_error_px: FloatArray
+    """kinematic runs: the largest corner error against the goal over the images (px), (n,)"""
+    body_pose: FloatArray
+    """kinematic runs: the moving body (camera eye-in-hand, marker eye-to-hand) in the world, x y z qx qy qz qw, (n, 7)"""
 
     def __init__(self, arrays: dict[str, Any]) -> None:
         self.law = arrays.pop("law")
@@ -97,7 +117,11 @@ class Run:
     def to_pandas(self) -> pd.DataFrame:
         """One row per recorded instant: t, q1…q6, qd1…, tau1…, tau_command1…, qd_r1…,
         left_u1, left_v1 … right_v4, marker x y z qx qy qz qw, twist vx … wz, s1…, e1…,
-        xdot_r1…, command_ratio, goal; plus constant law and variant columns."""
+        xdot_r1…, command_ratio, goal; plus constant law and variant columns. A kinematic run:
+        t, marker x y z qx qy qz qw (cMo), twist vx … wz (the camera's), saturation,
+        pixel_error_px, the pixels, s1…, e1…."""
+        if "q" not in self.arrays:
+            return self._kinematic_pandas()
         cols: dict[str, Any] = {"t": self.t}
         for name in ["q", "qd", "tau", "tau_command", "qd_r"]:
             for j in range(6):
@@ -119,6 +143,28 @@ class Run:
                 cols[f"{name}{i + 1}"] = a[:, i]
         cols["command_ratio"] = self.command_ratio
         cols["goal"] = self.goal.astype(np.int64)
+        df = pd.DataFrame(cols)
+        df.insert(0, "variant", self.variant)
+        df.insert(0, "law", self.law)
+        return df
+
+    def _kinematic_pandas(self) -> pd.DataFrame:
+        cols: dict[str, Any] = {"t": self.t}
+        for i, axis in enumerate(["x", "y", "z", "qx", "qy", "qz", "qw"]):
+            cols[f"marker_{axis}"] = self.marker_in_camera[:, i]
+        for i, axis in enumerate(["vx", "vy", "vz", "wx", "wy", "wz"]):
+            cols[f"twist_{axis}"] = self.camera_twist[:, i]
+        cols["saturation"] = self.saturation
+        cols["pixel_error_px"] = self.pixel_error_px
+        for side in ["left", "right"]:
+            px = self.arrays[f"{side}_px"]
+            for c in range(4):
+                cols[f"{side}_u{c + 1}"] = px[:, c, 0]
+                cols[f"{side}_v{c + 1}"] = px[:, c, 1]
+        for name in ["s", "e"]:
+            a = self.arrays[name]
+            for i in range(a.shape[1]):
+                cols[f"{name}{i + 1}"] = a[:, i]
         df = pd.DataFrame(cols)
         df.insert(0, "variant", self.variant)
         df.insert(0, "law", self.law)

@@ -38,7 +38,7 @@ pub fn moved_camera(camera: &Camera, g: &BaseMotion) -> Camera {
 
 /// Both cameras carried rigidly by `g` (the stereo calibration is kept).
 pub fn moved_rig(rig: &StereoRig, g: &BaseMotion) -> StereoRig {
-    StereoRig { left: moved_camera(&rig.left, g), right: moved_camera(&rig.right, g) }
+    StereoRig { left: moved_camera(&rig.left, g), right: moved_camera(&rig.right, g), mono: rig.mono }
 }
 
 /// `model`'s intrinsics and stereo calibration with its left camera at X_cam = R·X_b + t: the
@@ -57,7 +57,7 @@ pub fn rig_with_left_extrinsics(
     let t_rl = model.right.translation - r_rl * model.left.translation;
     let left = Camera { rotation: *rotation, translation: *translation, ..model.left };
     let right = Camera { rotation: r_rl * rotation, translation: r_rl * translation + t_rl, ..model.right };
-    StereoRig { left, right }
+    StereoRig::stereo(left, right)
 }
 
 /// The model's stereo geometry alone: the rig with its left camera at the origin, so

@@ -28,6 +28,9 @@ fn px_rows(p: &[nalgebra::Vector2<f64>; 4]) -> Vec<[f64; 2]> {
 
 /// Run the subcommand.
 pub fn run(args: &CheckArgs) -> anyhow::Result<()> {
+    if let Some(text) = super::run::kinematic_text(&args.scenario) {
+        return super::kinematic::check(args, &text);
+    }
     let scenario = load(&args.scenario)?;
     let solved = solve(&scenario)?;
     let runs = plan(&scenario, &solved)?;

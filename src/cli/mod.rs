@@ -7,6 +7,7 @@ pub mod bench_memory;
 pub mod check;
 pub mod equilibria;
 pub mod golden;
+pub mod kinematic;
 pub mod merge;
 pub mod plot;
 pub mod progress;

@@ -221,8 +221,17 @@ fn shell<'a>(
     })
 }
 
+/// The text of `path` if it is a kinematic scenario (a file that cannot be read is left to
+/// the arm scenario loader, whose error names it).
+pub fn kinematic_text(path: &Path) -> Option<String> {
+    std::fs::read_to_string(path).ok().filter(|t| vs6d_sim::scenario::is_kinematic(t))
+}
+
 /// Run the subcommand.
 pub fn run(args: &RunArgs) -> anyhow::Result<()> {
+    if let Some(text) = kinematic_text(&args.scenario) {
+        return super::kinematic::run(args, &text);
+    }
     let (scenario, selected) = load_with_overrides(args)?;
     // Everything that can reject the scenario runs before the output directory is touched.
     let planned = Batch::plan_selected(&scenario, selected.as_deref())?;

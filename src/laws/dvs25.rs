@@ -11,7 +11,7 @@ use super::euler::{j_omega, wrap_angle, zyx_angles};
 use super::layout::{FeatureBlock, DEG};
 use super::{Law, LawContext, LawEval};
 use crate::error::{Error, Result};
-use crate::vision::{marker_pose_from_points, triangulate_corners, StereoObservation};
+use crate::vision::{corners_from_stereo, marker_pose_from_points, triangulate_corners, StereoObservation};
 
 /// Which point of the marker is the 2.5D reference point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -52,7 +52,11 @@ impl Dvs25 {
     }
 
     fn measure(&self, ctx: &LawContext, obs: &StereoObservation) -> Result<Measured> {
-        let points = triangulate_corners(ctx.rig, obs)?;
+        let points = if ctx.rig.mono {
+            corners_from_stereo(ctx.rig, ctx.marker, obs)?
+        } else {
+            triangulate_corners(ctx.rig, obs)?
+        };
         let pose = marker_pose_from_points(ctx.marker, &points)?;
         let centre = pose.translation.vector;
         let left: Vec<Vector2<f64>> = obs.left.iter().flatten().copied().collect();

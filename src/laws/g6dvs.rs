@@ -78,7 +78,14 @@ impl Law for G6Dvs {
         6
     }
 
+    fn needs_stereo(&self) -> bool {
+        true
+    }
+
     fn set_goal(&mut self, ctx: &LawContext, desired: &StereoObservation) -> Result<()> {
+        if ctx.rig.mono {
+            return Err(super::mono_refusal(self.name()));
+        }
         let p = self.position.visual_pose(ctx, desired)?;
         self.goal = Some(GeodesicGoal { x_s: p.x_s, rotation: p.rotation });
         Ok(())

@@ -27,12 +27,29 @@ pub enum Interaction {
     Mean,
 }
 
+/// The twist in which the desired interaction L* is held constant (scenario
+/// `[law_settings] ibvs_interaction_frame`; it matters only for `desired` and `mean`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InteractionFrame {
+    /// The marker's twist about its own (moving) centre: J_img = L* as taken at the goal.
+    #[default]
+    Marker,
+    /// The cameras' twist, ViSP's convention (`vpServo::DESIRED`, `MEAN`): L* is constant
+    /// against v_c, so against the marker's twist about its current centre m it is
+    /// L*·[I, [m − m*]×; 0, I], m* the goal's centre (both in the law frame).
+    Camera,
+}
+
 /// The stereo IBVS law.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Ibvs {
     /// The interaction matrix choice.
     pub interaction: Interaction,
-    goal: Option<(DVector<f64>, DMatrix<f64>)>,
+    /// The twist in which L* is constant.
+    pub frame: InteractionFrame,
+    /// s*, L* and the goal's centre m*.
+    goal: Option<(DVector<f64>, DMatrix<f64>, Vector3<f64>)>,
 }
 
 /// Fewer image points than this (of the 8: 4 corners × 2 cameras) cannot fix 6 DOF.
@@ -81,8 +98,26 @@ pub fn interaction_into(left: &Camera, right: &Camera, points: &[Vector3<f64>; 4
 impl Ibvs {
     /// An IBVS law with this interaction choice.
     pub fn new(interaction: Interaction) -> Self {
-        Self { interaction, goal: None }
+        Self::with_frame(interaction, InteractionFrame::Marker)
     }
+
+    /// An IBVS law with this interaction choice, L* held constant in `frame`'s twist.
+    pub fn with_frame(interaction: Interaction, frame: InteractionFrame) -> Self {
+        Self { interaction, frame, goal: None }
+    }
+}
+
+/// The centre of four points.
+fn centre(points: &[Vector3<f64>; 4]) -> Vector3<f64> {
+    points.iter().sum::<Vector3<f64>>() / 4.0
+}
+
+/// L* against the marker's twist about `m`, when it is constant against the twist about
+/// `m_star`: L*·[I, [m − m*]×; 0, I] (the twist moved from m to m*).
+fn moved_reference(l_star: &DMatrix<f64>, m: &Vector3<f64>, m_star: &Vector3<f64>) -> DMatrix<f64> {
+    let mut shift = DMatrix::<f64>::identity(6, 6);
+    shift.view_mut((0, 3), (3, 3)).copy_from(&(m - m_star).cross_matrix());
+    l_star * shift
 }
 
 impl Law for Ibvs {
@@ -95,14 +130,18 @@ impl Law for Ibvs {
     }
 
     fn set_goal(&mut self, ctx: &LawContext, desired: &StereoObservation) -> Result<()> {
-        let points = triangulate_corners(ctx.rig, desired)?;
+        let points = if ctx.rig.mono {
+            corners_from_stereo(ctx.rig, ctx.marker, desired)?
+        } else {
+            triangulate_corners(ctx.rig, desired)?
+        };
         let (s, _) = stacked_pixels(desired);
-        self.goal = Some((s, interaction(&ctx.rig.left, &ctx.rig.right, &points)));
+        self.goal = Some((s, interaction(&ctx.rig.left, &ctx.rig.right, &points), centre(&points)));
         Ok(())
     }
 
     fn evaluate(&self, ctx: &LawContext, current: &StereoObservation) -> Result<LawEval> {
-        let (goal, l_star) = self.goal.as_ref().expect("set_goal before evaluate");
+        let (goal, l_star, m_star) = self.goal.as_ref().expect("set_goal before evaluate");
         let (s, seen) = stacked_pixels(current);
         let visible = seen.iter().filter(|v| **v).count();
         if visible < MIN_IMAGE_POINTS {
@@ -114,17 +153,23 @@ impl Law for Ibvs {
             });
         }
         let mut e = &s - goal;
-        let mut j_img = match self.interaction {
-            Interaction::Desired => l_star.clone(),
-            Interaction::Current | Interaction::Mean => {
+        let mut j_img = match (self.interaction, self.frame) {
+            (Interaction::Desired, InteractionFrame::Marker) => l_star.clone(),
+            (Interaction::Desired, InteractionFrame::Camera) => {
+                let points = corners_from_stereo(ctx.rig, ctx.marker, current)?;
+                moved_reference(l_star, &centre(&points), m_star)
+            }
+            (Interaction::Current | Interaction::Mean, _) => {
                 // A corner one camera lost keeps the depth the marker's other corners give it,
                 // for the rows of the camera that still sees it.
                 let points = corners_from_stereo(ctx.rig, ctx.marker, current)?;
                 let l = interaction(&ctx.rig.left, &ctx.rig.right, &points);
-                if self.interaction == Interaction::Mean {
-                    (l + l_star) * 0.5
-                } else {
-                    l
+                match (self.interaction, self.frame) {
+                    (Interaction::Mean, InteractionFrame::Marker) => (l + l_star) * 0.5,
+                    (Interaction::Mean, InteractionFrame::Camera) => {
+                        (l + moved_reference(l_star, &centre(&points), m_star)) * 0.5
+                    }
+                    _ => l,
                 }
             }
         };

@@ -19,12 +19,21 @@ mod layout;
 mod pbvs;
 pub mod registry;
 mod sixdvs;
+mod twist;
 mod virtual_cameras;
 
 use nalgebra::{DMatrix, DVector};
 
 use crate::error::Result;
 use crate::vision::{Marker, StereoObservation, StereoRig};
+
+/// The error a law that needs two cameras gives on a mono rig.
+pub fn mono_refusal(law: &str) -> crate::error::Error {
+    crate::error::Error::Numerical {
+        what: law.to_string(),
+        reason: "needs a stereo rig (its features are built from both images); the rig is mono".into(),
+    }
+}
 
 /// What every law may know: the controller's camera model and the marker geometry.
 #[derive(Debug, Clone, Copy)]
@@ -107,6 +116,11 @@ pub trait Law: LawClone + Send + Sync {
     fn euler_pitch_index(&self) -> Option<usize> {
         None
     }
+    /// Whether the law needs two cameras (its features are built from both images, as the
+    /// virtual orthogonal cameras are): a mono rig cannot run it.
+    fn needs_stereo(&self) -> bool {
+        false
+    }
     /// How J_s is inverted: exactly for 6 features, damped otherwise, unless the law says
     /// else.
     fn inverse(&self) -> Inverse {
@@ -121,10 +135,11 @@ pub use dvs25::ReferencePoint;
 pub use euler::{wrap_angle, zyx_angles};
 pub use extra::ExtraLaws;
 pub use g6dvs::{geodesic_error, HALF_TURN_BAND_RAD};
-pub use ibvs::{interaction_into, stacked_pixels, Ibvs, Interaction};
+pub use ibvs::{interaction_into, stacked_pixels, Ibvs, Interaction, InteractionFrame};
 pub use joint_path::{
     joint_reference, joint_reference_with, limit_speed, visual_jacobian, visual_jacobian_into, InverseScratch,
 };
 pub use layout::{FeatureBlock, DEG};
-pub use pbvs::rotation_vector_rate;
+pub use pbvs::{rotation_vector_rate, theta_u_interaction, PbvsError};
+pub use twist::camera_twist_map;
 pub use virtual_cameras::VirtualCameras;

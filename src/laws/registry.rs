@@ -13,8 +13,8 @@ use serde::{Deserialize, Serialize};
 
 use super::dvs25::{Dvs25, ReferencePoint};
 use super::g6dvs::G6Dvs;
-use super::ibvs::{Ibvs, Interaction};
-use super::pbvs::Pbvs;
+use super::ibvs::{Ibvs, Interaction, InteractionFrame};
+use super::pbvs::{Pbvs, PbvsError};
 use super::sixdvs::SixDvs;
 use super::virtual_cameras::VirtualCameras;
 use super::Law;
@@ -89,7 +89,7 @@ pub const LAWS: &[LawEntry] = &[
         label: "IBVS",
         colour: [31, 119, 180],
         beyond_paper: false,
-        build: |s| Box::new(Ibvs::new(s.ibvs_interaction)),
+        build: |s| Box::new(Ibvs::with_frame(s.ibvs_interaction, s.ibvs_interaction_frame)),
         setting: Some(SettingAxis {
             key: "ibvs_interaction",
             value: |s| spelled(&s.ibvs_interaction),
@@ -101,7 +101,7 @@ pub const LAWS: &[LawEntry] = &[
         label: "PBVS",
         colour: [44, 160, 44],
         beyond_paper: false,
-        build: |_| Box::new(Pbvs::new()),
+        build: |s| Box::new(Pbvs::with_error(s.pbvs_error)),
         setting: None,
     },
     LawEntry {
@@ -162,6 +162,21 @@ pub struct LawSettings {
     pub ibvs_interaction: Interaction,
     /// 2.5DVS reference point.
     pub dvs25_reference: ReferencePoint,
+    /// PBVS's pose error: the marker's (the paper's) or the camera's (ViSP's).
+    #[serde(skip_serializing_if = "is_marker_error")]
+    pub pbvs_error: PbvsError,
+    /// The twist in which IBVS holds L* constant: the marker's (default) or the cameras'
+    /// (ViSP's).
+    #[serde(skip_serializing_if = "is_marker_frame")]
+    pub ibvs_interaction_frame: InteractionFrame,
+}
+
+fn is_marker_frame(f: &InteractionFrame) -> bool {
+    *f == InteractionFrame::Marker
+}
+
+fn is_marker_error(e: &PbvsError) -> bool {
+    *e == PbvsError::Marker
 }
 
 impl Default for LawSettings {
@@ -170,6 +185,8 @@ impl Default for LawSettings {
             virtual_cameras: VirtualCameras::default(),
             ibvs_interaction: Interaction::Current,
             dvs25_reference: ReferencePoint::Corner1,
+            pbvs_error: PbvsError::Marker,
+            ibvs_interaction_frame: InteractionFrame::Marker,
         }
     }
 }

@@ -75,7 +75,14 @@ impl Law for SixDvs {
         6
     }
 
+    fn needs_stereo(&self) -> bool {
+        true
+    }
+
     fn set_goal(&mut self, ctx: &LawContext, desired: &StereoObservation) -> Result<()> {
+        if ctx.rig.mono {
+            return Err(super::mono_refusal(self.name()));
+        }
         let p = self.visual_pose(ctx, desired)?;
         self.goal = Some(DVector::from_iterator(6, p.x_s.iter().chain(p.theta.iter()).copied()));
         Ok(())

@@ -24,8 +24,9 @@ mod table;
 mod target_messages;
 
 pub use calibration::{CONDITION, ESTIMATE};
-pub use channel::ChannelDef;
+pub use channel::{nanoseconds, ChannelDef};
 pub use files::write_atomically;
+pub use foxglove::{PoseInFrame, Time, LEFT_CAMERA_FRAME};
 pub use golden::{
     compare_golden, golden_path, golden_table, golden_text, parse_golden, Divergence, GoldenTable, Tolerances,
 };

@@ -16,7 +16,7 @@ mod table_px;
 mod timing;
 mod validate;
 
-pub use catalog::{scenario_files, SCENARIO_DIR};
+pub use catalog::{is_kinematic, kinematic_files, scenario_files, SCENARIO_DIR};
 pub(crate) use load::field_at;
 pub use load::{load, load_text};
 pub use paper::{PaperScenario, PAPER, PAPER_SCENARIOS};

@@ -35,7 +35,7 @@ pub fn marker_from_spec(spec: &super::spec::MarkerSpec) -> Marker {
 
 /// The true stereo rig.
 pub fn rig_from_spec(spec: &RigSpec) -> StereoRig {
-    StereoRig { left: camera_from_spec(&spec.left), right: camera_from_spec(&spec.right) }
+    StereoRig::stereo(camera_from_spec(&spec.left), camera_from_spec(&spec.right))
 }
 
 /// The controller's model of one camera under a variant of the calibration error.
@@ -84,7 +84,7 @@ pub fn model_rig(
     right.fy *= e.focal_scale;
     right.rotation = r_rl * left.rotation;
     right.translation = r_rl * left.translation + t_rl;
-    StereoRig { left, right }
+    StereoRig::stereo(left, right)
 }
 
 /// One solved endpoint of a scenario.
@@ -311,7 +311,7 @@ mod tests {
             );
             Camera::from_pose(600.0, 600.0, 320.0, 240.0, 640, 480, &pose)
         };
-        StereoRig { left: cam(0.3), right: cam(0.6) }
+        StereoRig::stereo(cam(0.3), cam(0.6))
     }
 
     /// The right camera relative to the left: (R_r R̂_lᵀ… as matrices) x_r = A x_l + b.

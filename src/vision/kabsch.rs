@@ -2,6 +2,8 @@
 
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
+use super::camera::Camera;
+use super::pnp::solve_pnp;
 use super::rig::{Marker, StereoObservation, StereoRig};
 use super::triangulate::{triangulate, triangulate_corners};
 use crate::error::{Error, Result};
@@ -182,7 +184,30 @@ pub fn marker_pose_from_stereo(
     marker: &Marker,
     observation: &StereoObservation,
 ) -> Result<Isometry3<f64>> {
+    if rig.mono {
+        return marker_pose_from_points(marker, &corners_from_mono(&rig.left, marker, &observation.left)?);
+    }
     marker_pose_from_points(marker, &triangulate_corners(rig, observation)?)
+}
+
+/// The four marker corners in the base frame from one camera's image: the marker pose in
+/// the camera by PnP (the best of its minima), then each corner carried to the base frame.
+/// All four corners must be seen.
+pub fn corners_from_mono(
+    camera: &Camera,
+    marker: &Marker,
+    pixels: &[Option<nalgebra::Vector2<f64>>; 4],
+) -> Result<[Vector3<f64>; 4]> {
+    let cam_from_marker = solve_pnp(camera, marker, pixels)?.cam_from_marker;
+    let mut out = [Vector3::zeros(); 4];
+    for (slot, corner) in out.iter_mut().zip(&marker.corners) {
+        let p_cam = cam_from_marker * nalgebra::Point3::from(*corner);
+        *slot = camera.to_base(&p_cam.coords).ok_or_else(|| Error::Estimation {
+            what: "marker corners from one camera".to_string(),
+            reason: "the camera model's rotation is singular".to_string(),
+        })?;
+    }
+    Ok(out)
 }
 
 /// The four marker corners in the base frame, also when some are not seen by both cameras:
@@ -197,6 +222,9 @@ pub fn corners_from_stereo(
     marker: &Marker,
     observation: &StereoObservation,
 ) -> Result<[Vector3<f64>; 4]> {
+    if rig.mono {
+        return corners_from_mono(&rig.left, marker, &observation.left);
+    }
     let mut found: [Option<Vector3<f64>>; 4] = [None; 4];
     for (i, point) in found.iter_mut().enumerate() {
         if let (Some(l), Some(r)) = (observation.left[i], observation.right[i]) {

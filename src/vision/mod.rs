@@ -12,7 +12,9 @@ mod rig;
 mod triangulate;
 
 pub use camera::{border_margin, cam_from_base_looking_at, Camera, MIN_DEPTH, UNSEEN_MARGIN_PX};
-pub use kabsch::{corners_from_stereo, kabsch_rotation, marker_pose_from_points, marker_pose_from_stereo};
+pub use kabsch::{
+    corners_from_mono, corners_from_stereo, kabsch_rotation, marker_pose_from_points, marker_pose_from_stereo,
+};
 pub use kabsch::{weighted_rigid_fit, weighted_spread};
 pub use noise::PixelNoise;
 pub use pnp::{solve_pnp, solve_pnp_all, PnpSolution};

@@ -6,16 +6,39 @@ use serde::{Deserialize, Serialize};
 use super::camera::Camera;
 use super::noise::PixelNoise;
 
-/// Two cameras fixed in the world (eye-to-hand); `left` is the paper's C_l.
+/// Two cameras (or one: `mono`) in the law's frame; `left` is the paper's C_l.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct StereoRig {
     /// The left camera, C_l, the reference of the stereo model.
     pub left: Camera,
-    /// The right camera.
+    /// The right camera (a copy of the left one in a mono rig, never seen through).
     pub right: Camera,
+    /// A rig of one camera, `left`: the right image is never made, 3-D points come from the
+    /// left image by PnP on the known marker.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub mono: bool,
 }
 
 impl StereoRig {
+    /// A rig of two cameras.
+    pub fn stereo(left: Camera, right: Camera) -> StereoRig {
+        StereoRig { left, right, mono: false }
+    }
+
+    /// A rig of one camera.
+    pub fn mono(camera: Camera) -> StereoRig {
+        StereoRig { left: camera, right: camera, mono: true }
+    }
+
+    /// "mono" or "stereo", for messages.
+    pub fn kind(&self) -> &'static str {
+        if self.mono {
+            "mono"
+        } else {
+            "stereo"
+        }
+    }
+
     /// The image size [width, height] (px) both cameras share: the smaller of each, which
     /// metrics judge borders against.
     pub fn common_image_size_px(&self) -> [f64; 2] {
@@ -109,10 +132,9 @@ pub fn observe(
     noise: &mut PixelNoise,
 ) -> StereoObservation {
     let corners = marker.corners_in_base(base_from_marker);
-    StereoObservation {
-        left: observe_points(&rig.left, &corners, noise),
-        right: observe_points(&rig.right, &corners, noise),
-    }
+    let left = observe_points(&rig.left, &corners, noise);
+    let right = if rig.mono { [None; 4] } else { observe_points(&rig.right, &corners, noise) };
+    StereoObservation { left, right }
 }
 
 #[cfg(test)]
@@ -127,6 +149,7 @@ pub(crate) mod tests {
         let left_eye = Vector3::new(1.5, 0.25, 0.2);
         let right_eye = Vector3::new(1.5, -0.25, 0.2);
         StereoRig {
+            mono: false,
             left: Camera::from_pose(
                 800.0,
                 805.0,

@@ -44,10 +44,10 @@ pub fn facing_rig(m: &RobotModel) -> StereoRig {
     let left_pose = cam_from_base_looking_at(&eye, &c, &Vector3::z());
     let right_axis = left_pose.rotation.inverse() * Vector3::x();
     let right_pose = cam_from_base_looking_at(&(eye + right_axis * 0.2), &c, &Vector3::z());
-    StereoRig {
-        left: Camera::from_pose(800.0, 800.0, 320.0, 240.0, 640, 480, &left_pose),
-        right: Camera::from_pose(800.0, 800.0, 320.0, 240.0, 640, 480, &right_pose),
-    }
+    StereoRig::stereo(
+        Camera::from_pose(800.0, 800.0, 320.0, 240.0, 640, 480, &left_pose),
+        Camera::from_pose(800.0, 800.0, 320.0, 240.0, 640, 480, &right_pose),
+    )
 }
 
 /// A run of `law` on the facing rig from a moderate offset of `q_ref()` to it.
