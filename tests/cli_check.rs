@@ -111,6 +111,10 @@ fn scenarios_lists_the_shipped_files_and_each_loads() {
         assert!(listed.iter().any(|l| l == paper), "{paper} not in {listed:?}");
     }
     assert!(!listed.iter().any(|l| l.ends_with("common.toml")), "{listed:?}");
+    // The kinematic scenarios too, after the arm ones.
+    let kinematic =
+        listed.iter().position(|l| l.ends_with("visp_ibvs_4pts.toml")).expect("visp_ibvs_4pts listed");
+    assert!(listed.iter().position(|l| l.ends_with("test1_large_motion.toml")).unwrap() < kinematic);
     let out = common::vs6d(&["scenarios", "--describe"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let described = String::from_utf8(out.stdout).unwrap();

@@ -81,7 +81,8 @@ fn tests_readme() -> String {
          `VS6D_BLESS_DOCS=1 cargo test --release --test docs_pages` rewrites this page). \
          `cargo test --release` runs them all; `cargo test --release --test NAME` runs one. \
          Shared fixtures are in `common/`, the golden trajectories in `golden/`, the report's \
-         fixture in `report_fixture/`.\n\n",
+         fixture in `report_fixture/`, ViSP's oracle program in `visp/` (built by \
+         `scripts/visp/build.sh`).\n\n",
     );
     for f in &files {
         let doc = opening_doc(&read(&format!("tests/{f}")))

@@ -206,3 +206,17 @@ fn the_summary_says_the_arm_fields_are_null_and_why() {
     assert!(run["convergence_time_s"].as_f64().unwrap() > 0.0);
     assert!(run["final_position_error_mm"].as_f64().unwrap() < 1.0);
 }
+
+#[test]
+fn the_report_reads_a_kinematic_summary_beside_the_others() {
+    let spec = load(&scenario("mount = \"eye_in_hand\"", r#""ibvs", "pbvs""#));
+    let runs = run_all(&spec);
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir_all(dir.path().join("k")).unwrap();
+    std::fs::write(dir.path().join("k/summary.json"), KinematicSummary::of(&spec, &runs).to_json().unwrap())
+        .unwrap();
+    let input = vs6d_sim::report::load(dir.path()).unwrap_or_else(|e| panic!("{e}"));
+    let k = &input.scenarios[0];
+    assert_eq!((k.scenario.as_str(), k.runs.len(), k.claims.len()), ("k", 2, 0));
+    assert!(k.runs.iter().all(|r| r.status == "converged"));
+}

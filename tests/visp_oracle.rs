@@ -192,8 +192,13 @@ fn interaction(bin: &Path, lines: &[String]) -> Vec<Vec<f64>> {
         .stderr(Stdio::piped())
         .spawn()
         .expect("the oracle runs");
-    child.stdin.take().unwrap().write_all(lines.join("\n").as_bytes()).unwrap();
+    // Written from a thread: the oracle answers as it reads, and a full stdout pipe would
+    // otherwise block it while this side still writes.
+    let mut stdin = child.stdin.take().unwrap();
+    let text = lines.join("\n");
+    let writer = std::thread::spawn(move || stdin.write_all(text.as_bytes()));
     let out = child.wait_with_output().unwrap();
+    writer.join().unwrap().unwrap();
     assert!(out.status.success(), "visp_oracle interaction: {}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8(out.stdout).unwrap();
     let answers: Vec<Vec<f64>> = text

@@ -9,12 +9,17 @@ use vs6d_sim::sim::{plan, run_stem};
 
 use crate::arg;
 use crate::errors::{argument, to_py};
-use crate::scenario_input::load_given;
+use crate::scenario_input::{kinematic_text, load_given};
 
 /// The scenario checked, as JSON text; raises the scenario's error otherwise.
 /// Arguments: kind, value, base (as for `run`).
 pub fn check(py: Python<'_>, args: &Bound<'_, PyTuple>) -> PyResult<Py<PyAny>> {
     let (kind, value, base): (String, String, Option<String>) = (arg(args, 0)?, arg(args, 1)?, arg(args, 2)?);
+    if let Some((path, text)) = kinematic_text(&kind, &value, base.as_deref()) {
+        let spec = vs6d_sim::kinematic::load_kinematic(&path, &text).map_err(to_py)?;
+        let text = serde_json::to_string(&spec.check_report()).map_err(|e| argument("check", e))?;
+        return Ok(text.into_pyobject(py)?.into_any().unbind());
+    }
     let scenario = load_given(py, &kind, &value, base.as_deref())?;
     let (solved, runs) = py
         .detach(|| -> vs6d_sim::Result<_> {

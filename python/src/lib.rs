@@ -32,11 +32,15 @@ fn registered_laws(py: Python<'_>, _args: &Bound<'_, PyTuple>) -> PyResult<Py<Py
     Ok(vs6d_sim::laws::registry::names().into_pyobject(py)?.into_any().unbind())
 }
 
-/// The scenario files directly in a folder, as `make` and the golden test find them (the
-/// `*.toml` files no other file there includes), sorted: list of paths.
+/// The scenario files directly in a folder (the `*.toml` files no other file there includes:
+/// the arm scenarios `make` and the golden test find, and the kinematic ones), sorted: list
+/// of paths.
 fn scenario_files(py: Python<'_>, args: &Bound<'_, PyTuple>) -> PyResult<Py<PyAny>> {
     let dir: std::path::PathBuf = arg(args, 0)?;
-    let files = vs6d_sim::scenario::scenario_files(&dir).map_err(errors::to_py)?;
+    let mut files = vs6d_sim::scenario::scenario_files(&dir).map_err(errors::to_py)?;
+    // The kinematic scenarios ([plant] kind = "kinematic") run by name too.
+    files.extend(vs6d_sim::scenario::kinematic_files(&dir).map_err(errors::to_py)?);
+    files.sort();
     let files: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
     Ok(files.into_pyobject(py)?.into_any().unbind())
 }

@@ -53,6 +53,13 @@ def test_marker_in_camera_and_camera_twist_agree_with_visp(interaction: str) -> 
     assert np.abs(run.marker_in_camera[:, :3] - rows[:, 8:11]).max() <= 1e-9
 
 
+def test_check_and_the_packaged_name() -> None:
+    checked = vs6d_sim.check(SCENARIO)
+    assert checked["plant"] == "kinematic" and checked["rig"] == "mono"
+    assert checked["runs"] == ["ibvs", "ibvs-desired", "ibvs-mean", "pbvs"]
+    assert "visp_ibvs_4pts" in vs6d_sim.scenarios()
+
+
 def test_the_scenario_runs_given_as_a_dict() -> None:
     table = tomllib.loads(SCENARIO.read_text())
     table["laws"] = ["pbvs"]

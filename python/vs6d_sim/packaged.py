@@ -31,8 +31,9 @@ def data_dir() -> Path:
 
 def scenarios() -> list[str]:
     """The packaged scenarios' names, sorted: the ``*.toml`` files of ``scenarios/`` that no
-    other file there includes (``common.toml`` is a shared part, not a scenario), as ``make``
-    and the golden test find them. Each runs by name: ``vs6d_sim.run(name)``."""
+    other file there includes (``common.toml`` is a shared part, not a scenario): the arm
+    scenarios ``make`` and the golden test find, and the kinematic ones
+    (``[plant] kind = "kinematic"``). Each runs by name: ``vs6d_sim.run(name)``."""
     return [Path(f).stem for f in _native.scenario_files(str(data_dir() / "scenarios"))]
 
 

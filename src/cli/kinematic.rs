@@ -7,12 +7,12 @@ use std::time::Instant;
 
 use anyhow::Context;
 use rayon::prelude::*;
-use serde_json::json;
 use vs6d_sim::kinematic::{
     encode_kinematic, load_kinematic, recording_metadata, simulate_kinematic, KinematicRun,
     KinematicScenario, KinematicSummary,
 };
-use vs6d_sim::laws::registry;
+use vs6d_sim::laws::registry::{self, LawSettings};
+use vs6d_sim::plot::{draw_kinematic, kinematic_file_name, KinematicCurves};
 use vs6d_sim::record::write_atomically;
 use vs6d_sim::sim::run_stem;
 
@@ -28,15 +28,7 @@ pub fn check(args: &CheckArgs, text: &str) -> anyhow::Result<()> {
     let spec = load(&args.scenario, text)?;
     let runs: Vec<String> = spec.law_runs().iter().map(|(l, v, _)| run_stem(l, v)).collect();
     if args.json {
-        let out = json!({
-            "scenario": spec.name,
-            "plant": "kinematic",
-            "rig": spec.rig().kind(),
-            "iterations": spec.iterations(),
-            "runs": runs,
-            "resolved": spec,
-        });
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        println!("{}", serde_json::to_string_pretty(&spec.check_report())?);
         return Ok(());
     }
     let mount = serde_json::to_value(spec.rig.mount)?;
@@ -76,16 +68,7 @@ pub fn run(args: &RunArgs, text: &str) -> anyhow::Result<()> {
     let (pool, jobs) = super::args::thread_pool(args.jobs)?;
     prepare_output_dir(&out)?;
     let plan = spec.law_runs();
-    for name in std::iter::once("summary.json".to_string())
-        .chain(plan.iter().map(|(l, v, _)| format!("{}.mcap", run_stem(l, v))))
-    {
-        match std::fs::remove_file(out.join(&name)) {
-            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-                anyhow::bail!("{}: cannot remove the earlier output: {e}", out.join(name).display())
-            }
-            _ => {}
-        }
-    }
+    clear_outputs(&out, &spec, &plan)?;
     eprintln!(
         "{}: {} kinematic runs of {} iterations on {jobs} threads → {}",
         spec.name,
@@ -110,6 +93,7 @@ pub fn run(args: &RunArgs, text: &str) -> anyhow::Result<()> {
             write_atomically(&path, &bytes).with_context(|| format!("{}: cannot write", path.display()))?;
         }
     }
+    let figures = draw_kinematic(&spec.name, &runs.iter().map(curves).collect::<Vec<_>>(), &out)?;
     let summary = KinematicSummary::of(&spec, &runs);
     let path = out.join("summary.json");
     write_atomically(&path, summary.to_json()?.as_bytes())
@@ -120,6 +104,37 @@ pub fn run(args: &RunArgs, text: &str) -> anyhow::Result<()> {
         runs.len(),
         started.elapsed().as_secs_f64()
     );
+    print_runs(&summary);
+    println!("summary: {}", path.display());
+    for f in figures {
+        println!("figure: {}", f.display());
+    }
+    Ok(())
+}
+
+/// Remove what this batch writes, left by an earlier one: an interrupted run must not leave
+/// an older file looking like its result.
+fn clear_outputs(
+    out: &Path,
+    spec: &KinematicScenario,
+    plan: &[(String, String, LawSettings)],
+) -> anyhow::Result<()> {
+    for name in ["summary.json".to_string(), kinematic_file_name(&spec.name)]
+        .into_iter()
+        .chain(plan.iter().map(|(l, v, _)| format!("{}.mcap", run_stem(l, v))))
+    {
+        match std::fs::remove_file(out.join(&name)) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                anyhow::bail!("{}: cannot remove the earlier output: {e}", out.join(name).display())
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// One line per run: status, iterations, final error, convergence time, peak speeds.
+fn print_runs(summary: &KinematicSummary) {
     println!(
         "  {:<16} {:<14} {:>6} {:>12} {:>10} {:>10} {:>9}",
         "run", "status", "iters", "final (px)", "t_conv (s)", "peak m/s", "peak °/s"
@@ -139,6 +154,25 @@ pub fn run(args: &RunArgs, text: &str) -> anyhow::Result<()> {
             println!("    stopped: {why}");
         }
     }
-    println!("summary: {}", path.display());
-    Ok(())
+}
+
+/// A run's curves for the figure.
+fn curves(run: &KinematicRun) -> KinematicCurves {
+    let start = run.samples.first().map(|s| s.world_from_body.translation.vector);
+    KinematicCurves {
+        law: run.law.clone(),
+        variant: run.variant.clone(),
+        t: run.samples.iter().map(|s| s.t).collect(),
+        error_px: run.samples.iter().map(|s| s.pixel_error_px).collect(),
+        speed_m_s: run
+            .samples
+            .iter()
+            .map(|s| s.camera_twist.fixed_rows::<3>(0).norm() * s.saturation)
+            .collect(),
+        excursion_m: run
+            .samples
+            .iter()
+            .map(|s| start.map_or(0.0, |p| (s.world_from_body.translation.vector - p).norm()))
+            .collect(),
+    }
 }

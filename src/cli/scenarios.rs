@@ -4,7 +4,8 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use vs6d_sim::scenario::{load, scenario_files, SCENARIO_DIR};
+use vs6d_sim::kinematic::load_kinematic;
+use vs6d_sim::scenario::{kinematic_files, load, scenario_files, SCENARIO_DIR};
 
 /// Arguments of `vs6d-sim scenarios`.
 #[derive(Debug, Args)]
@@ -21,11 +22,20 @@ pub struct ScenariosArgs {
 }
 
 /// Run the subcommand.
+/// The arm scenarios first, then the kinematic ones (`[plant] kind = "kinematic"`).
 pub fn run(args: &ScenariosArgs) -> anyhow::Result<()> {
     for file in scenario_files(&args.dir)? {
         if args.describe {
             let scenario = load(&file)?;
             println!("{}\t{}", file.display(), scenario.spec.description);
+        } else {
+            println!("{}", file.display());
+        }
+    }
+    for file in kinematic_files(&args.dir)? {
+        if args.describe {
+            let text = std::fs::read_to_string(&file)?;
+            println!("{}\t{}", file.display(), load_kinematic(&file, &text)?.description);
         } else {
             println!("{}", file.display());
         }

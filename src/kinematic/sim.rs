@@ -75,10 +75,9 @@ fn camera_twist(
 
 /// The largest distance between seen corners and the goal's (px); +∞ if one is missing.
 fn pixel_error(obs: &StereoObservation, goal: &StereoObservation, mono: bool) -> f64 {
-    let sides: &[(&[Option<Vector2<f64>>; 4], &[Option<Vector2<f64>>; 4])] =
-        if mono { &[(&obs.left, &goal.left)] } else { &[(&obs.left, &goal.left), (&obs.right, &goal.right)] };
+    let sides = [(&obs.left, &goal.left), (&obs.right, &goal.right)];
     let mut worst: f64 = 0.0;
-    for (now, want) in sides {
+    for (now, want) in sides.iter().take(if mono { 1 } else { 2 }) {
         for (a, b) in now.iter().zip(want.iter()) {
             match (a, b) {
                 (Some(a), Some(b)) => worst = worst.max((a - b).norm()),

@@ -11,7 +11,7 @@ use crate::error::{Error, Result};
 use crate::field_check::{fail, positive, FieldCheck};
 use crate::laws::registry::{self, LawSettings};
 use crate::scenario::LawVariantsSpec;
-use crate::vision::{Camera, Marker, StereoRig};
+use crate::vision::{observe, Camera, Marker, PixelNoise, StereoRig};
 
 /// The whole file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -209,6 +209,20 @@ impl KinematicScenario {
         runs
     }
 
+    /// What `vs6d-sim check --json` prints of it: name, plant, rig, iterations, run names and
+    /// the resolved scenario.
+    pub fn check_report(&self) -> serde_json::Value {
+        let runs: Vec<String> = self.law_runs().iter().map(|(l, v, _)| crate::sim::run_stem(l, v)).collect();
+        serde_json::json!({
+            "scenario": self.name,
+            "plant": "kinematic",
+            "rig": self.rig().kind(),
+            "iterations": self.iterations(),
+            "runs": runs,
+            "resolved": self,
+        })
+    }
+
     /// What serde's types cannot say: positive numbers, known laws, a stereo rig for a law
     /// that needs one.
     pub fn check(&self) -> FieldCheck {
@@ -247,6 +261,25 @@ impl KinematicScenario {
             return fail("laws", "the list is empty");
         }
         let rig = self.rig();
+        let marker = self.marker();
+        for (field, pose) in [
+            ("kinematic.initial_camera_from_marker", &self.kinematic.initial_camera_from_marker),
+            ("kinematic.desired_camera_from_marker", &self.kinematic.desired_camera_from_marker),
+        ] {
+            let obs = observe(&rig, &marker, &pose_from_visp(pose), &mut PixelNoise::none());
+            let sides = if rig.mono { 1 } else { 2 };
+            for (side, px) in [("left", &obs.left), ("right", &obs.right)].into_iter().take(sides) {
+                if let Some(k) = px.iter().position(Option::is_none) {
+                    return fail(
+                        field,
+                        format!(
+                            "corner {} of the marker is not in the {side} camera's image at this pose",
+                            k + 1
+                        ),
+                    );
+                }
+            }
+        }
         for (i, name) in self.laws.iter().enumerate() {
             let Some(law) = registry::build(name, &self.law_settings) else {
                 return fail(

@@ -67,6 +67,9 @@ pub struct KinematicSummary {
     pub arm_fields: String,
     /// One entry per run, in plan order.
     pub runs: Vec<KinematicRunSummary>,
+    /// The claims' verdicts: none yet (a kinematic scenario has no `[[claims]]`); present so
+    /// that the report reads this summary as any other.
+    pub claims: Vec<serde_json::Value>,
 }
 
 /// The summary of one run.
@@ -128,6 +131,7 @@ impl KinematicSummary {
             rig: spec.rig().kind().to_string(),
             arm_fields: NO_ARM.to_string(),
             runs: runs.iter().map(|r| summarize(spec, r)).collect(),
+            claims: Vec::new(),
         }
     }
 

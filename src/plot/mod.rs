@@ -14,6 +14,7 @@ pub(crate) mod fig8;
 pub(crate) mod fig9;
 mod figure;
 mod image;
+mod kinematic;
 mod legend;
 pub(crate) mod panels;
 mod rates;
@@ -25,5 +26,6 @@ mod stroke;
 mod style;
 
 pub use figure::{draw_all, figure_of, wants};
+pub use kinematic::{draw_kinematic, kinematic_file_name, KinematicCurves};
 pub use rates::{draw_failure_map, draw_rate_chart, FailedRuns, RateBin, RateCurve};
 pub use style::{law_look, run_label, run_look};
