@@ -25,8 +25,9 @@ def oracle() -> Path:
     return binary
 
 
-def visp_rows(interaction: str) -> np.ndarray:
-    out = subprocess.run([str(oracle()), "ibvs4pts", "--interaction", interaction], capture_output=True, text=True, check=True)
+def visp_rows(interaction: str, iterations: int) -> np.ndarray:
+    command = [str(oracle()), "ibvs4pts", "--interaction", interaction, "--iters", str(iterations)]
+    out = subprocess.run(command, capture_output=True, text=True, check=True)
     lines = [line for line in out.stdout.splitlines() if not line.startswith("#")][1:]
     return np.array([[float(x) for x in line.split(",")] for line in lines])
 
@@ -36,8 +37,10 @@ def test_a_kinematic_run_has_the_marker_in_the_camera_and_the_camera_twist() -> 
     assert result.summary["plant"] == "kinematic"
     assert {r["status"] for r in result.summary["runs"]} == {"converged"}
     ibvs = result.run("ibvs")
-    assert ibvs.marker_in_camera.shape == (150, 7) and ibvs.camera_twist.shape == (150, 6)
+    # 20 s of 0.04 s law periods: one row per law tick.
+    assert ibvs.marker_in_camera.shape == (500, 7) and ibvs.camera_twist.shape == (500, 6)
     assert not hasattr(ibvs, "q"), "a kinematic run has no joints"
+    assert list(ibvs.arrays) == [k for k in vs6d_sim.result.ARRAYS if k not in vs6d_sim.result.ARM_ONLY]
     # The first row is the scenario's initial cMo.
     np.testing.assert_allclose(ibvs.marker_in_camera[0, :3], [0.15, -0.1, 1.0], atol=1e-15)
     frame = ibvs.to_pandas()
@@ -46,9 +49,10 @@ def test_a_kinematic_run_has_the_marker_in_the_camera_and_the_camera_twist() -> 
 
 @pytest.mark.parametrize("interaction", ["current", "desired", "mean"])
 def test_marker_in_camera_and_camera_twist_agree_with_visp(interaction: str) -> None:
-    rows = visp_rows(interaction)
     result = vs6d_sim.run(SCENARIO, laws=["ibvs"], jobs=1)
     run = result.run("ibvs", "nominal" if interaction == "current" else interaction)
+    rows = visp_rows(interaction, len(run.t))
+    assert rows.shape[0] == len(run.t)
     assert np.abs(run.camera_twist - rows[:, 1:7]).max() <= 1e-9
     assert np.abs(run.marker_in_camera[:, :3] - rows[:, 8:11]).max() <= 1e-9
 
@@ -65,4 +69,4 @@ def test_the_scenario_runs_given_as_a_dict() -> None:
     table["laws"] = ["pbvs"]
     result = vs6d_sim.run(table, base=SCENARIO)
     assert [r["law"] for r in result.summary["runs"]] == ["pbvs"]
-    assert result.run("pbvs").camera_twist.shape == (150, 6)
+    assert result.run("pbvs").camera_twist.shape == (500, 6)

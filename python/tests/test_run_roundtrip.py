@@ -15,7 +15,7 @@ def test_summary_and_recordings_round_trip(tmp_path):
     for run, summary in zip(r.runs, r.summary["runs"]):
         assert run is not None
         assert (run.law, run.variant) == (summary["law"], summary["variant"])
-        assert list(run.arrays) == list(vs6d_sim.result.ARRAYS)
+        assert list(run.arrays) == [k for k in vs6d_sim.result.ARRAYS if k not in vs6d_sim.result.KINEMATIC_ONLY]
         rec = vs6d_sim.read_recording(tmp_path / f"{run.name}.mcap")
         meta = rec["metadata"]["vs6d-sim"]
         assert (meta["law"], meta["variant"], meta["scenario"]) == (run.law, run.variant, "test1_large_motion")

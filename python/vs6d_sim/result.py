@@ -37,6 +37,9 @@ ARRAYS = {
     "body_pose": "kinematic runs: the moving body (camera eye-in-hand, marker eye-to-hand) in the world, x y z qx qy qz qw, (n, 7)",
 }
 
+#: The arrays only a kinematic run has.
+KINEMATIC_ONLY = ["marker_in_camera", "camera_twist", "saturation", "pixel_error_px", "body_pose"]
+
 #: The arrays only an arm run has (a kinematic run has no joints, torques or controller).
 ARM_ONLY = ["q", "qd", "tau", "tau_command", "qd_r", "marker_position", "marker_orientation", "twist", "xdot_r", "command_ratio", "goal"]
 

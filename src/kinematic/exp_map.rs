@@ -74,6 +74,9 @@ mod tests {
         // And a small rotation takes the series branch without a jump.
         let tiny = Vector6::new(0.1, 0.0, 0.0, 0.0, 0.0, 1e-4);
         let a = exp_twist(&tiny, 1.0);
-        assert!((a.translation.vector - Vector3::new(0.1, 0.5e-5, 0.0)).norm() < 1e-12);
+        // The exact screw motion: a circle of radius 0.1/θ, θ = 1e-4.
+        let th: f64 = 1e-4;
+        let exact = Vector3::new(0.1 * th.sin() / th, 0.1 * (1.0 - th.cos()) / th, 0.0);
+        assert!((a.translation.vector - exact).norm() < 1e-12, "{} vs {exact}", a.translation.vector);
     }
 }
