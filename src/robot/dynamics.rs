@@ -8,53 +8,53 @@
 use nalgebra::{Isometry3, Vector3};
 
 use super::kinematics::parent_from_link;
-use super::model::{RobotModel, DOF};
+use super::model::RobotModel;
 use super::spatial::{Force, Motion, SpatialInertia};
-use super::{JointMatrix, JointVector};
+use super::{JointMatrixN, JointVectorN};
 use crate::error::{Error, Result};
 
 /// Per-link quantities of one forward pass, shared by the dynamics and the regressor.
 #[derive(Debug, Clone)]
-pub struct ForwardPass {
+pub struct ForwardPass<const N: usize> {
     /// parent_from_link for each link.
-    pub parent_from: [Isometry3<f64>; DOF],
+    pub parent_from: [Isometry3<f64>; N],
     /// Actual link velocity V_i (link frame).
-    pub vel: [Motion; DOF],
+    pub vel: [Motion; N],
     /// Reference link velocity V_r,i (link frame).
-    pub vel_ref: [Motion; DOF],
+    pub vel_ref: [Motion; N],
     /// Reference link acceleration A_r,i including the gravity offset (link frame).
-    pub acc_ref: [Motion; DOF],
+    pub acc_ref: [Motion; N],
 }
 
 /// The forward (base → tip) pass: link velocities and reference accelerations.
 /// With `gravity` the base is given the acceleration −g, which adds g(q) to the torques.
-pub fn forward_pass(
+pub fn forward_pass<const N: usize>(
     model: &RobotModel,
-    q: &JointVector,
-    qd: &JointVector,
-    qd_ref: &JointVector,
-    qdd_ref: &JointVector,
+    q: &JointVectorN<N>,
+    qd: &JointVectorN<N>,
+    qd_ref: &JointVectorN<N>,
+    qdd_ref: &JointVectorN<N>,
     gravity: bool,
-) -> ForwardPass {
+) -> ForwardPass<N> {
     let parent_from = std::array::from_fn(|i| parent_from_link(model, i, q[i]));
     forward_pass_with(model, &parent_from, qd, qd_ref, qdd_ref, gravity)
 }
 
 /// [`forward_pass`] with each link's `parent_from_link` already computed (the plant shares
 /// them between M(q) and the bias torques).
-pub fn forward_pass_with(
+pub fn forward_pass_with<const N: usize>(
     model: &RobotModel,
-    parent_from: &[Isometry3<f64>; DOF],
-    qd: &JointVector,
-    qd_ref: &JointVector,
-    qdd_ref: &JointVector,
+    parent_from: &[Isometry3<f64>; N],
+    qd: &JointVectorN<N>,
+    qd_ref: &JointVectorN<N>,
+    qdd_ref: &JointVectorN<N>,
     gravity: bool,
-) -> ForwardPass {
+) -> ForwardPass<N> {
     let mut out = ForwardPass {
         parent_from: *parent_from,
-        vel: [Motion::default(); DOF],
-        vel_ref: [Motion::default(); DOF],
-        acc_ref: [Motion::default(); DOF],
+        vel: [Motion::default(); N],
+        vel_ref: [Motion::default(); N],
+        acc_ref: [Motion::default(); N],
     };
     let g = if gravity { -model.gravity } else { Vector3::zeros() };
     let (mut v, mut v_r, mut a_r) =
@@ -72,14 +72,14 @@ pub fn forward_pass_with(
 }
 
 /// M(q)·q̈_r + C(q, q̇)·q̇_r (+ g(q) with `gravity`), with the skew-consistent C.
-pub fn rnea_reference(
+pub fn rnea_reference<const N: usize>(
     model: &RobotModel,
-    q: &JointVector,
-    qd: &JointVector,
-    qd_ref: &JointVector,
-    qdd_ref: &JointVector,
+    q: &JointVectorN<N>,
+    qd: &JointVectorN<N>,
+    qd_ref: &JointVectorN<N>,
+    qdd_ref: &JointVectorN<N>,
     gravity: bool,
-) -> JointVector {
+) -> JointVectorN<N> {
     let fp = forward_pass(model, q, qd, qd_ref, qdd_ref, gravity);
     let inertias =
         std::array::from_fn(|i| SpatialInertia::from_parameters(&model.joints[i].inertial.parameters()));
@@ -88,15 +88,15 @@ pub fn rnea_reference(
 
 /// The backward (tip → base) pass of [`rnea_reference`] after its forward pass `fp`, with
 /// each link's spatial inertia about its frame origin in `inertias`.
-pub fn backward_pass(
+pub fn backward_pass<const N: usize>(
     model: &RobotModel,
-    inertias: &[SpatialInertia; DOF],
-    fp: &ForwardPass,
-    qdd_ref: &JointVector,
-) -> JointVector {
-    let mut tau = JointVector::zeros();
+    inertias: &[SpatialInertia; N],
+    fp: &ForwardPass<N>,
+    qdd_ref: &JointVectorN<N>,
+) -> JointVectorN<N> {
+    let mut tau = JointVectorN::<N>::zeros();
     let mut carried = Force::default();
-    for i in (0..DOF).rev() {
+    for i in (0..N).rev() {
         let g = inertias[i];
         let (v, v_r) = (fp.vel[i], fp.vel_ref[i]);
         let wrench = g.apply(&fp.acc_ref[i]) + g.apply(&v.cross(&v_r)) + v.cross_force(&g.apply(&v_r));
@@ -107,33 +107,40 @@ pub fn backward_pass(
     tau
 }
 
+/// The j-th unit joint vector.
+fn unit<const N: usize>(j: usize) -> JointVectorN<N> {
+    let mut e = JointVectorN::<N>::zeros();
+    e[j] = 1.0;
+    e
+}
+
 /// Inverse dynamics τ = M(q)q̈ + C(q, q̇)q̇ + g(q).
-pub fn inverse_dynamics(
+pub fn inverse_dynamics<const N: usize>(
     model: &RobotModel,
-    q: &JointVector,
-    qd: &JointVector,
-    qdd: &JointVector,
-) -> JointVector {
+    q: &JointVectorN<N>,
+    qd: &JointVectorN<N>,
+    qdd: &JointVectorN<N>,
+) -> JointVectorN<N> {
     rnea_reference(model, q, qd, qd, qdd, true)
 }
 
 /// Gravity torques g(q).
-pub fn gravity_torque(model: &RobotModel, q: &JointVector) -> JointVector {
-    let z = JointVector::zeros();
+pub fn gravity_torque<const N: usize>(model: &RobotModel, q: &JointVectorN<N>) -> JointVectorN<N> {
+    let z = JointVectorN::<N>::zeros();
     rnea_reference(model, q, &z, &z, &z, true)
 }
 
 /// Bias torques C(q, q̇)q̇ + g(q).
-pub fn bias_torque(model: &RobotModel, q: &JointVector, qd: &JointVector) -> JointVector {
-    rnea_reference(model, q, qd, qd, &JointVector::zeros(), true)
+pub fn bias_torque<const N: usize>(model: &RobotModel, q: &JointVectorN<N>, qd: &JointVectorN<N>) -> JointVectorN<N> {
+    rnea_reference(model, q, qd, qd, &JointVectorN::<N>::zeros(), true)
 }
 
 /// The joint-space mass matrix M(q), column by column from RNEA.
-pub fn mass_matrix(model: &RobotModel, q: &JointVector) -> JointMatrix {
-    let z = JointVector::zeros();
-    let mut m = JointMatrix::zeros();
-    for j in 0..DOF {
-        let col = rnea_reference(model, q, &z, &z, &JointVector::ith(j, 1.0), false);
+pub fn mass_matrix<const N: usize>(model: &RobotModel, q: &JointVectorN<N>) -> JointMatrixN<N> {
+    let z = JointVectorN::<N>::zeros();
+    let mut m = JointMatrixN::<N>::zeros();
+    for j in 0..N {
+        let col = rnea_reference(model, q, &z, &z, &unit::<N>(j), false);
         m.set_column(j, &col);
     }
     // RNEA columns are symmetric to rounding; make it exact.
@@ -142,10 +149,10 @@ pub fn mass_matrix(model: &RobotModel, q: &JointVector) -> JointMatrix {
 
 /// The diagonal of M(q) in O(n): M_jj = s_jᵀ I^c_j s_j with the composite inertia I^c_j of
 /// links j..n about joint j (composite-rigid-body recursion), without the rest of M.
-pub fn mass_matrix_diagonal(model: &RobotModel, q: &JointVector) -> JointVector {
-    let mut diag = JointVector::zeros();
+pub fn mass_matrix_diagonal<const N: usize>(model: &RobotModel, q: &JointVectorN<N>) -> JointVectorN<N> {
+    let mut diag = JointVectorN::<N>::zeros();
     let mut composite: Option<SpatialInertia> = None;
-    for i in (0..DOF).rev() {
+    for i in (0..N).rev() {
         let own = SpatialInertia::from_parameters(&model.joints[i].inertial.parameters());
         let c = match composite {
             Some(outer) => own + outer.to_parent(&parent_from_link(model, i + 1, q[i + 1])),
@@ -159,22 +166,22 @@ pub fn mass_matrix_diagonal(model: &RobotModel, q: &JointVector) -> JointVector 
 }
 
 /// The Coriolis/centrifugal matrix C(q, q̇) of the skew-consistent factorisation.
-pub fn coriolis_matrix(model: &RobotModel, q: &JointVector, qd: &JointVector) -> JointMatrix {
-    let z = JointVector::zeros();
-    let mut c = JointMatrix::zeros();
-    for j in 0..DOF {
-        c.set_column(j, &rnea_reference(model, q, qd, &JointVector::ith(j, 1.0), &z, false));
+pub fn coriolis_matrix<const N: usize>(model: &RobotModel, q: &JointVectorN<N>, qd: &JointVectorN<N>) -> JointMatrixN<N> {
+    let z = JointVectorN::<N>::zeros();
+    let mut c = JointMatrixN::<N>::zeros();
+    for j in 0..N {
+        c.set_column(j, &rnea_reference(model, q, qd, &unit::<N>(j), &z, false));
     }
     c
 }
 
 /// Forward dynamics q̈ = M(q)⁻¹(τ − C(q, q̇)q̇ − g(q)); an error when M is not positive definite.
-pub fn forward_dynamics(
+pub fn forward_dynamics<const N: usize>(
     model: &RobotModel,
-    q: &JointVector,
-    qd: &JointVector,
-    tau: &JointVector,
-) -> Result<JointVector> {
+    q: &JointVectorN<N>,
+    qd: &JointVectorN<N>,
+    tau: &JointVectorN<N>,
+) -> Result<JointVectorN<N>> {
     let m = mass_matrix(model, q);
     let chol = m.cholesky().ok_or_else(|| Error::Singular {
         what: "mass matrix M(q)".into(),
@@ -204,7 +211,7 @@ mod tests {
         for case in 0..20 {
             let q = JointVector::from_fn(|_, _| 3.0 * (2.0 * rng.uniform() - 1.0));
             let (got, expected) = (mass_matrix_diagonal(&model, &q), mass_matrix(&model, &q).diagonal());
-            for j in 0..DOF {
+            for j in 0..crate::robot::DOF {
                 let err = (got[j] - expected[j]).abs() / expected[j].abs();
                 assert!(
                     err < 1e-12,

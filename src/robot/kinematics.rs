@@ -1,9 +1,12 @@
 //! Forward kinematics and geometric Jacobians in the base frame.
 
-use nalgebra::{Isometry3, Matrix6, Point3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Point3, SMatrix, Translation3, UnitQuaternion, Vector3};
 
-use super::model::{FixedFrame, RobotModel, DOF};
-use super::JointVector;
+use super::model::{FixedFrame, RobotModel};
+use super::JointVectorN;
+
+/// A 6×N geometric Jacobian [v; ω] (for the TX90, N = 6: a `Matrix6`).
+pub type FrameJacobian<const N: usize = { super::DOF }> = SMatrix<f64, 6, N>;
 
 /// Pose of link `i`'s frame in its parent link's frame at joint angle `q_i`.
 pub fn parent_from_link(model: &RobotModel, i: usize, q_i: f64) -> Isometry3<f64> {
@@ -12,9 +15,9 @@ pub fn parent_from_link(model: &RobotModel, i: usize, q_i: f64) -> Isometry3<f64
         * Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_axis_angle(&j.axis, q_i))
 }
 
-/// Poses of the six moving links in the base frame (`base_from_link_i`).
-pub fn link_poses(model: &RobotModel, q: &JointVector) -> [Isometry3<f64>; DOF] {
-    let mut poses = [Isometry3::identity(); DOF];
+/// Poses of the N moving links in the base frame (`base_from_link_i`).
+pub fn link_poses<const N: usize>(model: &RobotModel, q: &JointVectorN<N>) -> [Isometry3<f64>; N] {
+    let mut poses = [Isometry3::identity(); N];
     let mut base_from = Isometry3::identity();
     for (i, pose) in poses.iter_mut().enumerate() {
         base_from *= parent_from_link(model, i, q[i]);
@@ -24,20 +27,20 @@ pub fn link_poses(model: &RobotModel, q: &JointVector) -> [Isometry3<f64>; DOF] 
 }
 
 /// Pose of a fixed frame in the base frame, given the link poses.
-pub fn frame_pose(poses: &[Isometry3<f64>; DOF], frame: &FixedFrame) -> Isometry3<f64> {
+pub fn frame_pose<const N: usize>(poses: &[Isometry3<f64>; N], frame: &FixedFrame) -> Isometry3<f64> {
     poses[frame.link] * frame.link_from_frame
 }
 
 /// Geometric Jacobian [v; ω] (base frame) of the point `point_in_link` fixed to link `link`:
 /// v is that point's velocity, ω the link's angular velocity.
-pub fn jacobian_at(
+pub fn jacobian_at<const N: usize>(
     model: &RobotModel,
-    poses: &[Isometry3<f64>; DOF],
+    poses: &[Isometry3<f64>; N],
     link: usize,
     point_in_link: &Vector3<f64>,
-) -> Matrix6<f64> {
+) -> FrameJacobian<N> {
     let p = poses[link] * Point3::from(*point_in_link);
-    let mut jac = Matrix6::zeros();
+    let mut jac = FrameJacobian::<N>::zeros();
     for (i, pose) in poses.iter().enumerate().take(link + 1) {
         let z = pose.rotation * model.joints[i].axis.into_inner();
         let o = pose.translation.vector;
@@ -49,6 +52,10 @@ pub fn jacobian_at(
 }
 
 /// Geometric Jacobian at the origin of a fixed frame.
-pub fn frame_jacobian(model: &RobotModel, poses: &[Isometry3<f64>; DOF], frame: &FixedFrame) -> Matrix6<f64> {
+pub fn frame_jacobian<const N: usize>(
+    model: &RobotModel,
+    poses: &[Isometry3<f64>; N],
+    frame: &FixedFrame,
+) -> FrameJacobian<N> {
     jacobian_at(model, poses, frame.link, &frame.link_from_frame.translation.vector)
 }

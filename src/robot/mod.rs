@@ -23,9 +23,9 @@ pub use friction_regressor::{
     coulomb_index, friction_products, model_friction, smoothed_sign, viscous_index, FrictionParameters,
 };
 pub use ik::{solve_all, solve_branch, IkBranch};
-pub use joints::{wrap_angle, JointMatrix, JointVector};
-pub use kinematics::{frame_jacobian, frame_pose, jacobian_at, link_poses, parent_from_link};
+pub use joints::{wrap_angle, JointMatrix, JointMatrixN, JointVector, JointVectorN};
+pub use kinematics::{frame_jacobian, frame_pose, jacobian_at, link_poses, parent_from_link, FrameJacobian};
 pub use model::FixedFrame;
-pub use model::{Inertial, Joint, RobotModel, DOF};
-pub use regressor::{regressor, regressor_products, ParameterVector, N_PARAMS};
+pub use model::{Inertial, Joint, RobotModel, DOF, SUPPORTED_DOF};
+pub use regressor::{parameter_count, regressor, regressor_products, ParameterVector, RegressorProducts, N_PARAMS};
 pub use spatial::{Motion, SpatialInertia};

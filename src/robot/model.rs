@@ -1,12 +1,16 @@
-//! The robot description: a serial chain of six revolute joints (read from a URDF by
-//! `urdf.rs`).
+//! The robot description: a serial chain of revolute joints (read from a URDF by `urdf.rs`),
+//! six for the TX90 and the UR5, seven for the Panda.
 
 use nalgebra::{Isometry3, Matrix3, Unit, Vector3};
 
 use crate::error::{Error, Result};
 
-/// Number of actuated joints.
+/// Number of actuated joints of the TX90, the default arm: the default N of
+/// [`super::JointVector`] and of every type sized by the joints.
 pub const DOF: usize = 6;
+
+/// The joint counts the crate is monomorphised for (dispatched once, where an arm is loaded).
+pub const SUPPORTED_DOF: [usize; 2] = [6, 7];
 
 /// Mass properties of one rigid body, in that body's frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -111,25 +115,47 @@ pub struct FixedFrame {
     pub link_from_frame: Isometry3<f64>,
 }
 
-/// The whole robot: a fixed base and six revolute joints in series.
+/// The whole robot: a fixed base and its revolute joints in series.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RobotModel {
     /// Robot name in the URDF.
     pub name: String,
     /// Name of the fixed root link.
     pub base_link: String,
-    /// The six joints, base to tip.
+    /// The joints, base to tip.
     pub joints: Vec<Joint>,
     /// Fixed frames found on the chain (e.g. `flange`, `marker`).
     pub frames: Vec<FixedFrame>,
+    /// Joints off the chain locked at q = 0 and merged into the link they hang from (a
+    /// gripper's prismatic fingers); empty for the TX90.
+    pub locked_joints: Vec<String>,
     /// Gravity in the base frame (m/s²).
     pub gravity: Vector3<f64>,
 }
 
 impl RobotModel {
+    /// Number of actuated joints.
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// An error unless the arm has exactly N joints (`what` names the caller).
+    pub fn check_dof<const N: usize>(&self, what: &str) -> Result<()> {
+        if self.dof() == N {
+            Ok(())
+        } else {
+            Err(Error::SizeMismatch { what: format!("{what}: joints of robot {}", self.name), input: self.dof(), required: N })
+        }
+    }
+
     /// Each joint's armature (kg·m²).
     pub fn armature(&self) -> super::JointVector {
-        super::JointVector::from_iterator(self.joints.iter().map(|j| j.armature))
+        self.armature_of()
+    }
+
+    /// Each joint's armature (kg·m²), for an arm of N joints.
+    pub fn armature_of<const N: usize>(&self) -> super::JointVectorN<N> {
+        super::JointVectorN::<N>::from_iterator(self.joints.iter().map(|j| j.armature))
     }
 
     /// The fixed frame called `name`.
@@ -139,9 +165,14 @@ impl RobotModel {
 
     /// Lower and upper limits as joint vectors.
     pub fn limits(&self) -> (super::JointVector, super::JointVector) {
+        self.limits_of()
+    }
+
+    /// Lower and upper limits as joint vectors, for an arm of N joints.
+    pub fn limits_of<const N: usize>(&self) -> (super::JointVectorN<N>, super::JointVectorN<N>) {
         (
-            super::JointVector::from_iterator(self.joints.iter().map(|j| j.lower)),
-            super::JointVector::from_iterator(self.joints.iter().map(|j| j.upper)),
+            super::JointVectorN::<N>::from_iterator(self.joints.iter().map(|j| j.lower)),
+            super::JointVectorN::<N>::from_iterator(self.joints.iter().map(|j| j.upper)),
         )
     }
 
@@ -156,7 +187,7 @@ impl RobotModel {
     }
 
     /// Check a joint vector against the position limits; `what` names it in the error.
-    pub fn check_limits(&self, q: &super::JointVector, what: &str) -> Result<()> {
+    pub fn check_limits<const N: usize>(&self, q: &super::JointVectorN<N>, what: &str) -> Result<()> {
         for (i, j) in self.joints.iter().enumerate() {
             if !q[i].is_finite() || q[i] < j.lower || q[i] > j.upper {
                 return Err(Error::JointLimit {
@@ -196,10 +227,10 @@ impl RobotModel {
         out
     }
 
-    /// The dynamic parameters θ: the standard inertial parameters of the six links, stacked
-    /// (60 values), then the six armatures: the 66 values of θ in τ = Y·θ.
+    /// The dynamic parameters θ: the standard inertial parameters of the n links, stacked
+    /// (10·n values), then the n armatures: the 11·n values of θ in τ = Y·θ (66 for the TX90).
     pub fn parameters(&self) -> nalgebra::DVector<f64> {
         let inertial = self.joints.iter().flat_map(|j| j.inertial.parameters());
-        nalgebra::DVector::from_iterator(11 * DOF, inertial.chain(self.joints.iter().map(|j| j.armature)))
+        nalgebra::DVector::from_iterator(11 * self.dof(), inertial.chain(self.joints.iter().map(|j| j.armature)))
     }
 }

@@ -1,12 +1,14 @@
 //! Reading the robot from a URDF (urdf-rs): the chain from the root link through its revolute
 //! joints, each fixed joint's link merged into the moving link it hangs from and kept as a
-//! named frame, every inertial checked, and the drives' armatures from `<transmission>`.
+//! named frame (fixed links before the first revolute joint are the base's), a gripper's
+//! prismatic fingers locked at zero, every inertial checked, and the drives' armatures from
+//! `<transmission>`. Meshes (`package://…`) are never opened.
 
 use std::path::Path;
 
 use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
 
-use super::model::{FixedFrame, Inertial, Joint, RobotModel, DOF};
+use super::model::{FixedFrame, Inertial, Joint, RobotModel, SUPPORTED_DOF};
 use crate::error::{Error, Result};
 
 /// How a URDF error names its element and reason.
@@ -81,35 +83,14 @@ fn check_inertial(name: &str, inertial: &Inertial) -> std::result::Result<(), St
 
 fn build(robot: &urdf_rs::Robot, urdf_err: UrdfError) -> Result<RobotModel> {
     let root = root_link(robot, urdf_err)?;
-    let mut chain = Chain { joints: Vec::new(), frames: Vec::new(), in_moving: Isometry3::identity() };
-    let mut current = root.name.clone();
-    while let Some(joint) = only_child_joint(robot, &current, urdf_err)? {
-        let child = robot.links.iter().find(|l| l.name == joint.child.link).ok_or_else(|| {
-            urdf_err(
-                &format!("joint {}", joint.name),
-                format!("child link {} does not exist", joint.child.link),
-            )
-        })?;
-        let origin = pose(&joint.origin);
-        let inertial = inertial_of(child);
-        check_inertial(&child.name, &inertial).map_err(|r| urdf_err(&format!("link {}", child.name), r))?;
-        match &joint.joint_type {
-            urdf_rs::JointType::Revolute => chain.add_revolute(joint, child, &origin, inertial, urdf_err)?,
-            urdf_rs::JointType::Fixed => chain.add_fixed(joint, child, &origin, &inertial, urdf_err)?,
-            other => {
-                return Err(urdf_err(
-                    &format!("joint {}", joint.name),
-                    format!("type {other:?} is not supported; only revolute and fixed joints"),
-                ))
-            }
-        }
-        current = child.name.clone();
-    }
-    if chain.joints.len() != DOF {
+    let mut chain =
+        Chain { joints: Vec::new(), frames: Vec::new(), locked: Vec::new(), in_moving: Isometry3::identity() };
+    walk(robot, &root.name, &mut chain, urdf_err)?;
+    if !SUPPORTED_DOF.contains(&chain.joints.len()) {
         return Err(urdf_err(
             "<joint>",
             format!(
-                "the chain from {} has {} revolute joints; {DOF} are required",
+                "the chain from {} has {} revolute joints; {SUPPORTED_DOF:?} are supported",
                 root.name,
                 chain.joints.len()
             ),
@@ -120,8 +101,59 @@ fn build(robot: &urdf_rs::Robot, urdf_err: UrdfError) -> Result<RobotModel> {
         base_link: root.name.clone(),
         joints: chain.joints,
         frames: chain.frames,
+        locked_joints: chain.locked,
         gravity: Vector3::new(0.0, 0.0, -9.81),
     })
+}
+
+/// Read the tree below link `current` into `chain`: the one child joint whose subtree holds a
+/// revolute joint continues the chain; every other child subtree (fixed joints, and a
+/// gripper's prismatic fingers, locked at q = 0) is rigid and merged into the moving link it
+/// hangs from. Visited in the URDF's order, each link's inertial merged before its children's.
+fn walk(robot: &urdf_rs::Robot, current: &str, chain: &mut Chain, urdf_err: UrdfError) -> Result<()> {
+    // The rigid subtrees first: they hang from the moving link the chain has reached here.
+    let (moving, rigid): (Vec<&urdf_rs::Joint>, Vec<&urdf_rs::Joint>) =
+        robot.joints.iter().filter(|j| j.parent.link == current).partition(|j| has_revolute(robot, j));
+    if moving.len() > 1 {
+        let names: Vec<&str> = moving.iter().map(|j| j.name.as_str()).collect();
+        return Err(urdf_err(
+            &format!("link {current}"),
+            format!("the arm branches into joints {}; a serial chain is required", names.join(", ")),
+        ));
+    }
+    let here = chain.in_moving;
+    for joint in rigid.into_iter().chain(moving) {
+        let child = robot.links.iter().find(|l| l.name == joint.child.link).ok_or_else(|| {
+            urdf_err(&format!("joint {}", joint.name), format!("child link {} does not exist", joint.child.link))
+        })?;
+        let origin = pose(&joint.origin);
+        let inertial = inertial_of(child);
+        check_inertial(&child.name, &inertial).map_err(|r| urdf_err(&format!("link {}", child.name), r))?;
+        chain.in_moving = here;
+        match &joint.joint_type {
+            urdf_rs::JointType::Revolute => chain.add_revolute(joint, child, &origin, inertial, urdf_err)?,
+            urdf_rs::JointType::Fixed => chain.add_fixed(child, &origin, &inertial),
+            urdf_rs::JointType::Prismatic if !has_revolute(robot, joint) => {
+                chain.locked.push(joint.name.clone());
+                chain.add_fixed(child, &origin, &inertial);
+            }
+            other => {
+                return Err(urdf_err(
+                    &format!("joint {}", joint.name),
+                    format!("type {other:?} is not supported; only revolute and fixed joints"),
+                ))
+            }
+        }
+        walk(robot, &child.name, chain, urdf_err)?;
+    }
+    chain.in_moving = here;
+    Ok(())
+}
+
+/// Whether `joint` or any joint below it is revolute.
+fn has_revolute(robot: &urdf_rs::Robot, joint: &urdf_rs::Joint) -> bool {
+    matches!(joint.joint_type, urdf_rs::JointType::Revolute)
+        || robot.joints.iter().filter(|j| j.parent.link == joint.child.link).any(|j| has_revolute(robot, j))
 }
 
 /// The one link that is no joint's child.
@@ -139,31 +171,16 @@ fn root_link<'a>(robot: &'a urdf_rs::Robot, urdf_err: UrdfError) -> Result<&'a u
     }
 }
 
-/// The joint whose parent is the link `current`: None at the tip, an error where the chain
-/// branches.
-fn only_child_joint<'a>(
-    robot: &'a urdf_rs::Robot,
-    current: &str,
-    urdf_err: UrdfError,
-) -> Result<Option<&'a urdf_rs::Joint>> {
-    let children: Vec<&urdf_rs::Joint> = robot.joints.iter().filter(|j| j.parent.link == current).collect();
-    match children.as_slice() {
-        [] => Ok(None),
-        [one] => Ok(Some(*one)),
-        _ => Err(urdf_err(
-            &format!("link {current}"),
-            "has more than one child joint; a serial chain is required".into(),
-        )),
-    }
-}
-
 /// The chain read so far.
 struct Chain {
     /// The revolute joints, base to tip.
     joints: Vec<Joint>,
     /// The fixed frames found so far.
     frames: Vec<FixedFrame>,
-    /// Pose of the current link in the last moving link's frame (identity until a fixed joint).
+    /// Joints locked at q = 0 and merged (a gripper's fingers).
+    locked: Vec<String>,
+    /// Pose of the current link in the last moving link's frame (before the first revolute
+    /// joint: in the root link's frame).
     in_moving: Isometry3<f64>,
 }
 
@@ -215,22 +232,13 @@ impl Chain {
         Ok(())
     }
 
-    /// A fixed joint at `origin`: `child`'s inertial merged into the last moving link, and
-    /// `child` kept as a frame on it.
-    fn add_fixed(
-        &mut self,
-        joint: &urdf_rs::Joint,
-        child: &urdf_rs::Link,
-        origin: &Isometry3<f64>,
-        inertial: &Inertial,
-        urdf_err: UrdfError,
-    ) -> Result<()> {
+    /// A rigid joint at `origin`: `child`'s inertial merged into the last moving link, and
+    /// `child` kept as a frame on it. Before the first revolute joint the link belongs to the
+    /// fixed base: its pose carries into the first joint's frame and its mass is the base's.
+    fn add_fixed(&mut self, child: &urdf_rs::Link, origin: &Isometry3<f64>, inertial: &Inertial) {
         self.in_moving *= origin;
         let Some(last) = self.joints.last_mut() else {
-            return Err(urdf_err(
-                &format!("joint {}", joint.name),
-                "fixed joints before the first revolute joint are not supported".into(),
-            ));
+            return;
         };
         let merged = inertial.transformed(&self.in_moving);
         last.inertial = last.inertial.combined(&merged);
@@ -239,6 +247,5 @@ impl Chain {
             link: self.joints.len() - 1,
             link_from_frame: self.in_moving,
         });
-        Ok(())
     }
 }
