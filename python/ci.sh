@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The Python package's CI step (run by .ci/run after `make test`): `pip install ./python` in a
 # fresh venv, reusing the cargo target directory so that only the binding crate is compiled;
-# then pytest (with mypy: the stubs and the types), the numpy IBVS example and the tour
+# then pytest (with mypy: the stubs and the types; with Pinocchio from scripts/robots.sh, which
+# checks the robot model of the TX90 and the UR5), the numpy IBVS example and the tour
 # notebook, executed headless.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,7 +14,8 @@ python3 -m venv "$venv"
 "$venv/bin/pip" install --quiet ./python
 echo "python: pip install ./python took $((SECONDS - start)) s"
 "$venv/bin/pip" install --quiet pytest mypy matplotlib nbclient nbformat ipykernel
-"$venv/bin/python" -m pytest python/tests -q -p no:cacheprovider
+scripts/robots.sh "$venv"
+VS6D_REQUIRE_PINOCCHIO=1 "$venv/bin/python" -m pytest python/tests -q -p no:cacheprovider
 "$venv/bin/python" python/examples/ibvs_numpy.py
 "$venv/bin/python" - <<'PY'
 import nbclient, nbformat

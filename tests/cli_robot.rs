@@ -121,3 +121,110 @@ fn text_form_is_readable() {
     assert!(text.contains("flange position (m)  0.5750 0.0500 0.9030"), "{text}");
     assert!(text.contains("q̈ physics"));
 }
+
+/// A 4×4 pose from the JSON's nested rows.
+fn pose(v: &Value, key: &str) -> nalgebra::Matrix4<f64> {
+    nalgebra::Matrix4::from_fn(|r, c| v[key][r][c].as_f64().unwrap())
+}
+
+fn matrix6(v: &Value, key: &str) -> nalgebra::Matrix6<f64> {
+    nalgebra::Matrix6::from_fn(|r, c| v[key][r][c].as_f64().unwrap())
+}
+
+const STATE: [&str; 6] =
+    ["--q", "0.3,-0.4,1.1,0.5,-0.7,0.9", "--qd", "0.2,-0.1,0.3,0.4,-0.5,0.6", "--tau", "5,-3,2,1,0.5,-0.2"];
+
+#[test]
+fn urdf_and_frame_print_that_frame_with_the_tx90s_numbers() {
+    let legacy = json(&[&["robot"], &STATE[..], &["--json"]].concat());
+    let named = json(
+        &[&["robot", "--urdf", "urdf/tx90.urdf", "--frame", "marker"], &STATE[..], &["--json"]].concat(),
+    );
+    assert_eq!(named["frame"], "marker");
+    assert_eq!(named["base_from_frame"], legacy["base_from_marker"]);
+    assert_eq!(named["jacobian_frame"], legacy["jacobian_marker"]);
+    for key in ["armature", "mass_matrix", "gravity_torque", "bias_torque", "qdd_model", "qdd_physics"] {
+        assert_eq!(named[key], legacy[key], "{key}");
+    }
+    // Without --frame: the flange.
+    let default = json(&[&["robot", "--urdf", "urdf/tx90.urdf"], &STATE[..], &["--json"]].concat());
+    assert_eq!(default["frame"], "flange");
+    assert_eq!(default["base_from_frame"], legacy["base_from_flange"]);
+    // A moving link's own frame is one too: link_6 is where the flange sits.
+    let link = json(&[&["robot", "--frame", "link_6"], &STATE[..], &["--json"]].concat());
+    assert_eq!(link["base_from_frame"], legacy["base_from_flange"]);
+    let e = error_of(&["robot", "--urdf", "urdf/tx90.urdf", "--frame", "tool0"]);
+    assert!(
+        e.contains("tx90.urdf") && e.contains("--frame tool0") && e.contains("link_6, flange, marker"),
+        "{e}"
+    );
+}
+
+#[test]
+fn fixed_links_before_the_first_joint_and_side_branches_are_read() {
+    // The TX90 mounted as a UR's URDF is: a `world` root, a fixed joint to base_link (here
+    // moved and turned about z), a rigid side link on the base and a tool frame beside the
+    // flange on link_6, with a gripper's prismatic finger on it (locked at 0).
+    let (turn, shift) = (0.7f64, nalgebra::Vector3::new(0.3, -0.2, 0.1));
+    let text = std::fs::read_to_string("urdf/tx90.urdf").unwrap().replace(
+        "  <joint name=\"joint_1\" type=\"revolute\">",
+        &format!(
+            "  <link name=\"world\"/>\n  <link name=\"base\"/>\n  <link name=\"tool0\"/>\n\
+             <joint name=\"world_joint\" type=\"fixed\"><origin xyz=\"{} {} {}\" rpy=\"0 0 {turn}\"/>\
+             <parent link=\"world\"/><child link=\"base_link\"/></joint>\n\
+             <joint name=\"base_fixed\" type=\"fixed\"><origin xyz=\"0 0 0\" rpy=\"0 0 3.14159\"/>\
+             <parent link=\"base_link\"/><child link=\"base\"/></joint>\n\
+             <joint name=\"tool0_fixed\" type=\"fixed\"><origin xyz=\"0 0.1 0.2\" rpy=\"-1.5708 0 0\"/>\
+             <parent link=\"link_6\"/><child link=\"tool0\"/></joint>\n\
+             <link name=\"finger\"/><joint name=\"finger_joint\" type=\"prismatic\">\
+             <origin xyz=\"0 0 0.05\" rpy=\"0 0 0\"/><axis xyz=\"0 1 0\"/>\
+             <limit lower=\"0\" upper=\"0.04\" effort=\"20\" velocity=\"0.2\"/>\
+             <parent link=\"tool0\"/><child link=\"finger\"/></joint>\n  <joint name=\"joint_1\" type=\"revolute\">",
+            shift.x, shift.y, shift.z
+        ),
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("mounted.urdf");
+    std::fs::write(&path, text).unwrap();
+    let urdf = path.to_str().unwrap();
+    let legacy = json(&[&["robot"], &STATE[..], &["--json"]].concat());
+    let mounted = json(&[&["robot", "--urdf", urdf, "--frame", "marker"], &STATE[..], &["--json"]].concat());
+    let world_from_base = nalgebra::Isometry3::new(shift, nalgebra::Vector3::z() * turn).to_homogeneous();
+    let expected = world_from_base * pose(&legacy, "base_from_marker");
+    assert!((pose(&mounted, "base_from_frame") - expected).abs().max() < 1e-12);
+    // The Jacobian turns with the base; M and g do not (gravity is along the turn's axis).
+    let r = world_from_base.fixed_view::<3, 3>(0, 0).into_owned();
+    let mut rot = nalgebra::Matrix6::zeros();
+    rot.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
+    rot.fixed_view_mut::<3, 3>(3, 3).copy_from(&r);
+    let jac = rot * matrix6(&legacy, "jacobian_marker");
+    assert!((matrix6(&mounted, "jacobian_frame") - jac).abs().max() < 1e-12);
+    assert!((matrix6(&mounted, "mass_matrix") - matrix6(&legacy, "mass_matrix")).abs().max() < 1e-10);
+    for key in ["gravity_torque", "bias_torque", "qdd_model"] {
+        let diff = vector(&mounted, key)
+            .iter()
+            .zip(vector(&legacy, key))
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(diff < 1e-9, "{key} differs by {diff}");
+    }
+    // The side frame: the flange (on link_6's origin) times its fixed joint.
+    let tool = json(&[&["robot", "--urdf", urdf, "--frame", "tool0"], &STATE[..], &["--json"]].concat());
+    let link6_from_tool =
+        nalgebra::Isometry3::new(nalgebra::Vector3::new(0.0, 0.1, 0.2), nalgebra::Vector3::x() * -1.5708)
+            .to_homogeneous();
+    let expected = world_from_base * pose(&legacy, "base_from_flange") * link6_from_tool;
+    assert!((pose(&tool, "base_from_frame") - expected).abs().max() < 1e-12);
+    let finger = json(&[&["robot", "--urdf", urdf, "--frame", "finger"], &STATE[..], &["--json"]].concat());
+    let tool_from_finger = nalgebra::Translation3::new(0.0, 0.0, 0.05).to_homogeneous();
+    assert!((pose(&finger, "base_from_frame") - expected * tool_from_finger).abs().max() < 1e-12);
+}
+
+#[test]
+fn text_form_with_urdf_names_the_frame() {
+    let out = run(&["robot", "--urdf", "urdf/tx90.urdf", "--frame", "marker", "--q", "0,0,1.5708,0,0,0"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("frame marker") && text.contains("marker Jacobian"), "{text}");
+    assert!(text.contains("q̈ physics"));
+}

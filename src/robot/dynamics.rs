@@ -131,7 +131,11 @@ pub fn gravity_torque<const N: usize>(model: &RobotModel, q: &JointVectorN<N>) -
 }
 
 /// Bias torques C(q, q̇)q̇ + g(q).
-pub fn bias_torque<const N: usize>(model: &RobotModel, q: &JointVectorN<N>, qd: &JointVectorN<N>) -> JointVectorN<N> {
+pub fn bias_torque<const N: usize>(
+    model: &RobotModel,
+    q: &JointVectorN<N>,
+    qd: &JointVectorN<N>,
+) -> JointVectorN<N> {
     rnea_reference(model, q, qd, qd, &JointVectorN::<N>::zeros(), true)
 }
 
@@ -166,7 +170,11 @@ pub fn mass_matrix_diagonal<const N: usize>(model: &RobotModel, q: &JointVectorN
 }
 
 /// The Coriolis/centrifugal matrix C(q, q̇) of the skew-consistent factorisation.
-pub fn coriolis_matrix<const N: usize>(model: &RobotModel, q: &JointVectorN<N>, qd: &JointVectorN<N>) -> JointMatrixN<N> {
+pub fn coriolis_matrix<const N: usize>(
+    model: &RobotModel,
+    q: &JointVectorN<N>,
+    qd: &JointVectorN<N>,
+) -> JointMatrixN<N> {
     let z = JointVectorN::<N>::zeros();
     let mut c = JointMatrixN::<N>::zeros();
     for j in 0..N {
@@ -201,6 +209,7 @@ mod tests {
 
     use super::*;
     use crate::rng::Rng;
+    use crate::robot::JointVector;
 
     #[test]
     fn mass_matrix_diagonal_is_the_diagonal_of_the_mass_matrix() {

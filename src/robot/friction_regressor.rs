@@ -14,27 +14,22 @@
 use nalgebra::SVector;
 
 use super::model::{RobotModel, DOF};
-use super::JointVectorN;
+use super::JointVector;
 
 /// Number of friction parameters: a viscous coefficient and a Coulomb level per joint.
 pub const N_FRICTION: usize = 2 * DOF;
 
-/// A vector of friction parameters θ_f (or a covector on them, such as Y_fᵀ·s); F = 2·N.
-pub type FrictionParameters<const F: usize = N_FRICTION> = SVector<f64, F>;
+/// A vector of friction parameters θ_f (or a covector on them, such as Y_fᵀ·s).
+pub type FrictionParameters = SVector<f64, N_FRICTION>;
 
 /// Index in θ_f of joint i's viscous coefficient.
 pub const fn viscous_index(i: usize) -> usize {
     i
 }
 
-/// Index in θ_f of joint i's Coulomb level (the TX90's six joints).
+/// Index in θ_f of joint i's Coulomb level.
 pub const fn coulomb_index(i: usize) -> usize {
-    coulomb_index_of::<DOF>(i)
-}
-
-/// Index in θ_f of joint i's Coulomb level, for an arm of N joints.
-const fn coulomb_index_of<const N: usize>(i: usize) -> usize {
-    N + i
+    DOF + i
 }
 
 /// tanh(v/ε), the smoothed sign of a joint velocity that multiplies the Coulomb level, here
@@ -44,33 +39,31 @@ pub fn smoothed_sign(v: f64, smoothing: f64) -> f64 {
 }
 
 /// Y_f(v)·θ_f (N·m) and Y_f(v)ᵀ·s, without Y_f.
-pub fn friction_products<const N: usize, const F: usize>(
-    v: &JointVectorN<N>,
+pub fn friction_products(
+    v: &JointVector,
     smoothing: f64,
-    theta: &FrictionParameters<F>,
-    s: &JointVectorN<N>,
-) -> (JointVectorN<N>, FrictionParameters<F>) {
-    const { assert!(F == 2 * N, "F must be 2·N") };
-    let mut y_theta = JointVectorN::<N>::zeros();
-    let mut yt_s = FrictionParameters::<F>::zeros();
-    for i in 0..N {
+    theta: &FrictionParameters,
+    s: &JointVector,
+) -> (JointVector, FrictionParameters) {
+    let mut y_theta = JointVector::zeros();
+    let mut yt_s = FrictionParameters::zeros();
+    for i in 0..DOF {
         let sign = smoothed_sign(v[i], smoothing);
-        y_theta[i] = theta[viscous_index(i)] * v[i] + theta[coulomb_index_of::<N>(i)] * sign;
+        y_theta[i] = theta[viscous_index(i)] * v[i] + theta[coulomb_index(i)] * sign;
         yt_s[viscous_index(i)] = v[i] * s[i];
-        yt_s[coulomb_index_of::<N>(i)] = sign * s[i];
+        yt_s[coulomb_index(i)] = sign * s[i];
     }
     (y_theta, yt_s)
 }
 
 /// The friction parameters `model` reads from its URDF (`<dynamics damping friction>`).
-pub fn model_friction<const F: usize>(model: &RobotModel) -> FrictionParameters<F> {
-    let n = F / 2;
-    FrictionParameters::<F>::from_fn(
+pub fn model_friction(model: &RobotModel) -> FrictionParameters {
+    FrictionParameters::from_fn(
         |k, _| {
-            if k < n {
+            if k < DOF {
                 model.joints[k].viscous
             } else {
-                model.joints[k - n].coulomb
+                model.joints[k - DOF].coulomb
             }
         },
     )

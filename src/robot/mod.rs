@@ -27,5 +27,5 @@ pub use joints::{wrap_angle, JointMatrix, JointMatrixN, JointVector, JointVector
 pub use kinematics::{frame_jacobian, frame_pose, jacobian_at, link_poses, parent_from_link, FrameJacobian};
 pub use model::FixedFrame;
 pub use model::{Inertial, Joint, RobotModel, DOF, SUPPORTED_DOF};
-pub use regressor::{parameter_count, regressor, regressor_products, ParameterVector, RegressorProducts, N_PARAMS};
+pub use regressor::{regressor, regressor_products, ParameterVector, N_PARAMS};
 pub use spatial::{Motion, SpatialInertia};

@@ -1,5 +1,5 @@
-//! The robot description: a serial chain of revolute joints (read from a URDF by `urdf.rs`),
-//! six for the TX90 and the UR5, seven for the Panda.
+//! The robot description: a serial chain of revolute joints (read from a URDF by `urdf.rs`):
+//! six, as the TX90's and the UR5's.
 
 use nalgebra::{Isometry3, Matrix3, Unit, Vector3};
 
@@ -9,8 +9,10 @@ use crate::error::{Error, Result};
 /// [`super::JointVector`] and of every type sized by the joints.
 pub const DOF: usize = 6;
 
-/// The joint counts the crate is monomorphised for (dispatched once, where an arm is loaded).
-pub const SUPPORTED_DOF: [usize; 2] = [6, 7];
+/// The joint counts the loader accepts. The kinematics and the dynamics are generic over the
+/// joint count, but the controller, the plant and the laws are sized for six joints, so a
+/// seven-joint arm (the Panda) is refused where it is read, not deep in a run.
+pub const SUPPORTED_DOF: [usize; 1] = [DOF];
 
 /// Mass properties of one rigid body, in that body's frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -139,23 +141,9 @@ impl RobotModel {
         self.joints.len()
     }
 
-    /// An error unless the arm has exactly N joints (`what` names the caller).
-    pub fn check_dof<const N: usize>(&self, what: &str) -> Result<()> {
-        if self.dof() == N {
-            Ok(())
-        } else {
-            Err(Error::SizeMismatch { what: format!("{what}: joints of robot {}", self.name), input: self.dof(), required: N })
-        }
-    }
-
     /// Each joint's armature (kg·m²).
     pub fn armature(&self) -> super::JointVector {
-        self.armature_of()
-    }
-
-    /// Each joint's armature (kg·m²), for an arm of N joints.
-    pub fn armature_of<const N: usize>(&self) -> super::JointVectorN<N> {
-        super::JointVectorN::<N>::from_iterator(self.joints.iter().map(|j| j.armature))
+        super::JointVector::from_iterator(self.joints.iter().map(|j| j.armature))
     }
 
     /// The fixed frame called `name`.
@@ -163,16 +151,43 @@ impl RobotModel {
         self.frames.iter().find(|f| f.name == name)
     }
 
-    /// Lower and upper limits as joint vectors.
-    pub fn limits(&self) -> (super::JointVector, super::JointVector) {
-        self.limits_of()
+    /// The frame called `name` on the chain: a fixed frame, or a moving link's own frame (the
+    /// child link of a revolute joint, at that joint's origin).
+    pub fn chain_frame(&self, name: &str) -> Option<FixedFrame> {
+        self.frame(name).cloned().or_else(|| {
+            self.joints.iter().position(|j| j.child_link == name).map(|link| FixedFrame {
+                name: name.to_string(),
+                link,
+                link_from_frame: Isometry3::identity(),
+            })
+        })
     }
 
-    /// Lower and upper limits as joint vectors, for an arm of N joints.
-    pub fn limits_of<const N: usize>(&self) -> (super::JointVectorN<N>, super::JointVectorN<N>) {
+    /// The names of the chain's links that [`RobotModel::chain_frame`] finds: the moving links
+    /// and the fixed frames on them, base to tip.
+    pub fn chain_links(&self) -> Vec<&str> {
+        let mut names = Vec::new();
+        for (i, j) in self.joints.iter().enumerate() {
+            names.push(j.child_link.as_str());
+            names.extend(self.frames.iter().filter(|f| f.link == i).map(|f| f.name.as_str()));
+        }
+        names
+    }
+
+    /// The frame a tool hangs from by default: `flange` where the URDF has it, otherwise the
+    /// chain's last moving link (its fixed frames, such as a UR's `tool0`, are named by hand).
+    pub fn default_frame_name(&self) -> String {
+        match self.frame("flange") {
+            Some(f) => f.name.clone(),
+            None => self.joints.last().map(|j| j.child_link.clone()).unwrap_or_default(),
+        }
+    }
+
+    /// Lower and upper limits as joint vectors.
+    pub fn limits(&self) -> (super::JointVector, super::JointVector) {
         (
-            super::JointVectorN::<N>::from_iterator(self.joints.iter().map(|j| j.lower)),
-            super::JointVectorN::<N>::from_iterator(self.joints.iter().map(|j| j.upper)),
+            super::JointVector::from_iterator(self.joints.iter().map(|j| j.lower)),
+            super::JointVector::from_iterator(self.joints.iter().map(|j| j.upper)),
         )
     }
 
@@ -231,6 +246,9 @@ impl RobotModel {
     /// (10·n values), then the n armatures: the 11·n values of θ in τ = Y·θ (66 for the TX90).
     pub fn parameters(&self) -> nalgebra::DVector<f64> {
         let inertial = self.joints.iter().flat_map(|j| j.inertial.parameters());
-        nalgebra::DVector::from_iterator(11 * self.dof(), inertial.chain(self.joints.iter().map(|j| j.armature)))
+        nalgebra::DVector::from_iterator(
+            11 * self.dof(),
+            inertial.chain(self.joints.iter().map(|j| j.armature)),
+        )
     }
 }

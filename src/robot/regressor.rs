@@ -11,48 +11,42 @@ use nalgebra::{SMatrix, SVector};
 use super::dynamics::forward_pass;
 use super::model::{RobotModel, DOF};
 use super::spatial::{Force, Motion, SpatialInertia};
-use super::JointVectorN;
+use super::JointVector;
 
 /// Number of dynamic parameters: 10 inertial parameters per link and one armature per joint.
 pub const N_PARAMS: usize = 11 * DOF;
 
-/// Number of dynamic parameters of an arm with `n` joints (11 per joint).
-pub const fn parameter_count(n: usize) -> usize {
-    11 * n
+/// Index in θ of joint i's armature.
+pub const fn armature_index(i: usize) -> usize {
+    10 * DOF + i
 }
 
-/// Index in θ of joint i's armature, for an arm of N joints.
-const fn armature_index<const N: usize>(i: usize) -> usize {
-    10 * N + i
-}
+/// The 6×66 regressor matrix.
+pub type Regressor = SMatrix<f64, DOF, N_PARAMS>;
 
-/// The N×P regressor matrix (P = 11·N; 6×66 for the TX90).
-pub type Regressor<const N: usize = DOF, const P: usize = N_PARAMS> = SMatrix<f64, N, P>;
-
-/// A vector of inertial parameters (or of a covector on them, such as Yᵀ·s); P = 11·N.
-pub type ParameterVector<const P: usize = N_PARAMS> = SVector<f64, P>;
+/// A vector of inertial parameters (or of a covector on them, such as Yᵀ·s).
+pub type ParameterVector = SVector<f64, N_PARAMS>;
 
 /// The two products of the regressor an adaptive controller needs, without Y itself.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RegressorProducts<const N: usize = DOF, const P: usize = N_PARAMS> {
+pub struct RegressorProducts {
     /// Y·θ (N·m): the feed-forward torque for the parameters θ.
-    pub y_theta: JointVectorN<N>,
+    pub y_theta: JointVector,
     /// Yᵀ·s: the adaptation direction for the joint-space vector s.
-    pub yt_s: ParameterVector<P>,
+    pub yt_s: ParameterVector,
 }
 
 /// Y(q, q̇, q̇_r, q̈_r) with gravity, so that Y·θ = M q̈_r + C(q, q̇) q̇_r + g(q).
-pub fn regressor<const N: usize, const P: usize>(
+pub fn regressor(
     model: &RobotModel,
-    q: &JointVectorN<N>,
-    qd: &JointVectorN<N>,
-    qd_ref: &JointVectorN<N>,
-    qdd_ref: &JointVectorN<N>,
-) -> Regressor<N, P> {
-    const { assert!(P == parameter_count(N), "P must be 11·N") };
+    q: &JointVector,
+    qd: &JointVector,
+    qd_ref: &JointVector,
+    qdd_ref: &JointVector,
+) -> Regressor {
     let fp = forward_pass(model, q, qd, qd_ref, qdd_ref, true);
-    let mut y = Regressor::<N, P>::zeros();
-    for i in 0..N {
+    let mut y = Regressor::zeros();
+    for i in 0..DOF {
         let (v, v_r, a_r) = (fp.vel[i], fp.vel_ref[i], fp.acc_ref[i]);
         let vxv_r = v.cross(&v_r);
         for k in 0..10 {
@@ -64,7 +58,7 @@ pub fn regressor<const N: usize, const P: usize>(
                 col = col.to_parent(&fp.parent_from[j]);
             }
         }
-        y[(i, armature_index::<N>(i))] = qdd_ref[i];
+        y[(i, armature_index(i))] = qdd_ref[i];
     }
     y
 }
@@ -76,21 +70,20 @@ pub fn regressor<const N: usize, const P: usize>(
 /// power duality (Yᵀ s)_i = A_iᵀ u_i, where u_i is the link twist the joint rates s would
 /// give (propagated outward like a velocity); with u·(v ×* f) = −(v × u)·f this is
 /// K(a_r + v×v_r)ᵀ u_i − K(v_r)ᵀ (v × u_i).
-pub fn regressor_products<const N: usize, const P: usize>(
+pub fn regressor_products(
     model: &RobotModel,
-    q: &JointVectorN<N>,
-    qd: &JointVectorN<N>,
-    qd_ref: &JointVectorN<N>,
-    qdd_ref: &JointVectorN<N>,
-    theta: &ParameterVector<P>,
-    s: &JointVectorN<N>,
-) -> RegressorProducts<N, P> {
-    const { assert!(P == parameter_count(N), "P must be 11·N") };
+    q: &JointVector,
+    qd: &JointVector,
+    qd_ref: &JointVector,
+    qdd_ref: &JointVector,
+    theta: &ParameterVector,
+    s: &JointVector,
+) -> RegressorProducts {
     let fp = forward_pass(model, q, qd, qd_ref, qdd_ref, true);
-    let mut yt_s = ParameterVector::<P>::zeros();
-    let mut wrench = [Force::default(); N];
+    let mut yt_s = ParameterVector::zeros();
+    let mut wrench = [Force::default(); DOF];
     let mut u = Motion::default();
-    for i in 0..N {
+    for i in 0..DOF {
         let (v, v_r) = (fp.vel[i], fp.vel_ref[i]);
         let a = fp.acc_ref[i] + v.cross(&v_r);
         u = u.to_child(&fp.parent_from[i]) + Motion::angular(&model.joints[i].axis, s[i]);
@@ -101,13 +94,13 @@ pub fn regressor_products<const N: usize, const P: usize>(
         for k in 0..10 {
             yt_s[10 * i + k] = direct[k] - carried[k];
         }
-        yt_s[armature_index::<N>(i)] = qdd_ref[i] * s[i];
+        yt_s[armature_index(i)] = qdd_ref[i] * s[i];
     }
-    let mut y_theta = JointVectorN::<N>::zeros();
+    let mut y_theta = JointVector::zeros();
     let mut carried = Force::default();
-    for i in (0..N).rev() {
+    for i in (0..DOF).rev() {
         let total = wrench[i] + carried;
-        y_theta[i] = model.joints[i].axis.dot(&total.n) + theta[armature_index::<N>(i)] * qdd_ref[i];
+        y_theta[i] = model.joints[i].axis.dot(&total.n) + theta[armature_index(i)] * qdd_ref[i];
         carried = total.to_parent(&fp.parent_from[i]);
     }
     RegressorProducts { y_theta, yt_s }

@@ -83,8 +83,12 @@ fn check_inertial(name: &str, inertial: &Inertial) -> std::result::Result<(), St
 
 fn build(robot: &urdf_rs::Robot, urdf_err: UrdfError) -> Result<RobotModel> {
     let root = root_link(robot, urdf_err)?;
-    let mut chain =
-        Chain { joints: Vec::new(), frames: Vec::new(), locked: Vec::new(), in_moving: Isometry3::identity() };
+    let mut chain = Chain {
+        joints: Vec::new(),
+        frames: Vec::new(),
+        locked: Vec::new(),
+        in_moving: Isometry3::identity(),
+    };
     walk(robot, &root.name, &mut chain, urdf_err)?;
     if !SUPPORTED_DOF.contains(&chain.joints.len()) {
         return Err(urdf_err(
@@ -124,7 +128,10 @@ fn walk(robot: &urdf_rs::Robot, current: &str, chain: &mut Chain, urdf_err: Urdf
     let here = chain.in_moving;
     for joint in rigid.into_iter().chain(moving) {
         let child = robot.links.iter().find(|l| l.name == joint.child.link).ok_or_else(|| {
-            urdf_err(&format!("joint {}", joint.name), format!("child link {} does not exist", joint.child.link))
+            urdf_err(
+                &format!("joint {}", joint.name),
+                format!("child link {} does not exist", joint.child.link),
+            )
         })?;
         let origin = pose(&joint.origin);
         let inertial = inertial_of(child);
