@@ -174,7 +174,7 @@ fn fixed_links_before_the_first_joint_and_side_branches_are_read() {
              <parent link=\"world\"/><child link=\"base_link\"/></joint>\n\
              <joint name=\"base_fixed\" type=\"fixed\"><origin xyz=\"0 0 0\" rpy=\"0 0 3.14159\"/>\
              <parent link=\"base_link\"/><child link=\"base\"/></joint>\n\
-             <joint name=\"tool0_fixed\" type=\"fixed\"><origin xyz=\"0 0.1 0.2\" rpy=\"-1.5708 0 0\"/>\
+             <joint name=\"tool0_fixed\" type=\"fixed\"><origin xyz=\"0 0.1 0.2\" rpy=\"-1.25 0 0\"/>\
              <parent link=\"link_6\"/><child link=\"tool0\"/></joint>\n\
              <link name=\"finger\"/><joint name=\"finger_joint\" type=\"prismatic\">\
              <origin xyz=\"0 0 0.05\" rpy=\"0 0 0\"/><axis xyz=\"0 1 0\"/>\
@@ -211,7 +211,7 @@ fn fixed_links_before_the_first_joint_and_side_branches_are_read() {
     // The side frame: the flange (on link_6's origin) times its fixed joint.
     let tool = json(&[&["robot", "--urdf", urdf, "--frame", "tool0"], &STATE[..], &["--json"]].concat());
     let link6_from_tool =
-        nalgebra::Isometry3::new(nalgebra::Vector3::new(0.0, 0.1, 0.2), nalgebra::Vector3::x() * -1.5708)
+        nalgebra::Isometry3::new(nalgebra::Vector3::new(0.0, 0.1, 0.2), nalgebra::Vector3::x() * -1.25)
             .to_homogeneous();
     let expected = world_from_base * pose(&legacy, "base_from_flange") * link6_from_tool;
     assert!((pose(&tool, "base_from_frame") - expected).abs().max() < 1e-12);

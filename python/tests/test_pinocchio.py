@@ -2,7 +2,8 @@
 
 For each arm, at 1,000 random states (q uniform within the joint limits, q̇ and τ random),
 `vs6d-sim robot --urdf FILE --frame NAME --json` must agree with Pinocchio 4 on the frame's
-pose, its Jacobian, M(q), the bias torque C(q, q̇)q̇ + g(q), g(q) and the forward dynamics.
+pose, its Jacobian, M(q), the bias torque C(q, q̇)q̇ + g(q), g(q), and the forward dynamics of
+the model and of the rapier plant (Pinocchio's ABA).
 
 Conventions, compared like with like:
 - the project's Jacobian is [v; ω] in base axes with v the frame origin's velocity, which is
@@ -63,7 +64,9 @@ def cli_or_skip() -> str:
 
 
 def vs6d_robot(cli, urdf, frame, q, qd, tau):
-    join = lambda v: ",".join(repr(float(x)) for x in v)  # noqa: E731 (repr: round-trip exact)
+    def join(v):
+        return ",".join(repr(float(x)) for x in v)  # repr: exact round trip
+
     args = [cli, "robot", "--urdf", str(urdf), "--q", join(q), "--qd", join(qd), "--tau", join(tau), "--json"]
     if frame is not None:
         args[2:2] = ["--frame", frame]
@@ -84,13 +87,15 @@ def pinocchio_at(model, data, fid, q, qd, tau):
     pin.framesForwardKinematics(model, data, q)
     m = pin.crba(model, data, q)
     m = np.triu(m) + np.triu(m, 1).T  # CRBA fills the upper triangle
+    qdd = pin.aba(model, data, q, qd, tau).copy()
     return {
         "base_from_frame": data.oMf[fid].homogeneous.copy(),
         "jacobian_frame": pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED).copy(),
         "mass_matrix": m,
         "bias_torque": pin.nonLinearEffects(model, data, q, qd).copy(),
         "gravity_torque": pin.computeGeneralizedGravity(model, data, q).copy(),
-        "qdd_model": pin.aba(model, data, q, qd, tau).copy(),
+        "qdd_model": qdd,
+        "qdd_physics": qdd,  # the rapier plant's one-step acceleration
     }
 
 
@@ -108,7 +113,7 @@ def test_model_agrees_with_pinocchio(label, urdf, frame, capsys):
     assert ours[0]["joints"] == [n for n in model.names[1:]], "the same joints in the same order"
     model.armature = np.array(ours[0]["armature"])
     data = model.createData()
-    worst = {}
+    worst: dict[str, float] = {}
     for (q, qd, tau), got in zip(samples, ours):
         expected = pinocchio_at(model, data, fid, q, qd, tau)
         for key, value in expected.items():
