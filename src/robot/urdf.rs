@@ -94,7 +94,8 @@ fn build(robot: &urdf_rs::Robot, urdf_err: UrdfError) -> Result<RobotModel> {
         return Err(urdf_err(
             "<joint>",
             format!(
-                "the chain from {} has {} revolute joints; {SUPPORTED_DOF:?} are supported",
+                "the chain from {} has {} revolute joints; arms of {SUPPORTED_DOF:?} joints are supported \
+                 (the controller, the plant and the laws are six-joint)",
                 root.name,
                 chain.joints.len()
             ),
