@@ -13,6 +13,7 @@ pub mod equilibria;
 pub mod error;
 pub mod field_check;
 pub mod imaging;
+pub mod kinematic;
 pub mod laws;
 pub mod limits;
 pub mod metric_names;

@@ -377,6 +377,7 @@ fn the_core_touches_no_file() {
         "effect",
         "equilibria",
         "imaging",
+        "kinematic",
         "robot",
     ];
     let io = ["std::fs", "fs::", "File::", "OpenOptions"];

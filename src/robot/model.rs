@@ -1,12 +1,18 @@
-//! The robot description: a serial chain of six revolute joints (read from a URDF by
-//! `urdf.rs`).
+//! The robot description: a serial chain of revolute joints (read from a URDF by `urdf.rs`):
+//! six, as the TX90's and the UR5's.
 
 use nalgebra::{Isometry3, Matrix3, Unit, Vector3};
 
 use crate::error::{Error, Result};
 
-/// Number of actuated joints.
+/// Number of actuated joints of the TX90, the default arm: the default N of
+/// [`super::JointVector`] and of every type sized by the joints.
 pub const DOF: usize = 6;
+
+/// The joint counts the loader accepts. The kinematics and the dynamics are generic over the
+/// joint count, but the controller, the plant and the laws are sized for six joints, so a
+/// seven-joint arm (the Panda) is refused where it is read, not deep in a run.
+pub const SUPPORTED_DOF: [usize; 1] = [DOF];
 
 /// Mass properties of one rigid body, in that body's frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -111,22 +117,30 @@ pub struct FixedFrame {
     pub link_from_frame: Isometry3<f64>,
 }
 
-/// The whole robot: a fixed base and six revolute joints in series.
+/// The whole robot: a fixed base and its revolute joints in series.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RobotModel {
     /// Robot name in the URDF.
     pub name: String,
     /// Name of the fixed root link.
     pub base_link: String,
-    /// The six joints, base to tip.
+    /// The joints, base to tip.
     pub joints: Vec<Joint>,
     /// Fixed frames found on the chain (e.g. `flange`, `marker`).
     pub frames: Vec<FixedFrame>,
+    /// Joints off the chain locked at q = 0 and merged into the link they hang from (a
+    /// gripper's prismatic fingers); empty for the TX90.
+    pub locked_joints: Vec<String>,
     /// Gravity in the base frame (m/s²).
     pub gravity: Vector3<f64>,
 }
 
 impl RobotModel {
+    /// Number of actuated joints.
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
     /// Each joint's armature (kg·m²).
     pub fn armature(&self) -> super::JointVector {
         super::JointVector::from_iterator(self.joints.iter().map(|j| j.armature))
@@ -135,6 +149,38 @@ impl RobotModel {
     /// The fixed frame called `name`.
     pub fn frame(&self, name: &str) -> Option<&FixedFrame> {
         self.frames.iter().find(|f| f.name == name)
+    }
+
+    /// The frame called `name` on the chain: a fixed frame, or a moving link's own frame (the
+    /// child link of a revolute joint, at that joint's origin).
+    pub fn chain_frame(&self, name: &str) -> Option<FixedFrame> {
+        self.frame(name).cloned().or_else(|| {
+            self.joints.iter().position(|j| j.child_link == name).map(|link| FixedFrame {
+                name: name.to_string(),
+                link,
+                link_from_frame: Isometry3::identity(),
+            })
+        })
+    }
+
+    /// The names of the chain's links that [`RobotModel::chain_frame`] finds: the moving links
+    /// and the fixed frames on them, base to tip.
+    pub fn chain_links(&self) -> Vec<&str> {
+        let mut names = Vec::new();
+        for (i, j) in self.joints.iter().enumerate() {
+            names.push(j.child_link.as_str());
+            names.extend(self.frames.iter().filter(|f| f.link == i).map(|f| f.name.as_str()));
+        }
+        names
+    }
+
+    /// The frame a tool hangs from by default: `flange` where the URDF has it, otherwise the
+    /// chain's last moving link (its fixed frames, such as a UR's `tool0`, are named by hand).
+    pub fn default_frame_name(&self) -> String {
+        match self.frame("flange") {
+            Some(f) => f.name.clone(),
+            None => self.joints.last().map(|j| j.child_link.clone()).unwrap_or_default(),
+        }
     }
 
     /// Lower and upper limits as joint vectors.
@@ -156,7 +202,7 @@ impl RobotModel {
     }
 
     /// Check a joint vector against the position limits; `what` names it in the error.
-    pub fn check_limits(&self, q: &super::JointVector, what: &str) -> Result<()> {
+    pub fn check_limits<const N: usize>(&self, q: &super::JointVectorN<N>, what: &str) -> Result<()> {
         for (i, j) in self.joints.iter().enumerate() {
             if !q[i].is_finite() || q[i] < j.lower || q[i] > j.upper {
                 return Err(Error::JointLimit {
@@ -196,10 +242,13 @@ impl RobotModel {
         out
     }
 
-    /// The dynamic parameters θ: the standard inertial parameters of the six links, stacked
-    /// (60 values), then the six armatures: the 66 values of θ in τ = Y·θ.
+    /// The dynamic parameters θ: the standard inertial parameters of the n links, stacked
+    /// (10·n values), then the n armatures: the 11·n values of θ in τ = Y·θ (66 for the TX90).
     pub fn parameters(&self) -> nalgebra::DVector<f64> {
         let inertial = self.joints.iter().flat_map(|j| j.inertial.parameters());
-        nalgebra::DVector::from_iterator(11 * DOF, inertial.chain(self.joints.iter().map(|j| j.armature)))
+        nalgebra::DVector::from_iterator(
+            11 * self.dof(),
+            inertial.chain(self.joints.iter().map(|j| j.armature)),
+        )
     }
 }

@@ -14,7 +14,9 @@ mod triangulate;
 
 pub use camera::{border_margin, cam_from_base_looking_at, Camera, MIN_DEPTH, UNSEEN_MARGIN_PX};
 pub use distortion::{distort_pixel, undistort_pixel, Distortion, UNDISTORT_MAX_ITERATIONS};
-pub use kabsch::{corners_from_stereo, kabsch_rotation, marker_pose_from_points, marker_pose_from_stereo};
+pub use kabsch::{
+    corners_from_mono, corners_from_stereo, kabsch_rotation, marker_pose_from_points, marker_pose_from_stereo,
+};
 pub use kabsch::{weighted_rigid_fit, weighted_spread};
 pub use noise::PixelNoise;
 pub use pnp::{solve_pnp, solve_pnp_all, PnpSolution};
