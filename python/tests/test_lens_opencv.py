@@ -11,12 +11,14 @@ from vs6d_sim import _native
 
 try:
     import cv2
+
+    HAVE_CV2 = True
 except ImportError:  # pragma: no cover - CI installs it (scripts/imaging/install_python.sh)
-    cv2 = None
+    HAVE_CV2 = False
     if os.environ.get("CI") == "true":
         raise
 
-pytestmark = pytest.mark.skipif(cv2 is None, reason="opencv-python-headless is not installed")
+pytestmark = pytest.mark.skipif(not HAVE_CV2, reason="opencv-python-headless is not installed")
 
 
 def random_case(rng: np.random.Generator) -> tuple[np.ndarray, list[float], list[float]]:

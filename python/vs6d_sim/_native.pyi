@@ -16,6 +16,8 @@ __all__ = [
     "read_recording",
     "registered_laws",
     "scenario_files",
+    "project_points",
+    "undistort_points",
     "__version__",
 ]
 

@@ -15,7 +15,8 @@ use crate::error::Result;
 use crate::imaging::{Imager, SensingKind, SensingSpec};
 use crate::scenario::NoiseSpec;
 use crate::vision::{
-    distort_pixel, undistort_pixel, Camera, Marker, PixelNoise, StereoObservation, StereoRig,
+    distort_pixel, observe_points_through, undistort_pixel, Camera, Marker, PixelNoise, StereoObservation,
+    StereoRig,
 };
 
 /// Where a frame's corners come from.
@@ -141,12 +142,5 @@ fn through_lens(
     points_base: &[nalgebra::Vector3<f64>; 4],
     noise: &mut PixelNoise,
 ) -> [Option<Vector2<f64>>; 4] {
-    points_base.map(|p| {
-        let (pixel, depth) = match camera.project_unchecked(&p) {
-            Some(seen) => seen,
-            None => (Vector2::zeros(), 0.0),
-        };
-        let pixel = noise.perturb(&distort_pixel(camera, &pixel));
-        (depth > 0.0 && camera.contains(&pixel)).then_some(pixel)
-    })
+    observe_points_through(camera, points_base, noise, |pixel| distort_pixel(camera, pixel))
 }

@@ -22,5 +22,5 @@ pub use noise::PixelNoise;
 pub use pnp::{solve_pnp, solve_pnp_all, PnpSolution};
 #[cfg(test)]
 pub(crate) use rig::tests;
-pub use rig::{observe, observe_points, Marker, StereoObservation, StereoRig};
+pub use rig::{observe, observe_points, observe_points_through, Marker, StereoObservation, StereoRig};
 pub use triangulate::{triangulate, triangulate_corners, triangulate_in_left, MIN_PARALLAX_RAD};

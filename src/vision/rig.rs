@@ -114,12 +114,23 @@ pub fn observe_points(
     points_base: &[Vector3<f64>; 4],
     noise: &mut PixelNoise,
 ) -> [Option<Vector2<f64>>; 4] {
+    observe_points_through(camera, points_base, noise, |pixel| *pixel)
+}
+
+/// [`observe_points`] with `lens` applied to each ideal projection before the noise (the
+/// identity gives `observe_points`'s pixels, bit for bit).
+pub fn observe_points_through(
+    camera: &Camera,
+    points_base: &[Vector3<f64>; 4],
+    noise: &mut PixelNoise,
+    lens: impl Fn(&Vector2<f64>) -> Vector2<f64>,
+) -> [Option<Vector2<f64>>; 4] {
     points_base.map(|p| {
         let (pixel, depth) = match camera.project_unchecked(&p) {
             Some(seen) => seen,
             None => (Vector2::zeros(), 0.0),
         };
-        let pixel = noise.perturb(&pixel);
+        let pixel = noise.perturb(&lens(&pixel));
         (depth > 0.0 && camera.contains(&pixel)).then_some(pixel)
     })
 }
