@@ -164,6 +164,11 @@ fn bench_quick_prints_the_cost_keys() {
     {
         assert!(v[key].as_f64().is_some_and(|x| x > 0.0), "{key} in {v}");
     }
+    // Images mode's render and detect per frame (issue 34); --quick skips its timed run.
+    for key in ["render_us", "detect_us"] {
+        assert!(v["images"][key].as_f64().is_some_and(|x| x > 0.0), "images.{key} in {v}");
+    }
+    assert!(v["images"]["realtime_factor"].is_null(), "--quick times no images run");
     // bench times the law update of every run of Test 1.
     let test1 =
         vs6d_sim::scenario::load(std::path::Path::new(vs6d_sim::scenario::PAPER_SCENARIOS[0])).unwrap();

@@ -78,6 +78,14 @@ fn print_text(r: &BenchReport) {
         println!("whole loop {law:<8} (Test 1)          {us:9.2} µs per simulated ms");
     }
     print_memory(&r.memory);
+    let images = &r.images;
+    println!(
+        "images mode ({}): render one camera frame {:9.0} µs, detect the tag {:9.0} µs",
+        images.scenario, images.render_us, images.detect_us
+    );
+    if let Some(rt) = images.realtime_factor {
+        println!("real-time factor, images mode, {} ({} s, 1 thread)  {rt:.2} ×", images.law, images.run_s);
+    }
     if let (Some(j1), Some(j2)) = (r.sweep_runs_per_s_j1, r.sweep_runs_per_s_j2) {
         println!("sweep runs per second (smoke sweep, early stop)  {j1:.1} at -j 1, {j2:.1} at -j 2");
     }

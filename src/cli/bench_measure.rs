@@ -14,6 +14,7 @@ use vs6d_sim::robot::{regressor, regressor_products, ParameterVector};
 use vs6d_sim::robot::{JointVector, RobotModel};
 use vs6d_sim::sim::{law_step, LawStepInput};
 
+use super::bench_images::ImagesFigures;
 use super::bench_memory::{measure_in_child, slope, MemoryReport};
 
 /// The batch: the four paper scenarios.
@@ -122,7 +123,7 @@ fn memory(durations: &[f64]) -> anyhow::Result<MemoryFigures> {
 }
 
 /// Median over `repeats` of the mean µs per call of `f` over `calls` calls.
-fn median_us(repeats: usize, calls: usize, mut f: impl FnMut(usize)) -> f64 {
+pub(super) fn median_us(repeats: usize, calls: usize, mut f: impl FnMut(usize)) -> f64 {
     let mut samples: Vec<f64> = (0..repeats.max(1))
         .map(|_| {
             let start = Instant::now();
@@ -202,6 +203,8 @@ pub struct BenchReport {
     pub cores: usize,
     /// Peak memory against run length.
     pub memory: MemoryFigures,
+    /// Images mode: render and detect per frame, and its real-time factor.
+    pub images: ImagesFigures,
     /// Repeats per component figure (not in the JSON).
     #[serde(skip)]
     pub repeats: usize,
@@ -276,6 +279,7 @@ pub fn measure(settings: &BenchSettings) -> anyhow::Result<BenchReport> {
         physics.default_route(1)?
     };
     let physics_step_us_4_iterations = physics.default_route(4)?;
+    let images = super::bench_images::measure(settings.repeats, settings.batch_repeats, settings.quick)?;
     let memory = memory(if settings.quick { &MEMORY_DURATIONS_QUICK_S } else { &MEMORY_DURATIONS_S })?;
     let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     let t = throughput;
@@ -308,6 +312,7 @@ pub fn measure(settings: &BenchSettings) -> anyhow::Result<BenchReport> {
         regressor_products_us: dynamics.regressor_products_us,
         cores,
         memory,
+        images,
         repeats: settings.repeats,
     })
 }
@@ -481,7 +486,7 @@ fn law_update(
 }
 
 /// Simulated seconds per wall second of `run` on one thread, the median of `repeats`.
-fn realtime(run: &vs6d_sim::sim::RunSetup, repeats: usize) -> anyhow::Result<f64> {
+pub(super) fn realtime(run: &vs6d_sim::sim::RunSetup, repeats: usize) -> anyhow::Result<f64> {
     let mut walls = Vec::new();
     let mut simulated_s = run.duration_s;
     for _ in 0..repeats.max(1) {

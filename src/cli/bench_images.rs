@@ -1,0 +1,68 @@
+//! `vs6d-sim bench`'s images-mode figures (issue 34): one camera frame rendered, the tag
+//! detected in it, and the real-time factor of the start of Test 1 in images mode.
+
+use std::hint::black_box;
+
+use serde::Serialize;
+use vs6d_sim::imaging::{render, GrayImage, Scene, TagDetector, TagPattern};
+use vs6d_sim::rng::Rng;
+
+use super::bench_measure::{median_us, realtime};
+
+/// The scenario the figures are measured on.
+const SCENARIO: &str = "scenarios/test1_images.toml";
+/// The law of the timed run.
+const LAW: &str = "6dvs";
+/// Simulated seconds of the timed run (the approach, where the tag is largest on the way).
+const RUN_S: f64 = 10.0;
+
+/// What images mode costs.
+#[derive(Debug, Clone, Serialize)]
+pub struct ImagesFigures {
+    /// The scenario measured.
+    pub scenario: &'static str,
+    /// One camera's frame rendered at the scenario's start: supersampling and sensor noise as
+    /// the scenario sets them (µs, median).
+    pub render_us: f64,
+    /// The tag found in that frame and its corners refined (µs, median).
+    pub detect_us: f64,
+    /// The law of the timed run.
+    pub law: &'static str,
+    /// Its simulated seconds.
+    pub run_s: f64,
+    /// Simulated seconds per wall second of that run on one thread (None with `--quick`).
+    pub realtime_factor: Option<f64>,
+}
+
+/// Measure the images-mode figures; `batch_repeats` of the timed run unless `quick`.
+pub fn measure(repeats: usize, batch_repeats: usize, quick: bool) -> anyhow::Result<ImagesFigures> {
+    let scenario = vs6d_sim::scenario::load(std::path::Path::new(SCENARIO))?;
+    let solved = vs6d_sim::scenario::solve(&scenario)?;
+    let spec = &scenario.spec.sensing;
+    let pose = solved.endpoint("initial").expect("initial").base_from_marker;
+    let scene = Scene::new(TagPattern::tag36h11(spec.tag_id)?, &solved.marker, spec);
+    let mut rng = Rng::seeded(7);
+    let mut image = GrayImage::default();
+    let render_us = median_us(repeats, 20, |_| {
+        render(&solved.rig.left, &scene, black_box(&[pose]), spec, &mut rng, &mut image);
+    });
+    let mut detector = TagDetector::new(spec.detector_decimate);
+    anyhow::ensure!(
+        detector.detect(&image, spec.tag_id).is_some(),
+        "{SCENARIO}: the tag is not found in the left camera's frame at the start"
+    );
+    let detect_us = median_us(repeats, 20, |_| {
+        black_box(detector.detect(black_box(&image), spec.tag_id));
+    });
+    let realtime_factor = if quick {
+        None
+    } else {
+        let mut run = vs6d_sim::sim::plan(&scenario, &solved)?
+            .into_iter()
+            .find(|r| r.law == LAW)
+            .ok_or_else(|| anyhow::anyhow!("{SCENARIO} has no {LAW} run"))?;
+        run.duration_s = RUN_S;
+        Some(realtime(&run, batch_repeats)?)
+    };
+    Ok(ImagesFigures { scenario: SCENARIO, render_us, detect_us, law: LAW, run_s: RUN_S, realtime_factor })
+}
