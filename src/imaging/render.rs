@@ -292,10 +292,15 @@ pub fn render(
                 let c = at(0, 0);
                 (at(1, 0) == c && at(0, 1) == c && at(1, 1) == c && c >= 0).then_some(c)
             };
-            let whole: Option<Vec<i32>> =
-                if sample_anyway[j * pw + i] { None } else { (0..maps.len()).map(uniform).collect() };
+            // A pixel wholly inside one cell in every sub-pose takes those cells' shades
+            // (summed without a buffer: this runs once per pixel).
+            let whole = if sample_anyway[j * pw + i] {
+                None
+            } else {
+                (0..maps.len()).try_fold(0.0f32, |sum, m| uniform(m).map(|c| sum + scene.shade_of(c)))
+            };
             levels[(v * w + u) as usize] = match whole {
-                Some(cells) => cells.iter().map(|&c| scene.shade_of(c)).sum::<f32>() / maps.len() as f32,
+                Some(sum) => sum / maps.len() as f32,
                 None => {
                     let mut sum = 0.0f32;
                     for (du, dv) in &offsets {
