@@ -152,27 +152,15 @@ fn the_recording_has_the_pose_and_twist_channels_valid_against_their_schemas() {
     let spec = load(&scenario("mount = \"eye_in_hand\"", r#""ibvs""#));
     let run = run_all(&spec).remove(0);
     let bytes = encode_kinematic(&run, recording_metadata("k", "text", "test")).unwrap();
-    let mut validators: HashMap<u16, jsonschema::Validator> = HashMap::new();
     let mut counts: HashMap<String, usize> = HashMap::new();
     let mut first_pose = None;
-    for m in mcap::MessageStream::new(&bytes).unwrap() {
-        let m = m.unwrap();
-        let schema = m.channel.schema.as_ref().unwrap();
-        let validator = validators.entry(schema.id).or_insert_with(|| {
-            let doc: Value = serde_json::from_slice(&schema.data).unwrap();
-            jsonschema::meta::validate(&doc).expect("a valid JSON Schema");
-            jsonschema::validator_for(&doc).unwrap()
-        });
-        let value: Value = serde_json::from_slice(&m.data).unwrap();
-        if let Err(e) = validator.validate(&value) {
-            panic!("{}: {e}", m.channel.topic);
+    for m in common::recording::validated_messages(&bytes) {
+        if m.topic == MARKER_POSE_TOPIC {
+            assert_eq!(m.schema, "foxglove.PoseInFrame");
+            assert_eq!(m.value["frame_id"], "camera_left");
+            first_pose.get_or_insert(m.value.clone());
         }
-        if m.channel.topic == MARKER_POSE_TOPIC {
-            assert_eq!(schema.name, "foxglove.PoseInFrame");
-            assert_eq!(value["frame_id"], "camera_left");
-            first_pose.get_or_insert(value.clone());
-        }
-        *counts.entry(m.channel.topic.clone()).or_default() += 1;
+        *counts.entry(m.topic).or_default() += 1;
     }
     assert_eq!(counts[MARKER_POSE_TOPIC], run.samples.len());
     assert_eq!(counts[LAW_TOPIC], run.samples.len());

@@ -189,3 +189,15 @@ fn a_factor_criterion_names_its_bad_law_or_factor() {
     let msg = error_of(&claim("below_factor_of = { law = \"ibvs\", factor = 1.5 }"));
     assert_names(&msg, "case.toml", 17, "claims", "missing field `variant`");
 }
+
+#[test]
+fn recorded_images_need_images_mode() {
+    let points = SCENARIO.replace("camera_dt_s = 0.03", "camera_dt_s = 0.03\n\n[record]\nimage_every = 5");
+    assert_names(&error_of(&points), "case.toml", 13, "record.image_every", "applies to images mode");
+    let images = points.replace("[record]", "[sensing]\nkind = \"images\"\n\n[record]");
+    let f = fixture(&images);
+    let s = load(&f.scenario).expect("images mode takes it");
+    assert_eq!(s.spec.record.image_every, Some(5));
+    let msg = error_of(&points.replace("image_every = 5", "image_every = -1"));
+    assert_names(&msg, "case.toml", 13, "record.image_every", "invalid value");
+}

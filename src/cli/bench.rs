@@ -86,6 +86,16 @@ fn print_text(r: &BenchReport) {
     if let Some(rt) = images.realtime_factor {
         println!("real-time factor, images mode, {} ({} s, 1 thread)  {rt:.2} ×", images.law, images.run_s);
     }
+    if let Some(rec) = &images.recording {
+        println!(
+            "recording, images mode, {} ({} s): {:.1} MB with {} kept frames per camera, {:.1} MB without them",
+            images.law,
+            rec.run_s,
+            rec.bytes as f64 / 1e6,
+            rec.kept_frames,
+            rec.bytes_without_images as f64 / 1e6
+        );
+    }
     if let (Some(j1), Some(j2)) = (r.sweep_runs_per_s_j1, r.sweep_runs_per_s_j2) {
         println!("sweep runs per second (smoke sweep, early stop)  {j1:.1} at -j 1, {j2:.1} at -j 2");
     }

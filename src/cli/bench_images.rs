@@ -32,6 +32,43 @@ pub struct ImagesFigures {
     pub run_s: f64,
     /// Simulated seconds per wall second of that run on one thread (None with `--quick`).
     pub realtime_factor: Option<f64>,
+    /// The recording of the whole scenario's run of the law, at the scenario's
+    /// `[record] image_every` (None with `--quick`).
+    pub recording: Option<RecordingSize>,
+}
+
+/// How big an images-mode recording is, and how much of it is images.
+#[derive(Debug, Clone, Serialize)]
+pub struct RecordingSize {
+    /// Simulated seconds recorded.
+    pub run_s: f64,
+    /// Camera frames kept for the recording (each one image per camera).
+    pub kept_frames: usize,
+    /// The whole MCAP file (bytes).
+    pub bytes: u64,
+    /// The same run's recording without its images (bytes).
+    pub bytes_without_images: u64,
+}
+
+/// The recording of `run` (the whole scenario) and of the same trajectory without its frames.
+fn recording_size(
+    scenario: &vs6d_sim::scenario::Scenario,
+    run: &vs6d_sim::sim::RunSetup,
+) -> anyhow::Result<RecordingSize> {
+    let mut traj = vs6d_sim::sim::simulate(run)?;
+    let urdf = std::fs::read_to_string(&scenario.spec.robot.urdf).unwrap_or_default();
+    let size = |traj: &vs6d_sim::sim::Trajectory| -> anyhow::Result<u64> {
+        let input = vs6d_sim::record::RunRecordInput::for_run(traj, run, scenario, &urdf, "bench");
+        Ok(vs6d_sim::record::encode_run(&input)?.len() as u64)
+    };
+    let bytes = size(&traj)?;
+    let kept_frames = std::mem::take(&mut traj.frames).len();
+    Ok(RecordingSize {
+        run_s: traj.samples.last().map_or(0.0, |s| s.t),
+        kept_frames,
+        bytes,
+        bytes_without_images: size(&traj)?,
+    })
 }
 
 /// Measure the images-mode figures; `batch_repeats` of the timed run unless `quick`.
@@ -54,15 +91,23 @@ pub fn measure(repeats: usize, batch_repeats: usize, quick: bool) -> anyhow::Res
     let detect_us = median_us(repeats, 20, |_| {
         black_box(detector.detect(black_box(&image), spec.tag_id));
     });
-    let realtime_factor = if quick {
-        None
+    let (realtime_factor, recording) = if quick {
+        (None, None)
     } else {
-        let mut run = vs6d_sim::sim::plan(&scenario, &solved)?
+        let whole = vs6d_sim::sim::plan(&scenario, &solved)?
             .into_iter()
             .find(|r| r.law == LAW)
             .ok_or_else(|| anyhow::anyhow!("{SCENARIO} has no {LAW} run"))?;
-        run.duration_s = RUN_S;
-        Some(realtime(&run, batch_repeats)?)
+        let run = vs6d_sim::sim::RunSetup { duration_s: RUN_S, ..whole.clone() };
+        (Some(realtime(&run, batch_repeats)?), Some(recording_size(&scenario, &whole)?))
     };
-    Ok(ImagesFigures { scenario: SCENARIO, render_us, detect_us, law: LAW, run_s: RUN_S, realtime_factor })
+    Ok(ImagesFigures {
+        scenario: SCENARIO,
+        render_us,
+        detect_us,
+        law: LAW,
+        run_s: RUN_S,
+        realtime_factor,
+        recording,
+    })
 }

@@ -6,6 +6,7 @@ pub mod bench_images;
 pub mod bench_measure;
 pub mod bench_memory;
 pub mod check;
+pub mod corners;
 pub mod equilibria;
 pub mod golden;
 pub mod kinematic;
@@ -71,6 +72,10 @@ pub enum Command {
     Scenarios(scenarios::ScenariosArgs),
     /// Measure the cost of the pieces of the simulation (µs per call) and print it.
     Bench(bench::BenchArgs),
+    /// Measure images mode's tag detector against the true projection over distances and
+    /// slants, fit a noise model to its corner errors and compare it with the points
+    /// mode's σ; write corner_error.png, corner_error.csv and corner_noise.json.
+    Corners(corners::CornersArgs),
     /// One Test 1 run recorded to MCAP in memory; print its logged bytes and the peak RSS
     /// (run by `bench` as a child process).
     #[command(hide = true)]
@@ -92,5 +97,6 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Sweep(a) => sweep::run(&a),
         Command::Merge(a) => merge::run(&a),
         Command::Report(a) => report::run(&a),
+        Command::Corners(a) => corners::run(&a),
     }
 }

@@ -12,10 +12,12 @@ mod noise;
 mod refine;
 mod render;
 mod spec;
+mod study;
 mod tag;
 
 pub use detect::TagDetector;
 pub use imager::{ImageFrame, Imager};
 pub use render::{render, GrayImage, Scene};
 pub use spec::{SensingKind, SensingSpec};
+pub use study::{corner_study, fit_noise, study_pose, NoiseFit, StudyCell, StudyGrid};
 pub use tag::{TagPattern, TAG_BLACK_CELLS, TAG_CELLS};

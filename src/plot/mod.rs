@@ -6,6 +6,7 @@
 //! nothing printed.
 
 mod calibration;
+mod corners;
 pub(crate) mod fig3;
 pub(crate) mod fig4;
 pub(crate) mod fig5;
@@ -25,6 +26,7 @@ mod space;
 mod stroke;
 mod style;
 
+pub use corners::{draw_corner_error, CornerCurve};
 pub use figure::{draw_all, figure_of, wants};
 pub use kinematic::{draw_kinematic, kinematic_file_name, KinematicCurves};
 pub use rates::{draw_failure_map, draw_rate_chart, FailedRuns, RateBin, RateCurve};

@@ -77,6 +77,12 @@ pub struct TimeChart {
 /// that spans `t_range` (s). Each chart's legend is in a column at its right, one width for
 /// all, so the time axes stay aligned.
 pub fn draw_time_panel(file: &Path, title: &str, t_range: (f64, f64), charts: &[TimeChart]) -> Result<()> {
+    draw_xy_panel(file, title, ("t (s)", t_range), charts)
+}
+
+/// As [`draw_time_panel`], against another quantity: `x` is the axis's label (with unit) and
+/// range; the curves' points are (x, value).
+pub fn draw_xy_panel(file: &Path, title: &str, x: (&str, (f64, f64)), charts: &[TimeChart]) -> Result<()> {
     let entries: Vec<Vec<LegendEntry>> = charts.iter().map(TimeChart::legend).collect();
     let width = entries.iter().map(|e| legend_width(e)).max().unwrap_or(0);
     let chart_px =
@@ -86,7 +92,7 @@ pub fn draw_time_panel(file: &Path, title: &str, t_range: (f64, f64), charts: &[
         let areas = root.split_evenly((charts.len().max(1), 1));
         for ((chart, area), entries) in charts.iter().zip(areas.iter()).zip(&entries) {
             let area = beside_legend(area, entries, width)?;
-            draw_time_chart(&area, t_range, chart)?;
+            draw_time_chart(&area, x, chart)?;
         }
         Ok(())
     })
@@ -101,7 +107,7 @@ impl TimeChart {
 
 fn draw_time_chart<DB: DrawingBackend>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
-    t: (f64, f64),
+    x: (&str, (f64, f64)),
     c: &TimeChart,
 ) -> DrawResult
 where
@@ -109,6 +115,7 @@ where
 {
     let values = c.curves.iter().flat_map(|k| k.segments.iter().flatten().map(|p| p.1));
     let (lo, hi) = padded_range(values, 1e-3);
+    let (x_desc, t) = x;
     let t = if t.1 > t.0 { t } else { (t.0, t.0 + 1.0) };
     let mut chart = ChartBuilder::on(area)
         .margin(12)
@@ -122,7 +129,7 @@ where
         .x_label_formatter(&fx)
         .y_label_formatter(&fy)
         .max_light_lines(4)
-        .x_desc("t (s)")
+        .x_desc(x_desc)
         .y_desc(c.y_axis.as_str())
         .label_style((FONT, LABEL_PX - 2))
         .axis_desc_style((FONT, LABEL_PX))

@@ -336,7 +336,8 @@ fn transform(timestamp: Time, child: &str, base_from_child: &Isometry3<f64>) -> 
     }
 }
 
-fn point2(p: &Vector2<f64>) -> Point2 {
+/// A pixel as a foxglove point, rounded as the display channels are.
+pub fn point2(p: &Vector2<f64>) -> Point2 {
     Point2 { x: round_to(p.x, PIXEL_STEP_PX), y: round_to(p.y, PIXEL_STEP_PX) }
 }
 
@@ -383,7 +384,10 @@ pub fn calibration(timestamp: Time, cam: &Camera, frame_id: &str) -> CameraCalib
         width: cam.width,
         height: cam.height,
         distortion_model: "plumb_bob".to_string(),
-        d: vec![0.0; 5],
+        d: {
+            let l = &cam.distortion;
+            vec![l.k1, l.k2, l.p1, l.p2, l.k3]
+        },
         k: std::array::from_fn(|i| k[(i / 3, i % 3)]),
         r: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
         p: [cam.fx, 0.0, cam.cx, 0.0, 0.0, cam.fy, cam.cy, 0.0, 0.0, 0.0, 1.0, 0.0],

@@ -102,6 +102,7 @@ impl Parts {
             constraints: self.constraints.iter().map(ConstraintsMsg::sample).collect(),
             calibration: self.estimates,
             effects: self.effects,
+            frames: Vec::new(),
         })
     }
 

@@ -15,6 +15,8 @@ use super::display::{
     self, LEFT_ANNOTATIONS, LEFT_CALIBRATION, RIGHT_ANNOTATIONS, RIGHT_CALIBRATION, SCENE, TF,
 };
 use super::foxglove::{CameraCalibration, FrameTransforms, ImageAnnotations, PoseInFrame, SceneUpdate};
+use super::image_messages::{self as images, CompressedImage};
+use super::image_messages::{LEFT_DETECTIONS, LEFT_IMAGE, RIGHT_DETECTIONS, RIGHT_IMAGE};
 use super::messages::{self as m, ControllerMsg, FeaturesMsg, GoalMsg, JointStateMsg, LawErrorMsg};
 use super::messages::{LawOutputMsg, MarkerPoseMsg, CONTROLLER, EVENTS, GOAL, JOINT_STATE, LAW_ERROR};
 use super::messages::{LAW_OUTPUT, LEFT_FEATURES, MARKER_POSE, RIGHT_FEATURES};
@@ -68,7 +70,7 @@ fn ignore(_: &[u8], _: &mut Parts) -> serde_json::Result<()> {
 const ALWAYS_PRESENT: usize = 15;
 
 /// The rows of [`TABLE`] (a constant, so [`CHANNELS`] can be drawn from it).
-const ROWS: [Channel; 21] = [
+const ROWS: [Channel; 25] = [
     Channel {
         def: JOINT_STATE,
         schema: schema_of::<JointStateMsg>,
@@ -244,11 +246,43 @@ const ROWS: [Channel; 21] = [
         close: None,
         read: |data, p| push(data, &mut p.constraints),
     },
+    Channel {
+        def: LEFT_IMAGE,
+        schema: schema_of::<CompressedImage>,
+        present: |t| !t.frames.is_empty(),
+        write: images::write_left_image,
+        close: None,
+        read: ignore,
+    },
+    Channel {
+        def: RIGHT_IMAGE,
+        schema: schema_of::<CompressedImage>,
+        present: |t| !t.frames.is_empty(),
+        write: images::write_right_image,
+        close: None,
+        read: ignore,
+    },
+    Channel {
+        def: LEFT_DETECTIONS,
+        schema: schema_of::<ImageAnnotations>,
+        present: |t| !t.frames.is_empty(),
+        write: images::write_left_detections,
+        close: None,
+        read: ignore,
+    },
+    Channel {
+        def: RIGHT_DETECTIONS,
+        schema: schema_of::<ImageAnnotations>,
+        present: |t| !t.frames.is_empty(),
+        write: images::write_right_detections,
+        close: None,
+        read: ignore,
+    },
 ];
 
 /// Every channel, in registration order: the [`ALWAYS_PRESENT`] ones every run has, then
-/// those of online calibration, of a moving target and of safety fields.
-pub static TABLE: [Channel; 21] = ROWS;
+/// those of online calibration, of a moving target, of safety fields and of images mode.
+pub static TABLE: [Channel; 25] = ROWS;
 
 /// Every channel every run recording has, in the order the writer registers them.
 pub const CHANNELS: [ChannelDef; ALWAYS_PRESENT] = {
@@ -311,6 +345,7 @@ mod tests {
                 constraint_names: Vec::new(),
                 constraints: Vec::new(),
                 effects: Vec::new(),
+                frames: Vec::new(),
             };
             assert_eq!((c.present)(&empty), i < ALWAYS_PRESENT, "{}", c.def.topic);
         }

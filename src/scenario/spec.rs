@@ -71,6 +71,9 @@ pub struct ScenarioSpec {
     /// What a camera frame is: points (default) or rendered images.
     #[serde(default, skip_serializing_if = "crate::imaging::SensingSpec::is_points")]
     pub sensing: crate::imaging::SensingSpec,
+    /// What the recording keeps besides the samples (images mode's frames).
+    #[serde(default, skip_serializing_if = "super::RecordSpec::is_default")]
+    pub record: super::RecordSpec,
     /// Controller-side camera error, if any.
     pub camera_error: Option<CameraErrorSpec>,
     /// Setpoint change, if any.

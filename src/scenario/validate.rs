@@ -46,6 +46,7 @@ fn check(spec: &ScenarioSpec) -> FieldCheck {
             "applies to points mode; in images mode the noise is the image's (sensing.full_well_e, sensing.read_noise_dn)",
         );
     }
+    spec.record.check(!spec.sensing.is_points())?;
     spec.camera_error.as_ref().map_or(Ok(()), |e| e.check())?;
     spec.controller.check()?;
     spec.target.as_ref().map_or(Ok(()), |t| t.check())?;

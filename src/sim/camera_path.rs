@@ -210,6 +210,11 @@ impl CameraPath {
         self.sensor.remember(base_from_marker);
     }
 
+    /// The images and detections of the last exposure (lost or not), in images mode.
+    pub fn frame(&self) -> Option<&crate::imaging::ImageFrame> {
+        self.sensor.frame()
+    }
+
     /// Whether [`CameraPath::remember`] wants every physics step's pose.
     pub fn wants_every_pose(&self) -> bool {
         self.sensor.wants_every_pose()

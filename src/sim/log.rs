@@ -54,6 +54,7 @@ impl Log {
                 constraints: Vec::new(),
                 calibration: Vec::new(),
                 effects: run.effects.iter().map(|f| EffectTrack::of(f.as_ref(), capacity)).collect(),
+                frames: Vec::new(),
             },
             track_from_s: run.target.as_ref().map(|t| t.spec.track_from()),
             estimate_error_px: 0.0,

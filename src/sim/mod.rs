@@ -34,5 +34,7 @@ pub use run::{simulate, simulate_cancellable, simulate_observed, simulate_with};
 pub use setup::{EarlyStop, RunSetup, TargetSetup};
 pub use stop::Stop;
 pub use target_servo::{goal_rate, GOAL_RATE_STEP_S};
-pub use trajectory::{ConstraintSample, Event, EventKind, Goal, Sample, Status, TargetSample, Trajectory};
+pub use trajectory::{
+    ConstraintSample, Event, EventKind, Goal, RecordedFrame, Sample, Status, TargetSample, Trajectory,
+};
 pub use turned_goal::turn_about_normal;

@@ -243,6 +243,7 @@ fn run_setup(scenario: &Scenario, solved: &Solved, shared: &Shared, c: Choice) -
         timing: spec.timing.clone(),
         noise: spec.noise.clone(),
         sensing: spec.sensing.clone(),
+        image_every: spec.record.image_stride(!spec.sensing.is_points()),
         faults: spec.faults.clone(),
         filter: spec.filter,
         controller: spec.controller.clone(),

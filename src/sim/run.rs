@@ -83,7 +83,8 @@ fn simulate_inner(
         }
     }
     let (hold_s, theta_hat) = (sim.servo.hold_s(), sim.drive.theta_hat());
-    Ok(sim.log.finish(stop, hold_s, theta_hat, &run.effects))
+    let frames = sim.sensing.take_frames();
+    Ok(Trajectory { frames, ..sim.log.finish(stop, hold_s, theta_hat, &run.effects) })
 }
 
 /// One run in progress: the plant and the four subsystems around it.

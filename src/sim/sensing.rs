@@ -13,7 +13,7 @@ use super::rates::Rates;
 use super::sensor::Sensor;
 use super::setup::RunSetup;
 use super::target_servo::TargetFeed;
-use super::trajectory::Event;
+use super::trajectory::{Event, RecordedFrame};
 use crate::calibration::OnlineCalibration;
 use crate::control::FeatureFilter;
 use crate::error::Result;
@@ -50,6 +50,11 @@ pub struct Sensing {
     online: Option<OnlineCalibration>,
     /// A moving target's detections, when the run tracks one.
     target: Option<TargetStream>,
+    /// Images mode's frames kept for the recording: every `image_every`th exposure (0: none),
+    /// counted by `exposures`.
+    frames: Vec<RecordedFrame>,
+    image_every: usize,
+    exposures: usize,
 }
 
 impl Sensing {
@@ -91,7 +96,7 @@ impl Sensing {
             }
             None => None,
         };
-        Ok(Sensing {
+        let mut sensing = Sensing {
             camera,
             filter,
             pixel_motion,
@@ -102,7 +107,26 @@ impl Sensing {
             true_rig: run.true_rig,
             online,
             target,
-        })
+            frames: Vec::new(),
+            image_every: run.image_every,
+            exposures: 0,
+        };
+        sensing.keep_frame(0.0);
+        Ok(sensing)
+    }
+
+    /// Count an exposure at `t`, keeping its images when the count says so.
+    fn keep_frame(&mut self, t: f64) {
+        let keep = self.image_every > 0 && self.exposures % self.image_every == 0;
+        self.exposures += 1;
+        if let Some(frame) = self.camera.frame().filter(|_| keep) {
+            self.frames.push(RecordedFrame { t, frame: frame.clone() });
+        }
+    }
+
+    /// The frames kept for the recording, in time order (see [`crate::sim::Trajectory::frames`]).
+    pub fn take_frames(&mut self) -> Vec<RecordedFrame> {
+        std::mem::take(&mut self.frames)
     }
 
     /// The filters to this step's time, with the pixels' motion explained by the joints'
@@ -138,6 +162,7 @@ impl Sensing {
         if camera_tick {
             let pose = markers.true_pose(run, &now.q);
             self.camera.expose(k, t, &pose, &mut events);
+            self.keep_frame(t);
             if let Some(target) = &mut self.target {
                 target.expose(k, t);
             }

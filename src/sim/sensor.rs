@@ -12,7 +12,7 @@ use std::collections::VecDeque;
 use nalgebra::{Isometry3, Vector2};
 
 use crate::error::Result;
-use crate::imaging::{Imager, SensingKind, SensingSpec};
+use crate::imaging::{ImageFrame, Imager, SensingKind, SensingSpec};
 use crate::scenario::NoiseSpec;
 use crate::vision::{
     distort_pixel, observe_points_through, undistort_pixel, Camera, Marker, PixelNoise, StereoObservation,
@@ -75,6 +75,14 @@ impl Sensor {
     /// Whether the sensor needs the marker's pose at every physics step ([`Sensor::remember`]).
     pub fn wants_every_pose(&self) -> bool {
         self.exposure_steps > 0
+    }
+
+    /// The images and detections of the last exposure, in images mode; None in points mode.
+    pub fn frame(&self) -> Option<&ImageFrame> {
+        match &self.source {
+            FrameSource::Images(imager) => Some(imager.frame()),
+            FrameSource::Points(_) => None,
+        }
     }
 
     /// The marker's true pose at this physics step, for the exposure's sub-poses.

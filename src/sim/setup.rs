@@ -52,6 +52,9 @@ pub struct RunSetup {
     pub noise: NoiseSpec,
     /// What a camera frame is: points (default) or rendered images.
     pub sensing: SensingSpec,
+    /// In images mode, every how many camera frames one is kept for the recording (0: none;
+    /// always 0 in points mode).
+    pub image_every: usize,
     /// Camera faults.
     pub faults: FaultSpec,
     /// Feature filter.

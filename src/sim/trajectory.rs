@@ -215,6 +215,18 @@ pub struct Trajectory {
     /// Each world effect's channel and metrics ([`crate::effect`]), in the scenario's
     /// order; empty without any.
     pub effects: Vec<EffectTrack>,
+    /// In images mode, every `[record] image_every`th camera frame with what the detector
+    /// found in it, in time order; empty in points mode and when read back from a recording.
+    pub frames: Vec<RecordedFrame>,
+}
+
+/// One camera frame of images mode kept for the recording.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RecordedFrame {
+    /// Its exposure's instant (s).
+    pub t: f64,
+    /// Both cameras' images and the corners detected in them (as the lens put them).
+    pub frame: crate::imaging::ImageFrame,
 }
 
 /// The constraints at one recorded instant, in [`Trajectory::constraint_names`] order.

@@ -3,6 +3,7 @@
 
 pub mod docs;
 pub mod mutate;
+pub mod recording;
 
 use std::path::Path;
 
@@ -82,6 +83,7 @@ pub fn run_spec(law: &str, duration_s: f64) -> RunSetup {
         timing: TimingSpec { record_dt_s: 0.02, ..TimingSpec::default() },
         noise: NoiseSpec::default(),
         sensing: Default::default(),
+        image_every: 0,
         faults: FaultSpec::default(),
         filter: FeatureFilterSpec::default(),
         controller: ControllerSpec::default(),
