@@ -1,6 +1,8 @@
 //! An honest `local_minimum` (issue 21): a run is one only when the law has stopped commanding
 //! motion (ρ = ‖J_s J_s⁺ e‖/‖e‖ small) and the error no longer decreases; a slow approach that
-//! runs out of time is `not_converged`, with its decay rate.
+//! runs out of time is `not_converged`, with its decay rate; a law at the goal it sees with
+//! true error left (an unmodelled lens) is `not_converged` as a biased equilibrium, not as a
+//! run out of time.
 
 use std::path::Path;
 
@@ -32,7 +34,7 @@ fn a_slow_approach_that_runs_out_of_time_is_not_a_local_minimum() {
     let decay = m.error_decay_per_s.expect("a decay rate");
     assert!(decay > spec.local_minimum_decay_per_s, "still decreasing: {decay}");
     assert!(m.final_command_ratio > 0.9, "the law still commands motion: ρ = {}", m.final_command_ratio);
-    assert!(m.reason.contains("still decreasing"), "{}", m.reason);
+    assert!(m.reason.contains("still decreasing") && !m.reason.contains("biased"), "{}", m.reason);
     assert_eq!(m.failure, Some(Failure::TimeOut));
 }
 
@@ -54,4 +56,29 @@ fn a_run_started_at_a_found_attractive_minimum_is_one() {
     assert!(m.final_command_ratio < spec.local_minimum_command_ratio, "ρ = {}", m.final_command_ratio);
     assert!(m.error_decay_per_s.is_some_and(|d| d.abs() < spec.local_minimum_decay_per_s));
     assert_eq!(m.failure, Some(Failure::LocalMinimum));
+}
+
+#[test]
+fn a_law_at_the_goal_it_sees_through_an_unmodelled_lens_is_a_biased_equilibrium() {
+    // scenarios/test1_lens_unmodelled.toml: a barrel lens on both cameras the controller does
+    // not model. 6DVS zeroes its own error about 4.5 px from the true goal; with the lens in
+    // the controller's model the same run converges.
+    let scenario = load(Path::new("scenarios/test1_lens_unmodelled.toml")).unwrap();
+    let solved = solve(&scenario).unwrap();
+    let mut run = plan(&scenario, &solved).unwrap().into_iter().find(|r| r.law == "6dvs").unwrap();
+    let [w, h] = solved.rig.common_image_size_px();
+    let spec = &scenario.spec.convergence;
+    let traj = simulate(&run).unwrap();
+    let m = evaluate(&traj, spec, w, h);
+    assert_eq!(m.status, Status::NotConverged, "{}", m.reason);
+    assert!(m.final_error_px > 2.0 * spec.tolerance_px, "{}", m.final_error_px);
+    assert!(m.reason.contains("biased equilibrium") && !m.reason.contains("time ran out"), "{}", m.reason);
+    let ratio = vs6d_sim::sim::metrics::own_error_ratio(&traj).unwrap();
+    assert!(ratio < vs6d_sim::sim::metrics::OWN_GOAL_ERROR_RATIO, "own error ratio {ratio}");
+    assert!(m.error_decay_per_s.is_some_and(|d| d.abs() < spec.local_minimum_decay_per_s));
+
+    run.model_rig.left.distortion = run.true_rig.left.distortion;
+    run.model_rig.right.distortion = run.true_rig.right.distortion;
+    let modelled = evaluate(&simulate(&run).unwrap(), spec, w, h);
+    assert_eq!(modelled.status, Status::Converged, "{}", modelled.reason);
 }

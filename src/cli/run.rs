@@ -29,7 +29,9 @@ local_minimum  the law has stopped commanding motion with error left: its comman
 ρ = ‖J_s J_s⁺ e‖/‖e‖ (the share of its error its own inverse would remove) stayed below\n                 \
 local_minimum_command_ratio (0.1) over the last settle_s, and the pixel error's decay rate\n                 \
 −d ln(err)/dt there (error_decay_per_s) is below local_minimum_decay_per_s (0.01/s)\n  \
-not_converged  time ran out otherwise (a still-decreasing error says so, with its decay rate)\n  \
+not_converged  otherwise: time ran out (a still-decreasing error says so, with its decay rate), or\n                 \
+the law reached the goal it sees (its own ‖e‖ below 1 % of its start, the pixel error no\n                 \
+longer decaying) with true error left: a biased equilibrium (wrong camera, lens or features)\n  \
 diverged       the run stopped early: joint limit, over speed, torque saturation, no usable law output\n\n\
 Examples:\n  vs6d-sim run scenarios/test3_local_minima.toml\n  \
                         vs6d-sim run scenarios/test1_large_motion.toml --laws 6dvs,ibvs -j 2 --out /tmp/t1"

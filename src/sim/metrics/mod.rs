@@ -18,5 +18,8 @@ pub use path_shift::{
 };
 pub use pixel_error::pixel_error;
 pub use run_metrics::{evaluate, Metrics};
-pub use stall::{decay_rate, stalled, stalled_under, window_stats, WindowStats};
+pub use stall::{
+    at_own_goal, decay_rate, own_error_ratio, stalled, stalled_under, window_stats, WindowStats,
+    OWN_GOAL_ERROR_RATIO,
+};
 pub use tracking::{tracking_metrics, TrackingMetrics, REACQUIRE_WINDOW_S};

@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 use super::constraints::{constraint_metrics, ConstraintMetrics};
 use super::mechanism::{failure, Failure};
 use super::pixel_error::pixel_error;
-use super::stall::{stalled, window_stats, WindowStats};
+use super::stall::{at_own_goal, stalled, window_stats, WindowStats};
 use super::tracking::{tracking_metrics, TrackingMetrics};
 use crate::calibration::{estimate_metrics, EstimateMetrics};
 use crate::scenario::ConvergenceSpec;
@@ -191,7 +191,8 @@ fn path_figures(traj: &Trajectory, width: f64, height: f64) -> PathFigures {
 
 /// The status of a run and the words for it: diverged (it stopped early), converged,
 /// a local minimum (the law stopped commanding motion with error left, and the error no
-/// longer decreases: [`super::stall`]), or not converged.
+/// longer decreases: [`super::stall`]), or not converged: time ran out, or the law is at
+/// the goal it sees with true error left (a biased equilibrium, [`super::stall::at_own_goal`]).
 fn outcome(
     traj: &Trajectory,
     spec: &ConvergenceSpec,
@@ -220,6 +221,19 @@ fn outcome(
                 spec.local_minimum_command_ratio,
                 spec.settle_s,
                 final_error_px,
+                window.decay_per_s.unwrap_or(f64::NAN)
+            ),
+        )
+    } else if let Some(ratio) =
+        at_own_goal(traj, window, spec).filter(|_| final_error_px >= spec.tolerance_px)
+    {
+        (
+            Status::NotConverged,
+            format!(
+                "the law reached the goal it sees (its own error down to {:.2} % of its start) with \
+                 {final_error_px:.2} px of true error left, decaying at {:.1e}/s: a biased equilibrium \
+                 (the camera, lens or feature model is wrong), which more time would not remove",
+                100.0 * ratio,
                 window.decay_per_s.unwrap_or(f64::NAN)
             ),
         )

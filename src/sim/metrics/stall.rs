@@ -58,6 +58,27 @@ pub fn window_stats(traj: &Trajectory, window_s: f64) -> WindowStats {
     WindowStats { decay_per_s, max_command_ratio }
 }
 
+/// How far below its start (‖e‖ at the last goal's first sample) the law's own error may
+/// fall for the law to count as at its own goal ([`at_own_goal`]).
+pub const OWN_GOAL_ERROR_RATIO: f64 = 0.01;
+
+/// ‖e‖ at the end over ‖e‖ at the last goal's first sample with an error: how far the law
+/// believes it has come (None when the law had no error to reduce, or none was recorded).
+pub fn own_error_ratio(traj: &Trajectory) -> Option<f64> {
+    let goal = traj.goals.len().checked_sub(1)?;
+    let end = traj.samples.last().filter(|s| !s.e.is_empty())?.e.norm();
+    let start = traj.samples.iter().find(|s| s.goal == goal && !s.e.is_empty())?.e.norm();
+    (start > 0.0 && end.is_finite()).then(|| end / start)
+}
+
+/// The law's own error down to [`OWN_GOAL_ERROR_RATIO`] of its start while the pixel error no
+/// longer decreases (decay below `spec`'s local-minimum rate): the law is at the goal it sees,
+/// a goal the true image does not share (a camera, lens or feature bias). Gives the ratio.
+pub fn at_own_goal(traj: &Trajectory, stats: &WindowStats, spec: &ConvergenceSpec) -> Option<f64> {
+    let still = stats.decay_per_s.is_some_and(|d| d < spec.local_minimum_decay_per_s);
+    own_error_ratio(traj).filter(|r| still && *r <= OWN_GOAL_ERROR_RATIO)
+}
+
 /// Whether the window shows a stalled law under `spec`'s thresholds (that the error is above
 /// tolerance is the caller's check).
 pub fn stalled(stats: &WindowStats, spec: &ConvergenceSpec) -> bool {
