@@ -83,6 +83,10 @@ mod tests {
         ] {
             *x = Some(5.0);
         }
+        let d = &mut m.detector;
+        for x in [&mut d.detector_corner_rms_px, &mut d.detector_corner_max_px, &mut d.detector_miss_rate] {
+            *x = Some(0.5);
+        }
         let c = ConstraintMetrics { min_distance_m: 0.25, violations: 2, active_s: 1.0 };
         m.constraints.insert("obstacle".into(), c);
         let shift = PathShift { path_shift_mm: Some(6.0), image_path_shift_px: Some(7.0) };

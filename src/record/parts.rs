@@ -103,6 +103,7 @@ impl Parts {
             calibration: self.estimates,
             effects: self.effects,
             frames: Vec::new(),
+            detector: None,
         })
     }
 

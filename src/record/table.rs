@@ -346,6 +346,7 @@ mod tests {
                 constraints: Vec::new(),
                 effects: Vec::new(),
                 frames: Vec::new(),
+                detector: None,
             };
             assert_eq!((c.present)(&empty), i < ALWAYS_PRESENT, "{}", c.def.topic);
         }

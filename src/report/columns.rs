@@ -76,6 +76,9 @@ pub const COLUMNS: &[Column] = &[
     col("extrinsic_estimate_error_deg", "extrinsic error", D(2), false),
     col("extrinsic_estimate_error_mm", "extrinsic error", D(1), false),
     col("extrinsic_estimate_settle_s", "extrinsic settle", D(1), false),
+    col("detector_corner_rms_px", "detector RMS", D(3), false),
+    col("detector_corner_max_px", "detector max", D(2), false),
+    col("detector_miss_rate", "detector misses", D(3), false),
 ];
 
 /// The fields shown apart from the columns.

@@ -55,6 +55,7 @@ impl Log {
                 calibration: Vec::new(),
                 effects: run.effects.iter().map(|f| EffectTrack::of(f.as_ref(), capacity)).collect(),
                 frames: Vec::new(),
+                detector: None,
             },
             track_from_s: run.target.as_ref().map(|t| t.spec.track_from()),
             estimate_error_px: 0.0,

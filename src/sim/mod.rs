@@ -6,6 +6,7 @@
 //! what the rest of the crate uses is re-exported here.
 
 mod camera_path;
+mod detector_tally;
 mod drive;
 mod early_stop;
 mod instant;
@@ -27,6 +28,7 @@ mod target_servo;
 mod trajectory;
 mod turned_goal;
 
+pub use detector_tally::{DetectorMetrics, DetectorTally};
 pub use law_step::{command_ratio, law_step, LawScratch, LawStep, LawStepInput};
 pub use plan::{camera_error_references, plan, plan_laws, run_stem, RunId};
 pub use rates::Rates;

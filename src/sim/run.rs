@@ -83,8 +83,8 @@ fn simulate_inner(
         }
     }
     let (hold_s, theta_hat) = (sim.servo.hold_s(), sim.drive.theta_hat());
-    let frames = sim.sensing.take_frames();
-    Ok(Trajectory { frames, ..sim.log.finish(stop, hold_s, theta_hat, &run.effects) })
+    let (frames, detector) = sim.sensing.take_images();
+    Ok(Trajectory { frames, detector, ..sim.log.finish(stop, hold_s, theta_hat, &run.effects) })
 }
 
 /// One run in progress: the plant and the four subsystems around it.

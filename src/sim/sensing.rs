@@ -7,6 +7,7 @@
 use nalgebra::Matrix6;
 
 use super::camera_path::{pixel_motion, pixel_motion_with, CameraPath, PixelMotion, PixelMotionScratch};
+use super::detector_tally::DetectorTally;
 use super::instant::Instant;
 use super::markers::Markers;
 use super::rates::Rates;
@@ -55,6 +56,8 @@ pub struct Sensing {
     frames: Vec<RecordedFrame>,
     image_every: usize,
     exposures: usize,
+    /// In images mode, the detector's corners against the truth at every exposure.
+    detector: Option<DetectorTally>,
 }
 
 impl Sensing {
@@ -110,23 +113,29 @@ impl Sensing {
             frames: Vec::new(),
             image_every: run.image_every,
             exposures: 0,
+            detector: (!run.sensing.is_points()).then(DetectorTally::default),
         };
-        sensing.keep_frame(0.0);
+        sensing.exposed(run, 0.0, &start_pose);
         Ok(sensing)
     }
 
-    /// Count an exposure at `t`, keeping its images when the count says so.
-    fn keep_frame(&mut self, t: f64) {
-        let keep = self.image_every > 0 && self.exposures % self.image_every == 0;
-        self.exposures += 1;
-        if let Some(frame) = self.camera.frame().filter(|_| keep) {
+    /// Count an exposure at `t` of the marker at `pose` (images mode): its detections against
+    /// the truth, and its images kept when the count says so.
+    fn exposed(&mut self, run: &RunSetup, t: f64, pose: &nalgebra::Isometry3<f64>) {
+        let Some(frame) = self.camera.frame() else { return };
+        if let Some(tally) = &mut self.detector {
+            tally.add(&self.true_rig, &run.marker, pose, frame);
+        }
+        if self.image_every > 0 && self.exposures % self.image_every == 0 {
             self.frames.push(RecordedFrame { t, frame: frame.clone() });
         }
+        self.exposures += 1;
     }
 
-    /// The frames kept for the recording, in time order (see [`crate::sim::Trajectory::frames`]).
-    pub fn take_frames(&mut self) -> Vec<RecordedFrame> {
-        std::mem::take(&mut self.frames)
+    /// The frames kept for the recording, in time order (see [`crate::sim::Trajectory::frames`]),
+    /// and the detector's tally (images mode).
+    pub fn take_images(&mut self) -> (Vec<RecordedFrame>, Option<DetectorTally>) {
+        (std::mem::take(&mut self.frames), self.detector)
     }
 
     /// The filters to this step's time, with the pixels' motion explained by the joints'
@@ -162,7 +171,7 @@ impl Sensing {
         if camera_tick {
             let pose = markers.true_pose(run, &now.q);
             self.camera.expose(k, t, &pose, &mut events);
-            self.keep_frame(t);
+            self.exposed(run, t, &pose);
             if let Some(target) = &mut self.target {
                 target.expose(k, t);
             }

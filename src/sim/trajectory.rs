@@ -218,6 +218,9 @@ pub struct Trajectory {
     /// In images mode, every `[record] image_every`th camera frame with what the detector
     /// found in it, in time order; empty in points mode and when read back from a recording.
     pub frames: Vec<RecordedFrame>,
+    /// In images mode, the detector's corners against the truth over every exposure; None in
+    /// points mode and when read back from a recording.
+    pub detector: Option<super::detector_tally::DetectorTally>,
 }
 
 /// One camera frame of images mode kept for the recording.

@@ -75,6 +75,9 @@ pub struct Metrics {
     /// The online camera estimate's final errors and settling time (null when it is off).
     #[serde(flatten)]
     pub estimate: EstimateMetrics,
+    /// Images mode's detector against the true projection (null in points mode).
+    #[serde(flatten)]
+    pub detector: crate::sim::DetectorMetrics,
     /// Each world effect's metrics by name (null: the run has no value; no key without the
     /// effect). Computed by the run (`Trajectory::effects`), so a trajectory read back from
     /// a recording gives none.
@@ -122,6 +125,7 @@ impl Metrics {
             tracking: TrackingMetrics::default(),
             constraints: BTreeMap::new(),
             estimate: EstimateMetrics::default(),
+            detector: Default::default(),
             effects: BTreeMap::new(),
         }
     }
@@ -317,6 +321,7 @@ pub fn evaluate(traj: &Trajectory, spec: &ConvergenceSpec, width: f64, height: f
             spec.estimate_tolerance_deg,
             spec.estimate_tolerance_mm,
         ),
+        detector: traj.detector.map(|d| d.metrics()).unwrap_or_default(),
         effects: traj.effects.iter().flat_map(|f| f.metrics.clone()).collect(),
     }
 }
