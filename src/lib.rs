@@ -4,6 +4,7 @@
 //! The flow runs one way: scenario → solve → simulate → record → plot. The simulation
 //! core returns values and never prints or writes files; only the CLI does I/O.
 
+pub mod base64;
 pub mod batch;
 pub mod calibration;
 pub mod control;

@@ -99,7 +99,7 @@ fn write_image(out: &mut Out, f: &Frame, left: bool) -> Result<()> {
         let message = CompressedImage {
             timestamp: Time::from_ns(nanoseconds(kept.t)),
             frame_id: frame_id.to_string(),
-            data: super::base64::encode(&png_bytes(image)?),
+            data: crate::base64::encode(&png_bytes(image)?),
             format: "png".to_string(),
         };
         out.put(nanoseconds(kept.t), &message)?;

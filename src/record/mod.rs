@@ -6,7 +6,6 @@
 //! same trajectory always gives the same message payloads. Every channel is one row of the
 //! channel [`TABLE`]: its schema, when a run has it, how it is written and read.
 
-mod base64;
 mod calibration;
 mod channel;
 mod display;
@@ -25,7 +24,7 @@ mod safety_messages;
 mod table;
 mod target_messages;
 
-pub use base64::decode as base64_decode;
+pub use crate::base64::decode as base64_decode;
 pub use calibration::{CONDITION, ESTIMATE};
 pub use channel::{nanoseconds, ChannelDef};
 pub use files::write_atomically;

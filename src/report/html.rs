@@ -1,10 +1,10 @@
 //! The page as one self-contained HTML file: figures embedded as `data:` URIs, styles inline,
 //! no script and nothing fetched, readable on a laptop and printable to PDF.
 
-use super::base64;
 use super::document::{Block, Document, Figure, Table};
 use super::figures::figure_of;
 use super::matrix::{mark, VerdictMatrix, KEY};
+use crate::base64;
 
 /// Text with `&`, `<`, `>` and `"` escaped.
 pub fn escape(text: &str) -> String {

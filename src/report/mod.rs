@@ -3,7 +3,6 @@
 //! sweeps and what produced them. Reading files is in [`load`]; everything
 //! else builds the page from data and is pure.
 
-mod base64;
 mod columns;
 mod document;
 mod figures;
@@ -14,7 +13,7 @@ mod markdown;
 mod matrix;
 mod values;
 
-pub use base64::decode;
+pub use crate::base64::decode;
 pub use document::{build, Block, Document};
 pub use document::{claims_table, README_BEGIN, README_END, RUNS_BEGIN, RUNS_END};
 pub use input::{ClaimRow, ReportInput, RunRow, ScenarioResult, SweepResult, Verdict};

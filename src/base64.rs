@@ -1,5 +1,6 @@
 //! Base64 (RFC 4648, standard alphabet, padded): how JSON carries a message's bytes, as
-//! Foxglove's schemas mark with `"contentEncoding": "base64"`.
+//! Foxglove's schemas mark with `"contentEncoding": "base64"`, and how the report embeds its
+//! PNG figures as `data:` URIs.
 
 const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
 
