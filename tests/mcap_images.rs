@@ -10,7 +10,7 @@ use std::path::Path;
 
 use serde_json::Value;
 use vs6d_sim::imaging::GrayImage;
-use vs6d_sim::record::{base64_decode, encode_run, schema_document, RunRecordInput};
+use vs6d_sim::record::{base64_decode, encode_run, schema_document};
 use vs6d_sim::scenario::{load, solve};
 use vs6d_sim::sim::{plan, simulate, RunSetup, Trajectory};
 
@@ -28,19 +28,7 @@ fn images_run(duration_s: f64, every: usize) -> (RunSetup, Trajectory) {
 }
 
 fn recording(run: &RunSetup, traj: &Trajectory) -> Vec<u8> {
-    let input = RunRecordInput {
-        trajectory: traj,
-        robot: &run.plant_model,
-        rig: &run.true_rig,
-        marker: &run.marker,
-        scenario_name: "test1_images",
-        scenario_toml: "",
-        include_toml: None,
-        urdf_text: "<robot/>",
-        git_revision: "test",
-        safety: None,
-    };
-    encode_run(&input).expect("the recording encodes")
+    encode_run(&common::record_input(traj, run, "<robot/>", "")).expect("the recording encodes")
 }
 
 fn png_image(value: &Value) -> GrayImage {
