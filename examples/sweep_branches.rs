@@ -1,36 +1,19 @@
 //! For each sample of a sweep file: the IK branches of its start and goal configurations (a
-//! sample is a pure function of the file's seed and its index). Given the merged sweep's
-//! directory too, each law's success and failure mechanisms split by whether the goal's
-//! configuration is in the start's branch (shoulder, elbow, wrist flip) or not; without it,
-//! one CSV line per sample (`sample,start_branch,goal_branch,same_branch,start_q5_deg,goal_q5_deg`).
+//! sample is a pure function of the file's seed and its index; the goal's is in the start's
+//! branch whenever it has a configuration there). Given the merged sweep's directory too,
+//! each law's success and failure mechanisms split by whether the goal's configuration is in
+//! the start's branch (shoulder, elbow, wrist flip) or not, as `sweep_summary.json`'s
+//! `same_branch` and `branch_change`; without it, one CSV line per sample
+//! (`sample,start_branch,goal_branch,same_branch,start_q5_deg,goal_q5_deg`).
 //!
 //!     cargo run --release --example sweep_branches -- scenarios/sweeps/rotation_group.toml results/sweeps/rotation_group
 
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use vs6d_sim::robot::{solve_all, IkBranch};
-use vs6d_sim::robot::{JointVector, RobotModel};
 use vs6d_sim::sweep::load_sweep;
 use vs6d_sim::sweep::CsvRow;
 use vs6d_sim::sweep::Prepared;
-
-fn branch_of(model: &RobotModel, q: &JointVector) -> Option<IkBranch> {
-    let frame = model.frame("marker")?;
-    let pose = vs6d_sim::robot::frame_pose(&vs6d_sim::robot::link_poses(model, q), frame);
-    solve_all(model, frame, &pose).ok()?.into_iter().find(|s| (s.q - q).norm() < 1e-6).map(|s| s.branch)
-}
-
-fn name(b: Option<IkBranch>) -> String {
-    b.map_or("?".into(), |b| {
-        format!(
-            "{}{}{}",
-            if b.shoulder_front { "F" } else { "B" },
-            if b.elbow_up { "U" } else { "D" },
-            if b.wrist_positive { "+" } else { "-" }
-        )
-    })
-}
 
 /// Success and failure mechanisms per law, for the samples whose branch change is `change`.
 fn split(rows: &[CsvRow], same: &BTreeMap<usize, bool>, change: bool) {
@@ -63,20 +46,18 @@ fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let file = args.first().cloned().unwrap_or_else(|| "scenarios/sweeps/rotation_group.toml".into());
     let sweep = load_sweep(Path::new(&file))?;
-    let model = RobotModel::from_urdf_file(&sweep.base.urdf_path)?;
     let n = sweep.spec.samples;
     let prepared = Prepared::new(sweep)?;
     let mut same = BTreeMap::new();
     let mut lines = vec!["sample,start_branch,goal_branch,same_branch,start_q5_deg,goal_q5_deg".to_string()];
     for i in 0..n {
         let Ok(s) = prepared.sample(i) else { continue };
-        let (a, b) = (branch_of(&model, &s.start.1), branch_of(&model, &s.goal.1));
-        same.insert(i, a == b);
+        same.insert(i, !s.branch_change());
         lines.push(format!(
             "{i},{},{},{},{:.1},{:.1}",
-            name(a),
-            name(b),
-            a == b,
+            s.start_branch,
+            s.goal_branch,
+            !s.branch_change(),
             s.start.1[4].to_degrees(),
             s.goal.1[4].to_degrees()
         ));

@@ -10,18 +10,10 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use anyhow::{bail, Context};
-use vs6d_sim::robot::{solve_all, IkBranch};
-use vs6d_sim::robot::{JointVector, RobotModel};
 use vs6d_sim::sweep::figures;
 use vs6d_sim::sweep::load_sweep;
 use vs6d_sim::sweep::CsvRow;
 use vs6d_sim::sweep::Prepared;
-
-fn branch_of(model: &RobotModel, q: &JointVector) -> Option<IkBranch> {
-    let frame = model.frame("marker")?;
-    let pose = vs6d_sim::robot::frame_pose(&vs6d_sim::robot::link_poses(model, q), frame);
-    solve_all(model, frame, &pose).ok()?.into_iter().find(|s| (s.q - q).norm() < 1e-6).map(|s| s.branch)
-}
 
 const CLASSES: [(&str, &str); 3] =
     [("marker_normal", "marker normal"), ("optical_axis", "optical axis"), ("other", "other")];
@@ -120,12 +112,11 @@ fn main() -> anyhow::Result<()> {
     for f in figures(out, &rows)? {
         println!("wrote {}", f.display());
     }
-    let model = RobotModel::from_urdf_file(&sweep.base.urdf_path)?;
     let prepared = Prepared::new(sweep)?;
     let mut same = BTreeMap::new();
     for &i in draws.keys() {
         if let Ok(s) = prepared.sample(i) {
-            same.insert(i, branch_of(&model, &s.start.1) == branch_of(&model, &s.goal.1));
+            same.insert(i, !s.branch_change());
         }
     }
     println!(

@@ -306,11 +306,18 @@ pub fn coverage_table(c: &Map<String, Value>) -> Table {
     let width = c.get("bin_deg").and_then(Value::as_f64).unwrap_or(10.0);
     let mut headers = vec!["axis class".to_string()];
     headers.extend((0..bins).map(|b| format!("{}–{}°", b as f64 * width, (b + 1) as f64 * width)));
+    // Then, where the summary has them, the pairs needing an IK branch change.
+    let changes = c.get("branch_change_pairs").and_then(Value::as_object);
+    let named = |suffix: &'static str| {
+        move |(class, counts): (&String, &Value)| (format!("{class}{suffix}"), counts.clone())
+    };
     let rows = pairs
         .into_iter()
         .flatten()
+        .map(named(""))
+        .chain(changes.into_iter().flatten().map(named(", branch change")))
         .map(|(class, counts)| {
-            let mut cells = vec![class.clone()];
+            let mut cells = vec![class];
             cells.extend(counts.as_array().into_iter().flatten().map(|v| cell(v, 0)));
             TableRow { class: "sweep-coverage".into(), cells }
         })
@@ -566,11 +573,20 @@ fn sweep_section(page_dir: &Path, s: &SweepResult) -> Vec<Block> {
             get("sweep_hash")
         )));
     }
+    if s.laws.iter().any(|(_, m)| m.contains_key("branch_change")) {
+        b.push(Block::Paragraph(
+            "`same_branch` is each law's own region: the pairs whose goal has a configuration in the start's IK branch. \
+             `branch_change` holds the pairs reachable only in another branch (a wrist flip, an elbow or shoulder change), \
+             which a continuous motion makes only through a singularity or past a joint limit, with their failure mechanisms."
+                .into(),
+        ));
+    }
     b.push(Block::Table(sweep_table(s)));
     if let Some(c) = &s.coverage {
         b.push(Block::Paragraph(
             "What the sampler covered: accepted start/goal pairs per 10° bin of the relative rotation angle, \
-             by the class of its axis (within 30° of the start's marker normal, of the left optical axis, or other)."
+             by the class of its axis (within 30° of the start's marker normal, of the left optical axis, or other), \
+             then those of them needing an IK branch change."
                 .into(),
         ));
         b.push(Block::Table(coverage_table(c)));

@@ -39,6 +39,20 @@ pub struct IkBranch {
     pub wrist_positive: bool,
 }
 
+impl std::fmt::Display for IkBranch {
+    /// The branch's short name: shoulder `F`ront or `B`ack, elbow `U`p or `D`own, wrist `+`
+    /// (q5 ≥ 0) or `-`; e.g. `FU+`, the default.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{}{}{}",
+            if self.shoulder_front { 'F' } else { 'B' },
+            if self.elbow_up { 'U' } else { 'D' },
+            if self.wrist_positive { '+' } else { '-' }
+        )
+    }
+}
+
 impl Default for IkBranch {
     fn default() -> Self {
         Self { shoulder_front: true, elbow_up: true, wrist_positive: true }

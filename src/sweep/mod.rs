@@ -7,6 +7,7 @@
 
 mod axes;
 mod checkpoint;
+mod figures;
 mod merge;
 mod runs;
 mod sample;
@@ -17,7 +18,8 @@ mod table;
 mod variant;
 
 pub use checkpoint::{partial_files, Checkpoint, CheckpointKey};
-pub use merge::{figures, merge};
+pub use figures::figures;
+pub use merge::merge;
 pub use runs::{Kept, Prepared};
 pub use shard::{read_shard, shard_samples, Requested, ShardInfo};
 pub use spec::{load_sweep, SweepFile, SweepSpec};

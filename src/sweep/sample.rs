@@ -7,7 +7,7 @@ use nalgebra::{Isometry3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3
 use super::axes::{bins_of_range, classify, twist_about_deg, AxisClass, BIN_DEG};
 use super::spec::PoseSampler;
 use crate::rng::Rng;
-use crate::robot::{solve_all, IkBranch};
+use crate::robot::{solve_all, IkBranch, IkSolution};
 use crate::robot::{JointVector, RobotModel};
 use crate::vision::{border_margin, observe, Marker, PixelNoise, StereoRig};
 
@@ -34,6 +34,20 @@ pub struct SamplePoses {
     pub optical_axis_rotation_deg: f64,
     /// The class of the relative rotation's axis.
     pub axis_class: AxisClass,
+    /// The IK branch of the start configuration.
+    pub start_branch: IkBranch,
+    /// The IK branch of the goal configuration: the start's whenever the goal has a
+    /// configuration there inside the joint limits.
+    pub goal_branch: IkBranch,
+}
+
+impl SamplePoses {
+    /// Whether reaching the goal needs a change of IK branch: the goal has no configuration in
+    /// the start's branch inside the joint limits (a wrist flip, an elbow or shoulder change:
+    /// a continuous motion has to cross a singularity or a joint limit to make it).
+    pub fn branch_change(&self) -> bool {
+        self.start_branch != self.goal_branch
+    }
 }
 
 /// A sample that no draw could make: its index and what it asked for.
@@ -45,14 +59,17 @@ pub struct Undrawn {
     pub axis_class: Option<AxisClass>,
     /// The range of the relative rotation it asked for (deg).
     pub rotation_deg: [f64; 2],
+    /// Whether it asked for the goal in the start's IK branch.
+    pub same_branch_only: bool,
 }
 
 impl std::fmt::Display for Undrawn {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let class = self.axis_class.map_or(String::new(), |c| format!(" about the {} class", c.as_str()));
+        let branch = if self.same_branch_only { " (the goal in the start's IK branch)" } else { "" };
         write!(
             f,
-            "sample {}: no start/goal pair turned {}–{}°{class} is seen by both cameras and reachable in {MAX_TRIES} draws",
+            "sample {}: no start/goal pair turned {}–{}°{class} is seen by both cameras and reachable{branch} in {MAX_TRIES} draws",
             self.index, self.rotation_deg[0], self.rotation_deg[1]
         )
     }
@@ -108,23 +125,54 @@ fn seen(w: &PoseWorld, pose: &Isometry3<f64>, margin: f64, max_angle_deg: f64) -
     true
 }
 
-/// A configuration placing the marker at `pose` `margin` inside every joint limit: the
-/// preferred branch's nearest the reference if it has one, else any branch's nearest it.
-/// Reachability is the sampler's question; the path there is the law's business.
-fn reachable(w: &PoseWorld, pose: &Isometry3<f64>, margin: f64) -> Option<JointVector> {
-    let frame = w.model.frame("marker")?;
+/// The configurations placing the marker at `pose` `margin` inside every joint limit.
+fn inside_limits(w: &PoseWorld, pose: &Isometry3<f64>, margin: f64) -> Vec<IkSolution> {
+    let Some(frame) = w.model.frame("marker") else { return Vec::new() };
     let inside = |q: &JointVector| {
         w.model.joints.iter().enumerate().all(|(k, j)| q[k] > j.lower + margin && q[k] < j.upper - margin)
     };
-    let all = solve_all(w.model, frame, pose).ok()?;
-    let nearest = |preferred: bool| {
+    let mut all = solve_all(w.model, frame, pose).unwrap_or_default();
+    all.retain(|s| inside(&s.q));
+    all
+}
+
+/// Of `all`, the solution nearest `reference` in the first of `branches` that has one, else
+/// any branch's nearest it.
+fn nearest(all: &[IkSolution], branches: &[IkBranch], reference: &JointVector) -> Option<IkSolution> {
+    let closest = |of: &dyn Fn(&IkSolution) -> bool| {
         all.iter()
-            .filter(|s| !preferred || s.branch == w.branch)
-            .filter(|s| inside(&s.q))
-            .min_by(|a, b| (a.q - w.reference).norm().total_cmp(&(b.q - w.reference).norm()))
-            .map(|s| s.q)
+            .filter(|s| of(s))
+            .min_by(|a, b| (a.q - reference).norm().total_cmp(&(b.q - reference).norm()))
+            .cloned()
     };
-    nearest(true).or_else(|| nearest(false))
+    branches.iter().find_map(|b| closest(&|s| s.branch == *b)).or_else(|| closest(&|_| true))
+}
+
+/// A start configuration: the preferred branch's nearest the reference if it has one inside
+/// the margin, else any branch's nearest it. Reachability is the sampler's question; the path
+/// to the goal is the law's business.
+fn reachable(w: &PoseWorld, pose: &Isometry3<f64>, margin: f64) -> Option<IkSolution> {
+    nearest(&inside_limits(w, pose, margin), &[w.branch], &w.reference)
+}
+
+/// A goal configuration, when the goal is reachable `margin` inside the limits in some branch:
+/// in the start's branch if the goal has one there inside the limits (nearest the start; it
+/// may be nearer a limit than the margin, the run is judged on the pose), else as
+/// [`reachable`] picks. So the goal's branch differs from the start's exactly when reaching
+/// it needs a branch change.
+fn reachable_from(
+    w: &PoseWorld,
+    pose: &Isometry3<f64>,
+    margin: f64,
+    start: &IkSolution,
+) -> Option<IkSolution> {
+    let inside = inside_limits(w, pose, margin);
+    if inside.is_empty() {
+        return None;
+    }
+    let own: Vec<IkSolution> =
+        inside_limits(w, pose, 0.0).into_iter().filter(|s| s.branch == start.branch).collect();
+    nearest(&own, &[start.branch], &start.q).or_else(|| nearest(&inside, &[w.branch], &start.q))
 }
 
 fn position(rng: &mut Rng, s: &PoseSampler) -> Vector3<f64> {
@@ -239,11 +287,11 @@ pub fn draw(
         {
             continue;
         }
-        let (Some(q_start), Some(q_goal)) =
-            (reachable(w, &start, s.joint_margin_rad), reachable(w, &goal, s.joint_margin_rad))
-        else {
+        let Some(q_start) = reachable(w, &start, s.joint_margin_rad) else { continue };
+        let Some(q_goal) = reachable_from(w, &goal, s.joint_margin_rad, &q_start) else { continue };
+        if s.same_branch_only && q_goal.branch != q_start.branch {
             continue;
-        };
+        }
         let normal = start_rot * Vector3::z();
         let axis_class = relative.axis().map_or(AxisClass::Other, |a| classify(&a, &normal, &axis));
         return Ok(SamplePoses {
@@ -253,15 +301,17 @@ pub fn draw(
             rotation_deg: relative.angle().to_degrees(),
             optical_axis_rotation_deg: if oa.is_nan() { twist_about_deg(&relative, &axis) } else { oa },
             axis_class,
-            start: (start, q_start),
-            goal: (goal, q_goal),
+            start_branch: q_start.branch,
+            goal_branch: q_goal.branch,
+            start: (start, q_start.q),
+            goal: (goal, q_goal.q),
         });
     }
     let (axis_class, rotation_deg) = match stratum(s, index) {
         Some((c, r)) => (Some(c), r),
         None => (None, [0.0, 180.0]),
     };
-    Err(Undrawn { index, axis_class, rotation_deg })
+    Err(Undrawn { index, axis_class, rotation_deg, same_branch_only: s.same_branch_only })
 }
 
 #[cfg(test)]

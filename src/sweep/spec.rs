@@ -57,6 +57,11 @@ pub struct PoseSampler {
     /// Both configurations at least this far inside every joint's limits (rad).
     #[serde(default = "default_joint_margin")]
     pub joint_margin_rad: f64,
+    /// Draw only pairs whose goal has a configuration in the start's IK branch (inside the
+    /// joint margin), so that no run needs a branch change (the CSV's `branch_change` is then
+    /// false throughout). Default false: every pair, labelled.
+    #[serde(default)]
+    pub same_branch_only: bool,
 }
 
 fn no_range() -> [f64; 2] {

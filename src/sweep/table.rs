@@ -7,8 +7,9 @@ use super::sample::SamplePoses;
 use super::variant::Variant;
 use crate::sim::metrics::Metrics;
 
-/// The columns, in order (the swept parameters last).
-pub const COLUMNS: [&str; 23] = [
+/// The columns, in order: the sample, the run's metrics, the swept parameters, then the
+/// sample's IK branches (added last, so that a reader by position keeps its columns).
+pub const COLUMNS: [&str; 26] = [
     "sample",
     "law",
     "variant",
@@ -32,6 +33,9 @@ pub const COLUMNS: [&str; 23] = [
     "noise_px",
     "lambda_m",
     "latency_s",
+    "start_branch",
+    "goal_branch",
+    "branch_change",
 ];
 
 /// The columns that are fields of a run's metrics (`summary.json`'s run fields, docs/outputs.md; by the same
@@ -100,7 +104,8 @@ impl CsvRow {
             v.lambda_m.map(num).unwrap_or_default(),
             v.latency_s.map(num).unwrap_or_default(),
         ];
-        CsvRow { cells: sample.into_iter().chain(metrics).chain(variant).collect() }
+        let branches = [s.start_branch.to_string(), s.goal_branch.to_string(), s.branch_change().to_string()];
+        CsvRow { cells: sample.into_iter().chain(metrics).chain(variant).chain(branches).collect() }
     }
 
     /// The line as written.
@@ -140,6 +145,11 @@ impl CsvRow {
     pub fn get(&self, column: &str) -> &str {
         let i = COLUMNS.iter().position(|c| *c == column).expect("a known column");
         &self.cells[i]
+    }
+
+    /// Whether the row's pair needs an IK branch change (its `branch_change` cell).
+    pub fn branch_change(&self) -> bool {
+        self.get("branch_change") == "true"
     }
 
     /// A numeric cell (None when empty or not a number).
