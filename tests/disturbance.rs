@@ -262,6 +262,7 @@ fn a_run_that_may_stop_early_still_takes_the_push() {
         still_rad_s: c.still_rad_s,
         local_minimum_command_ratio: c.local_minimum_command_ratio,
         local_minimum_decay_per_s: c.local_minimum_decay_per_s,
+        limit_margin_rad: 0.1,
     });
     let end = |run: &vs6d_sim::sim::RunSetup| simulate(run).unwrap().samples.last().unwrap().t;
     let plain_end = end(&run);

@@ -289,7 +289,8 @@ pub struct ConvergenceSpec {
     /// Converged when the max pixel error over both images stays below this (px).
     pub tolerance_px: f64,
     /// Joints slower than this (max |q̇|, rad/s) count as still: a sweep's run may end early
-    /// once they have been still for `settle_s` and the window shows a local minimum.
+    /// once its error has stayed below the tolerance for `settle_s` and the joints are still,
+    /// or once they have been still for `settle_s` and the window shows a local minimum.
     pub still_rad_s: f64,
     /// Window over which convergence, stillness and a local minimum are judged (s).
     pub settle_s: f64,

@@ -75,7 +75,7 @@ fn simulate_inner(
         if let Some(rule) = &run.early_stop {
             // Not decided while a world effect may still act (the streak is kept all along).
             if sim.rates.record_tick(k)
-                && streak.decided(sim.log.trajectory(), rule)
+                && streak.decided(sim.log.trajectory(), rule, &run.plant_model)
                 && sim.rates.time(k) >= effects_until
             {
                 break;

@@ -107,4 +107,8 @@ pub struct EarlyStop {
     pub local_minimum_command_ratio: f64,
     /// …and the pixel error's decay rate is below this (1/s).
     pub local_minimum_decay_per_s: f64,
+    /// A converged run is not decided while a joint moving towards one of its limits is
+    /// nearer it than this (rad): an arm creeping at rest speed onto a goal at or past a limit
+    /// would reach the limit later.
+    pub limit_margin_rad: f64,
 }

@@ -9,9 +9,9 @@ use serde::Serialize;
 
 use super::axes::{bin_of, bins_of_range, AxisClass, BINS, BIN_DEG};
 use super::checkpoint::partial_files;
+use super::figures::figures;
 use super::shard::{read_shard, shard_stem, Requested, ShardInfo};
 use super::stats::{percentile, wilson95};
-use super::figures::figures;
 use super::table::{csv_text, CsvRow};
 use crate::error::{Error, Result};
 use crate::record::write_atomically;
@@ -146,7 +146,6 @@ impl BranchSplit {
         }
     }
 }
-
 
 /// `sweep_summary.json`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -312,4 +311,3 @@ pub fn merge(dir: &Path) -> Result<Merged> {
     files.extend(figures(&dir.join("figures"), &rows)?);
     Ok(Merged { summary, files })
 }
-

@@ -114,6 +114,7 @@ impl Prepared {
             still_rad_s: c.still_rad_s,
             local_minimum_command_ratio: c.local_minimum_command_ratio,
             local_minimum_decay_per_s: c.local_minimum_decay_per_s,
+            limit_margin_rad: self.sweep.spec.poses.joint_margin_rad,
         });
         r
     }
