@@ -583,12 +583,15 @@ fn sweep_section(page_dir: &Path, s: &SweepResult) -> Vec<Block> {
     }
     b.push(Block::Table(sweep_table(s)));
     if let Some(c) = &s.coverage {
-        b.push(Block::Paragraph(
+        let changes = if c.contains_key("branch_change_pairs") {
+            ", then those of them needing an IK branch change"
+        } else {
+            ""
+        };
+        b.push(Block::Paragraph(format!(
             "What the sampler covered: accepted start/goal pairs per 10° bin of the relative rotation angle, \
-             by the class of its axis (within 30° of the start's marker normal, of the left optical axis, or other), \
-             then those of them needing an IK branch change."
-                .into(),
-        ));
+             by the class of its axis (within 30° of the start's marker normal, of the left optical axis, or other){changes}."
+        )));
         b.push(Block::Table(coverage_table(c)));
     }
     let figs: Vec<Figure> = s

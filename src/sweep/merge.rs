@@ -199,21 +199,21 @@ pub fn summarise(
                 let v: Vec<f64> = converged.iter().filter_map(|r| r.number(col)).collect();
                 Spread { p50: percentile(&v, 0.5), p90: percentile(&v, 0.9) }
             };
-            let n = rs.len();
+            let all = BranchSplit::of(&rs);
             let split = |change: bool| -> Vec<&CsvRow> {
                 rs.iter().copied().filter(|r| r.branch_change() == change).collect()
             };
             let summary = LawSummary {
-                runs: n,
-                converged: converged.len(),
+                runs: all.runs,
+                converged: all.converged,
                 local_minimum: count("local_minimum"),
                 not_converged: count("not_converged"),
                 diverged: count("diverged"),
-                success_rate: if n == 0 { 0.0 } else { converged.len() as f64 / n as f64 },
-                success_ci95: wilson95(converged.len(), n),
+                success_rate: all.success_rate.unwrap_or(0.0),
+                success_ci95: all.success_ci95,
                 convergence_time_s: spread("convergence_time_s"),
                 max_line_deviation_mm: spread("max_line_deviation_mm"),
-                failures: failure_counts(&rs),
+                failures: all.failures,
                 same_branch: BranchSplit::of(&split(false)),
                 branch_change: BranchSplit::of(&split(true)),
             };

@@ -125,15 +125,18 @@ fn seen(w: &PoseWorld, pose: &Isometry3<f64>, margin: f64, max_angle_deg: f64) -
     true
 }
 
-/// The configurations placing the marker at `pose` `margin` inside every joint limit.
-fn inside_limits(w: &PoseWorld, pose: &Isometry3<f64>, margin: f64) -> Vec<IkSolution> {
+/// Every configuration placing the marker at `pose` inside the joint limits.
+fn solutions(w: &PoseWorld, pose: &Isometry3<f64>) -> Vec<IkSolution> {
     let Some(frame) = w.model.frame("marker") else { return Vec::new() };
-    let inside = |q: &JointVector| {
+    solve_all(w.model, frame, pose).unwrap_or_default()
+}
+
+/// Of `all`, the configurations `margin` inside every joint limit.
+fn inside(w: &PoseWorld, all: &[IkSolution], margin: f64) -> Vec<IkSolution> {
+    let within = |q: &JointVector| {
         w.model.joints.iter().enumerate().all(|(k, j)| q[k] > j.lower + margin && q[k] < j.upper - margin)
     };
-    let mut all = solve_all(w.model, frame, pose).unwrap_or_default();
-    all.retain(|s| inside(&s.q));
-    all
+    all.iter().filter(|s| within(&s.q)).cloned().collect()
 }
 
 /// Of `all`, the solution nearest `reference` in the first of `branches` that has one, else
@@ -152,7 +155,7 @@ fn nearest(all: &[IkSolution], branches: &[IkBranch], reference: &JointVector) -
 /// the margin, else any branch's nearest it. Reachability is the sampler's question; the path
 /// to the goal is the law's business.
 fn reachable(w: &PoseWorld, pose: &Isometry3<f64>, margin: f64) -> Option<IkSolution> {
-    nearest(&inside_limits(w, pose, margin), &[w.branch], &w.reference)
+    nearest(&inside(w, &solutions(w, pose), margin), &[w.branch], &w.reference)
 }
 
 /// A goal configuration, when the goal is reachable `margin` inside the limits in some branch:
@@ -166,13 +169,14 @@ fn reachable_from(
     margin: f64,
     start: &IkSolution,
 ) -> Option<IkSolution> {
-    let inside = inside_limits(w, pose, margin);
-    if inside.is_empty() {
+    let all = solutions(w, pose);
+    let with_margin = inside(w, &all, margin);
+    if with_margin.is_empty() {
         return None;
     }
     let own: Vec<IkSolution> =
-        inside_limits(w, pose, 0.0).into_iter().filter(|s| s.branch == start.branch).collect();
-    nearest(&own, &[start.branch], &start.q).or_else(|| nearest(&inside, &[w.branch], &start.q))
+        inside(w, &all, 0.0).into_iter().filter(|s| s.branch == start.branch).collect();
+    nearest(&own, &[start.branch], &start.q).or_else(|| nearest(&with_margin, &[w.branch], &start.q))
 }
 
 fn position(rng: &mut Rng, s: &PoseSampler) -> Vector3<f64> {
