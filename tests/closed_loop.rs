@@ -3,42 +3,15 @@
 
 mod common;
 
-use nalgebra::DVector;
-use vs6d_sim::error::Result;
+use common::flipped::Flipped;
 use vs6d_sim::laws::registry::{build, LAWS};
-use vs6d_sim::laws::{Law, LawContext, LawEval};
 use vs6d_sim::scenario::ConvergenceSpec;
 use vs6d_sim::scenario::FaultSpec;
 use vs6d_sim::sim::metrics::evaluate;
 use vs6d_sim::sim::{simulate, simulate_with, EventKind, RunSetup, Status};
-use vs6d_sim::vision::StereoObservation;
 
 fn run_spec(law: &str, duration_s: f64) -> RunSetup {
     common::run_spec(law, duration_s)
-}
-
-/// A law with its image Jacobian's sign reversed (the eye-in-hand sign in an eye-to-hand rig).
-#[derive(Clone)]
-struct Flipped(Box<dyn Law>);
-
-impl Law for Flipped {
-    fn name(&self) -> &'static str {
-        self.0.name()
-    }
-    fn dim(&self) -> usize {
-        self.0.dim()
-    }
-    fn set_goal(&mut self, ctx: &LawContext, desired: &StereoObservation) -> Result<()> {
-        self.0.set_goal(ctx, desired)
-    }
-    fn evaluate(&self, ctx: &LawContext, current: &StereoObservation) -> Result<LawEval> {
-        let mut ev = self.0.evaluate(ctx, current)?;
-        ev.j_img = -ev.j_img;
-        Ok(ev)
-    }
-    fn units(&self) -> DVector<f64> {
-        self.0.units()
-    }
 }
 
 fn converges(law: &str) {

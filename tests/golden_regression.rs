@@ -13,9 +13,11 @@ const GOLDEN_DIR: &str = "tests/golden";
 fn every_run_of_every_scenario_follows_its_golden_trajectory() {
     let files = scenario_files(Path::new(SCENARIO_DIR)).expect("the scenario directory lists");
     assert!(files.len() >= 4, "scenarios/ lists only {files:?}");
+    let (files, skipped) = with_their_urdf(files);
     let jobs = golden_jobs(&files, Path::new(GOLDEN_DIR)).expect("every scenario loads, solves and plans");
     // A golden file no run writes is a removed law, variant or scenario: delete it on purpose.
-    let orphans = orphan_files(&jobs, Path::new(GOLDEN_DIR)).unwrap();
+    let mut orphans = orphan_files(&jobs, Path::new(GOLDEN_DIR)).unwrap();
+    orphans.retain(|o| !skipped.iter().any(|s| o.starts_with(Path::new(GOLDEN_DIR).join(s))));
     assert!(orphans.is_empty(), "golden files that no run writes: {orphans:?}");
     let tables = golden_tables(&jobs).expect("every run starts");
     let mut failures = Vec::new();
@@ -43,6 +45,29 @@ fn every_run_of_every_scenario_follows_its_golden_trajectory() {
         }
     }
     assert!(failures.is_empty(), "runs left their golden trajectories:\n{}", failures.join("\n"));
+}
+
+/// The scenarios whose URDF is there, and the stems of those left out: an arm from the cache
+/// `scripts/robots.sh VENV` fills (`target/robots`, the UR5) is absent on a fresh machine, and
+/// its scenario is then skipped with a note, unless `VS6D_REQUIRE_ROBOTS=1` (.ci/run sets it
+/// after filling the cache), which makes a missing URDF fail.
+fn with_their_urdf(files: Vec<PathBuf>) -> (Vec<PathBuf>, Vec<String>) {
+    let required = std::env::var("VS6D_REQUIRE_ROBOTS").is_ok_and(|v| v == "1");
+    let (mut kept, mut skipped) = (Vec::new(), Vec::new());
+    for file in files {
+        let scenario = vs6d_sim::scenario::load(&file).expect("every scenario loads");
+        if scenario.urdf_path.exists() || required {
+            kept.push(file);
+        } else {
+            eprintln!(
+                "golden: {} skipped: {} is missing (scripts/robots.sh VENV fetches it)",
+                file.display(),
+                scenario.urdf_path.display()
+            );
+            skipped.push(file.file_stem().unwrap().to_string_lossy().into_owned());
+        }
+    }
+    (kept, skipped)
 }
 
 /// A change that acts only after Test 4's setpoint change at 30 s is caught: the same

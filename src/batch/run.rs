@@ -149,5 +149,5 @@ pub fn run_with(batch: &Batch, observer: &dyn Observer, extra: &ExtraLaws) -> Re
         })
         .collect();
     let claims = spec.claims.iter().map(|c| evaluate_claim(c, &batch.scenario_runs, &runs)).collect();
-    Ok(Summary { scenario: spec.name.clone(), runs, claims, provenance: None })
+    Ok(Summary { scenario: spec.name.clone(), runs, claims, provenance: None, kinematic_twin: None })
 }

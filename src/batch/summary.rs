@@ -18,6 +18,10 @@ pub struct Summary {
     /// What produced it (set by `run`; absent from a batch run in a test).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub provenance: Option<Provenance>,
+    /// The name of the kinematic scenario `run` ran beside it (the scenario's
+    /// `kinematic_twin`), whose runs the report sets beside these; absent without one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kinematic_twin: Option<String>,
 }
 
 impl Summary {
@@ -55,6 +59,7 @@ mod tests {
             runs: vec![run],
             claims: vec![claim, not_evaluated],
             provenance: None,
+            kinematic_twin: None,
         };
         let v: serde_json::Value = serde_json::from_str(&s.to_json().unwrap()).unwrap();
         let keys: Vec<&String> = v["runs"][0].as_object().unwrap().keys().collect();

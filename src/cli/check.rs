@@ -39,7 +39,8 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<()> {
         .endpoints
         .iter()
         .map(|e| {
-            let x_v = vc.v_from_left() * solved.rig.left.to_camera(&e.base_from_marker.translation.vector);
+            let seen = solved.mount.rig_from_marker(&e.base_from_marker);
+            let x_v = vc.v_from_left() * solved.rig.left.to_camera(&seen.translation.vector);
             json!({
                 "name": e.name,
                 "q": vec6(&e.q),
@@ -59,6 +60,8 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<()> {
     if args.json {
         let out = json!({
             "scenario": scenario.spec.name,
+            "mount": solved.mount.mount().name(),
+            "moving_frame": solved.mount.body_frame(),
             "endpoints": endpoints,
             "runs": names,
             "resolved": scenario.spec,
@@ -76,8 +79,14 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<()> {
             e.q.iter().map(|x| format!("{:8.2}", x.to_degrees())).collect::<Vec<_>>().join(" ")
         );
         println!(
-            "    marker (m)         {:.4} {:.4} {:.4}   θ (deg) {:.1} {:.1} {:.1}",
-            p.x, p.y, p.z, th.x, th.y, th.z
+            "    {:<18} {:.4} {:.4} {:.4}   θ (deg) {:.1} {:.1} {:.1}",
+            format!("{} (m)", solved.mount.body_frame()),
+            p.x,
+            p.y,
+            p.z,
+            th.x,
+            th.y,
+            th.z
         );
         if e.table_px.is_some() {
             println!("    Table I reproduced within {:.3} px; {}", e.max_reprojection_error_px, e.pnp_choice);

@@ -169,7 +169,20 @@ fn print_table(found: &[Equilibrium]) {
 /// Run the subcommand.
 pub fn run(args: &EquilibriaArgs) -> anyhow::Result<()> {
     let scenario = load(&args.scenario)?;
+    if scenario.spec.rig.mount != vs6d_sim::vision::Mount::EyeToHand {
+        anyhow::bail!(
+            "{}: rig.mount: equilibria seeds marker poses before a fixed rig; an eye-in-hand scenario is not supported",
+            args.scenario.display()
+        );
+    }
     let solved = solve(&scenario)?;
+    if !vs6d_sim::robot::has_closed_form(&solved.model) {
+        anyhow::bail!(
+            "{}: robot.urdf: equilibria reports each equilibrium's reachability by the TX90's closed-form IK branches; {} has no closed form (not TX90-shaped)",
+            args.scenario.display(),
+            scenario.urdf_path.display()
+        );
+    }
     let found = analyse(&scenario, &solved, args)?;
     let written = match &args.write_scenarios {
         Some(dir) => write_scenarios(&scenario, &solved, args, &found, dir)?,

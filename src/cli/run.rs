@@ -237,6 +237,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     let (scenario, selected) = load_with_overrides(args)?;
     // Everything that can reject the scenario runs before the output directory is touched.
     let planned = Batch::plan_selected(&scenario, selected.as_deref())?;
+    let twin = twin_of(&scenario)?;
     let stem = args.scenario.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     let out = args.out.clone().unwrap_or_else(|| PathBuf::from("results").join(&stem));
     let (pool, jobs) = super::args::thread_pool(args.jobs)?;
@@ -257,6 +258,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         files.map(|s| (s.path.display().to_string(), s.text.as_str())),
         jobs,
     ));
+    summary.kinematic_twin = twin.as_ref().map(|t| t.name.clone());
     let path = out.join("summary.json");
     write_atomically(&path, summary.to_json()?.as_bytes())
         .with_context(|| format!("{}: cannot write", path.display()))?;
@@ -269,7 +271,52 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     print_runs(&summary);
     print_claims(&summary);
     println!("summary: {}", out.join("summary.json").display());
-    Ok(())
+    match twin {
+        Some(twin) => run_twin(args, &out, twin),
+        None => Ok(()),
+    }
+}
+
+/// A scenario's kinematic twin, read and checked.
+struct Twin {
+    path: PathBuf,
+    text: String,
+    name: String,
+}
+
+/// The scenario's `kinematic_twin` (relative to the scenario file), read and loaded; None
+/// without one, an error naming the field when it cannot be read or is not kinematic.
+fn twin_of(scenario: &Scenario) -> anyhow::Result<Option<Twin>> {
+    let Some(rel) = &scenario.spec.kinematic_twin else { return Ok(None) };
+    let file = &scenario.source.path;
+    let path = file.parent().unwrap_or(Path::new(".")).join(rel);
+    let text = std::fs::read_to_string(&path)
+        .with_context(|| format!("{}: kinematic_twin: cannot read {}", file.display(), path.display()))?;
+    if !vs6d_sim::scenario::is_kinematic(&text) {
+        bail!(
+            "{}: kinematic_twin: {} is not a kinematic scenario (it needs [plant] kind = \"kinematic\")",
+            file.display(),
+            path.display()
+        );
+    }
+    let name = vs6d_sim::kinematic::load_kinematic(&path, &text)?.name;
+    Ok(Some(Twin { path, text, name }))
+}
+
+/// Run the twin with the same `--laws`, `--duration`, `-j` and `--no-mcap`, into the directory
+/// beside `out` named after the twin's file.
+fn run_twin(args: &RunArgs, out: &Path, twin: Twin) -> anyhow::Result<()> {
+    let stem = twin.path.file_stem().map(|s| s.to_os_string()).unwrap_or_default();
+    let twin_args = RunArgs {
+        scenario: twin.path.clone(),
+        out: Some(out.parent().map_or_else(|| PathBuf::from(&stem), |p| p.join(&stem))),
+        laws: args.laws.clone(),
+        jobs: args.jobs,
+        duration: args.duration,
+        no_mcap: args.no_mcap,
+    };
+    println!("kinematic twin: {}", twin.path.display());
+    super::kinematic::run(&twin_args, &twin.text)
 }
 
 /// A column header: `label` and the unit of run field `field` (from the one unit table).

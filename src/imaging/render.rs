@@ -314,22 +314,81 @@ pub fn render(
             };
         }
     }
-    add_noise(&mut levels, spec, &scene.normal, rng);
     image.pixels.clear();
-    image.pixels.extend(levels.iter().map(|l| l.round().clamp(0.0, 255.0) as u8));
+    image.pixels.reserve(levels.len());
+    add_noise_into(&levels, spec, &scene.normal, rng, &mut image.pixels);
 }
 
-/// Shot noise (Poisson in the electrons, drawn as its Gaussian limit) and read noise, when
-/// `spec` has them; nothing is drawn otherwise. One draw of `rng` per pixel, through `normal`.
-fn add_noise(levels: &mut [f32], spec: &SensingSpec, normal: &NormalTable, rng: &mut Rng) {
+/// `levels` with shot noise (Poisson in the electrons, drawn as its Gaussian limit) and read
+/// noise when `spec` has them (one draw of `rng` per pixel, through `normal`; none drawn
+/// otherwise), each rounded to its 8-bit grey level and appended to `pixels`. One pass: σ is
+/// computed once per run of equal levels (the background's, mostly), the same bits as per pixel.
+fn add_noise_into(
+    levels: &[f32],
+    spec: &SensingSpec,
+    normal: &NormalTable,
+    rng: &mut Rng,
+    pixels: &mut Vec<u8>,
+) {
     let gain = if spec.full_well_e > 0.0 { f64::from(spec.white) / spec.full_well_e } else { 0.0 };
     let read = spec.read_noise_dn;
     if gain == 0.0 && read == 0.0 {
+        pixels.extend(levels.iter().map(|&l| grey_level(l)));
         return;
     }
-    for l in levels.iter_mut() {
-        let level = f64::from(*l);
-        let sigma = (level.max(0.0) * gain + read * read).sqrt();
-        *l = (level + sigma * normal.draw(rng)) as f32;
+    let sigma_of = |l: f32| (f64::from(l).max(0.0) * gain + read * read).sqrt();
+    let mut last = (f32::NAN, 0.0);
+    for &l in levels {
+        if l != last.0 {
+            last = (l, sigma_of(l));
+        }
+        pixels.push(grey_level((f64::from(l) + last.1 * normal.draw(rng)) as f32));
+    }
+}
+
+/// `x.round().clamp(0.0, 255.0) as u8` (halves away from zero, NaN to 0) without the call
+/// `round` is on this target: the truncation and the fraction are exact for 0 < x < 255.
+fn grey_level(x: f32) -> u8 {
+    if x.is_nan() || x <= 0.0 {
+        return 0;
+    }
+    if x >= 255.0 {
+        return 255;
+    }
+    let whole = x as u32;
+    (whole + u32::from(x - whole as f32 >= 0.5)) as u8
+}
+
+#[cfg(test)]
+mod tests {
+    use super::grey_level;
+
+    /// The reference: what the renderer wrote before `grey_level`.
+    fn rounded(x: f32) -> u8 {
+        x.round().clamp(0.0, 255.0) as u8
+    }
+
+    #[test]
+    fn grey_levels_are_rounded_as_before_bit_for_bit() {
+        // Every f32 within 64 representable steps of each half and whole number in
+        // [−2, 258] but zero, the specials, and a million values spread over [−10, 300].
+        for k in (-4..=516).filter(|k| *k != 0) {
+            let centre = k as f32 / 2.0;
+            let bits = centre.to_bits();
+            for step in 0..=128u32 {
+                let x = f32::from_bits(bits - 64 + step);
+                assert_eq!(grey_level(x), rounded(x), "{x:e} ({:#x})", x.to_bits());
+            }
+        }
+        let specials =
+            [f32::NAN, f32::INFINITY, f32::NEG_INFINITY, -0.0, 0.0, f32::MIN_POSITIVE, -f32::MIN_POSITIVE];
+        for x in specials.into_iter().chain([0.49999997, 0.5, 254.49998, 254.5, 255.5, 1e-30]) {
+            assert_eq!(grey_level(x), rounded(x), "{x:e}");
+        }
+        let mut rng = crate::rng::Rng::seeded(5);
+        for _ in 0..1_000_000 {
+            let x = ((rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64 * 310.0 - 10.0) as f32;
+            assert_eq!(grey_level(x), rounded(x), "{x:e}");
+        }
     }
 }

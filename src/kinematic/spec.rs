@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::Isometry3;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
@@ -90,15 +90,7 @@ pub struct KinematicMarker {
     pub side_m: f64,
 }
 
-/// Where the cameras are: on the moving body, or fixed while the marker moves.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Mount {
-    /// The rig is fixed in the world; the marker moves.
-    EyeToHand,
-    /// The rig is carried by the moving body; the marker is fixed.
-    EyeInHand,
-}
+pub use crate::vision::Mount;
 
 /// `[rig]`: one camera (`left`) or two.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -155,11 +147,7 @@ impl Default for KinematicConvergence {
     }
 }
 
-/// [x, y, z, θu (deg)] as an isometry (ViSP's `vpHomogeneousMatrix(t, θu)`).
-pub fn pose_from_visp(p: &[f64; 6]) -> Isometry3<f64> {
-    let tu = Vector3::new(p[3], p[4], p[5]) * std::f64::consts::PI / 180.0;
-    Isometry3::from_parts(Translation3::new(p[0], p[1], p[2]), UnitQuaternion::from_scaled_axis(tu))
-}
+pub use crate::vision::pose_from_visp;
 
 fn camera(i: &Intrinsics, pose: &Isometry3<f64>) -> Camera {
     Camera::from_pose(i.fx_px, i.fy_px, i.cx_px, i.cy_px, i.width_px, i.height_px, pose)

@@ -4,14 +4,15 @@
 
 use super::channel::{ChannelDef, Frame};
 use super::foxglove::{
-    annotations, calibration, camera_transforms, robot_transforms, scene, FrameTransforms, SceneUpdate, Time,
-    LEFT_CAMERA_FRAME, RIGHT_CAMERA_FRAME,
+    annotations, base_from_camera, calibration, camera_transforms, robot_transforms, scene, transform,
+    FrameTransforms, PoseInFrame, SceneUpdate, Time, LEFT_CAMERA_FRAME, RIGHT_CAMERA_FRAME,
 };
 use super::recorder::Out;
 use super::safety_messages::safety_scene;
 use super::target_messages::taught_path;
 use crate::error::Result;
-use crate::vision::Camera;
+use crate::vision::{Camera, RigMount};
+use crate::wire::PoseMsg;
 
 /// `/tf`: robot frames at the display rate, camera frames at the static rate.
 pub const TF: ChannelDef = ChannelDef { topic: "/tf", schema: "foxglove.FrameTransforms" };
@@ -31,15 +32,42 @@ pub const RIGHT_ANNOTATIONS: ChannelDef =
 /// rate, the safety geometry at the display rate.
 pub const SCENE: ChannelDef = ChannelDef { topic: "/scene", schema: "foxglove.SceneUpdate" };
 
-/// `/tf` at a sample: the robot's frames, and the cameras' at the static rate.
+/// `/camera/left/marker_pose`: the marker in the left camera's frame (cMo, as ViSP's and the
+/// kinematic runs' channel of the same name), every sample of an eye-in-hand run.
+pub const CAMERA_MARKER_POSE: ChannelDef =
+    ChannelDef { topic: "/camera/left/marker_pose", schema: "foxglove.PoseInFrame" };
+
+/// `/camera/left/marker_pose` at a sample.
+pub fn write_camera_marker_pose(out: &mut Out, f: &Frame) -> Result<()> {
+    let rig_from_marker = f.input.trajectory.mount.rig_from_marker(&f.sample.base_from_marker);
+    let camera_from_marker = base_from_camera(&f.input.rig.left).inverse() * rig_from_marker;
+    let msg = PoseInFrame {
+        timestamp: Time::from_ns(f.ns),
+        frame_id: LEFT_CAMERA_FRAME.to_string(),
+        pose: PoseMsg::from_isometry(&camera_from_marker),
+    };
+    out.put(f.ns, &msg)
+}
+
+/// `/tf` at a sample: the robot's frames, and the cameras' at the static rate. Eye-in-hand,
+/// the left camera is one of the robot's frames, the right one follows it at the display rate
+/// and the fixed marker is published at the static rate.
 pub fn write_tf(out: &mut Out, f: &Frame) -> Result<()> {
     if !f.display {
         return Ok(());
     }
     let stamp = Time::from_ns(f.ns);
     let mut transforms = robot_transforms(stamp, f.input.robot, &f.sample.q);
-    if f.fixed {
-        transforms.extend(camera_transforms(stamp, f.input.rig));
+    match f.input.trajectory.mount {
+        RigMount::EyeToHand if f.fixed => transforms.extend(camera_transforms(stamp, f.input.rig)),
+        RigMount::EyeToHand => {}
+        RigMount::EyeInHand { base_from_marker } => {
+            let right = f.sample.base_from_marker * base_from_camera(&f.input.rig.right);
+            transforms.push(transform(stamp, RIGHT_CAMERA_FRAME, &right));
+            if f.fixed {
+                transforms.push(transform(stamp, "marker", &base_from_marker));
+            }
+        }
     }
     out.put(f.ns, &FrameTransforms { transforms })
 }

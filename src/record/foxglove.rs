@@ -22,7 +22,7 @@ use crate::wire::{PoseMsg, QuaternionMsg, Vector3Msg};
 /// The fixed frame everything is expressed in (the URDF's root link).
 pub const BASE_FRAME: &str = "base_link";
 /// The left camera's optical frame (z forward, x right, y down).
-pub const LEFT_CAMERA_FRAME: &str = "camera_left";
+pub const LEFT_CAMERA_FRAME: &str = crate::vision::LEFT_CAMERA_FRAME;
 /// The right camera's optical frame.
 pub const RIGHT_CAMERA_FRAME: &str = "camera_right";
 /// Depth (m) at which the camera frusta are drawn.
@@ -324,7 +324,8 @@ fn round_to(x: f64, step: f64) -> f64 {
     (x * scale).round() / scale
 }
 
-fn transform(timestamp: Time, child: &str, base_from_child: &Isometry3<f64>) -> FrameTransform {
+/// `child`'s pose in the base frame as a `/tf` transform (rounded as every pose the recording writes).
+pub fn transform(timestamp: Time, child: &str, base_from_child: &Isometry3<f64>) -> FrameTransform {
     let t = base_from_child.translation.vector.map(|x| round_to(x, POSITION_STEP_M));
     let q = base_from_child.rotation.quaternion().coords.map(|x| round_to(x, QUATERNION_STEP));
     FrameTransform {

@@ -43,6 +43,8 @@ pub struct Parts {
     pub estimates: Vec<EstimateSample>,
     /// `/constraints`.
     pub constraints: Vec<ConstraintsMsg>,
+    /// `/camera/left/marker_pose` (eye-in-hand runs).
+    pub camera_marker: Vec<PoseInFrame>,
     /// Each world effect's channel (a topic the channel table does not know, marked as a
     /// effect's by the writer), in the order its first message came.
     pub effects: Vec<EffectTrack>,
@@ -88,6 +90,7 @@ impl Parts {
             law,
             variant,
             goals: self.goals,
+            mount: mount_of(&samples, &self.camera_marker),
             samples,
             events: self.events,
             stop,
@@ -179,4 +182,16 @@ fn target_samples(
         ));
     }
     Ok(held.iter().zip(intended).zip(features).map(|((h, i), f)| target_sample(h, i, f)).collect())
+}
+
+/// The mount a recording was made with: eye-in-hand when it has the left camera's view of the
+/// marker, the marker then fixed where the first sample's camera saw it (the rig's frame is
+/// the left camera's: base_from_marker = base_from_camera · cMo).
+fn mount_of(samples: &[Sample], camera_marker: &[PoseInFrame]) -> crate::vision::RigMount {
+    match (samples.first(), camera_marker.first()) {
+        (Some(s), Some(c)) => {
+            crate::vision::RigMount::EyeInHand { base_from_marker: s.base_from_marker * c.pose.to_isometry() }
+        }
+        _ => crate::vision::RigMount::EyeToHand,
+    }
 }

@@ -12,7 +12,8 @@ use serde_json::Value;
 use super::calibration::{self, CONDITION, ESTIMATE};
 use super::channel::{schema_of, ChannelDef, Frame};
 use super::display::{
-    self, LEFT_ANNOTATIONS, LEFT_CALIBRATION, RIGHT_ANNOTATIONS, RIGHT_CALIBRATION, SCENE, TF,
+    self, CAMERA_MARKER_POSE, LEFT_ANNOTATIONS, LEFT_CALIBRATION, RIGHT_ANNOTATIONS, RIGHT_CALIBRATION,
+    SCENE, TF,
 };
 use super::foxglove::{CameraCalibration, FrameTransforms, ImageAnnotations, PoseInFrame, SceneUpdate};
 use super::image_messages::{self as images, CompressedImage};
@@ -70,7 +71,7 @@ fn ignore(_: &[u8], _: &mut Parts) -> serde_json::Result<()> {
 const ALWAYS_PRESENT: usize = 15;
 
 /// The rows of [`TABLE`] (a constant, so [`CHANNELS`] can be drawn from it).
-const ROWS: [Channel; 25] = [
+const ROWS: [Channel; 26] = [
     Channel {
         def: JOINT_STATE,
         schema: schema_of::<JointStateMsg>,
@@ -247,6 +248,14 @@ const ROWS: [Channel; 25] = [
         read: |data, p| push(data, &mut p.constraints),
     },
     Channel {
+        def: CAMERA_MARKER_POSE,
+        schema: schema_of::<PoseInFrame>,
+        present: |t| matches!(t.mount, crate::vision::RigMount::EyeInHand { .. }),
+        write: display::write_camera_marker_pose,
+        close: None,
+        read: |data, p| push(data, &mut p.camera_marker),
+    },
+    Channel {
         def: LEFT_IMAGE,
         schema: schema_of::<CompressedImage>,
         present: |t| !t.frames.is_empty(),
@@ -281,8 +290,9 @@ const ROWS: [Channel; 25] = [
 ];
 
 /// Every channel, in registration order: the [`ALWAYS_PRESENT`] ones every run has, then
-/// those of online calibration, of a moving target, of safety fields and of images mode.
-pub static TABLE: [Channel; 25] = ROWS;
+/// those of online calibration, of a moving target, of safety fields, of an eye-in-hand rig
+/// and of images mode.
+pub static TABLE: [Channel; 26] = ROWS;
 
 /// Every channel every run recording has, in the order the writer registers them.
 pub const CHANNELS: [ChannelDef; ALWAYS_PRESENT] = {
@@ -336,6 +346,7 @@ mod tests {
                 variant: String::new(),
                 goals: Vec::new(),
                 samples: Vec::new(),
+                mount: Default::default(),
                 events: Vec::new(),
                 stop: None,
                 hold_s: 0.0,

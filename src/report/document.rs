@@ -151,7 +151,8 @@ fn file_name(p: &Path) -> String {
     p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
 }
 
-fn run_name(fields: &Map<String, Value>) -> String {
+/// A run's name in the report's tables: `<law>`, or `<law>-<variant>` for a variant.
+pub(super) fn run_name(fields: &Map<String, Value>) -> String {
     let get = |k: &str| fields.get(k).and_then(Value::as_str).unwrap_or(NONE);
     match get("variant") {
         "nominal" => get("law").to_string(),
@@ -434,6 +435,7 @@ pub fn build(input: &ReportInput, page_dir: &Path) -> Document {
     for s in &input.scenarios {
         b.extend(scenario_section(input, page_dir, s));
     }
+    b.extend(super::twins::twin_sections(input));
     b.extend(other_figures(input, page_dir));
     b.push(heading(2, "Sweeps", "sweeps"));
     if input.sweeps.is_empty() {

@@ -96,6 +96,8 @@ pub struct ScenarioResult {
     pub claims: Vec<ClaimRow>,
     /// The `provenance` object, when the summary has one.
     pub provenance: Option<Map<String, Value>>,
+    /// The name of the kinematic scenario run beside it (`kinematic_twin`), when it has one.
+    pub kinematic_twin: Option<String>,
 }
 
 /// One merged sweep: its `sweep_summary.json` and figures.
@@ -235,6 +237,7 @@ pub fn parse_summary(path: &Path, stem: &str, text: &str) -> Result<ScenarioResu
         runs,
         claims,
         provenance,
+        kinematic_twin: top.get("kinematic_twin").and_then(Value::as_str).map(String::from),
     })
 }
 

@@ -189,6 +189,7 @@ mod tests {
             runs: Vec::new(),
             claims,
             provenance: None,
+            kinematic_twin: None,
         }
     }
 

@@ -11,14 +11,16 @@ mod input;
 mod load;
 mod markdown;
 mod matrix;
+mod twins;
 mod values;
 
 pub use crate::base64::decode;
-pub use document::{build, Block, Document};
+pub use document::{build, Block, Document, Table, TableRow};
 pub use document::{claims_table, README_BEGIN, README_END, RUNS_BEGIN, RUNS_END};
 pub use input::{ClaimRow, ReportInput, RunRow, ScenarioResult, SweepResult, Verdict};
 pub use load::load;
 pub use markdown::table as markdown_table;
+pub use twins::{twin_findings, twin_table};
 
 /// The two page formats.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

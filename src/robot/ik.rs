@@ -105,6 +105,11 @@ impl Geometry {
     }
 }
 
+/// Whether the closed form applies: the chain is TX90-shaped (see [`Geometry::from_model`]).
+pub fn has_closed_form(model: &RobotModel) -> bool {
+    Geometry::from_model(model).is_ok()
+}
+
 /// All IK solutions within the joint limits that place `frame` at `base_from_frame`.
 pub fn solve_all(
     model: &RobotModel,

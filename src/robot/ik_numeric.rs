@@ -14,7 +14,8 @@ use crate::rng::Rng;
 /// How the numerical IK searches.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NumericIkOptions {
-    /// Number of starts: the reference posture, then uniform draws within the limits.
+    /// Number of starts: the reference posture, then uniform draws within the limits and one
+    /// turn of each joint around the reference.
     pub seeds: usize,
     /// Iterations per start.
     pub max_iterations: usize,
@@ -28,7 +29,7 @@ pub struct NumericIkOptions {
 
 impl Default for NumericIkOptions {
     fn default() -> Self {
-        Self { seeds: 32, max_iterations: 200, tolerance: 1e-12, margin: 0.0, rng_seed: 33 }
+        Self { seeds: 128, max_iterations: 200, tolerance: 1e-12, margin: 0.0, rng_seed: 33 }
     }
 }
 
@@ -71,6 +72,30 @@ fn descend(
     None
 }
 
+/// Every copy of `q` within `[lower, upper]` whose joints differ from it by whole turns (the
+/// same pose): a joint with more than a turn of range (the TX90's wrist, a UR's ±2π) has
+/// several.
+fn turn_copies(q: &JointVector, (lower, upper): (&JointVector, &JointVector)) -> Vec<JointVector> {
+    let tau = std::f64::consts::TAU;
+    let mut copies = vec![*q];
+    for i in 0..q.len() {
+        let (lo, hi) = (lower[i], upper[i]);
+        let ks = ((lo - q[i]) / tau).ceil() as i64..=((hi - q[i]) / tau).floor() as i64;
+        copies = copies
+            .iter()
+            .flat_map(|c| {
+                ks.clone().map(move |k| {
+                    let mut c = *c;
+                    c[i] += k as f64 * tau;
+                    c
+                })
+            })
+            .filter(|c| (lo..=hi).contains(&c[i]))
+            .collect();
+    }
+    copies
+}
+
 /// Every distinct solution the search finds for `frame` at `base_from_frame`, within the
 /// limits less the margin, nearest `reference` first. Empty when no start converged.
 pub fn solve_numeric(
@@ -88,11 +113,20 @@ pub fn solve_numeric(
         let start = if k == 0 {
             reference.zip_zip_map(&lower, &upper, |x, lo, hi| x.clamp(lo, hi))
         } else {
-            lower.zip_map(&upper, |lo, hi| lo + (hi - lo) * rng.uniform())
+            // One turn of each joint around the reference (within the limits): every
+            // configuration has a copy there, and a joint with more range (a UR's ±2π) would
+            // otherwise spread the starts over copies of the same poses.
+            let pi = std::f64::consts::PI;
+            JointVector::from_fn(|i, _| {
+                let (lo, hi) = (lower[i].max(reference[i] - pi), upper[i].min(reference[i] + pi));
+                lo + (hi - lo) * rng.uniform()
+            })
         };
         if let Some(q) = descend(model, frame, base_from_frame, start, (&lower, &upper), options) {
-            if found.iter().all(|f| (f - q).norm() > DISTINCT) {
-                found.push(q);
+            for q in turn_copies(&q, (&lower, &upper)) {
+                if found.iter().all(|f| (f - q).norm() > DISTINCT) {
+                    found.push(q);
+                }
             }
         }
     }
@@ -119,6 +153,31 @@ pub fn solve_nearest(
             ),
         }
     })
+}
+
+/// The IK solution nearest `reference` (joint-space norm): among the closed-form ones where
+/// the arm has them ([`super::has_closed_form`] and `frame` on the last link), numerically
+/// ([`solve_nearest`]) otherwise.
+pub fn solve_near(
+    model: &RobotModel,
+    frame: &FixedFrame,
+    base_from_frame: &Isometry3<f64>,
+    reference: &JointVector,
+    options: &NumericIkOptions,
+) -> Result<JointVector> {
+    let Ok(all) = super::solve_all(model, frame, base_from_frame) else {
+        return solve_nearest(model, frame, base_from_frame, reference, options);
+    };
+    all.into_iter()
+        .map(|s| s.q)
+        .min_by(|a, b| (a - reference).norm().total_cmp(&(b - reference).norm()))
+        .ok_or_else(|| Error::Numerical {
+            what: "inverse kinematics".into(),
+            reason: format!(
+                "the pose at {:?} is out of reach or every solution is outside the joint limits",
+                base_from_frame.translation.vector.as_slice()
+            ),
+        })
 }
 
 #[cfg(test)]
@@ -189,6 +248,25 @@ mod tests {
     }
 
     #[test]
+    fn every_turn_copy_within_the_limits_and_no_other() {
+        let tau = std::f64::consts::TAU;
+        // A UR's ±2π joints but the third (±π): 2 copies each of five joints, one of it.
+        let upper = JointVector::from_column_slice(&[tau, tau, std::f64::consts::PI, tau, tau, tau]);
+        let q = JointVector::from_column_slice(&[0.5, -0.5, 1.0, 3.0, -3.0, 0.25]);
+        let copies = turn_copies(&q, (&-upper, &upper));
+        assert_eq!(copies.len(), 32);
+        for c in &copies {
+            for i in 0..6 {
+                let turns = (c[i] - q[i]) / tau;
+                assert!((turns - turns.round()).abs() < 1e-12 && c[i].abs() <= upper[i], "{c}");
+            }
+        }
+        let distinct =
+            copies.iter().enumerate().all(|(i, a)| copies[..i].iter().all(|b| (a - b).norm() > 1.0));
+        assert!(distinct && copies.contains(&q));
+    }
+
+    #[test]
     fn the_margin_is_kept_and_an_unreachable_pose_is_an_error() {
         let m = model();
         let frame = m.frame("marker").unwrap().clone();
@@ -204,6 +282,6 @@ mod tests {
         }
         let far = Isometry3::translation(3.0, 0.0, 1.0);
         let err = solve_nearest(&m, &frame, &far, &JointVector::zeros(), &options).unwrap_err();
-        assert!(err.to_string().contains("no start of 32 converged"), "{err}");
+        assert!(err.to_string().contains(&format!("no start of {} converged", options.seeds)), "{err}");
     }
 }

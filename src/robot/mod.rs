@@ -23,8 +23,8 @@ pub use dynamics::{
 pub use friction_regressor::{
     coulomb_index, friction_products, model_friction, smoothed_sign, viscous_index, FrictionParameters,
 };
-pub use ik::{solve_all, solve_branch, IkBranch, IkSolution};
-pub use ik_numeric::{solve_nearest, solve_numeric, NumericIkOptions};
+pub use ik::{has_closed_form, solve_all, solve_branch, IkBranch, IkSolution};
+pub use ik_numeric::{solve_near, solve_nearest, solve_numeric, NumericIkOptions};
 pub use joints::{wrap_angle, JointMatrix, JointMatrixN, JointVector, JointVectorN};
 pub use kinematics::{frame_jacobian, frame_pose, jacobian_at, link_poses, parent_from_link, FrameJacobian};
 pub use model::FixedFrame;

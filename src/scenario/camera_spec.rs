@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::field_check::{fail, positive, FieldCheck};
-use crate::vision::Distortion;
+use crate::vision::{Distortion, Mount};
 
 /// One pinhole camera: intrinsics and its pose in the base frame.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -146,10 +146,17 @@ impl CameraSpec {
     }
 }
 
-/// The stereo rig: left camera C_l and right camera, both fixed in the world.
+/// The stereo rig: left camera C_l and right camera, both fixed in the world (eye-to-hand)
+/// or both carried by the flange (eye-in-hand: each camera's `position_m`, `look_at_m` and
+/// `up` are then in the flange frame).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RigSpec {
+    /// `eye_to_hand` (default: the rig is fixed, the marker rides on the flange) or
+    /// `eye_in_hand` (the rig rides on the flange, the marker is fixed at
+    /// `[marker] base_from_marker`).
+    #[serde(default, skip_serializing_if = "Mount::is_eye_to_hand")]
+    pub mount: Mount,
     /// The left camera (the paper's C_l; Table I is in its image).
     pub left: CameraSpec,
     /// The right camera.

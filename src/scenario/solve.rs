@@ -9,11 +9,11 @@ use super::spec::{
     CameraErrorSpec, CameraModelVariant, CameraSpec, DesiredPoseChoice, Quad, RigSpec, SetpointChangeKind,
 };
 use crate::error::{Error, Result};
-use crate::robot::solve_branch;
-use crate::robot::{JointVector, RobotModel};
+use crate::robot::{has_closed_form, solve_branch, solve_near, NumericIkOptions};
+use crate::robot::{FixedFrame, JointVector, RobotModel};
 use crate::vision::{
-    border_margin, cam_from_base_looking_at, observe, solve_pnp_all, Camera, Marker, PixelNoise,
-    StereoObservation, StereoRig,
+    border_margin, cam_from_base_looking_at, observe, pose_from_visp, solve_pnp_all, Camera, Marker, Mount,
+    PixelNoise, RigMount, StereoObservation, StereoRig, LEFT_CAMERA_FRAME,
 };
 
 /// Two PnP solutions whose worst residuals differ by less than this fit "as well".
@@ -115,7 +115,8 @@ pub struct Endpoint {
     pub name: String,
     /// Joint configuration (rad).
     pub q: JointVector,
-    /// Marker pose in the base frame.
+    /// The pose of the arm's moving frame in the base frame: the marker's (eye-to-hand) or
+    /// the left camera's (eye-in-hand).
     pub base_from_marker: Isometry3<f64>,
     /// The pose's corners in the true left camera (px).
     pub left_px: [Vector2<f64>; 4],
@@ -141,11 +142,15 @@ impl Endpoint {
 /// A scenario with every endpoint solved.
 #[derive(Debug, Clone)]
 pub struct Solved {
-    /// The true rig.
+    /// The true rig, in the rig's frame: the base (eye-to-hand) or the left camera
+    /// (eye-in-hand, the left camera at the origin).
     pub rig: StereoRig,
+    /// Where the rig is carried, and the fixed marker's pose when it is the rig that moves.
+    pub mount: RigMount,
     /// The marker.
     pub marker: Marker,
-    /// The robot model (from the scenario's URDF).
+    /// The robot model (from the scenario's URDF); eye-in-hand, its fixed frames are the
+    /// URDF's less `marker`, plus the left camera ([`LEFT_CAMERA_FRAME`]).
     pub model: RobotModel,
     /// Endpoints: initial, desired, then any derived ones.
     pub endpoints: Vec<Endpoint>,
@@ -162,6 +167,7 @@ impl Solved {
 struct World<'a> {
     scenario: &'a Scenario,
     rig: &'a StereoRig,
+    mount: &'a RigMount,
     marker: &'a Marker,
     model: &'a RobotModel,
     /// IK picks the 2π copies of joints 4 and 6 nearest this configuration.
@@ -175,14 +181,20 @@ fn endpoint_from_pose(
     base_from_marker: Isometry3<f64>,
 ) -> Result<Endpoint> {
     let (scenario, solved_rig, marker, model) = (w.scenario, w.rig, w.marker, w.model);
-    let frame = model.frame("marker").ok_or_else(|| Error::Urdf {
+    let body = w.mount.body_frame();
+    let frame = model.chain_frame(body).ok_or_else(|| Error::Urdf {
         path: scenario.urdf_path.clone(),
-        element: "link marker".into(),
-        reason: "missing: the marker frame is required".into(),
+        element: format!("link {body}"),
+        reason: format!("missing: the {body} frame is required"),
     })?;
-    let q = solve_branch(model, frame, &base_from_marker, scenario.spec.robot.ik_branch, &w.reference)
-        .map_err(|e| scenario.error(field, format!("{name} endpoint: {e}")))?;
-    let obs = observe(solved_rig, marker, &base_from_marker, &mut PixelNoise::none());
+    let robot = &scenario.spec.robot;
+    let q = match robot.reference_posture_deg {
+        Some(_) => solve_near(model, &frame, &base_from_marker, &w.reference, &NumericIkOptions::default()),
+        None => solve_branch(model, &frame, &base_from_marker, robot.ik_branch, &w.reference),
+    }
+    .map_err(|e| scenario.error(field, format!("{name} endpoint: {e}")))?;
+    let seen = w.mount.rig_from_marker(&base_from_marker);
+    let obs = observe(solved_rig, marker, &seen, &mut PixelNoise::none());
     for (side, cam, px) in [("left", &solved_rig.left, &obs.left), ("right", &solved_rig.right, &obs.right)] {
         if let Some(i) = px.iter().position(Option::is_none) {
             return Err(scenario.error(
@@ -212,6 +224,15 @@ fn endpoint_from_pose(
     })
 }
 
+/// The camera's pose in the frame its extrinsics are given in (the base, the rig's or the
+/// flange's): the inverse of its `[R | t]`, with R taken as a rotation.
+fn frame_from_camera(camera: &Camera) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::from(-(camera.rotation.transpose() * camera.translation)),
+        UnitQuaternion::from_matrix(&camera.rotation.transpose()),
+    )
+}
+
 /// Solve one Table I quadrilateral: every PnP pose that fits as well as the best, the first
 /// (by residual, then by nearness in rotation to `prefer_near`) that is reachable and seen
 /// by both cameras.
@@ -227,14 +248,11 @@ fn endpoint_from_pixels(
     let solutions = solve_pnp_all(&rig.left, marker, &pixels)
         .map_err(|e| scenario.error(field, format!("{name}: {e}")))?;
     let best = solutions.first().map(|s| s.max_px).unwrap_or(f64::INFINITY);
-    let base_from_left = Isometry3::from_parts(
-        Translation3::from(-(rig.left.rotation.transpose() * rig.left.translation)),
-        UnitQuaternion::from_matrix(&rig.left.rotation.transpose()),
-    );
+    let rig_from_left = frame_from_camera(&rig.left);
     let mut candidates: Vec<_> = solutions
         .iter()
         .filter(|s| s.max_px <= best + PNP_AMBIGUITY_PX)
-        .map(|s| (s, base_from_left * s.cam_from_marker))
+        .map(|s| (s, w.mount.base_from_body(&(rig_from_left * s.cam_from_marker))))
         .collect();
     if let Some(near) = prefer_near {
         candidates.sort_by(|a, b| a.1.rotation.angle_to(near).total_cmp(&b.1.rotation.angle_to(near)));
@@ -274,12 +292,33 @@ fn endpoint_from_pixels(
 
 /// Solve every endpoint of a scenario.
 pub fn solve(scenario: &Scenario) -> Result<Solved> {
-    let model = RobotModel::from_urdf_file(&scenario.urdf_path)
-        .map_err(|e| scenario.error("robot.urdf", e.to_string()))?;
-    let rig = rig_from_spec(&scenario.spec.rig);
+    let mut model = RobotModel::from_urdf_file(&scenario.urdf_path).map_err(|e| {
+        let cached = scenario.urdf_path.components().any(|c| c.as_os_str() == "robots");
+        let hint = if cached && !scenario.urdf_path.exists() {
+            " (the arms beyond the TX90 are copied there by scripts/robots.sh VENV: docs/robots.md)"
+        } else {
+            ""
+        };
+        scenario.error("robot.urdf", format!("{e}{hint}"))
+    })?;
+    let (rig, mount) = mounted_rig(scenario, &mut model)?;
+    attach_marker_frame(scenario, &mut model)?;
+    if scenario.spec.safety.is_some() && !has_closed_form(&model) {
+        return Err(scenario.error(
+            "safety",
+            "the safety capsules are the TX90's (src/safety/capsules.rs); an arm that is not TX90-shaped has none yet",
+        ));
+    }
     let marker = marker_from_spec(&scenario.spec.marker);
     let t = &scenario.spec.table_px;
-    let w = World { scenario, rig: &rig, marker: &marker, model: &model, reference: JointVector::zeros() };
+    let w = World {
+        scenario,
+        rig: &rig,
+        mount: &mount,
+        marker: &marker,
+        model: &model,
+        reference: ik_reference(scenario, &model)?,
+    };
     let initial = endpoint_from_pixels(&w, "initial", "table_px.initial", &t.initial, None)?;
     // Later endpoints stay near the start in joints 4 and 6.
     let w = World { reference: initial.q, ..w };
@@ -315,7 +354,70 @@ pub fn solve(scenario: &Scenario) -> Result<Solved> {
             }
         }
     }
-    Ok(Solved { rig, marker, model, endpoints })
+    Ok(Solved { rig, mount, marker, model, endpoints })
+}
+
+/// `[robot] marker_frame`: the marker becomes a fixed frame of `model` on the named link,
+/// replacing the URDF's `marker` link if it has one.
+fn attach_marker_frame(scenario: &Scenario, model: &mut RobotModel) -> Result<()> {
+    let Some(spec) = &scenario.spec.robot.marker_frame else {
+        return Ok(());
+    };
+    let parent = model.chain_frame(&spec.parent).ok_or_else(|| {
+        scenario.error(
+            "robot.marker_frame.parent",
+            format!("no link {:?} on the chain; its links: {}", spec.parent, model.chain_links().join(", ")),
+        )
+    })?;
+    model.frames.retain(|f| f.name != "marker");
+    model.frames.push(FixedFrame {
+        name: "marker".to_string(),
+        link: parent.link,
+        link_from_frame: parent.link_from_frame * pose_from_visp(&spec.parent_from_marker),
+    });
+    Ok(())
+}
+
+/// The joints the first endpoint's IK solution is chosen nearest: `[robot]
+/// reference_posture_deg`, or zeros for the TX90's named branches. An arm without the closed
+/// form needs the posture.
+fn ik_reference(scenario: &Scenario, model: &RobotModel) -> Result<JointVector> {
+    match scenario.spec.robot.reference_posture_deg {
+        Some(deg) => Ok(JointVector::from_iterator(deg.iter().map(|d| d.to_radians()))),
+        None if has_closed_form(model) => Ok(JointVector::zeros()),
+        None => Err(scenario.error(
+            "robot.reference_posture_deg",
+            "required: this arm has no closed-form IK (it is not TX90-shaped), so every endpoint is \
+             solved numerically, nearest a reference posture (6 joint angles, deg)",
+        )),
+    }
+}
+
+/// The true rig in its own frame and the resolved mount. Eye-to-hand: the rig as the file
+/// poses it, in the base frame. Eye-in-hand: the file poses the cameras in the flange frame;
+/// the left camera becomes a fixed frame of `model` ([`LEFT_CAMERA_FRAME`], on the flange's
+/// link), the URDF's `marker` frame leaves it (the marker is on the table), and the rig is
+/// returned in the left camera's frame.
+fn mounted_rig(scenario: &Scenario, model: &mut RobotModel) -> Result<(StereoRig, RigMount)> {
+    let spec = &scenario.spec;
+    let rig = rig_from_spec(&spec.rig);
+    let (Mount::EyeInHand, Some(marker_pose)) = (spec.rig.mount, spec.marker.base_from_marker) else {
+        return Ok((rig, RigMount::EyeToHand));
+    };
+    let flange = model.chain_frame("flange").ok_or_else(|| Error::Urdf {
+        path: scenario.urdf_path.clone(),
+        element: "link flange".into(),
+        reason: "missing: an eye-in-hand rig is posed in the flange frame".into(),
+    })?;
+    let flange_from_left = frame_from_camera(&rig.left);
+    model.frames.retain(|f| f.name != "marker" && f.name != LEFT_CAMERA_FRAME);
+    model.frames.push(FixedFrame {
+        name: LEFT_CAMERA_FRAME.to_string(),
+        link: flange.link,
+        link_from_frame: flange.link_from_frame * flange_from_left,
+    });
+    let mount = RigMount::EyeInHand { base_from_marker: pose_from_visp(&marker_pose) };
+    Ok((crate::calibration::stereo_in_left(&rig), mount))
 }
 
 #[cfg(test)]

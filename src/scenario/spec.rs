@@ -15,6 +15,7 @@ use crate::laws::Interaction;
 use crate::laws::ReferencePoint;
 use crate::physics::PlantConfig;
 use crate::robot::IkBranch;
+use crate::vision::Mount;
 
 pub use super::camera_spec::{CameraSpec, RigSpec};
 pub use super::claim_spec::{ClaimSpec, RelativeSpec};
@@ -113,6 +114,11 @@ pub struct ScenarioSpec {
     pub rig_move: Option<RigMoveSpec>,
     /// A force pushing the marker, if any (a world effect).
     pub disturbance: Option<crate::disturbance::DisturbanceSpec>,
+    /// A kinematic scenario (a file, relative to this one) of the same task on a free-flying
+    /// camera: `run` runs it too, into its own results directory beside this one, and the
+    /// report sets the two side by side.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kinematic_twin: Option<PathBuf>,
 }
 
 impl ScenarioSpec {
@@ -183,9 +189,54 @@ pub struct LawVariantsSpec {
 pub struct RobotSpec {
     /// URDF path, relative to the file that names it.
     pub urdf: PathBuf,
-    /// Which IK branch to use for the endpoints.
+    /// Which IK branch to use for the endpoints (the TX90's closed form; ignored when
+    /// `reference_posture_deg` is given).
     #[serde(default)]
     pub ik_branch: IkBranch,
+    /// Joint angles (deg): the initial endpoint is the IK solution nearest this posture, each
+    /// later one the solution nearest the initial endpoint's joints. Required for an arm
+    /// without the TX90's closed form (solved numerically, within the joint limits); on the
+    /// TX90 it picks among the closed-form solutions instead of `ik_branch`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference_posture_deg: Option<[f64; 6]>,
+    /// The marker's frame when the URDF has no `marker` link (or to replace it): the link it
+    /// is fixed to and its pose there.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub marker_frame: Option<MarkerFrameSpec>,
+}
+
+/// Where the marker is fixed on the arm, for a URDF without a `marker` link.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MarkerFrameSpec {
+    /// A link of the chain (a moving link or a fixed one such as a UR's `tool0`).
+    pub parent: String,
+    /// The marker's pose in that link's frame, [x, y, z, θu_x, θu_y, θu_z] in m and degrees
+    /// (as ViSP's `vpHomogeneousMatrix(t, θu)`).
+    pub parent_from_marker: [f64; 6],
+}
+
+impl RobotSpec {
+    /// Finite postures and poses; a fixed marker frame only for an arm that carries the marker.
+    pub fn check(&self, mount: Mount) -> FieldCheck {
+        if let Some(p) = &self.reference_posture_deg {
+            if p.iter().any(|x| !x.is_finite()) {
+                return fail("robot.reference_posture_deg", "every entry must be finite");
+            }
+        }
+        if let Some(m) = &self.marker_frame {
+            if m.parent_from_marker.iter().any(|x| !x.is_finite()) {
+                return fail("robot.marker_frame.parent_from_marker", "every entry must be finite");
+            }
+            if mount == Mount::EyeInHand {
+                return fail(
+                    "robot.marker_frame",
+                    "an eye-in-hand rig has the marker fixed in the base frame (marker.base_from_marker), not on the arm",
+                );
+            }
+        }
+        Ok(())
+    }
 }
 
 /// The square marker plate.
@@ -199,12 +250,31 @@ pub struct MarkerSpec {
     /// Rz(corner_layout_deg)·c_k with c = (−a,+a), (+a,+a), (+a,−a), (−a,−a).
     #[serde(default)]
     pub corner_layout_deg: f64,
+    /// Eye-in-hand only: the marker's fixed pose in the base frame, [x, y, z, θu_x, θu_y,
+    /// θu_z] in m and degrees (as ViSP's `vpHomogeneousMatrix(t, θu)`). Eye-to-hand, the
+    /// marker is the URDF's `marker` frame on the flange and this is absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub base_from_marker: Option<[f64; 6]>,
 }
 
 impl MarkerSpec {
-    /// A positive side.
-    pub fn check(&self) -> FieldCheck {
-        positive("marker.side_m", self.side_m)
+    /// A positive side, and a fixed pose exactly when the rig is carried (`mount`).
+    pub fn check(&self, mount: Mount) -> FieldCheck {
+        positive("marker.side_m", self.side_m)?;
+        match (mount, &self.base_from_marker) {
+            (Mount::EyeInHand, None) => fail(
+                "marker.base_from_marker",
+                "an eye-in-hand rig needs the marker's fixed pose in the base frame, [x, y, z, θu_x, θu_y, θu_z] (m, deg)",
+            ),
+            (Mount::EyeToHand, Some(_)) => fail(
+                "marker.base_from_marker",
+                "only an eye-in-hand rig (rig.mount = \"eye_in_hand\") has a fixed marker; eye-to-hand, the marker is the URDF's marker frame",
+            ),
+            (_, Some(p)) if p.iter().any(|x| !x.is_finite()) => {
+                fail("marker.base_from_marker", "every entry must be finite")
+            }
+            _ => Ok(()),
+        }
     }
 }
 

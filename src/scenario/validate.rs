@@ -33,8 +33,10 @@ fn check(spec: &ScenarioSpec) -> FieldCheck {
     if let Some((entry, why)) = law_list_problem(&spec.laws) {
         return fail(&entry.map_or("laws".to_string(), |i| format!("laws.{i}")), why);
     }
-    spec.marker.check()?;
+    spec.robot.check(spec.rig.mount)?;
+    spec.marker.check(spec.rig.mount)?;
     spec.rig.check()?;
+    eye_in_hand(spec)?;
     spec.table_px.check(&spec.rig.left)?;
     spec.timing.check(spec.duration_s)?;
     spec.noise.check(&spec.rig)?;
@@ -66,6 +68,34 @@ fn check(spec: &ScenarioSpec) -> FieldCheck {
     }
     crate::calibration::check(&spec.calibration, spec.rig_move.as_ref(), spec.duration_s)?;
     spec.setpoint_change.as_ref().map_or(Ok(()), |c| c.check(spec.duration_s))
+}
+
+/// What an eye-in-hand arm does not have yet: the tables that act on or measure the marker
+/// on the flange, or the rig fixed in the base frame, are refused by name.
+fn eye_in_hand(spec: &ScenarioSpec) -> FieldCheck {
+    if spec.rig.mount != crate::vision::Mount::EyeInHand {
+        return Ok(());
+    }
+    let why = |what: &str| {
+        format!("{what} is not available with rig.mount = \"eye_in_hand\" (the rig rides on the flange, the marker is fixed)")
+    };
+    let refused: [(&str, bool, &str); 7] = [
+        ("camera_error", spec.camera_error.is_some(), "a camera error in the base frame (eq. 3)"),
+        ("target", spec.target.is_some(), "a moving target"),
+        ("safety", spec.safety.is_some(), "the safety fields (their capsules include the marker plate)"),
+        (
+            "calibration.online",
+            spec.calibration.online,
+            "the online estimate of the left camera in the base frame",
+        ),
+        ("rig_move", spec.rig_move.is_some(), "a move of the rig in the base frame"),
+        ("disturbance", spec.disturbance.is_some(), "a force pushing the marker"),
+        ("plant.payload_kg", spec.plant.payload_kg > 0.0, "a payload on the marker frame"),
+    ];
+    match refused.iter().find(|(_, present, _)| *present) {
+        Some((field, _, what)) => fail(field, why(what)),
+        None => Ok(()),
+    }
 }
 
 /// A positive duration no longer than a run may last.

@@ -45,6 +45,7 @@ impl Log {
                 variant: run.variant.clone(),
                 goals: run.goals.clone(),
                 samples: Vec::with_capacity(capacity),
+                mount: run.mount,
                 events: Vec::new(),
                 stop: None,
                 hold_s: 0.0,
@@ -101,7 +102,8 @@ impl Log {
         let model = &run.plant_model;
         let poses = link_poses(model, &q);
         let pose = frame_pose(&poses, &markers.plant);
-        let clean = observe(sensing.true_rig(), &run.marker, &pose, &mut PixelNoise::none());
+        let seen = markers.mount.rig_from_marker(&pose);
+        let clean = observe(sensing.true_rig(), &run.marker, &seen, &mut PixelNoise::none());
         if let Some(online) = sensing.online() {
             self.traj.calibration.push(online.sample(t, sensing.true_rig()));
         }

@@ -30,6 +30,7 @@ mod turned_goal;
 
 pub use detector_tally::{DetectorMetrics, DetectorTally};
 pub use law_step::{command_ratio, law_step, LawScratch, LawStep, LawStepInput};
+pub use markers::{eye_in_hand_jacobian, Markers};
 pub use plan::{camera_error_references, plan, plan_laws, run_stem, RunId};
 pub use rates::Rates;
 pub use run::{simulate, simulate_cancellable, simulate_observed, simulate_with};

@@ -235,6 +235,7 @@ fn run_setup(scenario: &Scenario, solved: &Solved, shared: &Shared, c: Choice) -
         plant_model: solved.model.clone(),
         controller_model: shared.controller_model.clone(),
         plant: spec.plant,
+        mount: solved.mount,
         true_rig: solved.rig,
         model_rig: c.model_rig,
         marker: solved.marker,

@@ -19,7 +19,7 @@ use crate::physics::PlantConfig;
 use crate::robot::{JointVector, RobotModel};
 use crate::safety::Safety;
 use crate::scenario::{FaultSpec, NoiseSpec, TimingSpec};
-use crate::vision::{Marker, StereoRig};
+use crate::vision::{Marker, RigMount, StereoRig};
 
 /// One run, owned, so runs can go to threads independently.
 #[derive(Debug, Clone)]
@@ -36,7 +36,10 @@ pub struct RunSetup {
     pub controller_model: RobotModel,
     /// Plant settings (effects, payload, drive trip time).
     pub plant: PlantConfig,
-    /// The true rig that makes the images.
+    /// Where the rig is carried: fixed (eye-to-hand, the rig in the base frame) or on the
+    /// flange (eye-in-hand, the rig in the left camera's frame, the marker fixed).
+    pub mount: RigMount,
+    /// The true rig that makes the images, in the rig's frame.
     pub true_rig: StereoRig,
     /// The controller's model of the rig.
     pub model_rig: StereoRig,

@@ -192,6 +192,10 @@ pub struct Trajectory {
     pub goals: Vec<Goal>,
     /// Recorded samples.
     pub samples: Vec<Sample>,
+    /// Where the rig was carried: eye-to-hand (each sample's `base_from_marker` is the
+    /// marker's) or eye-in-hand (it is the left camera's, and the marker stayed where this
+    /// says). Read back from a recording by its `/camera/left/marker_pose` channel.
+    pub mount: crate::vision::RigMount,
     /// Events in time order.
     pub events: Vec<Event>,
     /// Why the run was stopped early (status `diverged`); None when it ran its full time.

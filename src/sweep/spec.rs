@@ -199,6 +199,69 @@ fn check_rotations(path: &Path, p: &PoseSampler) -> Result<()> {
     Ok(())
 }
 
+/// The camera errors, noise levels and latencies a sweep varies: positive, non-negative and
+/// whole plant steps below a second.
+fn check_vary(path: &Path, vary: &VarySpec) -> Result<()> {
+    for (field, values) in
+        [("vary.camera_error_scale", &vary.camera_error_scale), ("vary.lambda_m", &vary.lambda_m)]
+    {
+        if let Some(v) = values.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
+            return Err(invalid(path, field, format!("{v} must be a positive number")));
+        }
+    }
+    if vary.camera_error_scale.is_empty() || vary.noise_px.is_empty() {
+        return Err(invalid(path, "vary", "camera_error_scale and noise_px need at least one value".into()));
+    }
+    if let Some(v) = vary.noise_px.iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
+        return Err(invalid(path, "vary.noise_px", format!("{v} must be zero or positive")));
+    }
+    let dt = crate::physics::DEFAULT_DT_S;
+    for v in &vary.latency_s {
+        let steps = v / dt;
+        if !(v.is_finite() && *v >= 0.0 && (steps - steps.round()).abs() < 1e-6 && *v < 1.0) {
+            return Err(invalid(
+                path,
+                "vary.latency_s",
+                format!("{v}: needs whole {dt} s steps in [0, 1) s"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The sweep's base scenario, loaded; refused (by name) when the sampler cannot draw its
+/// pairs: an eye-in-hand rig (the sampler draws marker poses before a fixed rig) or an arm
+/// without the TX90's closed-form IK (the sampler's branches are the closed form's).
+fn load_base(path: &Path, base: &Path) -> Result<Scenario> {
+    let base_path = path.parent().unwrap_or(Path::new(".")).join(base);
+    let scenario =
+        load(&base_path).map_err(|e| invalid(path, "base", format!("{}: {e}", base_path.display())))?;
+    if scenario.spec.rig.mount != crate::vision::Mount::EyeToHand {
+        return Err(invalid(
+            path,
+            "base",
+            format!(
+                "{}: an eye-in-hand scenario; the sampler draws marker poses before a fixed rig (eye-to-hand only)",
+                base_path.display()
+            ),
+        ));
+    }
+    let model = crate::robot::RobotModel::from_urdf_file(&scenario.urdf_path)
+        .map_err(|e| invalid(path, "base", format!("{}: {e}", base_path.display())))?;
+    if !crate::robot::has_closed_form(&model) {
+        return Err(invalid(
+            path,
+            "base",
+            format!(
+                "{}: {} has no closed-form IK (not TX90-shaped); the sampler labels each pair by the closed form's branches, so only the TX90 is swept yet",
+                base_path.display(),
+                scenario.urdf_path.display()
+            ),
+        ));
+    }
+    Ok(scenario)
+}
+
 /// Read, parse and check a sweep file; errors name the file, the field and why.
 pub fn load_sweep(path: &Path) -> Result<SweepFile> {
     let text =
@@ -229,33 +292,8 @@ pub fn load_sweep(path: &Path) -> Result<SweepFile> {
     if spec.samples == 0 {
         return Err(invalid(path, "samples", "must be at least 1".into()));
     }
-    for (field, values) in
-        [("vary.camera_error_scale", &spec.vary.camera_error_scale), ("vary.lambda_m", &spec.vary.lambda_m)]
-    {
-        if let Some(v) = values.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
-            return Err(invalid(path, field, format!("{v} must be a positive number")));
-        }
-    }
-    if spec.vary.camera_error_scale.is_empty() || spec.vary.noise_px.is_empty() {
-        return Err(invalid(path, "vary", "camera_error_scale and noise_px need at least one value".into()));
-    }
-    if let Some(v) = spec.vary.noise_px.iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
-        return Err(invalid(path, "vary.noise_px", format!("{v} must be zero or positive")));
-    }
-    let dt = crate::physics::DEFAULT_DT_S;
-    for v in &spec.vary.latency_s {
-        let steps = v / dt;
-        if !(v.is_finite() && *v >= 0.0 && (steps - steps.round()).abs() < 1e-6 && *v < 1.0) {
-            return Err(invalid(
-                path,
-                "vary.latency_s",
-                format!("{v}: needs whole {dt} s steps in [0, 1) s"),
-            ));
-        }
-    }
-    let base_path = path.parent().unwrap_or(Path::new(".")).join(&spec.base);
-    let mut base =
-        load(&base_path).map_err(|e| invalid(path, "base", format!("{}: {e}", base_path.display())))?;
+    check_vary(path, &spec.vary)?;
+    let mut base = load_base(path, &spec.base)?;
     if let Some(laws) = &spec.laws {
         for law in laws {
             if crate::laws::registry::entry(law).is_none() {

@@ -7,6 +7,7 @@
 mod camera;
 mod distortion;
 mod kabsch;
+mod mount;
 mod noise;
 mod pnp;
 mod rig;
@@ -18,6 +19,7 @@ pub use kabsch::{
     corners_from_mono, corners_from_stereo, kabsch_rotation, marker_pose_from_points, marker_pose_from_stereo,
 };
 pub use kabsch::{weighted_rigid_fit, weighted_spread};
+pub use mount::{pose_from_visp, Mount, RigMount, LEFT_CAMERA_FRAME};
 pub use noise::PixelNoise;
 pub use pnp::{solve_pnp, solve_pnp_all, PnpSolution};
 #[cfg(test)]

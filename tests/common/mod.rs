@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 pub mod docs;
+pub mod flipped;
 pub mod mutate;
 pub mod recording;
 
@@ -75,6 +76,7 @@ pub fn run_spec(law: &str, duration_s: f64) -> RunSetup {
         plant_model: model.clone(),
         controller_model: model,
         plant: PlantConfig { saturation_limit_s: 0.5, ..PlantConfig::default() },
+        mount: Default::default(),
         true_rig: rig,
         model_rig: rig,
         marker,

@@ -45,6 +45,11 @@ pub struct Metrics {
     pub peak_joint_speed_rad_s: [f64; 6],
     /// Peak |τ| per joint (N·m).
     pub peak_torque_nm: [f64; 6],
+    /// Peak linear speed of the arm's moving frame: the marker centre, or eye-in-hand the
+    /// left camera's optical centre (m/s; the free-flying runs' field of the same name).
+    pub peak_speed_m_s: f64,
+    /// Peak angular rate of the arm's moving frame (deg/s).
+    pub peak_rate_deg_s: f64,
     /// Events at which a saturated stretch of torque began or a joint reached a position limit
     /// (a stretch counts once however long it lasts).
     pub limit_hits: usize,
@@ -115,6 +120,8 @@ impl Metrics {
             min_border_margin_px: f64::NAN,
             peak_joint_speed_rad_s: [f64::NAN; 6],
             peak_torque_nm: [f64::NAN; 6],
+            peak_speed_m_s: f64::NAN,
+            peak_rate_deg_s: f64::NAN,
             limit_hits: 0,
             position_disturbance_mm: None,
             error_decay_per_s: None,
@@ -254,6 +261,12 @@ fn outcome(
     }
 }
 
+/// The largest norm over the samples of the moving frame's twist rows `from..from + 3`
+/// (0: its linear velocity, 3: its angular velocity).
+fn peak_norm(traj: &Trajectory, from: usize) -> f64 {
+    traj.samples.iter().map(|s| s.twist.fixed_rows::<3>(from).norm()).fold(0.0, f64::max)
+}
+
 /// Compute the metrics of a trajectory. The world effects' metrics are the ones the run
 /// computed (`Trajectory::effects`); a trajectory read back from a recording has none.
 pub fn evaluate(traj: &Trajectory, spec: &ConvergenceSpec, width: f64, height: f64) -> Metrics {
@@ -307,6 +320,8 @@ pub fn evaluate(traj: &Trajectory, spec: &ConvergenceSpec, width: f64, height: f
         min_border_margin_px: margin,
         peak_joint_speed_rad_s: peak_qd,
         peak_torque_nm: peak_tau,
+        peak_speed_m_s: peak_norm(traj, 0),
+        peak_rate_deg_s: peak_norm(traj, 3).to_degrees(),
         limit_hits,
         position_disturbance_mm,
         error_decay_per_s: window.decay_per_s,

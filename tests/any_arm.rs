@@ -1,0 +1,163 @@
+//! An arm without the TX90's closed-form IK, from its URDF and a scenario alone (issue 33):
+//! `[robot] reference_posture_deg` (numerical IK, nearest the posture) and `[robot]
+//! marker_frame` (the marker fixed on a named link), and the tables that still need the TX90
+//! refused by name. The arm here is the TX90 with a 2 cm wrist offset (joint 5 moved along
+//! x), which is enough to break the closed form; the UR5 itself is run by
+//! python/tests/test_ur5_scenario.py, which has the URDF cache scripts/robots.sh makes.
+
+mod common;
+
+use std::path::Path;
+
+use vs6d_sim::robot::{frame_pose, link_poses, RobotModel};
+use vs6d_sim::scenario::{load, solve};
+
+/// The TX90's URDF with joint 5 moved 2 cm along x: no longer TX90-shaped.
+fn offset_wrist_urdf(dir: &Path) -> String {
+    let text = std::fs::read_to_string("urdf/tx90.urdf").unwrap();
+    let moved = text.replacen(
+        r#"<origin xyz="0 0 0.425" rpy="0 0 0"/>"#,
+        r#"<origin xyz="0.02 0 0.425" rpy="0 0 0"/>"#,
+        1,
+    );
+    assert_ne!(moved, text, "the joint-5 origin is in the URDF");
+    let path = dir.join("offset_wrist.urdf");
+    std::fs::write(&path, moved).unwrap();
+    path.display().to_string()
+}
+
+/// Test 1 made standalone in `dir`, its URDF replaced by `urdf`, with `extra` lines added to
+/// its `[robot]` table; returns the file's path.
+fn scenario(dir: &Path, urdf: &str, extra: &str) -> std::path::PathBuf {
+    let text = common::standalone("scenarios/test1_large_motion.toml");
+    let tx90 = std::fs::canonicalize("urdf/tx90.urdf").unwrap().display().to_string();
+    let text = text
+        .replace(&format!("urdf = \"{tx90}\""), &format!("urdf = \"{urdf}\"\n{extra}"))
+        .replace("duration_s = 40.0", "duration_s = 2.0");
+    let path = dir.join("arm.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn error_of(path: &Path) -> String {
+    match load(path).and_then(|s| solve(&s)) {
+        Ok(_) => panic!("{}: expected an error", path.display()),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn an_arm_without_the_closed_form_needs_a_reference_posture() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = offset_wrist_urdf(dir.path());
+    let err = error_of(&scenario(dir.path(), &urdf, ""));
+    assert!(err.contains("robot.reference_posture_deg") && err.contains("no closed-form IK"), "{err}");
+    assert!(err.contains("arm.toml"), "the error names the file: {err}");
+}
+
+#[test]
+fn numerical_endpoints_reach_the_marker_poses_nearest_the_posture() {
+    let dir = tempfile::tempdir().unwrap();
+    // The TX90's own closed-form solutions of Test 1, as the reference posture.
+    let tx90 = solve(&load(Path::new("scenarios/test1_large_motion.toml")).unwrap()).unwrap();
+    let q0 = tx90.endpoints[0].q;
+    let deg: Vec<String> = q0.iter().map(|x| format!("{:.6}", x.to_degrees())).collect();
+    let urdf = offset_wrist_urdf(dir.path());
+    let path = scenario(dir.path(), &urdf, &format!("reference_posture_deg = [{}]", deg.join(", ")));
+    let solved = solve(&load(&path).unwrap()).unwrap();
+    let frame = solved.model.frame("marker").unwrap().clone();
+    for (ep, tx) in solved.endpoints.iter().zip(&tx90.endpoints) {
+        // The same Table I pixels, so the same marker poses; new joints that reach them.
+        let reached = frame_pose(&link_poses(&solved.model, &ep.q), &frame);
+        let dp = (reached.translation.vector - ep.base_from_marker.translation.vector).norm();
+        let dr = reached.rotation.angle_to(&ep.base_from_marker.rotation);
+        assert!(dp < 1e-9 && dr < 1e-9, "{}: the IK misses the pose by {dp} m, {dr} rad", ep.name);
+        let px = (ep.max_reprojection_error_px - tx.max_reprojection_error_px).abs();
+        assert!(px < 1e-9, "{}: Table I reproduced {px} px differently", ep.name);
+        assert!(
+            (ep.base_from_marker.translation.vector - tx.base_from_marker.translation.vector).norm() < 1e-9
+        );
+        // Near the TX90's branch (a 2 cm offset moves the joints by degrees, not turns).
+        let moved = (ep.q - tx.q).amax();
+        assert!(
+            moved > 1e-4 && moved < 0.3,
+            "{}: {moved} rad from the TX90 solution: {} vs {}",
+            ep.name,
+            ep.q,
+            tx.q
+        );
+    }
+    // A torque-level run of it converges towards the goal: the whole pipeline takes the arm.
+    let out = dir.path().join("out");
+    let (run, summary) = common::run_summary(
+        &[path.to_str().unwrap(), "--laws", "pbvs", "--duration", "3", "--no-mcap"],
+        &out,
+    );
+    assert!(String::from_utf8_lossy(&run.stdout).contains("pbvs"));
+    let pbvs = &summary["runs"][0];
+    assert!(pbvs["path_length_m"].as_f64().unwrap() > 0.05, "{pbvs}");
+}
+
+#[test]
+fn a_marker_frame_on_the_flange_is_the_urdf_marker() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = std::fs::canonicalize("urdf/tx90.urdf").unwrap().display().to_string();
+    // The TX90's URDF puts its marker 5 cm out along the flange's z axis, unrotated.
+    let given =
+        "marker_frame = { parent = \"flange\", parent_from_marker = [0.0, 0.0, 0.05, 0.0, 0.0, 0.0] }";
+    let path = scenario(dir.path(), &urdf, given);
+    let with = solve(&load(&path).unwrap()).unwrap();
+    let without = solve(&load(Path::new("scenarios/test1_large_motion.toml")).unwrap()).unwrap();
+    for (a, b) in with.endpoints.iter().zip(&without.endpoints) {
+        assert!((a.q - b.q).amax() < 1e-12, "{}: {} vs {}", a.name, a.q, b.q);
+    }
+    // Moved 5 cm further out, every joint solution changes.
+    let path = scenario(dir.path(), &urdf, &given.replace("0.05, 0.0, 0.0, 0.0]", "0.10, 0.0, 0.0, 0.0]"));
+    let moved = solve(&load(&path).unwrap()).unwrap();
+    assert!((moved.endpoints[0].q - without.endpoints[0].q).amax() > 1e-3);
+    let m = RobotModel::from_urdf_file(Path::new("urdf/tx90.urdf")).unwrap();
+    assert_eq!(m.frames.iter().filter(|f| f.name == "marker").count(), 1);
+    assert_eq!(moved.model.frames.iter().filter(|f| f.name == "marker").count(), 1, "replaced, not added");
+}
+
+#[test]
+fn a_marker_frame_on_an_unknown_link_or_a_carried_rig_is_refused_by_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = std::fs::canonicalize("urdf/tx90.urdf").unwrap().display().to_string();
+    let path = scenario(
+        dir.path(),
+        &urdf,
+        "marker_frame = { parent = \"tool9\", parent_from_marker = [0, 0, 0, 0, 0, 0] }",
+    );
+    let err = error_of(&path);
+    assert!(
+        err.contains("robot.marker_frame.parent") && err.contains("tool9") && err.contains("flange"),
+        "{err}"
+    );
+    let path = scenario(dir.path(), &urdf, "reference_posture_deg = [0, 0, 90, 0, nan, 0]");
+    let err = error_of(&path);
+    assert!(err.contains("robot.reference_posture_deg") && err.contains("finite"), "{err}");
+}
+
+#[test]
+fn tables_that_need_the_tx90_are_refused_on_another_arm() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = offset_wrist_urdf(dir.path());
+    let path = scenario(dir.path(), &urdf, "reference_posture_deg = [0, 0, 90, 0, 45, 0]");
+    // Safety: the capsules are the TX90's.
+    let text = std::fs::read_to_string(&path).unwrap() + "\n[safety]\n";
+    let unsafe_path = dir.path().join("safety.toml");
+    std::fs::write(&unsafe_path, text).unwrap();
+    let err = error_of(&unsafe_path);
+    assert!(err.contains("safety") && err.contains("capsules"), "{err}");
+    // A sweep: the sampler's branches are the closed form's.
+    let sweep = dir.path().join("sweep.toml");
+    let smoke = std::fs::read_to_string("scenarios/sweeps/smoke.toml").unwrap();
+    std::fs::write(&sweep, smoke.replace("../test1_large_motion.toml", "arm.toml")).unwrap();
+    let err = vs6d_sim::sweep::load_sweep(&sweep).map(|_| ()).unwrap_err().to_string();
+    assert!(err.contains("base") && err.contains("no closed-form IK"), "{err}");
+    // Equilibria: reachability by the closed form's branches.
+    let out = common::vs6d(&["equilibria", path.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && stderr.contains("no closed form"), "{stderr}");
+}
