@@ -228,3 +228,53 @@ fn text_form_with_urdf_names_the_frame() {
     assert!(text.contains("frame marker") && text.contains("marker Jacobian"), "{text}");
     assert!(text.contains("q̈ physics"));
 }
+
+#[test]
+fn a_seven_joint_arm_prints_seven_joint_arrays_and_its_plant_agrees() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = dir.path().join("srs7.urdf");
+    std::fs::write(&urdf, common::srs7::urdf()).unwrap();
+    let urdf = urdf.to_str().unwrap();
+    let state = [
+        "--q",
+        "0.3,0.6,-0.4,1.2,0.5,-0.7,0.2",
+        "--qd",
+        "0.2,-0.1,0.3,0.4,-0.5,0.6,0.1",
+        "--tau",
+        "5,-3,2,1,0.5,-0.2,0.1",
+    ];
+    let v = json(&[&["robot", "--urdf", urdf, "--frame", "flange"], &state[..], &["--json"]].concat());
+    for key in ["q", "qd", "tau", "armature", "gravity_torque", "bias_torque", "qdd_model", "qdd_physics"] {
+        assert_eq!(vector(&v, key).len(), 7, "{key}");
+    }
+    assert_eq!(v["mass_matrix"].as_array().unwrap().len(), 7);
+    assert!(v["mass_matrix"].as_array().unwrap().iter().all(|r| r.as_array().unwrap().len() == 7));
+    assert!(v["jacobian_frame"].as_array().unwrap().iter().all(|r| r.as_array().unwrap().len() == 7));
+    let (model, physics) = (vector(&v, "qdd_model"), vector(&v, "qdd_physics"));
+    let norm = |a: &[f64]| a.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let diff: Vec<f64> = model.iter().zip(&physics).map(|(a, b)| a - b).collect();
+    assert!(norm(&diff) < 0.01 * norm(&model), "model {model:?} physics {physics:?}");
+    // Default frame: the last moving link (no flange link of that name on a chain's link list
+    // is needed), and zero defaults sized by the arm.
+    let v = json(&["robot", "--urdf", urdf, "--json"]);
+    assert_eq!(v["frame"], "flange");
+    assert_eq!(vector(&v, "q"), vec![0.0; 7]);
+    // Six values for seven joints name the flag and the count.
+    let e = error_of(&["robot", "--urdf", urdf, "--q", "0,0,0,0,0,0"]);
+    assert!(e.contains("--q") && e.contains("expected 7") && e.contains("srs7"), "{e}");
+}
+
+#[test]
+fn a_scenario_refuses_a_seven_joint_arm_by_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = dir.path().join("srs7.urdf");
+    std::fs::write(&urdf, common::srs7::urdf()).unwrap();
+    let text = std::fs::read_to_string("scenarios/test1_large_motion.toml").unwrap();
+    let mut doc: toml_edit::DocumentMut = text.parse().unwrap();
+    doc["robot"]["urdf"] = toml_edit::value(urdf.to_str().unwrap());
+    std::fs::copy("scenarios/common.toml", dir.path().join("common.toml")).unwrap();
+    let scenario = dir.path().join("seven.toml");
+    std::fs::write(&scenario, doc.to_string()).unwrap();
+    let e = error_of(&["check", scenario.to_str().unwrap()]);
+    assert!(e.contains("robot.urdf") && e.contains("7 joints") && e.contains("six-joint"), "{e}");
+}

@@ -133,5 +133,5 @@ fn the_explicit_step_has_the_models_acceleration() {
 fn explicit_coriolis_is_refused_on_the_pipeline_route() {
     let config =
         PlantConfig { coriolis: Coriolis::Explicit, route: PlantRoute::Pipeline, ..PlantConfig::default() };
-    assert!(Plant::new(&common::tx90(), &config, DEFAULT_DT_S).is_err());
+    assert!(Plant::<6>::new(&common::tx90(), &config, DEFAULT_DT_S).is_err());
 }

@@ -324,7 +324,7 @@ fn set_state_rejects_positions_outside_the_limits() {
     let mut q = configs()[0];
     q[4] = 3.0;
     assert!(plant.set_state(&q, &JointVector::zeros()).is_err());
-    assert!(Plant::new(&model, &PlantConfig::default(), 0.0).is_err());
+    assert!(Plant::<6>::new(&model, &PlantConfig::default(), 0.0).is_err());
 }
 
 #[test]

@@ -1,4 +1,4 @@
-"""The project's own robot model against Pinocchio, for the TX90 and the UR5.
+"""The project's own robot model against Pinocchio, for the TX90, the UR5 and the Panda.
 
 For each arm, at 1,000 random states (q uniform within the joint limits, q̇ and τ random),
 `vs6d-sim robot --urdf FILE --frame NAME --json` must agree with Pinocchio 4 on the frame's
@@ -12,9 +12,11 @@ Conventions, compared like with like:
   Pinocchio does not read it from a URDF, so the armature the CLI prints is copied into
   `model.armature`, which Pinocchio's CRBA, RNEA and ABA include;
 - fixed joints: Pinocchio merges a fixed child's inertia into its parent body as the project
-  does, and keeps it as a frame of the same name.
+  does, and keeps it as a frame of the same name;
+- the Panda's gripper: the project locks its two prismatic fingers at q = 0 and merges them
+  into the last link; Pinocchio's `buildReducedModel` locks the same joints at the same q.
 
-The UR5 URDF comes from scripts/robots.sh (PyPI's example-robot-data), in $VS6D_ROBOTS
+The UR5 and Panda URDFs come from scripts/robots.sh (PyPI's example-robot-data), in $VS6D_ROBOTS
 (default target/robots). python/ci.sh sets VS6D_REQUIRE_PINOCCHIO=1, so that there a missing
 Pinocchio or URDF fails instead of skipping.
 """
@@ -23,6 +25,7 @@ import json
 import os
 import pathlib
 import subprocess
+import xml.etree.ElementTree as ET
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -41,9 +44,24 @@ except ImportError:
 CACHE = pathlib.Path(os.environ.get("VS6D_ROBOTS", REPO / "target" / "robots"))
 SAMPLES = 1000
 TOLERANCE = 1e-9
-# (label, URDF, frame compared): the TX90's marker (the frame the controller servoes) and the
-# UR5's tool0 (a fixed frame on the last link, rotated from it).
-ROBOTS = [("tx90", REPO / "urdf" / "tx90.urdf", "marker"), ("ur5", CACHE / "ur5_robot.urdf", "tool0")]
+# (label, URDF, frame compared): the TX90's marker (the frame the controller servoes), the
+# UR5's tool0 (a fixed frame on the last link, rotated from it) and the Panda's hand (fixed
+# on its flange link8, which is fixed on link7; seven joints).
+ROBOTS = [
+    ("tx90", REPO / "urdf" / "tx90.urdf", "marker"),
+    ("ur5", CACHE / "ur5_robot.urdf", "tool0"),
+    ("panda", CACHE / "panda.urdf", "panda_hand"),
+]
+
+
+def arm_model(urdf: pathlib.Path):
+    """Pinocchio's model of the arm: its prismatic joints (a gripper's fingers) locked at 0."""
+    model = pin.buildModelFromUrdf(str(urdf))
+    prismatic = [j.get("name") for j in ET.parse(urdf).getroot().iter("joint") if j.get("type") == "prismatic"]
+    fingers = [model.getJointId(name) for name in prismatic if model.existJointName(name)]
+    if not fingers:
+        return model
+    return pin.buildReducedModel(model, fingers, pin.neutral(model))
 
 
 def urdf_or_skip(path: pathlib.Path) -> pathlib.Path:
@@ -102,8 +120,8 @@ def pinocchio_at(model, data, fid, q, qd, tau):
 @pytest.mark.parametrize("label,urdf,frame", ROBOTS, ids=[r[0] for r in ROBOTS])
 def test_model_agrees_with_pinocchio(label, urdf, frame, capsys):
     urdf, cli = urdf_or_skip(urdf), cli_or_skip()
-    model = pin.buildModelFromUrdf(str(urdf))
-    assert model.nq == model.nv == 6, f"{label}: {model.nq} joints"
+    model = arm_model(urdf)
+    assert model.nq == model.nv == (7 if label == "panda" else 6), f"{label}: {model.nq} joints"
     assert model.existFrame(frame), f"{label}: Pinocchio has no frame {frame}"
     fid = model.getFrameId(frame)
     rng = np.random.default_rng(33)
@@ -127,10 +145,13 @@ def test_model_agrees_with_pinocchio(label, urdf, frame, capsys):
         assert err <= TOLERANCE, f"{label}: {key} differs from Pinocchio by {err:.3e} > {TOLERANCE:g}"
 
 
-@pytest.mark.parametrize("label,urdf,default", [("tx90", ROBOTS[0][1], "flange"), ("ur5", ROBOTS[1][1], "wrist_3_link")])
+@pytest.mark.parametrize(
+    "label,urdf,default",
+    [("tx90", ROBOTS[0][1], "flange"), ("ur5", ROBOTS[1][1], "wrist_3_link"), ("panda", ROBOTS[2][1], "panda_link7")],
+)
 def test_default_frame_is_flange_else_the_last_link(label, urdf, default):
     urdf, cli = urdf_or_skip(urdf), cli_or_skip()
-    model = pin.buildModelFromUrdf(str(urdf))
+    model = arm_model(urdf)
     q = (model.lowerPositionLimit + model.upperPositionLimit) / 2 + 0.3
     zero = np.zeros(model.nv)
     got = vs6d_robot(cli, urdf, None, q, zero, zero)

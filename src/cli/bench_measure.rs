@@ -261,6 +261,7 @@ const STATE: BenchState = BenchState {
 /// the figures have always been measured in.
 pub fn measure(settings: &BenchSettings) -> anyhow::Result<BenchReport> {
     let model = RobotModel::from_urdf_file(&settings.urdf)?;
+    model.require_dof(vs6d_sim::robot::DOF, "bench --urdf")?;
     let dynamics = dynamics_figures(&model, settings.repeats);
     let physics = PhysicsBench { model: &model, repeats: settings.repeats };
     let steps = physics.routes()?;

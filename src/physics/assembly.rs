@@ -1,5 +1,5 @@
-//! The plant's rapier world, assembled from the project's model: a fixed base, six dynamic
-//! links with the model's inertials, six revolute multibody joints with the model's frames,
+//! The plant's rapier world, assembled from the project's model: a fixed base, n dynamic
+//! links with the model's inertials, n revolute multibody joints with the model's frames,
 //! axes and (if enabled) limits, and the ids the plant steps the multibody by.
 
 // Per-joint arrays (bodies, axes, ids, limits) are walked together by joint index.
@@ -17,32 +17,36 @@ use super::config::PlantConfig;
 use super::friction::JointFriction;
 use super::limit_rows::JointLimit;
 use crate::error::{Error, Result};
-use crate::robot::{Inertial, Joint, RobotModel, DOF};
+use crate::robot::{Inertial, Joint, RobotModel};
 
 /// Index of a revolute joint's angle in rapier's per-joint spatial coordinates: the angular
 /// X coordinate, since a rapier revolute joint turns about its local frames' X axis.
 pub(super) const ANG_X: usize = 3;
 
 /// The assembled world and what the plant needs to step it.
-pub(super) struct Assembly {
+pub(super) struct Assembly<const N: usize> {
     /// The world: the base, the links and the multibody joining them.
     pub world: PhysicsWorld,
-    /// Rigid bodies of the six moving links, base to tip.
-    pub links: [RigidBodyHandle; DOF],
+    /// Rigid bodies of the N moving links, base to tip.
+    pub links: [RigidBodyHandle; N],
     /// Each link's id inside the multibody.
-    pub link_ids: [usize; DOF],
-    /// Each joint's index in the multibody's generalized vectors (0 to 5, in order).
-    pub dofs: [usize; DOF],
+    pub link_ids: [usize; N],
+    /// Each joint's index in the multibody's generalized vectors (0 to N − 1, in order).
+    pub dofs: [usize; N],
     /// Joint axes in their child link frames.
-    pub axes_in_link: [Vector; DOF],
+    pub axes_in_link: [Vector; N],
     /// Each joint's friction (none when friction is off).
-    pub friction: [JointFriction; DOF],
+    pub friction: [JointFriction; N],
     /// The joints' position limits as rapier holds them, base to tip (empty when limits are off).
     pub limits: Vec<JointLimit>,
 }
 
-/// Assemble the world of `model` (six joints, checked by the caller) for steps of `dt`.
-pub(super) fn assemble(model: &RobotModel, config: &PlantConfig, dt: f64) -> Result<Assembly> {
+/// Assemble the world of `model` (N joints, checked by the caller) for steps of `dt`.
+pub(super) fn assemble<const N: usize>(
+    model: &RobotModel,
+    config: &PlantConfig,
+    dt: f64,
+) -> Result<Assembly<N>> {
     let mut world = new_world(model, config, dt);
     let (links, axes_in_link, friction) = insert_chain(&mut world, model, config)?;
     settle(&mut world, &links)?;
@@ -51,16 +55,16 @@ pub(super) fn assemble(model: &RobotModel, config: &PlantConfig, dt: f64) -> Res
     let dofs = link_ids.map(|id| mb.link(id).expect("link id read from the multibody").assembly_id());
     // The direct step indexes q, q̇ and τ in one order: the model's joints are the
     // multibody's generalized coordinates, in order.
-    if dofs != [0, 1, 2, 3, 4, 5] {
+    if dofs.iter().enumerate().any(|(k, &d)| d != k) {
         return Err(Error::Physics {
             what: "multibody".into(),
             reason: format!("generalized coordinates {dofs:?} are not the joints in order"),
         });
     }
-    let mut limits = Vec::with_capacity(DOF);
+    let mut limits = Vec::with_capacity(N);
     if config.joint_limits {
         let substep_dt = dt / config.solver_iterations as f64;
-        for k in 0..DOF {
+        for k in 0..N {
             let data = &mb.link(link_ids[k]).expect("link id read from the multibody").joint().data;
             let bounds = [data.limits[ANG_X].min, data.limits[ANG_X].max];
             limits.push(JointLimit::new(dofs[k], bounds, &data.softness, substep_dt));
@@ -89,17 +93,17 @@ fn new_world(model: &RobotModel, config: &PlantConfig, dt: f64) -> PhysicsWorld 
 
 /// Insert the fixed base and, base to tip, each link and the multibody joint to its parent;
 /// the links, their joint axes and the joints' friction.
-fn insert_chain(
+fn insert_chain<const N: usize>(
     world: &mut PhysicsWorld,
     model: &RobotModel,
     config: &PlantConfig,
-) -> Result<([RigidBodyHandle; DOF], [Vector; DOF], [JointFriction; DOF])> {
+) -> Result<([RigidBodyHandle; N], [Vector; N], [JointFriction; N])> {
     let base = world.insert_body(RigidBodyBuilder::fixed().can_sleep(false));
     let mut parent = base;
     let mut base_from_link = nalgebra::Isometry3::identity();
-    let mut links = [base; DOF];
-    let mut axes_in_link = [Vector::X; DOF];
-    let mut friction = [JointFriction::NONE; DOF];
+    let mut links = [base; N];
+    let mut axes_in_link = [Vector::X; N];
+    let mut friction = [JointFriction::NONE; N];
     for (k, joint) in model.joints.iter().enumerate() {
         base_from_link *= joint.parent_from_joint;
         let body = RigidBodyBuilder::dynamic()
@@ -146,8 +150,8 @@ fn joint_friction(joint: &Joint, config: &PlantConfig) -> JointFriction {
 }
 
 /// Bring the new multibody to its final state at q = 0: the links' mass properties folded in,
-/// forward kinematics run, six DoFs, rapier's default joint damping removed.
-fn settle(world: &mut PhysicsWorld, links: &[RigidBodyHandle; DOF]) -> Result<()> {
+/// forward kinematics run, N DoFs, rapier's default joint damping removed.
+fn settle<const N: usize>(world: &mut PhysicsWorld, links: &[RigidBodyHandle; N]) -> Result<()> {
     // Until forward kinematics runs, rapier counts the fixed root as a free joint (6 extra
     // DoFs); the ids below are only final afterwards.
     let PhysicsWorld { bodies, colliders, multibody_joints, .. } = world;
@@ -170,10 +174,10 @@ fn settle(world: &mut PhysicsWorld, links: &[RigidBodyHandle; DOF]) -> Result<()
         .get_multibody_mut(mb_index)
         .ok_or_else(|| Error::Physics { what: "multibody".into(), reason: "multibody not found".into() })?;
     mb.forward_kinematics(bodies, true);
-    if mb.ndofs() != DOF {
+    if mb.ndofs() != N {
         return Err(Error::Physics {
             what: "multibody".into(),
-            reason: format!("has {} degrees of freedom after assembly, expected {DOF}", mb.ndofs()),
+            reason: format!("has {} degrees of freedom after assembly, expected {N}", mb.ndofs()),
         });
     }
     // rapier gives every angular DoF a damping of 0.1 N·m·s/rad by default; the plant's
@@ -184,9 +188,9 @@ fn settle(world: &mut PhysicsWorld, links: &[RigidBodyHandle; DOF]) -> Result<()
 }
 
 /// Each link's id inside the multibody.
-fn link_ids(world: &PhysicsWorld, links: &[RigidBodyHandle; DOF]) -> Result<[usize; DOF]> {
-    let mut ids = [0; DOF];
-    for k in 0..DOF {
+fn link_ids<const N: usize>(world: &PhysicsWorld, links: &[RigidBodyHandle; N]) -> Result<[usize; N]> {
+    let mut ids = [0; N];
+    for k in 0..N {
         ids[k] = world
             .multibody_joints
             .rigid_body_link(links[k])

@@ -5,30 +5,33 @@ use nalgebra::Isometry3;
 
 use crate::robot::parent_from_link;
 use crate::robot::{backward_pass, forward_pass_with};
-use crate::robot::{JointMatrix, JointVector, RobotModel, DOF};
+use crate::robot::{JointMatrixN, JointVectorN, RobotModel};
 use crate::robot::{Motion, SpatialInertia};
 
 /// Each link's spatial inertia about its own frame origin (the model's 10 parameters).
-pub(super) fn link_inertias(model: &RobotModel) -> [SpatialInertia; DOF] {
+pub(super) fn link_inertias<const N: usize>(model: &RobotModel) -> [SpatialInertia; N] {
     std::array::from_fn(|i| SpatialInertia::from_parameters(&model.joints[i].inertial.parameters()))
 }
 
 /// Each link's pose in its parent's frame at `q`.
-pub(super) fn parent_transforms(model: &RobotModel, q: &JointVector) -> [Isometry3<f64>; DOF] {
+pub(super) fn parent_transforms<const N: usize>(
+    model: &RobotModel,
+    q: &JointVectorN<N>,
+) -> [Isometry3<f64>; N] {
     std::array::from_fn(|i| parent_from_link(model, i, q[i]))
 }
 
 /// M(q) + diag(armature) by CRBA and the bias torques C(q, q̇)q̇ + g(q) by the model's RNEA
 /// at one q, sharing the link transforms and inertias: the bias torques are
 /// [`crate::robot::bias_torque`]'s to the bit, for half the kinematics.
-pub(super) fn mass_and_bias(
+pub(super) fn mass_and_bias<const N: usize>(
     model: &RobotModel,
-    inertias: &[SpatialInertia; DOF],
-    q: &JointVector,
-    qd: &JointVector,
-) -> (JointMatrix, JointVector) {
+    inertias: &[SpatialInertia; N],
+    q: &JointVectorN<N>,
+    qd: &JointVectorN<N>,
+) -> (JointMatrixN<N>, JointVectorN<N>) {
     let parent_from = parent_transforms(model, q);
-    let zero = JointVector::zeros();
+    let zero = JointVectorN::<N>::zeros();
     let fp = forward_pass_with(model, &parent_from, qd, qd, &zero, true);
     (mass_matrix_with(model, inertias, &parent_from), backward_pass(model, inertias, &fp, &zero))
 }
@@ -37,15 +40,15 @@ pub(super) fn mass_and_bias(
 /// M_ii = sᵢᵀ Iᶜᵢ sᵢ + armatureᵢ and M_ji = s_jᵀ (Iᶜᵢ sᵢ carried to link j's frame), j < i
 /// (Featherstone, Rigid Body Dynamics Algorithms, Sec. 6.2, for a serial chain).
 /// From the link transforms `parent_from`.
-fn mass_matrix_with(
+fn mass_matrix_with<const N: usize>(
     model: &RobotModel,
-    inertias: &[SpatialInertia; DOF],
-    parent_from: &[Isometry3<f64>; DOF],
-) -> JointMatrix {
-    let mut m = JointMatrix::zeros();
-    let mut composite = inertias[DOF - 1];
-    for i in (0..DOF).rev() {
-        if i + 1 < DOF {
+    inertias: &[SpatialInertia; N],
+    parent_from: &[Isometry3<f64>; N],
+) -> JointMatrixN<N> {
+    let mut m = JointMatrixN::<N>::zeros();
+    let mut composite = inertias[N - 1];
+    for i in (0..N).rev() {
+        if i + 1 < N {
             composite = inertias[i] + composite.to_parent(&parent_from[i + 1]);
         }
         let s_i = model.joints[i].axis.into_inner();
@@ -64,6 +67,7 @@ fn mass_matrix_with(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::robot::JointVector;
 
     #[test]
     fn crba_is_the_rnea_mass_matrix() {

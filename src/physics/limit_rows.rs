@@ -12,6 +12,8 @@
 
 use rapier3d_f64::dynamics::SpringCoefficients;
 
+use crate::robot::JointVectorN;
+#[cfg(test)]
 use crate::robot::{JointVector, DOF};
 
 /// rapier's `utils::inv`: 1/x, or 0 within 1e-20 of 0.
@@ -22,6 +24,13 @@ fn inv(x: f64) -> f64 {
     } else {
         1.0 / x
     }
+}
+
+/// eᵢ: 1 at generalized coordinate `i`, 0 elsewhere.
+fn unit<const N: usize>(i: usize) -> JointVectorN<N> {
+    let mut e = JointVectorN::<N>::zeros();
+    e[i] = 1.0;
+    e
 }
 
 /// One joint's position limit as rapier stores it, with its softness for the substep length.
@@ -51,11 +60,11 @@ impl JointLimit {
 }
 
 /// One active limit row.
-#[derive(Debug, Clone, Copy, Default)]
-struct LimitRow {
+#[derive(Debug, Clone, Copy)]
+struct LimitRow<const N: usize> {
     dof: usize,
     /// M⁻¹eᵢ, the velocity change per unit impulse.
-    m_inv_e: JointVector,
+    m_inv_e: JointVectorN<N>,
     inv_lhs: f64,
     rhs: f64,
     rhs_wo_bias: f64,
@@ -64,11 +73,23 @@ struct LimitRow {
     impulse_bounds: [f64; 2],
 }
 
-impl LimitRow {
+impl<const N: usize> LimitRow<N> {
+    /// An unused row.
+    const EMPTY: Self = LimitRow {
+        dof: 0,
+        m_inv_e: JointVectorN::<N>::from_array_storage(nalgebra::ArrayStorage([[0.0; N]; 1])),
+        inv_lhs: 0.0,
+        rhs: 0.0,
+        rhs_wo_bias: 0.0,
+        cfm_gain: 0.0,
+        impulse: 0.0,
+        impulse_bounds: [0.0; 2],
+    };
+
     /// `GenericJointConstraint::solve` for an internal multibody row (body 1 absent).
-    fn solve(&mut self, v: &mut JointVector) {
+    fn solve(&mut self, v: &mut JointVectorN<N>) {
         let vel1 = 0.0;
-        let vel2 = JointVector::ith(self.dof, 1.0).dot(v);
+        let vel2 = unit::<N>(self.dof).dot(v);
         let dvel = self.rhs + (vel2 - vel1);
         let total_impulse = nalgebra::clamp(
             self.impulse + self.inv_lhs * (dvel - self.cfm_gain * self.impulse),
@@ -82,21 +103,27 @@ impl LimitRow {
 }
 
 /// The limit rows of one substep, in a fixed-size buffer (no allocation per step).
-#[derive(Debug, Clone, Default)]
-pub(super) struct LimitRows {
-    rows: [LimitRow; DOF],
+#[derive(Debug, Clone)]
+pub(super) struct LimitRows<const N: usize> {
+    rows: [LimitRow<N>; N],
     len: usize,
 }
 
-impl LimitRows {
+impl<const N: usize> Default for LimitRows<N> {
+    fn default() -> Self {
+        LimitRows { rows: [LimitRow::EMPTY; N], len: 0 }
+    }
+}
+
+impl<const N: usize> LimitRows<N> {
     /// Rebuild the rows for coordinates `q` (generalized order): one for each joint of `limits`
     /// past its lower or upper limit, in the order of `limits` (the order rapier's solver builds
     /// and solves them in). `solve_unit(v)` overwrites `v = eᵢ` with M⁻¹eᵢ.
     pub fn build(
         &mut self,
         limits: &[JointLimit],
-        q: &JointVector,
-        mut solve_unit: impl FnMut(&mut JointVector),
+        q: &JointVectorN<N>,
+        mut solve_unit: impl FnMut(&mut JointVectorN<N>),
     ) {
         self.len = 0;
         for limit in limits {
@@ -109,7 +136,7 @@ impl LimitRows {
             let rhs_bias = ((curr_pos - limit.limits[1]).max(0.0) - (limit.limits[0] - curr_pos).max(0.0))
                 * limit.erp_inv_dt;
             let rhs_wo_bias = 0.0;
-            let mut m_inv_e = JointVector::ith(limit.dof, 1.0);
+            let mut m_inv_e = unit::<N>(limit.dof);
             solve_unit(&mut m_inv_e);
             let lhs = m_inv_e[limit.dof];
             let impulse_bounds =
@@ -136,7 +163,7 @@ impl LimitRows {
 
     /// One Gauss–Seidel sweep over the rows on the generalized velocity `v`; `without_bias`
     /// drops the position bias first (rapier's stabilisation pass).
-    pub fn solve(&mut self, v: &mut JointVector, without_bias: bool) {
+    pub fn solve(&mut self, v: &mut JointVectorN<N>, without_bias: bool) {
         for row in &mut self.rows[..self.len] {
             if without_bias {
                 row.rhs = row.rhs_wo_bias;
@@ -156,7 +183,7 @@ mod tests {
 
     #[test]
     fn joints_inside_their_limits_get_no_row() {
-        let mut rows = LimitRows::default();
+        let mut rows = LimitRows::<DOF>::default();
         let q = JointVector::from([0.0, 0.99, -0.99, 1.0, -1.0, 0.5]);
         rows.build(&(0..DOF).map(limit).collect::<Vec<_>>(), &q, |_| panic!("no row needs M⁻¹"));
         assert!(rows.is_empty());
@@ -164,7 +191,7 @@ mod tests {
 
     #[test]
     fn a_joint_past_its_upper_limit_is_stopped_and_not_pulled_back_past_it() {
-        let mut rows = LimitRows::default();
+        let mut rows = LimitRows::<DOF>::default();
         let q = JointVector::from([0.0, 1.01, 0.0, 0.0, 0.0, 0.0]);
         // A unit mass matrix: M⁻¹eᵢ = eᵢ.
         rows.build(&[limit(1)], &q, |_| {});

@@ -1,4 +1,5 @@
-//! The simulated TX90: a rapier reduced-coordinates multibody driven by joint torques.
+//! The simulated arm (the TX90 by default; any chain of N revolute joints): a rapier
+//! reduced-coordinates multibody driven by joint torques.
 //!
 //! Built by hand from the project's [`RobotModel`], so the plant and the controller's model
 //! share every frame, axis and inertial. rapier has no generalized-force API (0.36.1): joint
@@ -17,6 +18,7 @@
 // Per-joint arrays (bodies, axes, ids, limits) are walked together by joint index.
 #![allow(clippy::needless_range_loop)]
 
+use nalgebra::{Const, DimMin};
 use rapier3d_f64::dynamics::{Multibody, MultibodyIndex, RigidBodyHandle};
 use rapier3d_f64::math::Vector;
 use rapier3d_f64::pipeline::PhysicsWorld;
@@ -28,7 +30,7 @@ use super::friction::JointFriction;
 use super::limit_rows::{JointLimit, LimitRows};
 use crate::error::{Error, Result};
 use crate::robot::SpatialInertia;
-use crate::robot::{JointVector, RobotModel, DOF};
+use crate::robot::{JointVectorN, RobotModel, DOF};
 
 /// A joint counts as "at its limit" within this distance of it (rad). rapier's limit is a
 /// constraint that engages once the joint is past the limit, so a joint driven into its stop
@@ -36,16 +38,22 @@ use crate::robot::{JointVector, RobotModel, DOF};
 pub const LIMIT_BAND_RAD: f64 = 1e-3;
 
 /// What happened to each joint during one step.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct StepReport {
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct StepReport<const N: usize = DOF> {
     /// The command exceeded the joint's torque limit and was clipped.
-    pub saturated: [bool; DOF],
+    pub saturated: [bool; N],
     /// At the end of the step the joint is within [`LIMIT_BAND_RAD`] of, or past, a position
     /// limit (always `false` when limits are disabled).
-    pub at_limit: [bool; DOF],
+    pub at_limit: [bool; N],
 }
 
-impl StepReport {
+impl<const N: usize> Default for StepReport<N> {
+    fn default() -> Self {
+        StepReport { saturated: [false; N], at_limit: [false; N] }
+    }
+}
+
+impl<const N: usize> StepReport<N> {
     /// Whether any joint saturated.
     pub fn any_saturated(&self) -> bool {
         self.saturated.iter().any(|&s| s)
@@ -61,38 +69,43 @@ impl StepReport {
 ///
 /// What it exposes is what a real robot controller measures: q, q̇, and the torque actually
 /// applied. rapier's state stays private.
-pub struct Plant {
+pub struct Plant<const N: usize = DOF> {
     world: PhysicsWorld,
-    /// Rigid bodies of the six moving links, base to tip.
-    links: [RigidBodyHandle; DOF],
+    /// Rigid bodies of the N moving links, base to tip.
+    links: [RigidBodyHandle; N],
     /// Each link's id inside the multibody.
-    link_ids: [usize; DOF],
+    link_ids: [usize; N],
     /// Each joint's index in the multibody's generalized vectors.
-    dofs: [usize; DOF],
+    dofs: [usize; N],
     /// Joint axes in their child link frames.
-    axes_in_link: [Vector; DOF],
-    lower: JointVector,
-    upper: JointVector,
-    max_torque: JointVector,
-    friction: [JointFriction; DOF],
+    axes_in_link: [Vector; N],
+    lower: JointVectorN<N>,
+    upper: JointVectorN<N>,
+    max_torque: JointVectorN<N>,
+    friction: [JointFriction; N],
     config: PlantConfig,
-    applied: JointVector,
+    applied: JointVectorN<N>,
     /// The plant's own model (with its payload): M, C q̇ and g of the explicit Coriolis step.
     model: RobotModel,
     /// Its links' spatial inertias, for M(q).
-    inertias: [SpatialInertia; DOF],
+    inertias: [SpatialInertia; N],
     /// The joints' position limits as rapier holds them, base to tip (empty when limits are off).
     limits: Vec<JointLimit>,
     /// Scratch of the direct step's limit rows.
-    rows: LimitRows,
+    rows: LimitRows<N>,
 }
 
-impl Plant {
-    /// Build the plant from the robot model: a fixed base, six dynamic links with the model's
-    /// mass, centre of mass and full inertia tensor, six revolute multibody joints with the
-    /// model's frames, axes and (if enabled) position limits; no colliders, no sleeping, no
+/// The square joint dimensions nalgebra's LU (the explicit Coriolis step) factorises: every
+/// N a robot has (nalgebra implements it for N ≤ 127).
+impl<const N: usize> Plant<N>
+where
+    Const<N>: DimMin<Const<N>, Output = Const<N>>,
+{
+    /// Build the plant from the robot model (N joints): a fixed base, N dynamic links with the
+    /// model's mass, centre of mass and full inertia tensor, N revolute multibody joints with
+    /// the model's frames, axes and (if enabled) position limits; no colliders, no sleeping, no
     /// rapier default joint damping. The arm starts at q = 0, at rest.
-    pub fn new(model: &RobotModel, config: &PlantConfig, dt: f64) -> Result<Plant> {
+    pub fn new(model: &RobotModel, config: &PlantConfig, dt: f64) -> Result<Self> {
         check_config(config, dt)?;
         let with_payload;
         let model = if config.payload_kg > 0.0 {
@@ -105,11 +118,11 @@ impl Plant {
         } else {
             model
         };
-        if model.joints.len() != DOF {
+        if model.joints.len() != N {
             return Err(Error::SizeMismatch {
                 what: "robot model joints".into(),
                 input: model.joints.len(),
-                required: DOF,
+                required: N,
             });
         }
         let Assembly { world, links, link_ids, dofs, axes_in_link, friction, limits } =
@@ -120,12 +133,12 @@ impl Plant {
             link_ids,
             dofs,
             axes_in_link,
-            lower: JointVector::from_iterator(model.joints.iter().map(|j| j.lower)),
-            upper: JointVector::from_iterator(model.joints.iter().map(|j| j.upper)),
-            max_torque: model.max_torques(),
+            lower: JointVectorN::<N>::from_iterator(model.joints.iter().map(|j| j.lower)),
+            upper: JointVectorN::<N>::from_iterator(model.joints.iter().map(|j| j.upper)),
+            max_torque: JointVectorN::<N>::from_iterator(model.joints.iter().map(|j| j.max_torque)),
             friction,
             config: *config,
-            applied: JointVector::zeros(),
+            applied: JointVectorN::<N>::zeros(),
             model: model.clone(),
             inertias: crba::link_inertias(model),
             limits,
@@ -139,29 +152,29 @@ impl Plant {
     }
 
     /// Joint positions (rad), read from the multibody's generalized coordinates.
-    pub fn q(&self) -> JointVector {
+    pub fn q(&self) -> JointVectorN<N> {
         let mb = self.multibody();
-        JointVector::from_fn(|k, _| {
+        JointVectorN::<N>::from_fn(|k, _| {
             mb.link(self.link_ids[k]).expect("link id read from the multibody").joint().coords()[ANG_X]
         })
     }
 
     /// Joint velocities (rad/s), read from the multibody's generalized velocities.
-    pub fn qd(&self) -> JointVector {
+    pub fn qd(&self) -> JointVectorN<N> {
         let v = self.multibody().generalized_velocity();
-        JointVector::from_fn(|k, _| v[self.dofs[k]])
+        JointVectorN::<N>::from_fn(|k, _| v[self.dofs[k]])
     }
 
     /// The generalized torque (N·m) the last step applied to each joint: the command after
     /// saturation, minus friction (evaluated, as the step did, linearly implicitly at the
     /// end-of-step velocity). Zero before the first step.
-    pub fn applied_torque(&self) -> JointVector {
+    pub fn applied_torque(&self) -> JointVectorN<N> {
         self.applied
     }
 
     /// Place the arm at joint positions `q` (within the limits) with joint velocities `qd`.
-    pub fn set_state(&mut self, q: &JointVector, qd: &JointVector) -> Result<()> {
-        for k in 0..DOF {
+    pub fn set_state(&mut self, q: &JointVectorN<N>, qd: &JointVectorN<N>) -> Result<()> {
+        for k in 0..N {
             if !q[k].is_finite() || q[k] < self.lower[k] || q[k] > self.upper[k] {
                 return Err(Error::JointLimit {
                     what: "plant state q".into(),
@@ -179,8 +192,8 @@ impl Plant {
             }
         }
         let q_now = self.q();
-        let mut displacement = [0.0; DOF];
-        for k in 0..DOF {
+        let mut displacement = [0.0; N];
+        for k in 0..N {
             displacement[self.dofs[k]] = q[k] - q_now[k];
         }
         let dofs = self.dofs;
@@ -189,19 +202,19 @@ impl Plant {
         let mb = multibody_joints.get_multibody_mut(mb_index).expect("the plant's multibody exists");
         mb.apply_displacements(&displacement);
         let mut v = mb.generalized_velocity_mut();
-        for k in 0..DOF {
+        for k in 0..N {
             v[dofs[k]] = qd[k];
         }
         mb.forward_kinematics(bodies, false);
         mb.update_rigid_bodies(bodies, true);
-        self.applied = JointVector::zeros();
+        self.applied = JointVectorN::<N>::zeros();
         Ok(())
     }
 
     /// Advance one `dt` under the commanded joint torques (N·m): clip at ±`max_torque` (if
     /// enabled), subtract friction (if enabled), apply, integrate. Reports which joints
     /// saturated and which are at a position limit.
-    pub fn step(&mut self, tau_command: &JointVector) -> StepReport {
+    pub fn step(&mut self, tau_command: &JointVectorN<N>) -> StepReport<N> {
         self.step_with_external(tau_command, None)
     }
 
@@ -211,9 +224,9 @@ impl Plant {
     /// [`Plant::step`].
     pub fn step_with_external(
         &mut self,
-        tau_command: &JointVector,
-        external: Option<&JointVector>,
-    ) -> StepReport {
+        tau_command: &JointVectorN<N>,
+        external: Option<&JointVectorN<N>>,
+    ) -> StepReport<N> {
         assert!(
             tau_command.iter().all(|t| t.is_finite()),
             "torque command must be finite, got {:?}",
@@ -222,9 +235,9 @@ impl Plant {
         let mut report = StepReport::default();
         let qd0 = self.qd();
         let mut tau_sat = *tau_command;
-        let mut explicit = JointVector::zeros();
-        let mut damping = JointVector::zeros();
-        for k in 0..DOF {
+        let mut explicit = JointVectorN::<N>::zeros();
+        let mut damping = JointVectorN::<N>::zeros();
+        for k in 0..N {
             if self.config.torque_saturation && tau_sat[k].abs() > self.max_torque[k] {
                 tau_sat[k] = tau_sat[k].clamp(-self.max_torque[k], self.max_torque[k]);
                 report.saturated[k] = true;
@@ -244,7 +257,7 @@ impl Plant {
 
         let q1 = self.q();
         let qd1 = self.qd();
-        for k in 0..DOF {
+        for k in 0..N {
             self.applied[k] = tau_sat[k] - (explicit[k] + damping[k] * qd1[k]);
             report.at_limit[k] = self.config.joint_limits
                 && (q1[k] <= self.lower[k] + LIMIT_BAND_RAD || q1[k] >= self.upper[k] - LIMIT_BAND_RAD);
@@ -253,10 +266,10 @@ impl Plant {
     }
 
     /// The joint axes in world coordinates, from the links' current poses.
-    fn joint_axes(&self) -> [Vector; DOF] {
+    fn joint_axes(&self) -> [Vector; N] {
         let mb = self.multibody();
-        let mut axes = [Vector::ZERO; DOF];
-        for k in 0..DOF {
+        let mut axes = [Vector::ZERO; N];
+        for k in 0..N {
             let rot =
                 mb.link(self.link_ids[k]).expect("link id read from the multibody").local_to_world().rotation;
             axes[k] = rot * self.axes_in_link[k];
@@ -266,11 +279,11 @@ impl Plant {
 
     /// The pure torque on link k that, with its opposite on the parent, gives τₖ on joint k:
     /// τₖ·aₖ − τₖ₊₁·aₖ₊₁ (the fixed base would take −τ₁·a₁ and ignores it).
-    fn link_torques(tau: &JointVector, axes: &[Vector; DOF]) -> [Vector; DOF] {
-        let mut torques = [Vector::ZERO; DOF];
-        for k in 0..DOF {
+    fn link_torques(tau: &JointVectorN<N>, axes: &[Vector; N]) -> [Vector; N] {
+        let mut torques = [Vector::ZERO; N];
+        for k in 0..N {
             torques[k] = tau[k] * axes[k];
-            if k + 1 < DOF {
+            if k + 1 < N {
                 torques[k] -= tau[k + 1] * axes[k + 1];
             }
         }
@@ -278,13 +291,13 @@ impl Plant {
     }
 
     /// The step through rapier's whole pipeline (the route before issue 22).
-    fn step_pipeline(&mut self, tau: &JointVector, damping: &JointVector) {
+    fn step_pipeline(&mut self, tau: &JointVectorN<N>, damping: &JointVectorN<N>) {
         let torques = Self::link_torques(tau, &self.joint_axes());
         let mb_index = self.multibody_index();
         let mb =
             self.world.multibody_joints.get_multibody_mut(mb_index).expect("the plant's multibody exists");
         mb.damping_mut().copy_from(damping);
-        for k in 0..DOF {
+        for k in 0..N {
             let rb = self.world.bodies.get_mut(self.links[k]).expect("the plant's link bodies exist");
             // User torques persist across steps: replace, do not accumulate.
             rb.reset_torques(false);
@@ -296,7 +309,7 @@ impl Plant {
     /// The step through the multibody's own stages, in the pipeline's order (rapier 0.36.1,
     /// `init_solver_buffers_and_multibodies`, the staged solver's substep loop and
     /// `integrate_multibody_positions`), with the implicit Coriolis term: bit-identical q and q̇.
-    fn step_direct_implicit(&mut self, tau: &JointVector, damping: &JointVector) {
+    fn step_direct_implicit(&mut self, tau: &JointVectorN<N>, damping: &JointVectorN<N>) {
         let torques = Self::link_torques(tau, &self.joint_axes());
         let substeps = self.config.solver_iterations;
         let params = self.world.integration_parameters;
@@ -304,7 +317,7 @@ impl Plant {
         let gravity = self.world.gravity;
         let mb_index = self.multibody_index();
         let PhysicsWorld { bodies, multibody_joints, .. } = &mut self.world;
-        for k in 0..DOF {
+        for k in 0..N {
             let rb = bodies.get_mut(self.links[k]).expect("the plant's link bodies exist");
             // What a pipeline step makes of a user torque added to a zero one and of gravity
             // (`add_torque`, `compute_effective_force_and_torque`), operation for operation.
@@ -317,9 +330,9 @@ impl Plant {
         mb.update_velocities(bodies);
         mb.update_mass_matrix(h, bodies);
         mb.update_acceleration(h, bodies);
-        let mut increment = JointVector::zeros();
+        let mut increment = JointVectorN::<N>::zeros();
         increment.axpy(h, &mb.generalized_acceleration(), 0.0);
-        let mut v = JointVector::zeros();
+        let mut v = JointVectorN::<N>::zeros();
         v.copy_from(&mb.generalized_velocity());
         for substep in 0..substeps {
             let last = substep + 1 == substeps;
@@ -360,7 +373,7 @@ impl Plant {
     /// matrix, and rapier's semi-implicit Euler update of the joint coordinates. No forward
     /// kinematics: nothing here reads the link poses (q and q̇ are the joint coordinates, and
     /// `set_state` runs it), so the rapier bodies keep the pose of the last `set_state`.
-    fn step_direct_explicit(&mut self, tau: &JointVector, damping: &JointVector) {
+    fn step_direct_explicit(&mut self, tau: &JointVectorN<N>, damping: &JointVectorN<N>) {
         let substeps = self.config.solver_iterations;
         let params = self.world.integration_parameters;
         let h = params.dt / substeps as f64;
@@ -368,12 +381,12 @@ impl Plant {
         let mb =
             self.world.multibody_joints.get_multibody_mut(mb_index).expect("the plant's multibody exists");
         mb.damping_mut().copy_from(damping);
-        let mut v = JointVector::zeros();
+        let mut v = JointVectorN::<N>::zeros();
         v.copy_from(&mb.generalized_velocity());
         for _ in 0..substeps {
             let q = coordinates(mb, &self.link_ids);
             let (mut m, bias) = crba::mass_and_bias(&self.model, &self.inertias, &q, &v);
-            for k in 0..DOF {
+            for k in 0..N {
                 m[(k, k)] += h * damping[k];
             }
             let lu = m.lu();
@@ -409,8 +422,8 @@ impl Plant {
 }
 
 /// The joint coordinates (rad), generalized order, read from the links' joints.
-fn coordinates(mb: &Multibody, link_ids: &[usize; DOF]) -> JointVector {
-    JointVector::from_fn(|k, _| {
+fn coordinates<const N: usize>(mb: &Multibody, link_ids: &[usize; N]) -> JointVectorN<N> {
+    JointVectorN::<N>::from_fn(|k, _| {
         mb.link(link_ids[k]).expect("link id read from the multibody").joint().coords()[ANG_X]
     })
 }
@@ -461,6 +474,7 @@ mod tests {
     use super::*;
     use crate::physics::DEFAULT_DT_S;
     use crate::robot::link_poses;
+    use crate::robot::JointVector;
 
     fn model() -> RobotModel {
         RobotModel::from_urdf_file(std::path::Path::new(concat!(
@@ -477,7 +491,7 @@ mod tests {
     #[test]
     fn rapier_bodies_sit_where_the_model_puts_the_links() {
         let model = model();
-        let mut plant = Plant::new(&model, &PlantConfig::default(), DEFAULT_DT_S).unwrap();
+        let mut plant = Plant::<DOF>::new(&model, &PlantConfig::default(), DEFAULT_DT_S).unwrap();
         let q = JointVector::from([0.3, -0.5, 1.2, 0.4, -0.7, 0.2]);
         plant.set_state(&q, &JointVector::zeros()).unwrap();
         assert!((plant.q() - q).amax() < 1e-12);
@@ -505,7 +519,7 @@ mod tests {
     #[test]
     fn rapier_mass_properties_are_the_models() {
         let model = model();
-        let plant = Plant::new(&model, &PlantConfig::default(), DEFAULT_DT_S).unwrap();
+        let plant = Plant::<DOF>::new(&model, &PlantConfig::default(), DEFAULT_DT_S).unwrap();
         for k in 0..DOF {
             let mprops = &plant.world.bodies[plant.links[k]].mass_properties().local_mprops;
             let inertial = &model.joints[k].inertial;
@@ -529,7 +543,7 @@ mod tests {
     #[test]
     fn generalized_vectors_are_six_joints_without_default_damping() {
         let model = model();
-        let plant = Plant::new(&model, &PlantConfig::default(), DEFAULT_DT_S).unwrap();
+        let plant = Plant::<DOF>::new(&model, &PlantConfig::default(), DEFAULT_DT_S).unwrap();
         let mb = plant.multibody();
         assert_eq!(mb.ndofs(), DOF);
         assert_eq!(plant.dofs, [0, 1, 2, 3, 4, 5]);
@@ -539,7 +553,7 @@ mod tests {
     #[test]
     fn joint_axes_in_world_match_the_model_jacobian() {
         let model = model();
-        let mut plant = Plant::new(&model, &PlantConfig::default(), DEFAULT_DT_S).unwrap();
+        let mut plant = Plant::<DOF>::new(&model, &PlantConfig::default(), DEFAULT_DT_S).unwrap();
         let q = JointVector::from([-1.0, 0.6, -0.4, 1.5, 1.0, -2.0]);
         plant.set_state(&q, &JointVector::zeros()).unwrap();
         let poses = link_poses(&model, &q);

@@ -1,9 +1,11 @@
 //! One-step probe of the plant's dynamics, for comparing it with the project's model.
 
+use nalgebra::{Const, DimMin};
+
 use super::config::PlantConfig;
 use super::plant::Plant;
 use crate::error::Result;
-use crate::robot::{JointVector, RobotModel};
+use crate::robot::{JointVectorN, RobotModel};
 
 /// The plant's joint acceleration at (q, q̇) under τ: (q̇₁ − q̇₀)/dt over one step, with friction
 /// and torque saturation off (the other settings from `config`). What the CLI prints as
@@ -11,16 +13,19 @@ use crate::robot::{JointVector, RobotModel};
 ///
 /// rapier's step is semi-implicit Euler over `solver_iterations` substeps, so this is the mean
 /// acceleration over the `dt` step, O(dt) away from the instantaneous one.
-pub fn acceleration_under(
+pub fn acceleration_under<const N: usize>(
     model: &RobotModel,
     config: &PlantConfig,
-    q: &JointVector,
-    qd: &JointVector,
-    tau: &JointVector,
+    q: &JointVectorN<N>,
+    qd: &JointVectorN<N>,
+    tau: &JointVectorN<N>,
     dt: f64,
-) -> Result<JointVector> {
+) -> Result<JointVectorN<N>>
+where
+    Const<N>: DimMin<Const<N>, Output = Const<N>>,
+{
     let probe = PlantConfig { friction: false, torque_saturation: false, ..*config };
-    let mut plant = Plant::new(model, &probe, dt)?;
+    let mut plant = Plant::<N>::new(model, &probe, dt)?;
     plant.set_state(q, qd)?;
     let qd0 = plant.qd();
     plant.step(tau);

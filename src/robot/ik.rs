@@ -75,6 +75,12 @@ fn close(a: f64, b: f64) -> bool {
 impl Geometry {
     /// Read the constants from the model; an error if the chain is not TX90-shaped.
     pub fn from_model(model: &RobotModel) -> Result<Self> {
+        if model.dof() != 6 {
+            return Err(Error::Numerical {
+                what: "analytic IK".into(),
+                reason: format!("the chain has {} joints; the closed form is the TX90's six", model.dof()),
+            });
+        }
         let t = |i: usize| model.joints[i].parent_from_joint.translation.vector;
         let ax = |i: usize| model.joints[i].axis.into_inner();
         let rot_ok = model.joints.iter().all(|j| j.parent_from_joint.rotation.angle() < 1e-12);

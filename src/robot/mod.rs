@@ -1,8 +1,10 @@
-//! The project's own model of the TX90: what the controller knows about the robot.
+//! The project's own model of the arm (the TX90 by default): what the controller knows about
+//! the robot.
 //!
 //! Read from the URDF with urdf-rs. Forward kinematics, geometric Jacobians, recursive
-//! Newton–Euler dynamics, the mass matrix, the inertial-parameter regressor and its friction columns. The
-//! controller uses only this model and the measured q, q̇; it never reads rapier's state.
+//! Newton–Euler dynamics, the mass matrix, the inertial-parameter regressor and its friction
+//! columns, and the redundancy resolution of an arm with more than six joints. The controller
+//! uses only this model and the measured q, q̇; it never reads rapier's state.
 
 mod drives;
 mod dynamics;
@@ -12,6 +14,7 @@ mod ik_numeric;
 mod joints;
 mod kinematics;
 mod model;
+mod redundancy;
 mod regressor;
 mod spatial;
 mod urdf;
@@ -29,5 +32,6 @@ pub use joints::{wrap_angle, JointMatrix, JointMatrixN, JointVector, JointVector
 pub use kinematics::{frame_jacobian, frame_pose, jacobian_at, link_poses, parent_from_link, FrameJacobian};
 pub use model::FixedFrame;
 pub use model::{Inertial, Joint, RobotModel, DOF, SUPPORTED_DOF};
+pub use redundancy::{null_space_projector, right_pseudo_inverse, task_priority, SecondaryTask};
 pub use regressor::{regressor, regressor_products, ParameterVector, N_PARAMS};
 pub use spatial::{Motion, SpatialInertia};

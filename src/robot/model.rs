@@ -1,5 +1,5 @@
 //! The robot description: a serial chain of revolute joints (read from a URDF by `urdf.rs`):
-//! six, as the TX90's and the UR5's.
+//! six, as the TX90's and the UR5's, or seven, as the Panda's.
 
 use nalgebra::{Isometry3, Matrix3, Unit, Vector3};
 
@@ -9,10 +9,11 @@ use crate::error::{Error, Result};
 /// [`super::JointVector`] and of every type sized by the joints.
 pub const DOF: usize = 6;
 
-/// The joint counts the loader accepts. The kinematics and the dynamics are generic over the
-/// joint count, but the controller, the plant and the laws are sized for six joints, so a
-/// seven-joint arm (the Panda) is refused where it is read, not deep in a run.
-pub const SUPPORTED_DOF: [usize; 1] = [DOF];
+/// The joint counts the loader accepts. The kinematics, the dynamics and the plant are generic
+/// over the joint count (`vs6d-sim robot` reads a seven-joint Panda); a run's controller and
+/// laws are sized for [`DOF`] joints, so a scenario refuses any other count where it reads its
+/// URDF ([`RobotModel::require_dof`]), not deep in a run.
+pub const SUPPORTED_DOF: [usize; 2] = [DOF, 7];
 
 /// Mass properties of one rigid body, in that body's frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -143,7 +144,25 @@ impl RobotModel {
 
     /// Each joint's armature (kg·m²).
     pub fn armature(&self) -> super::JointVector {
-        super::JointVector::from_iterator(self.joints.iter().map(|j| j.armature))
+        self.per_joint(|j| j.armature)
+    }
+
+    /// One value per joint, base to tip, as an N-joint vector (`N` must be the arm's DOF).
+    pub fn per_joint<const N: usize>(&self, value: impl Fn(&Joint) -> f64) -> super::JointVectorN<N> {
+        assert_eq!(self.dof(), N, "{}: a {N}-joint vector of a {}-joint arm", self.name, self.dof());
+        super::JointVectorN::<N>::from_iterator(self.joints.iter().map(value))
+    }
+
+    /// An error unless the arm has `n` joints; `what` names the reader that needs them.
+    pub fn require_dof(&self, n: usize, what: &str) -> Result<()> {
+        if self.dof() == n {
+            return Ok(());
+        }
+        Err(Error::SizeMismatch {
+            what: format!("{what}: the joints of {}", self.name),
+            input: self.dof(),
+            required: n,
+        })
     }
 
     /// The fixed frame called `name`.
@@ -185,20 +204,17 @@ impl RobotModel {
 
     /// Lower and upper limits as joint vectors.
     pub fn limits(&self) -> (super::JointVector, super::JointVector) {
-        (
-            super::JointVector::from_iterator(self.joints.iter().map(|j| j.lower)),
-            super::JointVector::from_iterator(self.joints.iter().map(|j| j.upper)),
-        )
+        (self.per_joint(|j| j.lower), self.per_joint(|j| j.upper))
     }
 
     /// Maximum torques as a joint vector.
     pub fn max_torques(&self) -> super::JointVector {
-        super::JointVector::from_iterator(self.joints.iter().map(|j| j.max_torque))
+        self.per_joint(|j| j.max_torque)
     }
 
     /// Maximum speeds as a joint vector.
     pub fn max_speeds(&self) -> super::JointVector {
-        super::JointVector::from_iterator(self.joints.iter().map(|j| j.max_speed))
+        self.per_joint(|j| j.max_speed)
     }
 
     /// Check a joint vector against the position limits; `what` names it in the error.

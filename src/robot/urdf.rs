@@ -94,8 +94,7 @@ fn build(robot: &urdf_rs::Robot, urdf_err: UrdfError) -> Result<RobotModel> {
         return Err(urdf_err(
             "<joint>",
             format!(
-                "the chain from {} has {} revolute joints; arms of {SUPPORTED_DOF:?} joints are supported \
-                 (the controller, the plant and the laws are six-joint)",
+                "the chain from {} has {} revolute joints; arms of {SUPPORTED_DOF:?} joints are supported",
                 root.name,
                 chain.joints.len()
             ),

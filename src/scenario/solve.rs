@@ -10,7 +10,7 @@ use super::spec::{
 };
 use crate::error::{Error, Result};
 use crate::robot::{has_closed_form, solve_branch, solve_near, NumericIkOptions};
-use crate::robot::{FixedFrame, JointVector, RobotModel};
+use crate::robot::{FixedFrame, JointVector, RobotModel, DOF};
 use crate::vision::{
     border_margin, cam_from_base_looking_at, observe, pose_from_visp, solve_pnp_all, Camera, Marker, Mount,
     PixelNoise, RigMount, StereoObservation, StereoRig, LEFT_CAMERA_FRAME,
@@ -301,6 +301,17 @@ pub fn solve(scenario: &Scenario) -> Result<Solved> {
         };
         scenario.error("robot.urdf", format!("{e}{hint}"))
     })?;
+    if model.dof() != DOF {
+        return Err(scenario.error(
+            "robot.urdf",
+            format!(
+                "{}: the chain has {} joints; a run's controller and laws are six-joint yet, so only \
+                 `vs6d-sim robot --urdf` reads this arm (docs/robots.md)",
+                scenario.urdf_path.display(),
+                model.dof()
+            ),
+        ));
+    }
     let (rig, mount) = mounted_rig(scenario, &mut model)?;
     attach_marker_frame(scenario, &mut model)?;
     if scenario.spec.safety.is_some() && !has_closed_form(&model) {

@@ -5,6 +5,7 @@ pub mod docs;
 pub mod flipped;
 pub mod mutate;
 pub mod recording;
+pub mod srs7;
 
 use std::path::Path;
 
