@@ -3,11 +3,11 @@
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::hint::black_box;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use vs6d_sim::physics::{Coriolis, Plant, PlantConfig, PlantRoute};
-use vs6d_sim::robot::JointVector;
+use vs6d_sim::robot::{JointVector, JointVectorN, RobotModel};
 
 struct Counting;
 
@@ -57,6 +57,7 @@ fn main() -> anyhow::Result<()> {
     let runs = vs6d_sim::sim::plan(&scenario, &solved)?;
     println!("per call, after a warm-up call (Test 1's start state)");
     physics_rows(&runs[0])?;
+    arm_rows()?;
     controller_and_camera_rows(&runs[0]);
     law_rows(&runs, &solved)?;
     whole_run_rows(&runs);
@@ -88,6 +89,48 @@ fn physics_rows(run: &vs6d_sim::sim::RunSetup) -> anyhow::Result<()> {
             );
         }
     }
+    Ok(())
+}
+
+/// The plant's default step on each arm (issue 33): the TX90, and the UR5 and the Panda where
+/// `scripts/robots.sh` has cached their URDFs (`$VS6D_ROBOTS`, default `target/robots`).
+fn arm_rows() -> anyhow::Result<()> {
+    let cache = std::env::var_os("VS6D_ROBOTS").map_or_else(|| PathBuf::from("target/robots"), PathBuf::from);
+    let arms = [
+        ("TX90", PathBuf::from("urdf/tx90.urdf")),
+        ("UR5", cache.join("ur5_robot.urdf")),
+        ("Panda", cache.join("panda.urdf")),
+    ];
+    for (label, urdf) in arms {
+        if !urdf.exists() {
+            println!("physics step ({label}): {} not cached (scripts/robots.sh VENV)", urdf.display());
+            continue;
+        }
+        let model = RobotModel::from_urdf_file(&urdf)?;
+        match model.dof() {
+            6 => arm_row::<6>(label, &model)?,
+            7 => arm_row::<7>(label, &model)?,
+            n => anyhow::bail!("{}: {n} joints", urdf.display()),
+        }
+    }
+    Ok(())
+}
+
+/// One arm's plant step at the middle of its joint ranges, held by its gravity torques.
+fn arm_row<const N: usize>(label: &str, model: &RobotModel) -> anyhow::Result<()>
+where
+    nalgebra::Const<N>: nalgebra::DimMin<nalgebra::Const<N>, Output = nalgebra::Const<N>>,
+{
+    let q: JointVectorN<N> = model.per_joint::<N>(|j| (j.lower + j.upper) / 2.0);
+    let mut plant = Plant::<N>::new(model, &PlantConfig::default(), vs6d_sim::physics::DEFAULT_DT_S)?;
+    plant.set_state(&q, &JointVectorN::<N>::zeros())?;
+    let tau = vs6d_sim::robot::gravity_torque(model, &q);
+    row(
+        &format!("physics step ({label}, {N} joints, default route)"),
+        per_call(100, || {
+            black_box(plant.step(&tau));
+        }),
+    );
     Ok(())
 }
 

@@ -78,6 +78,12 @@ fn print_text(r: &BenchReport) {
         println!("whole loop {law:<8} (Test 1)          {us:9.2} µs per simulated ms");
     }
     print_memory(&r.memory);
+    for (arm, a) in &r.arms {
+        println!(
+            "{arm:<6} ({} joints): physics step {:7.2} µs ({:.2} µs per simulated ms), RNEA {:5.2} µs, M(q) {:5.2} µs",
+            a.dof, a.physics_step_us, a.physics_us_per_sim_ms, a.rnea_us, a.mass_matrix_us
+        );
+    }
     let images = &r.images;
     println!(
         "images mode ({}): render one camera frame {:9.0} µs, detect the tag {:9.0} µs",

@@ -14,6 +14,7 @@ use vs6d_sim::robot::{regressor, regressor_products, ParameterVector};
 use vs6d_sim::robot::{JointVector, RobotModel};
 use vs6d_sim::sim::{law_step, LawStepInput};
 
+use super::bench_arms::ArmFigures;
 use super::bench_images::ImagesFigures;
 use super::bench_memory::{measure_in_child, slope, MemoryReport};
 
@@ -205,6 +206,9 @@ pub struct BenchReport {
     pub memory: MemoryFigures,
     /// Images mode: render and detect per frame, and its real-time factor.
     pub images: ImagesFigures,
+    /// The model's and the plant's costs per arm, side by side in this run: `tx90`, and `ur5`
+    /// and `panda` where their URDFs are cached (`scripts/robots.sh`).
+    pub arms: BTreeMap<String, ArmFigures>,
     /// Repeats per component figure (not in the JSON).
     #[serde(skip)]
     pub repeats: usize,
@@ -282,6 +286,7 @@ pub fn measure(settings: &BenchSettings) -> anyhow::Result<BenchReport> {
     let physics_step_us_4_iterations = physics.default_route(4)?;
     let images = super::bench_images::measure(settings.repeats, settings.batch_repeats, settings.quick)?;
     let memory = memory(if settings.quick { &MEMORY_DURATIONS_QUICK_S } else { &MEMORY_DURATIONS_S })?;
+    let arms = super::bench_arms::measure(settings.repeats)?;
     let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     let t = throughput;
     Ok(BenchReport {
@@ -314,6 +319,7 @@ pub fn measure(settings: &BenchSettings) -> anyhow::Result<BenchReport> {
         cores,
         memory,
         images,
+        arms,
         repeats: settings.repeats,
     })
 }

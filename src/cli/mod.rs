@@ -2,6 +2,7 @@
 
 pub mod args;
 pub mod bench;
+pub mod bench_arms;
 pub mod bench_images;
 pub mod bench_measure;
 pub mod bench_memory;
