@@ -161,3 +161,77 @@ fn tables_that_need_the_tx90_are_refused_on_another_arm() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success() && stderr.contains("no closed form"), "{stderr}");
 }
+
+/// `[robot.drives]` with these keys (TOML lines) on the TX90.
+fn with_drives(dir: &Path, lines: &str) -> std::path::PathBuf {
+    let tx90 = std::fs::canonicalize("urdf/tx90.urdf").unwrap().display().to_string();
+    let path = scenario(dir, &tx90, "");
+    let text = std::fs::read_to_string(&path).unwrap();
+    std::fs::write(&path, format!("{text}\n[robot.drives]\n{lines}\n")).unwrap();
+    path
+}
+
+#[test]
+fn every_drive_value_says_where_it_came_from() {
+    let dir = tempfile::tempdir().unwrap();
+    let tx90 = std::fs::canonicalize("urdf/tx90.urdf").unwrap().display().to_string();
+    let solved = solve(&load(&scenario(dir.path(), &tx90, "")).unwrap()).unwrap();
+    assert_eq!(solved.drives.len(), 6);
+    let j1 = &solved.drives[0];
+    assert_eq!(j1.joint, "joint_1");
+    assert_eq!(j1.max_torque_nm.from, "urdf <limit effort>");
+    assert_eq!(j1.max_speed_rad_s.from, "urdf <limit velocity>");
+    assert_eq!(j1.armature_kg_m2.from, "urdf <transmission>");
+    assert!((j1.armature_kg_m2.value - 200e-6 * 62.6111f64.powi(2)).abs() < 1e-9);
+    assert_eq!(
+        (j1.viscous_nm_s_per_rad.value, j1.viscous_nm_s_per_rad.from.as_str()),
+        (1.0, "urdf <dynamics damping>")
+    );
+    assert_eq!((j1.coulomb_nm.value, j1.coulomb_nm.from.as_str()), (3.0, "urdf <dynamics friction>"));
+    for (row, joint) in solved.drives.iter().zip(&solved.model.joints) {
+        assert_eq!(row.max_torque_nm.value, joint.max_torque);
+        assert_eq!(row.armature_kg_m2.value, joint.armature);
+    }
+}
+
+#[test]
+fn a_drive_table_replaces_the_urdfs_values_in_the_plant_and_the_controller() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = with_drives(
+        dir.path(),
+        "gear_ratio = [100, 100, 100, 50, 50, 50]\nrotor_inertia_kg_m2 = [1e-4, 1e-4, 1e-4, 2e-5, 2e-5, 2e-5]\n\
+         max_torque_nm = [300, 300, 150, 40, 40, 20]\ncoulomb_nm = [0, 0, 0, 0, 0, 0]",
+    );
+    let scenario = load(&path).unwrap();
+    let solved = solve(&scenario).unwrap();
+    let j4 = &solved.drives[3];
+    assert_eq!(j4.armature_kg_m2.from, "scenario robot.drives.rotor_inertia_kg_m2 × gear_ratio²");
+    assert!((j4.armature_kg_m2.value - 2e-5 * 2500.0).abs() < 1e-15);
+    assert_eq!(
+        (j4.max_torque_nm.value, j4.max_torque_nm.from.as_str()),
+        (40.0, "scenario robot.drives.max_torque_nm")
+    );
+    assert_eq!(j4.coulomb_nm.from, "scenario robot.drives.coulomb_nm");
+    // Keys not given keep the URDF's.
+    assert_eq!(j4.max_speed_rad_s.from, "urdf <limit velocity>");
+    let runs = vs6d_sim::sim::plan(&scenario, &solved).unwrap();
+    let plant = &runs[0].plant_model.joints[3];
+    assert_eq!((plant.max_torque, plant.coulomb), (40.0, 0.0));
+    assert!((plant.armature - 0.05).abs() < 1e-15);
+    assert!((runs[0].plant_model.armature()[0] - 1.0).abs() < 1e-12, "1e-4 · 100² on joint 1");
+}
+
+#[test]
+fn a_bad_drive_table_names_the_key_and_why() {
+    let dir = tempfile::tempdir().unwrap();
+    let err = error_of(&with_drives(dir.path(), "max_torque_nm = [1, 2, 3, 4, 5]"));
+    assert!(err.contains("robot.drives.max_torque_nm") && err.contains("5 values for the 6 joints"), "{err}");
+    let err = error_of(&with_drives(dir.path(), "gear_ratio = [1, 1, 1, 1, 1, 1]"));
+    assert!(err.contains("robot.drives.gear_ratio") && err.contains("rotor_inertia_kg_m2"), "{err}");
+    let err = error_of(&with_drives(dir.path(), "viscous_nm_s_per_rad = [0, 0, -1, 0, 0, 0]"));
+    assert!(err.contains("robot.drives.viscous_nm_s_per_rad") && err.contains("joint 3"), "{err}");
+    let err = error_of(&with_drives(dir.path(), "max_speed_rad_s = [1, 1, 1, 1, 1, 0]"));
+    assert!(err.contains("robot.drives.max_speed_rad_s") && err.contains("positive"), "{err}");
+    let err = error_of(&with_drives(dir.path(), "gear = [1, 1, 1, 1, 1, 1]"));
+    assert!(err.contains("gear"), "an unknown key is named: {err}");
+}

@@ -8,7 +8,7 @@ use std::path::PathBuf;
 
 use nalgebra::{Const, DimMin};
 use serde::Serialize;
-use vs6d_sim::physics::{Plant, PlantConfig, DEFAULT_DT_S};
+use vs6d_sim::physics::{LibraryStep, Plant, PlantConfig, DEFAULT_DT_S};
 use vs6d_sim::robot::{gravity_torque, inverse_dynamics, mass_matrix, JointVectorN, RobotModel};
 
 use super::bench_measure::median_us;
@@ -73,6 +73,7 @@ pub fn measure(repeats: usize) -> anyhow::Result<BTreeMap<String, ArmFigures>> {
 fn figures<const N: usize>(model: &RobotModel, repeats: usize) -> anyhow::Result<ArmFigures>
 where
     Const<N>: DimMin<Const<N>, Output = Const<N>>,
+    Plant<N>: LibraryStep<N>,
 {
     let q = bench_q::<N>(model);
     let qd = JointVectorN::<N>::repeat(0.1);
@@ -80,7 +81,7 @@ where
     plant.set_state(&q, &JointVectorN::<N>::zeros())?;
     let tau = gravity_torque(model, &q);
     let physics_step_us = median_us(repeats, 2_000, |_| {
-        black_box(plant.step(&tau));
+        black_box(plant.library_step(&tau));
     });
     let rnea_us = median_us(repeats, 20_000, |_| {
         black_box(inverse_dynamics(model, black_box(&q), &qd, &qd));

@@ -8,7 +8,7 @@ use std::time::Instant;
 use std::collections::BTreeMap;
 
 use serde::Serialize;
-use vs6d_sim::physics::{Coriolis, Plant, PlantConfig, PlantRoute};
+use vs6d_sim::physics::{Coriolis, LibraryStep, Plant, PlantConfig, PlantRoute};
 use vs6d_sim::robot::{inverse_dynamics, mass_matrix};
 use vs6d_sim::robot::{regressor, regressor_products, ParameterVector};
 use vs6d_sim::robot::{JointVector, RobotModel};
@@ -372,7 +372,7 @@ impl PhysicsBench<'_> {
         plant.set_state(&STATE.q, &JointVector::zeros())?;
         let tau = vs6d_sim::robot::gravity_torque(self.model, &STATE.q);
         Ok(median_us(self.repeats, 2_000, |_| {
-            black_box(plant.step(&tau));
+            black_box(plant.library_step(&tau));
         }))
     }
 

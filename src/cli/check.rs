@@ -64,6 +64,7 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<()> {
             "moving_frame": solved.mount.body_frame(),
             "endpoints": endpoints,
             "runs": names,
+            "drives": solved.drives,
             "resolved": scenario.spec,
         });
         println!("{}", serde_json::to_string_pretty(&out)?);

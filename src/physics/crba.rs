@@ -14,6 +14,7 @@ pub(super) fn link_inertias<const N: usize>(model: &RobotModel) -> [SpatialInert
 }
 
 /// Each link's pose in its parent's frame at `q`.
+#[inline]
 pub(super) fn parent_transforms<const N: usize>(
     model: &RobotModel,
     q: &JointVectorN<N>,
@@ -24,6 +25,7 @@ pub(super) fn parent_transforms<const N: usize>(
 /// M(q) + diag(armature) by CRBA and the bias torques C(q, q̇)q̇ + g(q) by the model's RNEA
 /// at one q, sharing the link transforms and inertias: the bias torques are
 /// [`crate::robot::bias_torque`]'s to the bit, for half the kinematics.
+#[inline]
 pub(super) fn mass_and_bias<const N: usize>(
     model: &RobotModel,
     inertias: &[SpatialInertia; N],
@@ -40,6 +42,7 @@ pub(super) fn mass_and_bias<const N: usize>(
 /// M_ii = sᵢᵀ Iᶜᵢ sᵢ + armatureᵢ and M_ji = s_jᵀ (Iᶜᵢ sᵢ carried to link j's frame), j < i
 /// (Featherstone, Rigid Body Dynamics Algorithms, Sec. 6.2, for a serial chain).
 /// From the link transforms `parent_from`.
+#[inline]
 fn mass_matrix_with<const N: usize>(
     model: &RobotModel,
     inertias: &[SpatialInertia; N],

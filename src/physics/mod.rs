@@ -13,4 +13,4 @@ mod probe;
 
 pub use config::{Coriolis, PlantConfig, PlantRoute, DEFAULT_DT_S};
 pub use plant::{Plant, StepReport, LIMIT_BAND_RAD};
-pub use probe::acceleration_under;
+pub use probe::{acceleration_under, LibraryStep};

@@ -152,6 +152,7 @@ where
     }
 
     /// Joint positions (rad), read from the multibody's generalized coordinates.
+    #[inline]
     pub fn q(&self) -> JointVectorN<N> {
         let mb = self.multibody();
         JointVectorN::<N>::from_fn(|k, _| {
@@ -160,6 +161,7 @@ where
     }
 
     /// Joint velocities (rad/s), read from the multibody's generalized velocities.
+    #[inline]
     pub fn qd(&self) -> JointVectorN<N> {
         let v = self.multibody().generalized_velocity();
         JointVectorN::<N>::from_fn(|k, _| v[self.dofs[k]])
@@ -214,6 +216,7 @@ where
     /// Advance one `dt` under the commanded joint torques (N·m): clip at ±`max_torque` (if
     /// enabled), subtract friction (if enabled), apply, integrate. Reports which joints
     /// saturated and which are at a position limit.
+    #[inline]
     pub fn step(&mut self, tau_command: &JointVectorN<N>) -> StepReport<N> {
         self.step_with_external(tau_command, None)
     }
@@ -222,6 +225,7 @@ where
     /// exerts on the arm added after saturation and friction: they are no motor's, so no
     /// drive clips them, and [`Plant::applied_torque`] leaves them out. None steps exactly as
     /// [`Plant::step`].
+    #[inline]
     pub fn step_with_external(
         &mut self,
         tau_command: &JointVectorN<N>,
@@ -309,6 +313,7 @@ where
     /// The step through the multibody's own stages, in the pipeline's order (rapier 0.36.1,
     /// `init_solver_buffers_and_multibodies`, the staged solver's substep loop and
     /// `integrate_multibody_positions`), with the implicit Coriolis term: bit-identical q and q̇.
+    #[inline]
     fn step_direct_implicit(&mut self, tau: &JointVectorN<N>, damping: &JointVectorN<N>) {
         let torques = Self::link_torques(tau, &self.joint_axes());
         let substeps = self.config.solver_iterations;
@@ -373,6 +378,7 @@ where
     /// matrix, and rapier's semi-implicit Euler update of the joint coordinates. No forward
     /// kinematics: nothing here reads the link poses (q and q̇ are the joint coordinates, and
     /// `set_state` runs it), so the rapier bodies keep the pose of the last `set_state`.
+    #[inline]
     fn step_direct_explicit(&mut self, tau: &JointVectorN<N>, damping: &JointVectorN<N>) {
         let substeps = self.config.solver_iterations;
         let params = self.world.integration_parameters;
@@ -422,6 +428,7 @@ where
 }
 
 /// The joint coordinates (rad), generalized order, read from the links' joints.
+#[inline]
 fn coordinates<const N: usize>(mb: &Multibody, link_ids: &[usize; N]) -> JointVectorN<N> {
     JointVectorN::<N>::from_fn(|k, _| {
         mb.link(link_ids[k]).expect("link id read from the multibody").joint().coords()[ANG_X]

@@ -4,6 +4,7 @@ use nalgebra::{Const, DimMin};
 
 use super::config::PlantConfig;
 use super::plant::Plant;
+use super::plant::StepReport;
 use crate::error::Result;
 use crate::robot::{JointVectorN, RobotModel};
 
@@ -30,4 +31,27 @@ where
     let qd0 = plant.qd();
     plant.step(tau);
     Ok((plant.qd() - qd0) / dt)
+}
+
+/// A plant step as the library compiles it, for `vs6d-sim bench` to time: a generic function
+/// gets a copy compiled into each crate that calls it, and the binary's copy of
+/// [`Plant::step`] timed about 30 % slower than the library's (which the run loop uses) for the
+/// same instructions. Implemented for the six- and seven-joint plants.
+pub trait LibraryStep<const N: usize> {
+    /// [`Plant::step`], compiled in the library.
+    fn library_step(&mut self, tau: &JointVectorN<N>) -> StepReport<N>;
+}
+
+impl LibraryStep<6> for Plant<6> {
+    #[inline(never)]
+    fn library_step(&mut self, tau: &JointVectorN<6>) -> StepReport<6> {
+        self.step(tau)
+    }
+}
+
+impl LibraryStep<7> for Plant<7> {
+    #[inline(never)]
+    fn library_step(&mut self, tau: &JointVectorN<7>) -> StepReport<7> {
+        self.step(tau)
+    }
 }

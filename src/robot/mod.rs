@@ -30,7 +30,7 @@ pub use ik::{has_closed_form, solve_all, solve_branch, IkBranch, IkSolution};
 pub use ik_numeric::{solve_near, solve_nearest, solve_numeric, NumericIkOptions};
 pub use joints::{wrap_angle, JointMatrix, JointMatrixN, JointVector, JointVectorN};
 pub use kinematics::{frame_jacobian, frame_pose, jacobian_at, link_poses, parent_from_link, FrameJacobian};
-pub use model::FixedFrame;
+pub use model::{DriveSources, FixedFrame};
 pub use model::{Inertial, Joint, RobotModel, DOF, SUPPORTED_DOF};
 pub use redundancy::{null_space_projector, right_pseudo_inverse, task_priority, SecondaryTask};
 pub use regressor::{regressor, regressor_products, ParameterVector, N_PARAMS};

@@ -105,6 +105,18 @@ pub struct Joint {
     /// Mass properties of the child link, with every rigidly attached (fixed-joint) link
     /// merged in, in the child link's frame.
     pub inertial: Inertial,
+    /// Which drive data the URDF gave for this joint (the rest are defaults of 0).
+    pub sources: DriveSources,
+}
+
+/// Which of a joint's drive data its URDF gave: `<dynamics>` (viscous and Coulomb friction) and
+/// a `<transmission>` (the armature). `<limit effort velocity>` is required, so always given.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct DriveSources {
+    /// The joint has `<dynamics>`.
+    pub dynamics: bool,
+    /// A `<transmission>` names the joint.
+    pub transmission: bool,
 }
 
 /// A fixed frame rigidly attached to one of the moving links (flange, marker).

@@ -8,7 +8,7 @@ use std::path::Path;
 
 use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
 
-use super::model::{FixedFrame, Inertial, Joint, RobotModel, SUPPORTED_DOF};
+use super::model::{DriveSources, FixedFrame, Inertial, Joint, RobotModel, SUPPORTED_DOF};
 use crate::error::{Error, Result};
 
 /// How a URDF error names its element and reason.
@@ -37,6 +37,7 @@ impl RobotModel {
                 urdf_err("<transmission>", format!("joint {name} is not one of the chain's revolute joints"))
             })?;
             joint.armature = drive.armature_kg_m2();
+            joint.sources.transmission = true;
         }
         Ok(model)
     }
@@ -234,6 +235,7 @@ impl Chain {
             coulomb,
             armature: 0.0,
             inertial,
+            sources: DriveSources { dynamics: joint.dynamics.is_some(), transmission: false },
         });
         self.in_moving = Isometry3::identity();
         Ok(())

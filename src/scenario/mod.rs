@@ -5,6 +5,7 @@
 mod camera_spec;
 mod catalog;
 mod claim_spec;
+mod drives;
 mod faults;
 pub use crate::field_check;
 mod load;
@@ -18,6 +19,7 @@ mod timing;
 mod validate;
 
 pub use catalog::{is_kinematic, kinematic_files, scenario_files, SCENARIO_DIR};
+pub use drives::{DriveRow, DrivesSpec, Sourced};
 pub(crate) use load::field_at;
 pub use load::{load, load_text};
 pub use paper::{PaperScenario, PAPER, PAPER_SCENARIOS};

@@ -4,6 +4,7 @@
 
 use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion, Vector2};
 
+use super::drives::DriveRow;
 use super::source::Scenario;
 use super::spec::{
     CameraErrorSpec, CameraModelVariant, CameraSpec, DesiredPoseChoice, Quad, RigSpec, SetpointChangeKind,
@@ -154,6 +155,9 @@ pub struct Solved {
     pub model: RobotModel,
     /// Endpoints: initial, desired, then any derived ones.
     pub endpoints: Vec<Endpoint>,
+    /// Every joint's drive data as the run uses it, and where each value came from (the URDF,
+    /// `[robot.drives]`, or a default).
+    pub drives: Vec<DriveRow>,
 }
 
 impl Solved {
@@ -312,6 +316,7 @@ pub fn solve(scenario: &Scenario) -> Result<Solved> {
             ),
         ));
     }
+    let drives = super::drives::apply(scenario, &mut model)?;
     let (rig, mount) = mounted_rig(scenario, &mut model)?;
     attach_marker_frame(scenario, &mut model)?;
     if scenario.spec.safety.is_some() && !has_closed_form(&model) {
@@ -365,7 +370,7 @@ pub fn solve(scenario: &Scenario) -> Result<Solved> {
             }
         }
     }
-    Ok(Solved { rig, mount, marker, model, endpoints })
+    Ok(Solved { rig, mount, marker, model, endpoints, drives })
 }
 
 /// `[robot] marker_frame`: the marker becomes a fixed frame of `model` on the named link,

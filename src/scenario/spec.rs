@@ -203,6 +203,9 @@ pub struct RobotSpec {
     /// is fixed to and its pose there.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub marker_frame: Option<MarkerFrameSpec>,
+    /// What the URDF does not say about the drives, per joint ([`super::drives::DrivesSpec`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub drives: Option<super::drives::DrivesSpec>,
 }
 
 /// Where the marker is fixed on the arm, for a URDF without a `marker` link.

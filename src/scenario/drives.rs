@@ -1,0 +1,144 @@
+//! `[robot.drives]`: what a URDF does not say about an arm's drives (gear ratios, rotor
+//! inertia, rated torques and speeds, friction), given per joint in the scenario, and where each
+//! value a run uses came from (the URDF, the table, or the default 0), as `check --json` states.
+
+use serde::{Deserialize, Serialize};
+
+use super::source::Scenario;
+use crate::error::Result;
+use crate::robot::RobotModel;
+
+/// The scenario's drive table: one value per joint, base to tip, for each key given; a key not
+/// given keeps the URDF's value (or its default).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DrivesSpec {
+    /// Gear ratio N of each drive (> 0); with `rotor_inertia_kg_m2`, the armature J_m·N²
+    /// replaces the URDF's `<transmission>` one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gear_ratio: Option<Vec<f64>>,
+    /// Rotor inertia J_m of each drive (kg·m², ≥ 0), motor side; given with `gear_ratio`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rotor_inertia_kg_m2: Option<Vec<f64>>,
+    /// Rated joint torque (N·m, > 0), replacing `<limit effort>`: the plant clips at it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_torque_nm: Option<Vec<f64>>,
+    /// Rated joint speed (rad/s, > 0), replacing `<limit velocity>`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_speed_rad_s: Option<Vec<f64>>,
+    /// Viscous friction (N·m·s/rad, ≥ 0), replacing `<dynamics damping>`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub viscous_nm_s_per_rad: Option<Vec<f64>>,
+    /// Coulomb friction (N·m, ≥ 0), replacing `<dynamics friction>`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coulomb_nm: Option<Vec<f64>>,
+}
+
+/// One joint's drive data as a run uses it, each value with where it came from.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DriveRow {
+    /// The joint's URDF name.
+    pub joint: String,
+    /// Rated torque (N·m).
+    pub max_torque_nm: Sourced,
+    /// Rated speed (rad/s).
+    pub max_speed_rad_s: Sourced,
+    /// Reflected rotor inertia J_m·N² (kg·m²), on M(q)'s diagonal.
+    pub armature_kg_m2: Sourced,
+    /// Viscous friction (N·m·s/rad).
+    pub viscous_nm_s_per_rad: Sourced,
+    /// Coulomb friction (N·m).
+    pub coulomb_nm: Sourced,
+}
+
+/// A value and its source.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Sourced {
+    /// The value.
+    pub value: f64,
+    /// `urdf <…>`, `scenario robot.drives.<key>` or `default 0 (…)`.
+    pub from: String,
+}
+
+/// Apply the scenario's `[robot.drives]` to `model` and say where every joint's drive values
+/// come from. An error names the key and why (a count that is not the arm's joints, a value
+/// out of range, a gear ratio without a rotor inertia).
+pub fn apply(scenario: &Scenario, model: &mut RobotModel) -> Result<Vec<DriveRow>> {
+    let table = scenario.spec.robot.drives.clone().unwrap_or_default();
+    let n = model.dof();
+    let read = |key: &str, values: &Option<Vec<f64>>, positive: bool| -> Result<Option<Vec<f64>>> {
+        let Some(v) = values else { return Ok(None) };
+        let field = format!("robot.drives.{key}");
+        if v.len() != n {
+            return Err(
+                scenario.error(&field, format!("{} values for the {n} joints of {}", v.len(), model.name))
+            );
+        }
+        let ok = |x: f64| x.is_finite() && if positive { x > 0.0 } else { x >= 0.0 };
+        if let Some((i, x)) = v.iter().enumerate().find(|(_, x)| !ok(**x)) {
+            let need = if positive { "positive" } else { "finite and non-negative" };
+            return Err(scenario.error(&field, format!("joint {} is {x}; it must be {need}", i + 1)));
+        }
+        Ok(Some(v.clone()))
+    };
+    let gear = read("gear_ratio", &table.gear_ratio, true)?;
+    let rotor = read("rotor_inertia_kg_m2", &table.rotor_inertia_kg_m2, false)?;
+    let torque = read("max_torque_nm", &table.max_torque_nm, true)?;
+    let speed = read("max_speed_rad_s", &table.max_speed_rad_s, true)?;
+    let viscous = read("viscous_nm_s_per_rad", &table.viscous_nm_s_per_rad, false)?;
+    let coulomb = read("coulomb_nm", &table.coulomb_nm, false)?;
+    if gear.is_some() != rotor.is_some() {
+        let (given, missing) = if gear.is_some() {
+            ("gear_ratio", "rotor_inertia_kg_m2")
+        } else {
+            ("rotor_inertia_kg_m2", "gear_ratio")
+        };
+        return Err(scenario.error(
+            &format!("robot.drives.{given}"),
+            format!("the armature J_m·N² needs robot.drives.{missing} too"),
+        ));
+    }
+    let table_says = |key: &str| format!("scenario robot.drives.{key}");
+    let mut rows = Vec::with_capacity(n);
+    for (i, j) in model.joints.iter_mut().enumerate() {
+        let pick = |values: &Option<Vec<f64>>, key: &str, urdf: f64, urdf_from: String| match values {
+            Some(v) => Sourced { value: v[i], from: table_says(key) },
+            None => Sourced { value: urdf, from: urdf_from },
+        };
+        let dynamics = |tag: &str| {
+            if j.sources.dynamics {
+                format!("urdf <dynamics {tag}>")
+            } else {
+                "default 0 (no <dynamics>)".to_string()
+            }
+        };
+        let row = DriveRow {
+            joint: j.name.clone(),
+            max_torque_nm: pick(&torque, "max_torque_nm", j.max_torque, "urdf <limit effort>".into()),
+            max_speed_rad_s: pick(&speed, "max_speed_rad_s", j.max_speed, "urdf <limit velocity>".into()),
+            armature_kg_m2: match (&gear, &rotor) {
+                (Some(g), Some(r)) => Sourced {
+                    value: r[i] * g[i] * g[i],
+                    from: "scenario robot.drives.rotor_inertia_kg_m2 × gear_ratio²".into(),
+                },
+                _ if j.sources.transmission && j.armature != 0.0 => {
+                    Sourced { value: j.armature, from: "urdf <transmission>".into() }
+                }
+                _ if j.sources.transmission => Sourced {
+                    value: j.armature,
+                    from: "default 0 (<transmission> without <rotorInertia>)".into(),
+                },
+                _ => Sourced { value: j.armature, from: "default 0 (no <transmission>)".into() },
+            },
+            viscous_nm_s_per_rad: pick(&viscous, "viscous_nm_s_per_rad", j.viscous, dynamics("damping")),
+            coulomb_nm: pick(&coulomb, "coulomb_nm", j.coulomb, dynamics("friction")),
+        };
+        j.max_torque = row.max_torque_nm.value;
+        j.max_speed = row.max_speed_rad_s.value;
+        j.armature = row.armature_kg_m2.value;
+        j.viscous = row.viscous_nm_s_per_rad.value;
+        j.coulomb = row.coulomb_nm.value;
+        rows.push(row);
+    }
+    Ok(rows)
+}
