@@ -183,14 +183,41 @@ fn every_drive_value_says_where_it_came_from() {
     assert_eq!(j1.max_speed_rad_s.from, "urdf <limit velocity>");
     assert_eq!(j1.armature_kg_m2.from, "urdf <transmission>");
     assert!((j1.armature_kg_m2.value - 200e-6 * 62.6111f64.powi(2)).abs() < 1e-9);
+    let dynamics = |tag: &str| format!("urdf <dynamics {tag}> (0 where the attribute is absent)");
     assert_eq!(
-        (j1.viscous_nm_s_per_rad.value, j1.viscous_nm_s_per_rad.from.as_str()),
-        (1.0, "urdf <dynamics damping>")
+        (j1.viscous_nm_s_per_rad.value, j1.viscous_nm_s_per_rad.from.clone()),
+        (1.0, dynamics("damping"))
     );
-    assert_eq!((j1.coulomb_nm.value, j1.coulomb_nm.from.as_str()), (3.0, "urdf <dynamics friction>"));
-    for (row, joint) in solved.drives.iter().zip(&solved.model.joints) {
-        assert_eq!(row.max_torque_nm.value, joint.max_torque);
-        assert_eq!(row.armature_kg_m2.value, joint.armature);
+    assert_eq!((j1.coulomb_nm.value, j1.coulomb_nm.from.clone()), (3.0, dynamics("friction")));
+    // The TX90's URDF without its transmissions and <dynamics>: the defaults say so.
+    let text = std::fs::read_to_string("urdf/tx90.urdf").unwrap();
+    let mut bare = String::new();
+    let mut inside = false;
+    for line in text.lines() {
+        let t = line.trim_start();
+        inside |= t.starts_with("<transmission");
+        if !inside && !t.starts_with("<dynamics") {
+            bare += line;
+            bare.push('\n');
+        }
+        inside &= !t.starts_with("</transmission>");
+    }
+    assert!(!bare
+        .lines()
+        .any(|l| ["<transmission", "<dynamics"].iter().any(|t| l.trim_start().starts_with(t))));
+    let urdf = dir.path().join("bare.urdf");
+    std::fs::write(&urdf, bare).unwrap();
+    let solved = solve(&load(&scenario(dir.path(), &urdf.display().to_string(), "")).unwrap()).unwrap();
+    for row in &solved.drives {
+        assert_eq!(
+            (row.armature_kg_m2.value, row.armature_kg_m2.from.as_str()),
+            (0.0, "default 0 (no <transmission>)")
+        );
+        assert_eq!(
+            (row.viscous_nm_s_per_rad.value, row.viscous_nm_s_per_rad.from.as_str()),
+            (0.0, "default 0 (no <dynamics>)")
+        );
+        assert_eq!((row.coulomb_nm.value, row.coulomb_nm.from.as_str()), (0.0, "default 0 (no <dynamics>)"));
     }
 }
 
@@ -215,10 +242,19 @@ fn a_drive_table_replaces_the_urdfs_values_in_the_plant_and_the_controller() {
     // Keys not given keep the URDF's.
     assert_eq!(j4.max_speed_rad_s.from, "urdf <limit velocity>");
     let runs = vs6d_sim::sim::plan(&scenario, &solved).unwrap();
-    let plant = &runs[0].plant_model.joints[3];
-    assert_eq!((plant.max_torque, plant.coulomb), (40.0, 0.0));
-    assert!((plant.armature - 0.05).abs() < 1e-15);
-    assert!((runs[0].plant_model.armature()[0] - 1.0).abs() < 1e-12, "1e-4 · 100² on joint 1");
+    let plant = &runs[0].plant_model;
+    assert_eq!((plant.joints[3].max_torque, plant.joints[3].coulomb), (40.0, 0.0));
+    assert!((plant.joints[3].armature - 0.05).abs() < 1e-15, "{}", plant.joints[3].armature);
+    assert!((plant.armature()[0] - 1.0).abs() < 1e-12, "1e-4 · 100² on joint 1");
+    // The controller's model has the same table, under Test 1's nominal-model error (its
+    // armature scaled alike on every joint).
+    let controller = &runs[0].controller_model;
+    assert_eq!((controller.joints[3].max_torque, controller.joints[3].coulomb), (40.0, 0.0));
+    let scale = controller.armature()[0] / 1.0;
+    assert!((controller.joints[3].armature - 0.05 * scale).abs() < 1e-15 && scale > 0.0, "{scale}");
+    // The URDF's own values were others: the table did replace them.
+    let urdf = vs6d_sim::robot::RobotModel::from_urdf_file(Path::new("urdf/tx90.urdf")).unwrap();
+    assert!(urdf.joints[3].max_torque != 40.0 && urdf.joints[3].armature != 0.05);
 }
 
 #[test]
@@ -232,6 +268,8 @@ fn a_bad_drive_table_names_the_key_and_why() {
     assert!(err.contains("robot.drives.viscous_nm_s_per_rad") && err.contains("joint 3"), "{err}");
     let err = error_of(&with_drives(dir.path(), "max_speed_rad_s = [1, 1, 1, 1, 1, 0]"));
     assert!(err.contains("robot.drives.max_speed_rad_s") && err.contains("positive"), "{err}");
+    let err = error_of(&with_drives(dir.path(), "max_speed_rad_s = [1, 1, 1, 1, 1, inf]"));
+    assert!(err.contains("robot.drives.max_speed_rad_s") && err.contains("finite"), "{err}");
     let err = error_of(&with_drives(dir.path(), "gear = [1, 1, 1, 1, 1, 1]"));
     assert!(err.contains("gear"), "an unknown key is named: {err}");
 }

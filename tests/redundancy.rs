@@ -155,9 +155,34 @@ fn joint_limit_avoidance_pushes_a_joint_near_a_limit_away_from_it() {
         assert!(sign * push[2] > 1e-3, "q3 = {q3}: push {push}");
         assert!((j * qd - xdot).amax() < 1e-12, "the push stays in the null space");
     }
+    // Joint 3 in the transition band (between ρ·(1 − ρ₁) and ρ of its range from the upper
+    // limit): ViSP's sigmoid weight, so a push that way, smaller than in the full-correction zone.
+    let push_at = |q3: f64| {
+        let q = Q7::from([0.3, 0.6, q3, 1.2, 0.5, -0.7, 0.2]);
+        let j = jacobian(&model, &frame, &q);
+        let j_pinv = right_pseudo_inverse(&j).unwrap();
+        let p = null_space_projector(&j, &j_pinv);
+        let q0 = task.velocity(&q, &(j_pinv * xdot), &p);
+        // The task's own output already lies in the null space (ViSP's P g terms).
+        assert!((j * q0).amax() < 1e-12 * q0.norm().max(1.0), "q3 = {q3}: J q̇₀ = {}", j * q0);
+        q0[2]
+    };
+    let (band, full) = (push_at(2.40), push_at(2.85));
+    assert!(band < 0.0 && full < band, "transition band push {band}, full-correction push {full}");
+    assert_eq!(push_at(2.30), 0.0, "inside the safe band (below 2.32)");
     // Every joint inside its safe band: no push at all.
     let q = Q7::from([0.3, 0.6, -0.4, 1.2, 0.5, -0.7, 0.2]);
     let j = jacobian(&model, &frame, &q);
     let none = task_priority(&j, &xdot, &q, &SecondaryTask::None).unwrap();
     assert_eq!(task_priority(&j, &xdot, &q, &task).unwrap(), none);
+}
+
+#[test]
+fn a_singular_task_jacobian_is_an_error_not_a_huge_velocity() {
+    let (model, frame, _) = arms().remove(0);
+    // Stretched straight up: every z axis on one line, the task Jacobian loses rank.
+    let j = jacobian(&model, &frame, &Q7::zeros());
+    let err = right_pseudo_inverse(&j).expect_err("J at the stretched posture is singular");
+    assert!(err.to_string().contains("singular"), "{err}");
+    assert!(task_priority(&j, &Vector6::repeat(0.1), &Q7::zeros(), &SecondaryTask::None).is_err());
 }

@@ -26,6 +26,8 @@ pub struct JointDrive {
     pub reduction: f64,
     /// Rotor inertia J_m of the motor about its own axis (kg·m²).
     pub rotor_inertia_kg_m2: f64,
+    /// Whether the transmission has a `<rotorInertia>` (without one, J_m is 0).
+    pub rotor_inertia_given: bool,
 }
 
 impl JointDrive {
@@ -89,7 +91,10 @@ pub fn read_drives(text: &str) -> Result<BTreeMap<String, JointDrive>, String> {
                     if rotor_inertia_kg_m2 < 0.0 {
                         return Err(format!("transmission {t}: rotorInertia must not be negative"));
                     }
-                    drives.insert(joint, JointDrive { reduction, rotor_inertia_kg_m2 });
+                    drives.insert(
+                        joint,
+                        JointDrive { reduction, rotor_inertia_kg_m2, rotor_inertia_given: rotor.is_some() },
+                    );
                 }
             }
             Event::Eof => break,
@@ -121,7 +126,10 @@ mod tests {
         let d = read_drives(text).unwrap();
         assert_eq!(d.len(), 2);
         assert!((d["joint_1"].armature_kg_m2() - 2.0).abs() < 1e-12);
-        assert_eq!(d["joint_2"], JointDrive { reduction: 1.0, rotor_inertia_kg_m2: 0.0 });
+        assert_eq!(
+            d["joint_2"],
+            JointDrive { reduction: 1.0, rotor_inertia_kg_m2: 0.0, rotor_inertia_given: false }
+        );
     }
 
     #[test]

@@ -109,14 +109,17 @@ pub struct Joint {
     pub sources: DriveSources,
 }
 
-/// Which of a joint's drive data its URDF gave: `<dynamics>` (viscous and Coulomb friction) and
-/// a `<transmission>` (the armature). `<limit effort velocity>` is required, so always given.
+/// Which of a joint's drive data its URDF gave: `<dynamics>` (viscous and Coulomb friction; urdf-rs
+/// reads an absent attribute of it as 0) and a `<transmission>` (the armature, with or without a
+/// `<rotorInertia>`). `<limit effort velocity>` is required, so always given.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct DriveSources {
     /// The joint has `<dynamics>`.
     pub dynamics: bool,
     /// A `<transmission>` names the joint.
     pub transmission: bool,
+    /// That transmission has a `<rotorInertia>`.
+    pub rotor_inertia: bool,
 }
 
 /// A fixed frame rigidly attached to one of the moving links (flange, marker).

@@ -40,9 +40,22 @@ pub enum SecondaryTask<const N: usize> {
     },
 }
 
-/// J⁺ = Jᵀ(JJᵀ)⁻¹ of a 6 × N Jacobian of full row rank; an error when JJᵀ is singular.
+/// JJᵀ's smallest eigenvalue below this fraction of its largest counts as singular: J's
+/// condition number above 10⁵, where J⁺ amplifies rounding by as much.
+pub const SINGULAR_EIGENVALUE_RATIO: f64 = 1e-10;
+
+/// J⁺ = Jᵀ(JJᵀ)⁻¹ of a 6 × N Jacobian of full row rank; an error when JJᵀ is singular or
+/// nearly so (eigenvalue ratio below [`SINGULAR_EIGENVALUE_RATIO`]).
 pub fn right_pseudo_inverse<const N: usize>(j: &SMatrix<f64, 6, N>) -> Result<SMatrix<f64, N, 6>> {
     let jjt: Matrix6<f64> = j * j.transpose();
+    let eigenvalues = jjt.symmetric_eigenvalues();
+    let (min, max) = (eigenvalues.min(), eigenvalues.max());
+    if !(max > 0.0 && min > SINGULAR_EIGENVALUE_RATIO * max) {
+        return Err(Error::Singular {
+            what: "J Jᵀ".into(),
+            detail: format!(" (eigenvalues {min:.3e} to {max:.3e}: the arm is at a singularity of its task)"),
+        });
+    }
     let chol = jjt.cholesky().ok_or_else(|| Error::Singular {
         what: "J Jᵀ".into(),
         detail: " (the arm is at a singularity of its task)".into(),

@@ -38,6 +38,7 @@ impl RobotModel {
             })?;
             joint.armature = drive.armature_kg_m2();
             joint.sources.transmission = true;
+            joint.sources.rotor_inertia = drive.rotor_inertia_given;
         }
         Ok(model)
     }
@@ -235,7 +236,7 @@ impl Chain {
             coulomb,
             armature: 0.0,
             inertial,
-            sources: DriveSources { dynamics: joint.dynamics.is_some(), transmission: false },
+            sources: DriveSources { dynamics: joint.dynamics.is_some(), ..DriveSources::default() },
         });
         self.in_moving = Isometry3::identity();
         Ok(())

@@ -1,6 +1,8 @@
 //! `[robot.drives]`: what a URDF does not say about an arm's drives (gear ratios, rotor
 //! inertia, rated torques and speeds, friction), given per joint in the scenario, and where each
-//! value a run uses came from (the URDF, the table, or the default 0), as `check --json` states.
+//! value of the arm's model came from (the URDF, the table, or the default 0), as `check --json`
+//! states. The plant's `[plant]` friction settings (`friction`, `friction_scale`,
+//! `coulomb_fraction_of_max_torque`) act on these values, as on the URDF's.
 
 use serde::{Deserialize, Serialize};
 
@@ -34,7 +36,8 @@ pub struct DrivesSpec {
     pub coulomb_nm: Option<Vec<f64>>,
 }
 
-/// One joint's drive data as a run uses it, each value with where it came from.
+/// One joint's drive data in the arm's model (the plant's and the controller's), each value with
+/// where it came from; `[plant]`'s friction settings then act on the friction values.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DriveRow {
     /// The joint's URDF name.
@@ -76,7 +79,7 @@ pub fn apply(scenario: &Scenario, model: &mut RobotModel) -> Result<Vec<DriveRow
         }
         let ok = |x: f64| x.is_finite() && if positive { x > 0.0 } else { x >= 0.0 };
         if let Some((i, x)) = v.iter().enumerate().find(|(_, x)| !ok(**x)) {
-            let need = if positive { "positive" } else { "finite and non-negative" };
+            let need = if positive { "finite and positive" } else { "finite and non-negative" };
             return Err(scenario.error(&field, format!("joint {} is {x}; it must be {need}", i + 1)));
         }
         Ok(Some(v.clone()))
@@ -87,6 +90,12 @@ pub fn apply(scenario: &Scenario, model: &mut RobotModel) -> Result<Vec<DriveRow
     let speed = read("max_speed_rad_s", &table.max_speed_rad_s, true)?;
     let viscous = read("viscous_nm_s_per_rad", &table.viscous_nm_s_per_rad, false)?;
     let coulomb = read("coulomb_nm", &table.coulomb_nm, false)?;
+    if coulomb.is_some() && scenario.spec.plant.coulomb_fraction_of_max_torque.is_some() {
+        return Err(scenario.error(
+            "robot.drives.coulomb_nm",
+            "plant.coulomb_fraction_of_max_torque sets the plant's Coulomb friction instead; give one of them",
+        ));
+    }
     if gear.is_some() != rotor.is_some() {
         let (given, missing) = if gear.is_some() {
             ("gear_ratio", "rotor_inertia_kg_m2")
@@ -107,7 +116,7 @@ pub fn apply(scenario: &Scenario, model: &mut RobotModel) -> Result<Vec<DriveRow
         };
         let dynamics = |tag: &str| {
             if j.sources.dynamics {
-                format!("urdf <dynamics {tag}>")
+                format!("urdf <dynamics {tag}> (0 where the attribute is absent)")
             } else {
                 "default 0 (no <dynamics>)".to_string()
             }
@@ -121,7 +130,7 @@ pub fn apply(scenario: &Scenario, model: &mut RobotModel) -> Result<Vec<DriveRow
                     value: r[i] * g[i] * g[i],
                     from: "scenario robot.drives.rotor_inertia_kg_m2 × gear_ratio²".into(),
                 },
-                _ if j.sources.transmission && j.armature != 0.0 => {
+                _ if j.sources.transmission && j.sources.rotor_inertia => {
                     Sourced { value: j.armature, from: "urdf <transmission>".into() }
                 }
                 _ if j.sources.transmission => Sourced {
