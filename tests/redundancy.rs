@@ -144,32 +144,44 @@ fn joint_limit_avoidance_pushes_a_joint_near_a_limit_away_from_it() {
     let (model, frame, _) = arms().remove(0);
     let (lower, upper) = (Q7::repeat(-2.9), Q7::repeat(2.9));
     let task = SecondaryTask::JointLimitAvoidance { lower, upper, rho: 0.1, rho1: 0.3, lambda_tune: 0.7 };
-    let xdot = Vector6::new(0.05, 0.0, -0.03, 0.0, 0.1, 0.0);
-    // Joint 3 (a z axis) inside its upper band, then its lower: ViSP's push is away from it.
-    for (q3, sign) in [(2.85, -1.0), (-2.85, 1.0)] {
-        let q = Q7::from([0.3, 0.6, q3, 1.2, 0.5, -0.7, 0.2]);
-        let j = jacobian(&model, &frame, &q);
-        let qd = task_priority(&j, &xdot, &q, &task).unwrap();
-        let primary = right_pseudo_inverse(&j).unwrap() * xdot;
-        let push = qd - primary;
-        assert!(sign * push[2] > 1e-3, "q3 = {q3}: push {push}");
-        assert!((j * qd - xdot).amax() < 1e-12, "the push stays in the null space");
-    }
-    // Joint 3 in the transition band (between ρ·(1 − ρ₁) and ρ of its range from the upper
-    // limit): ViSP's sigmoid weight, so a push that way, smaller than in the full-correction zone.
-    let push_at = |q3: f64| {
-        let q = Q7::from([0.3, 0.6, q3, 1.2, 0.5, -0.7, 0.2]);
+    let xdot = Vector6::new(0.005, 0.0, -0.003, 0.0, 0.01, 0.0);
+    // Joint 1 (the base's z axis, the self-motion's largest part here) at `q1`: the secondary
+    // part of q̇, and that it is the task's own output, already in the null space.
+    let push_at = |q1: f64| {
+        let q = Q7::from([q1, 0.6, -0.4, 1.2, 0.5, -0.7, 0.2]);
         let j = jacobian(&model, &frame, &q);
         let j_pinv = right_pseudo_inverse(&j).unwrap();
         let p = null_space_projector(&j, &j_pinv);
         let q0 = task.velocity(&q, &(j_pinv * xdot), &p);
-        // The task's own output already lies in the null space (ViSP's P g terms).
-        assert!((j * q0).amax() < 1e-12 * q0.norm().max(1.0), "q3 = {q3}: J q̇₀ = {}", j * q0);
-        q0[2]
+        assert!((j * q0).amax() < 1e-12 * q0.norm().max(1.0), "q1 = {q1}: J q̇₀ = {}", j * q0);
+        let qd = task_priority(&j, &xdot, &q, &task).unwrap();
+        assert!((j * qd - xdot).amax() < 1e-12, "the push stays in the null space");
+        ((qd - j_pinv * xdot)[0], (j_pinv * xdot)[0].abs())
     };
-    let (band, full) = (push_at(2.40), push_at(2.85));
-    assert!(band < 0.0 && full < band, "transition band push {band}, full-correction push {full}");
-    assert_eq!(push_at(2.30), 0.0, "inside the safe band (below 2.32)");
+    // Beyond the band on either side: the push cancels (1 + λ_tune) times joint 1's primary
+    // speed, away from the limit (P g₁'s first entry is P₁₁ > 0, so −(1 + λ)·b·P₁₁ = −1.7|q̇₁|).
+    let ((up, up_speed), (down, down_speed)) = (push_at(2.85), push_at(-2.85));
+    assert!(up_speed > 1e-4 && (up + 1.7 * up_speed).abs() < 1e-12, "push {up}, primary speed {up_speed}");
+    assert!((down - 1.7 * down_speed).abs() < 1e-12, "push {down}, primary speed {down_speed}");
+    // In the transition band (2.32 to 2.494): ViSP's sigmoid weight on the same push.
+    let (band, band_speed) = push_at(2.40);
+    let (l0, l1) = (2.9 - 0.1 * 5.8, 2.9 - 0.1 * 5.8 + 0.1 * 0.3 * 5.8);
+    let weight = 1.0 / (1.0 + (-12.0 * (2.40 - l0) / (l1 - l0) + 6.0f64).exp());
+    assert!(weight > 0.1 && weight < 0.9, "{weight}");
+    assert!((band + weight * 1.7 * band_speed).abs() < 1e-12, "band push {band}, weight {weight}");
+    assert_eq!(push_at(2.30).0, 0.0, "inside the safe band (below 2.32)");
+    // Joint 3 near its limit at a posture where it barely takes part in the self-motion: its
+    // primary speed is several times what the projected push gives per unit (ViSP's b ≥ 1), so
+    // the released ViSP does not push.
+    let q = Q7::from([0.3, 0.6, 2.85, 1.2, 0.5, -0.7, 0.2]);
+    let j = jacobian(&model, &frame, &q);
+    let (j_pinv, primary) = (right_pseudo_inverse(&j).unwrap(), right_pseudo_inverse(&j).unwrap() * xdot);
+    let b = primary[2].abs() / null_space_projector(&j, &j_pinv)[(2, 2)];
+    assert!(b > 1.0, "b = {b}");
+    assert_eq!(
+        task_priority(&j, &xdot, &q, &task).unwrap(),
+        task_priority(&j, &xdot, &q, &SecondaryTask::None).unwrap()
+    );
     // Every joint inside its safe band: no push at all.
     let q = Q7::from([0.3, 0.6, -0.4, 1.2, 0.5, -0.7, 0.2]);
     let j = jacobian(&model, &frame, &q);

@@ -23,9 +23,11 @@ pub enum SecondaryTask<const N: usize> {
         /// The gain (1/s).
         gain: f64,
     },
-    /// ViSP's `vpServo::secondaryTaskJointLimitAvoidance` (Marey and Chaumette 2010): joint i
-    /// is pushed away from a limit once it is within `rho` of its range from it, fully beyond
-    /// `rho·(1 − rho1)`, with the smooth sigmoid between; `lambda_tune` scales the push.
+    /// ViSP's `vpServo::secondaryTaskJointLimitAvoidance` as released (3.5 to 3.7; Marey and
+    /// Chaumette 2010): joint i within `rho` of its range from a limit gets a push that cancels
+    /// (1 + `lambda_tune`) times its primary speed, with a sigmoid weight until it is
+    /// `rho·rho1` further in; none where that speed is at least what the projected push gives
+    /// per unit (b ≥ 1).
     JointLimitAvoidance {
         /// Lower limits (rad).
         lower: JointVectorN<N>,
@@ -90,10 +92,12 @@ impl<const N: usize> SecondaryTask<N> {
     }
 }
 
-/// ViSP 3.x's `secondaryTaskJointLimitAvoidance` with its projection operator P given (here
-/// I − J⁺J, ViSP's operator when the task error is small): per joint i outside its safe band,
-/// b = |q̇ᵢ| / |(P gᵢ)ᵢ| with gᵢ = ±eᵢ (the side of the limit), and the push
-/// −(1 + λ_tune)·b·P gᵢ, b clamped to 1 and weighted by the sigmoid in the transition band.
+/// ViSP's released `secondaryTaskJointLimitAvoidance` (3.5, Debian's, to 3.7) with its
+/// projection operator P given (here I − J⁺J, ViSP's operator when the task error is small):
+/// per joint i outside its safe band, b = |q̇ᵢ| / |(P gᵢ)ᵢ| with gᵢ = ±eᵢ (the side of the
+/// limit); if b < 1 the push −(1 + λ_tune)·b·P gᵢ, weighted by the sigmoid in the transition
+/// band. (ViSP's development branch after 3.7 pushes for any b in the outer zone and clamps b
+/// to 1 in the band; not followed here.)
 fn joint_limit_avoidance<const N: usize>(
     q: &JointVectorN<N>,
     dq: &JointVectorN<N>,
@@ -120,8 +124,12 @@ fn joint_limit_avoidance<const N: usize>(
             continue;
         }
         let pg = p.column(i) * g;
-        let pg_abs = pg[i].abs();
-        let b = if pg_abs >= f64::EPSILON * 10.0 { dq[i].abs() / pg_abs } else { 1.0 };
+        let b = dq[i].abs() / pg[i].abs();
+        // "If the ratio b is big we don't activate the joint avoidance limit for the joint"
+        // (and a NaN from 0/0 does not either).
+        if b.is_nan() || b >= 1.0 {
+            continue;
+        }
         let push = if q[i] < l1_min || q[i] > l1_max {
             -(1.0 + lambda_tune) * b * pg
         } else {
@@ -131,7 +139,7 @@ fn joint_limit_avoidance<const N: usize>(
             } else {
                 sigmoid((q[i] - l0_min) / (l1_min - l0_min))
             };
-            -lambda_l * (1.0 + lambda_tune) * b.min(1.0) * pg
+            -lambda_l * (1.0 + lambda_tune) * b * pg
         };
         q2 += push;
     }
