@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use super::source::Scenario;
 use crate::error::Result;
-use crate::robot::RobotModel;
+use crate::robot::{Joint, RobotModel};
 
 /// The scenario's drive table: one value per joint, base to tip, for each key given; a key not
 /// given keeps the URDF's value (or its default).
@@ -63,10 +63,20 @@ pub struct Sourced {
     pub from: String,
 }
 
-/// Apply the scenario's `[robot.drives]` to `model` and say where every joint's drive values
-/// come from. An error names the key and why (a count that is not the arm's joints, a value
-/// out of range, a gear ratio without a rotor inertia).
-pub fn apply(scenario: &Scenario, model: &mut RobotModel) -> Result<Vec<DriveRow>> {
+/// The table's keys, checked against the arm: each `Some` has one valid value per joint.
+struct Checked {
+    gear: Option<Vec<f64>>,
+    rotor: Option<Vec<f64>>,
+    torque: Option<Vec<f64>>,
+    speed: Option<Vec<f64>>,
+    viscous: Option<Vec<f64>>,
+    coulomb: Option<Vec<f64>>,
+}
+
+/// Read and check the scenario's table. An error names the key and why (a count that is not
+/// the arm's joints, a value out of range, a gear ratio without a rotor inertia, a Coulomb
+/// friction that `[plant]` would override).
+fn checked(scenario: &Scenario, model: &RobotModel) -> Result<Checked> {
     let table = scenario.spec.robot.drives.clone().unwrap_or_default();
     let n = model.dof();
     let read = |key: &str, values: &Option<Vec<f64>>, positive: bool| -> Result<Option<Vec<f64>>> {
@@ -84,20 +94,22 @@ pub fn apply(scenario: &Scenario, model: &mut RobotModel) -> Result<Vec<DriveRow
         }
         Ok(Some(v.clone()))
     };
-    let gear = read("gear_ratio", &table.gear_ratio, true)?;
-    let rotor = read("rotor_inertia_kg_m2", &table.rotor_inertia_kg_m2, false)?;
-    let torque = read("max_torque_nm", &table.max_torque_nm, true)?;
-    let speed = read("max_speed_rad_s", &table.max_speed_rad_s, true)?;
-    let viscous = read("viscous_nm_s_per_rad", &table.viscous_nm_s_per_rad, false)?;
-    let coulomb = read("coulomb_nm", &table.coulomb_nm, false)?;
-    if coulomb.is_some() && scenario.spec.plant.coulomb_fraction_of_max_torque.is_some() {
+    let c = Checked {
+        gear: read("gear_ratio", &table.gear_ratio, true)?,
+        rotor: read("rotor_inertia_kg_m2", &table.rotor_inertia_kg_m2, false)?,
+        torque: read("max_torque_nm", &table.max_torque_nm, true)?,
+        speed: read("max_speed_rad_s", &table.max_speed_rad_s, true)?,
+        viscous: read("viscous_nm_s_per_rad", &table.viscous_nm_s_per_rad, false)?,
+        coulomb: read("coulomb_nm", &table.coulomb_nm, false)?,
+    };
+    if c.coulomb.is_some() && scenario.spec.plant.coulomb_fraction_of_max_torque.is_some() {
         return Err(scenario.error(
             "robot.drives.coulomb_nm",
             "plant.coulomb_fraction_of_max_torque sets the plant's Coulomb friction instead; give one of them",
         ));
     }
-    if gear.is_some() != rotor.is_some() {
-        let (given, missing) = if gear.is_some() {
+    if c.gear.is_some() != c.rotor.is_some() {
+        let (given, missing) = if c.gear.is_some() {
             ("gear_ratio", "rotor_inertia_kg_m2")
         } else {
             ("rotor_inertia_kg_m2", "gear_ratio")
@@ -107,41 +119,16 @@ pub fn apply(scenario: &Scenario, model: &mut RobotModel) -> Result<Vec<DriveRow
             format!("the armature J_m·N² needs robot.drives.{missing} too"),
         ));
     }
-    let table_says = |key: &str| format!("scenario robot.drives.{key}");
-    let mut rows = Vec::with_capacity(n);
+    Ok(c)
+}
+
+/// Apply the scenario's `[robot.drives]` to `model` and say where every joint's drive values
+/// come from; an error as [`checked`] gives it.
+pub fn apply(scenario: &Scenario, model: &mut RobotModel) -> Result<Vec<DriveRow>> {
+    let c = checked(scenario, model)?;
+    let mut rows = Vec::with_capacity(model.dof());
     for (i, j) in model.joints.iter_mut().enumerate() {
-        let pick = |values: &Option<Vec<f64>>, key: &str, urdf: f64, urdf_from: String| match values {
-            Some(v) => Sourced { value: v[i], from: table_says(key) },
-            None => Sourced { value: urdf, from: urdf_from },
-        };
-        let dynamics = |tag: &str| {
-            if j.sources.dynamics {
-                format!("urdf <dynamics {tag}> (0 where the attribute is absent)")
-            } else {
-                "default 0 (no <dynamics>)".to_string()
-            }
-        };
-        let row = DriveRow {
-            joint: j.name.clone(),
-            max_torque_nm: pick(&torque, "max_torque_nm", j.max_torque, "urdf <limit effort>".into()),
-            max_speed_rad_s: pick(&speed, "max_speed_rad_s", j.max_speed, "urdf <limit velocity>".into()),
-            armature_kg_m2: match (&gear, &rotor) {
-                (Some(g), Some(r)) => Sourced {
-                    value: r[i] * g[i] * g[i],
-                    from: "scenario robot.drives.rotor_inertia_kg_m2 × gear_ratio²".into(),
-                },
-                _ if j.sources.transmission && j.sources.rotor_inertia => {
-                    Sourced { value: j.armature, from: "urdf <transmission>".into() }
-                }
-                _ if j.sources.transmission => Sourced {
-                    value: j.armature,
-                    from: "default 0 (<transmission> without <rotorInertia>)".into(),
-                },
-                _ => Sourced { value: j.armature, from: "default 0 (no <transmission>)".into() },
-            },
-            viscous_nm_s_per_rad: pick(&viscous, "viscous_nm_s_per_rad", j.viscous, dynamics("damping")),
-            coulomb_nm: pick(&coulomb, "coulomb_nm", j.coulomb, dynamics("friction")),
-        };
+        let row = row_of(&c, i, j);
         j.max_torque = row.max_torque_nm.value;
         j.max_speed = row.max_speed_rad_s.value;
         j.armature = row.armature_kg_m2.value;
@@ -150,4 +137,36 @@ pub fn apply(scenario: &Scenario, model: &mut RobotModel) -> Result<Vec<DriveRow
         rows.push(row);
     }
     Ok(rows)
+}
+
+/// Joint `i`'s row: the table's value where it has one, else the URDF's (or its default).
+fn row_of(c: &Checked, i: usize, j: &Joint) -> DriveRow {
+    let pick = |values: &Option<Vec<f64>>, key: &str, urdf: f64, urdf_from: String| match values {
+        Some(v) => Sourced { value: v[i], from: format!("scenario robot.drives.{key}") },
+        None => Sourced { value: urdf, from: urdf_from },
+    };
+    let dynamics = |tag: &str| {
+        if j.sources.dynamics {
+            format!("urdf <dynamics {tag}> (0 where the attribute is absent)")
+        } else {
+            "default 0 (no <dynamics>)".to_string()
+        }
+    };
+    let armature = |from: &str| Sourced { value: j.armature, from: from.into() };
+    DriveRow {
+        joint: j.name.clone(),
+        max_torque_nm: pick(&c.torque, "max_torque_nm", j.max_torque, "urdf <limit effort>".into()),
+        max_speed_rad_s: pick(&c.speed, "max_speed_rad_s", j.max_speed, "urdf <limit velocity>".into()),
+        armature_kg_m2: match (&c.gear, &c.rotor) {
+            (Some(g), Some(r)) => Sourced {
+                value: r[i] * g[i] * g[i],
+                from: "scenario robot.drives.rotor_inertia_kg_m2 × gear_ratio²".into(),
+            },
+            _ if j.sources.transmission && j.sources.rotor_inertia => armature("urdf <transmission>"),
+            _ if j.sources.transmission => armature("default 0 (<transmission> without <rotorInertia>)"),
+            _ => armature("default 0 (no <transmission>)"),
+        },
+        viscous_nm_s_per_rad: pick(&c.viscous, "viscous_nm_s_per_rad", j.viscous, dynamics("damping")),
+        coulomb_nm: pick(&c.coulomb, "coulomb_nm", j.coulomb, dynamics("friction")),
+    }
 }
