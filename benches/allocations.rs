@@ -3,7 +3,7 @@
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::hint::black_box;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use vs6d_sim::physics::{Coriolis, Plant, PlantConfig, PlantRoute};
@@ -95,13 +95,7 @@ fn physics_rows(run: &vs6d_sim::sim::RunSetup) -> anyhow::Result<()> {
 /// The plant's default step on each arm (issue 33): the TX90, and the UR5 and the Panda where
 /// `scripts/robots.sh` has cached their URDFs (`$VS6D_ROBOTS`, default `target/robots`).
 fn arm_rows() -> anyhow::Result<()> {
-    let cache = std::env::var_os("VS6D_ROBOTS").map_or_else(|| PathBuf::from("target/robots"), PathBuf::from);
-    let arms = [
-        ("TX90", PathBuf::from("urdf/tx90.urdf")),
-        ("UR5", cache.join("ur5_robot.urdf")),
-        ("Panda", cache.join("panda.urdf")),
-    ];
-    for (label, urdf) in arms {
+    for (label, urdf) in vs6d_sim::robot::known_arms() {
         if !urdf.exists() {
             println!("physics step ({label}): {} not cached (scripts/robots.sh VENV)", urdf.display());
             continue;

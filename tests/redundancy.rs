@@ -7,7 +7,7 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use nalgebra::{Isometry3, SMatrix, Vector6};
 use vs6d_sim::robot::{frame_jacobian, frame_pose, link_poses, task_priority};
@@ -22,8 +22,7 @@ fn arms() -> Vec<(RobotModel, FixedFrame, Q7)> {
         .expect("the S-R-S arm loads");
     let flange = srs.chain_frame("flange").expect("flange");
     let mut out = vec![(srs, flange, Q7::from([0.3, 0.6, -0.4, 1.2, 0.5, -0.7, 0.2]))];
-    let cache = std::env::var_os("VS6D_ROBOTS").map_or_else(|| PathBuf::from("target/robots"), PathBuf::from);
-    let panda = cache.join("panda.urdf");
+    let panda = vs6d_sim::robot::robots_cache().join("panda.urdf");
     if panda.exists() {
         let model = RobotModel::from_urdf_file(&panda).expect("the Panda loads");
         let hand = model.chain_frame("panda_hand").expect("panda_hand");

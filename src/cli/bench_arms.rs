@@ -4,12 +4,11 @@
 
 use std::collections::BTreeMap;
 use std::hint::black_box;
-use std::path::PathBuf;
 
 use nalgebra::{Const, DimMin};
 use serde::Serialize;
 use vs6d_sim::physics::{LibraryStep, Plant, PlantConfig, DEFAULT_DT_S};
-use vs6d_sim::robot::{gravity_torque, inverse_dynamics, mass_matrix, JointVectorN, RobotModel};
+use vs6d_sim::robot::{gravity_torque, inverse_dynamics, known_arms, mass_matrix, JointVectorN, RobotModel};
 
 use super::bench_measure::median_us;
 
@@ -31,16 +30,6 @@ pub struct ArmFigures {
     pub mass_matrix_us: f64,
 }
 
-/// The arms measured: label and URDF.
-pub fn arms() -> Vec<(&'static str, PathBuf)> {
-    let cache = std::env::var_os("VS6D_ROBOTS").map_or_else(|| PathBuf::from("target/robots"), PathBuf::from);
-    vec![
-        ("tx90", PathBuf::from("urdf/tx90.urdf")),
-        ("ur5", cache.join("ur5_robot.urdf")),
-        ("panda", cache.join("panda.urdf")),
-    ]
-}
-
 /// The bench state of an N-joint arm: each joint a quarter of its half-range off the middle of
 /// its limits (alternating sides), at most 0.5 rad off.
 pub fn bench_q<const N: usize>(model: &RobotModel) -> JointVectorN<N> {
@@ -55,7 +44,7 @@ pub fn bench_q<const N: usize>(model: &RobotModel) -> JointVectorN<N> {
 /// Every cached arm's figures, by label.
 pub fn measure(repeats: usize) -> anyhow::Result<BTreeMap<String, ArmFigures>> {
     let mut out = BTreeMap::new();
-    for (label, urdf) in arms() {
+    for (label, urdf) in known_arms() {
         if !urdf.exists() {
             continue;
         }

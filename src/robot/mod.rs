@@ -6,6 +6,7 @@
 //! columns, and the redundancy resolution of an arm with more than six joints. The controller
 //! uses only this model and the measured q, q̇; it never reads rapier's state.
 
+mod cache;
 mod drives;
 mod dynamics;
 mod friction_regressor;
@@ -19,6 +20,7 @@ mod regressor;
 mod spatial;
 mod urdf;
 
+pub use cache::{known_arms, robots_cache};
 pub use dynamics::{
     backward_pass, bias_torque, coriolis_matrix, forward_dynamics, forward_pass_with, gravity_torque,
     inverse_dynamics, mass_matrix, mass_matrix_diagonal, rnea_reference,

@@ -74,8 +74,9 @@ pub fn null_space_projector<const N: usize>(
 }
 
 impl<const N: usize> SecondaryTask<N> {
-    /// q̇₀ at joints `q`, with `projector` the null-space projector and `primary` the primary
-    /// task's joint velocity J⁺ẋ (ViSP's `dq`, which sizes the joint-limit push).
+    /// The secondary motion (I − J⁺J)q̇₀ at joints `q`, already in the null space: `projector`
+    /// is I − J⁺J and `primary` the primary task's joint velocity J⁺ẋ (ViSP's `dq`, which sizes
+    /// the joint-limit push, whose terms −b·P gᵢ are projected as ViSP forms them).
     pub fn velocity(
         &self,
         q: &JointVectorN<N>,
@@ -84,7 +85,7 @@ impl<const N: usize> SecondaryTask<N> {
     ) -> JointVectorN<N> {
         match self {
             SecondaryTask::None => JointVectorN::<N>::zeros(),
-            SecondaryTask::RestPosture { rest, gain } => -*gain * (q - rest),
+            SecondaryTask::RestPosture { rest, gain } => projector * (-*gain * (q - rest)),
             SecondaryTask::JointLimitAvoidance { lower, upper, rho, rho1, lambda_tune } => {
                 joint_limit_avoidance(q, primary, lower, upper, (*rho, *rho1, *lambda_tune), projector)
             }
@@ -156,8 +157,7 @@ pub fn task_priority<const N: usize>(
     let j_pinv = right_pseudo_inverse(j)?;
     let primary = j_pinv * xdot;
     let projector = null_space_projector(j, &j_pinv);
-    let secondary = projector * task.velocity(q, &primary, &projector);
-    let qd = primary + secondary;
+    let qd = primary + task.velocity(q, &primary, &projector);
     if qd.iter().all(|x| x.is_finite()) {
         Ok(qd)
     } else {
