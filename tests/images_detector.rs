@@ -4,8 +4,7 @@
 //! error with motion blur is reported.
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector2, Vector3};
-use vs6d_sim::imaging::{render, GrayImage, Scene, SensingSpec, TagDetector, TagPattern};
-use vs6d_sim::rng::Rng;
+use vs6d_sim::imaging::{frame_key, render, GrayImage, Scene, SensingSpec, TagDetector, TagPattern};
 use vs6d_sim::vision::{distort_pixel, Camera, Distortion, Marker};
 
 /// The camera at the base origin looking along +z (image x right, y down).
@@ -32,7 +31,7 @@ fn worst_error(
 ) -> Option<f64> {
     let scene = Scene::new(TagPattern::tag36h11(spec.tag_id).unwrap(), marker, spec);
     let mut image = GrayImage::default();
-    render(camera, &scene, poses, spec, &mut Rng::seeded(1), &mut image);
+    render(camera, &scene, poses, spec, frame_key(1, 0, 0), &mut image);
     let found = TagDetector::new(spec.detector_decimate).detect(&image, spec.tag_id)?;
     let last = poses.last().unwrap();
     let truth = marker.corners_in_base(last).map(|c| {
@@ -111,7 +110,7 @@ fn readme_frame_shows_a_detected_test1_tag() {
     let pose = solved.endpoint("desired").unwrap().base_from_marker;
     let scene = Scene::new(TagPattern::tag36h11(spec.tag_id).unwrap(), &solved.marker, spec);
     let mut image = GrayImage::default();
-    render(&cam, &scene, &[pose], spec, &mut Rng::seeded(scenario.spec.noise.seed), &mut image);
+    render(&cam, &scene, &[pose], spec, frame_key(scenario.spec.noise.seed, 0, 0), &mut image);
     let found = TagDetector::new(spec.detector_decimate).detect(&image, spec.tag_id).expect("detected");
     let truth = solved.marker.corners_in_base(&pose).map(|c| cam.project_unchecked(&c).unwrap().0);
     for (f, t) in found.iter().zip(&truth) {

@@ -4,8 +4,7 @@
 use std::hint::black_box;
 
 use serde::Serialize;
-use vs6d_sim::imaging::{render, GrayImage, Scene, TagDetector, TagPattern};
-use vs6d_sim::rng::Rng;
+use vs6d_sim::imaging::{frame_key, render, GrayImage, Scene, TagDetector, TagPattern};
 
 use super::bench_measure::{median_us, realtime};
 
@@ -78,10 +77,9 @@ pub fn measure(repeats: usize, batch_repeats: usize, quick: bool) -> anyhow::Res
     let spec = &scenario.spec.sensing;
     let pose = solved.endpoint("initial").expect("initial").base_from_marker;
     let scene = Scene::new(TagPattern::tag36h11(spec.tag_id)?, &solved.marker, spec);
-    let mut rng = Rng::seeded(7);
     let mut image = GrayImage::default();
     let render_us = median_us(repeats, 20, |_| {
-        render(&solved.rig.left, &scene, black_box(&[pose]), spec, &mut rng, &mut image);
+        render(&solved.rig.left, &scene, black_box(&[pose]), spec, frame_key(7, 0, 0), &mut image);
     });
     let mut detector = TagDetector::new(spec.detector_decimate);
     anyhow::ensure!(

@@ -19,11 +19,15 @@ const TAG_CORNERS: [(f32, f32); 4] = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1
 /// (u + ½, v + ½); OpenCV's convention, and this crate's, put it at (u, v).
 const PIXEL_CENTRE: Vector2<f64> = Vector2::new(0.5, 0.5);
 
-/// A tag36h11 detector for images of one size, built on first use (a clone starts afresh:
-/// the decoder keeps only scratch buffers).
+/// Decoders kept, one per image size (the search windows' few sizes and the whole frame's).
+const DECODERS: usize = 12;
+
+/// A tag36h11 detector, its decoder for each image size built on first use (a clone starts
+/// afresh: a decoder keeps only scratch buffers).
 pub struct TagDetector {
     decimate: usize,
-    decoder: Option<(ImageSize, AprilTagDecoder)>,
+    /// The decoders by image size, the most recently used last.
+    decoders: Vec<(ImageSize, AprilTagDecoder)>,
 }
 
 impl Clone for TagDetector {
@@ -42,17 +46,26 @@ impl TagDetector {
     /// A detector that searches quads on the image decimated by `decimate` (corners are
     /// refined on the full image).
     pub fn new(decimate: usize) -> TagDetector {
-        TagDetector { decimate, decoder: None }
+        TagDetector { decimate, decoders: Vec::new() }
     }
 
     fn decoder(&mut self, size: ImageSize) -> Option<&mut AprilTagDecoder> {
-        if self.decoder.as_ref().is_none_or(|(s, _)| *s != size) {
-            let mut config = DecodeTagsConfig::new(vec![TagFamilyKind::Tag36H11]).ok()?;
-            config.downscale_factor = self.decimate;
-            config.min_tag_width = (8 / self.decimate).max(3);
-            self.decoder = Some((size, AprilTagDecoder::new(config, size).ok()?));
+        match self.decoders.iter().position(|(s, _)| *s == size) {
+            Some(i) => {
+                let d = self.decoders.remove(i);
+                self.decoders.push(d);
+            }
+            None => {
+                let mut config = DecodeTagsConfig::new(vec![TagFamilyKind::Tag36H11]).ok()?;
+                config.downscale_factor = self.decimate;
+                config.min_tag_width = (8 / self.decimate).max(3);
+                if self.decoders.len() == DECODERS {
+                    self.decoders.remove(0);
+                }
+                self.decoders.push((size, AprilTagDecoder::new(config, size).ok()?));
+            }
         }
-        self.decoder.as_mut().map(|(_, d)| d)
+        self.decoders.last_mut().map(|(_, d)| d)
     }
 
     /// The corners 1–4 of tag `id` in `image` (px, sub-pixel), or None when the detector

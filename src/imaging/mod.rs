@@ -7,17 +7,20 @@
 //! sub-poses; `TagDetector` finds it and orders its corners as the marker's.
 
 mod detect;
+mod footprint;
 mod imager;
 mod noise;
 mod refine;
 mod render;
+mod scene;
 mod spec;
 mod study;
 mod tag;
 
 pub use detect::TagDetector;
-pub use imager::{ImageFrame, Imager};
-pub use render::{render, GrayImage, Scene};
-pub use spec::{SensingKind, SensingSpec};
+pub use imager::{search_window, ImageFrame, Imager};
+pub use noise::frame_key;
+pub use render::{render, render_window, GrayImage, Scene, Window};
+pub use spec::{DetectorSearch, SensingKind, SensingSpec};
 pub use study::{corner_study, fit_noise, study_pose, NoiseFit, StudyCell, StudyGrid};
 pub use tag::{TagPattern, TAG_BLACK_CELLS, TAG_CELLS};

@@ -1,5 +1,10 @@
 //! Standard normal draws for the sensor's noise, one per pixel, fast: a table of the normal
-//! quantiles at the midpoints of 4096 equally likely bins, indexed by one 64-bit draw.
+//! quantiles at the midpoints of 4096 equally likely bins, indexed by 12 random bits.
+//!
+//! The bits of a pixel are a hash of the frame's key and the pixel's place (`SensorNoise`),
+//! not the next draws of a sequence: any window of a frame then holds the very pixels the
+//! whole frame holds there, so a detector may search a window of the frame around where it
+//! last saw the tag and the recording still gets the whole frame, the same bits.
 //!
 //! The run's `Rng::gaussian` (polar Box–Muller with a portable logarithm) costs tens of
 //! nanoseconds, and a 640 × 480 frame needs 307 200 draws. The table's draws are as
@@ -7,7 +12,10 @@
 //! two moments to a few parts in a thousand and cut its tails at ±3.7 σ, far below a grey
 //! level's rounding at the noise levels a sensor has.
 
-use crate::rng::{ln_portable, Rng};
+use super::spec::SensingSpec;
+use crate::rng::ln_portable;
+#[cfg(test)]
+use crate::rng::Rng;
 
 /// log₂ of the table's bins.
 const BITS: u32 = 12;
@@ -73,6 +81,7 @@ impl NormalTable {
     }
 
     /// One standard normal draw from `rng` (one 64-bit draw).
+    #[cfg(test)]
     pub fn draw(&self, rng: &mut Rng) -> f64 {
         self.quantiles[(rng.next_u64() >> (64 - BITS)) as usize]
     }
@@ -82,6 +91,185 @@ impl Default for NormalTable {
     fn default() -> Self {
         NormalTable::new()
     }
+}
+
+/// The 64-bit finaliser of SplitMix64 (Steele, Lea and Flood's), a bijection that mixes
+/// every input bit into every output bit.
+pub fn mix64(mut z: u64) -> u64 {
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// SplitMix64's increment (2⁶⁴ over the golden ratio).
+const GOLDEN: u64 = 0x9e37_79b9_7f4a_7c15;
+
+/// Bins drawn from one 64-bit hash: five of 12 bits.
+const PER_WORD: u32 = 5;
+
+/// The key of camera `camera`'s frame `frame` in the noise of a run seeded `seed`.
+pub fn frame_key(seed: u64, frame: u64, camera: u64) -> u64 {
+    mix64(mix64(seed.wrapping_mul(GOLDEN)) ^ mix64((frame << 1 | (camera & 1)).wrapping_add(1)))
+}
+
+/// Where a run of pixels starts: column `u0` of row `v` of a frame `width` wide whose noise is
+/// keyed `key` ([`frame_key`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RowAt {
+    /// The frame's key.
+    pub key: u64,
+    /// The frame's width (px).
+    pub width: u32,
+    /// The row.
+    pub v: u32,
+    /// The first column.
+    pub u0: u32,
+}
+
+/// The sensor's shot and read noise of one frame, pixel by pixel: the pixel at column u and
+/// row v of a frame `width` wide takes bin `(u mod 5)` of SplitMix64's draw number
+/// `v·⌈width/5⌉ + ⌊u/5⌋ + 1` from the frame's key. The grey levels the scene's flat shades
+/// become are tabulated per bin.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SensorNoise {
+    normal: NormalTable,
+    /// Variance of the shot noise per grey level (grey levels², 0: none).
+    gain: f64,
+    /// Read noise (grey levels).
+    read: f64,
+    /// Each flat shade and the grey level it becomes at each bin.
+    flat: Vec<(f32, Box<[u8; 1 << BITS]>)>,
+}
+
+impl SensorNoise {
+    /// The noise of `spec`, the shades `flat` (which most pixels have) tabulated.
+    pub fn new(spec: &SensingSpec, flat: &[f32]) -> SensorNoise {
+        let gain = if spec.full_well_e > 0.0 { f64::from(spec.white) / spec.full_well_e } else { 0.0 };
+        let mut noise =
+            SensorNoise { normal: NormalTable::new(), gain, read: spec.read_noise_dn, flat: Vec::new() };
+        if noise.is_active() {
+            noise.flat = flat
+                .iter()
+                .map(|&l| {
+                    let sigma = noise.sigma_of(l);
+                    let mut table = Box::new([0u8; 1 << BITS]);
+                    for (t, z) in table.iter_mut().zip(&noise.normal.quantiles) {
+                        *t = grey_level((f64::from(l) + sigma * z) as f32);
+                    }
+                    (l, table)
+                })
+                .collect();
+        }
+        noise
+    }
+
+    /// Whether the sensor adds any noise.
+    pub fn is_active(&self) -> bool {
+        self.gain != 0.0 || self.read != 0.0
+    }
+
+    fn sigma_of(&self, l: f32) -> f64 {
+        (f64::from(l).max(0.0) * self.gain + self.read * self.read).sqrt()
+    }
+
+    /// The pixels from `at` on along its row, of grey levels `levels` before noise, with
+    /// their noise, each rounded to its 8-bit grey level and appended to `out`.
+    pub fn row_into(&self, at: RowAt, levels: &[f32], out: &mut Vec<u8>) {
+        let RowAt { key, width, v, u0 } = at;
+        if !self.is_active() {
+            out.extend(levels.iter().map(|&l| grey_level(l)));
+            return;
+        }
+        let mut last: (u32, Option<&[u8; 1 << BITS]>, f64) = (f32::NAN.to_bits(), None, 0.0);
+        let mut pixel = |l: f32, bin: usize| {
+            if l.to_bits() != last.0 {
+                last = (l.to_bits(), self.table(l), self.sigma_of(l));
+            }
+            match last.1 {
+                Some(table) => table[bin],
+                None => grey_level((f64::from(l) + last.2 * self.normal.quantiles[bin]) as f32),
+            }
+        };
+        let mut i = 0;
+        self.bins(key, width, v, u0, levels.len(), |bin| {
+            out.push(pixel(levels[i], bin));
+            i += 1;
+        });
+    }
+
+    /// `n` pixels from `at` on along its row, all of the grey level `level` before noise, as
+    /// [`SensorNoise::row_into`] would append them.
+    pub fn flat_row_into(&self, at: RowAt, n: usize, level: f32, out: &mut Vec<u8>) {
+        let Some(table) = self.table(level) else {
+            return self.row_into(at, &vec![level; n], out);
+        };
+        let RowAt { key, width, v, u0 } = at;
+        let start = out.len();
+        out.resize(start + n, 0);
+        let pixels = &mut out[start..];
+        let groups = u64::from(width.div_ceil(PER_WORD));
+        let row = u64::from(v) * groups + 1;
+        let word = |u: u32| mix64(key.wrapping_add((row + u64::from(u / PER_WORD)).wrapping_mul(GOLDEN)));
+        let bin = |w: u64, slot: u32| ((w >> (64 - BITS * (slot + 1))) & ((1 << BITS) - 1)) as usize;
+        // The first hash's bins from u0's on, then whole hashes of five, then the rest.
+        let first = u0 % PER_WORD;
+        let head = (((PER_WORD - first) % PER_WORD) as usize).min(n);
+        let w = word(u0);
+        for (k, p) in pixels[..head].iter_mut().enumerate() {
+            *p = table[bin(w, first + k as u32)];
+        }
+        let mut u = u0 + head as u32;
+        let mut chunks = pixels[head..].chunks_exact_mut(PER_WORD as usize);
+        for chunk in &mut chunks {
+            let w = word(u);
+            chunk[0] = table[((w >> 52) & 0xfff) as usize];
+            chunk[1] = table[((w >> 40) & 0xfff) as usize];
+            chunk[2] = table[((w >> 28) & 0xfff) as usize];
+            chunk[3] = table[((w >> 16) & 0xfff) as usize];
+            chunk[4] = table[((w >> 4) & 0xfff) as usize];
+            u += PER_WORD;
+        }
+        let rest = chunks.into_remainder();
+        let w = word(u);
+        for (k, p) in rest.iter_mut().enumerate() {
+            *p = table[bin(w, k as u32)];
+        }
+    }
+
+    /// The grey levels the flat shade `l` becomes, one per bin, if tabulated.
+    fn table(&self, l: f32) -> Option<&[u8; 1 << BITS]> {
+        self.flat.iter().find(|(f, _)| f.to_bits() == l.to_bits()).map(|(_, t)| &**t)
+    }
+
+    /// The bins of `n` pixels of row `v` from column `u0` on, in order, given to `each`.
+    fn bins(&self, key: u64, width: u32, v: u32, u0: u32, n: usize, mut each: impl FnMut(usize)) {
+        let groups = u64::from(width.div_ceil(PER_WORD));
+        let row = u64::from(v) * groups + 1;
+        let (mut u, mut left) = (u0, n);
+        while left > 0 {
+            let word = mix64(key.wrapping_add((row + u64::from(u / PER_WORD)).wrapping_mul(GOLDEN)));
+            let first = u % PER_WORD;
+            let take = ((PER_WORD - first) as usize).min(left);
+            for slot in first..first + take as u32 {
+                each(((word >> (64 - BITS * (slot + 1))) & ((1 << BITS) - 1)) as usize);
+            }
+            u += take as u32;
+            left -= take;
+        }
+    }
+}
+
+/// `x.round().clamp(0.0, 255.0) as u8` (halves away from zero, NaN to 0) without the call
+/// `round` is on this target: the truncation and the fraction are exact for 0 < x < 255.
+pub fn grey_level(x: f32) -> u8 {
+    if x.is_nan() || x <= 0.0 {
+        return 0;
+    }
+    if x >= 255.0 {
+        return 255;
+    }
+    let whole = x as u32;
+    (whole + u32::from(x - whole as f32 >= 0.5)) as u8
 }
 
 #[cfg(test)]
@@ -110,5 +298,81 @@ mod tests {
         assert!((var.sqrt() - 1.0).abs() < 0.008, "std {}", var.sqrt());
         let beyond_2 = draws.iter().filter(|x| x.abs() > 2.0).count() as f64 / n as f64;
         assert!((beyond_2 - 0.0455).abs() < 0.003, "P(|x| > 2) = {beyond_2}");
+    }
+
+    #[test]
+    fn keyed_pixels_have_the_sensor_spread_and_no_correlation() {
+        let spec = SensingSpec { read_noise_dn: 2.0, ..SensingSpec::default() };
+        let noise = SensorNoise::new(&spec, &[100.0]);
+        let (width, rows) = (640u32, 300u32);
+        let key = frame_key(3, 17, 0);
+        let mut pixels = Vec::new();
+        for v in 0..rows {
+            noise.row_into(RowAt { key, width, v, u0: 0 }, &vec![100.0; width as usize], &mut pixels);
+        }
+        // Without the level's table: the same pixels.
+        let untabulated = SensorNoise::new(&spec, &[]);
+        let mut direct = Vec::new();
+        for v in 0..rows {
+            untabulated.row_into(RowAt { key, width, v, u0: 0 }, &vec![100.0; width as usize], &mut direct);
+        }
+        assert_eq!(pixels, direct);
+        let x: Vec<f64> = pixels.iter().map(|&p| f64::from(p) - 100.0).collect();
+        let n = x.len() as f64;
+        let mean = x.iter().sum::<f64>() / n;
+        let var = x.iter().map(|d| (d - mean).powi(2)).sum::<f64>() / n;
+        // σ² = 4 plus a grey level's rounding (1/12); σ(var) ≈ 0.016 over 192 000 pixels.
+        assert!(mean.abs() < 0.02, "mean {mean}");
+        assert!((var - 4.083).abs() < 0.1, "variance {var}");
+        // Neighbours along a row (within and across a hash's five bins) and down a column.
+        for (lag, what) in [(1usize, "column"), (5, "five columns"), (width as usize, "row")] {
+            let c = x.iter().zip(&x[lag..]).map(|(a, b)| (a - mean) * (b - mean)).sum::<f64>()
+                / (n - lag as f64)
+                / var;
+            assert!(c.abs() < 0.01, "correlation at one {what}: {c}");
+        }
+    }
+
+    #[test]
+    fn a_flat_run_is_the_row_of_its_level() {
+        let spec = SensingSpec { full_well_e: 5000.0, read_noise_dn: 1.0, ..SensingSpec::default() };
+        let noise = SensorNoise::new(&spec, &[90.0]);
+        let key = frame_key(9, 4, 1);
+        for (u0, n) in [(0, 640), (3, 1), (3, 2), (4, 9), (5, 5), (7, 13), (600, 40), (1, 0)] {
+            let (mut flat, mut row) = (Vec::new(), Vec::new());
+            let at = RowAt { key, width: 640, v: 17, u0 };
+            noise.flat_row_into(at, n, 90.0, &mut flat);
+            noise.row_into(at, &vec![90.0; n], &mut row);
+            assert_eq!(flat, row, "u0 {u0}, n {n}");
+        }
+    }
+
+    /// The reference: what the renderer wrote before `grey_level`.
+    fn rounded(x: f32) -> u8 {
+        x.round().clamp(0.0, 255.0) as u8
+    }
+
+    #[test]
+    fn grey_levels_are_rounded_as_before_bit_for_bit() {
+        // Every f32 within 64 representable steps of each half and whole number in
+        // [−2, 258] but zero, the specials, and a million values spread over [−10, 300].
+        for k in (-4..=516).filter(|k| *k != 0) {
+            let centre = k as f32 / 2.0;
+            let bits = centre.to_bits();
+            for step in 0..=128u32 {
+                let x = f32::from_bits(bits - 64 + step);
+                assert_eq!(grey_level(x), rounded(x), "{x:e} ({:#x})", x.to_bits());
+            }
+        }
+        let specials =
+            [f32::NAN, f32::INFINITY, f32::NEG_INFINITY, -0.0, 0.0, f32::MIN_POSITIVE, -f32::MIN_POSITIVE];
+        for x in specials.into_iter().chain([0.49999997, 0.5, 254.49998, 254.5, 255.5, 1e-30]) {
+            assert_eq!(grey_level(x), rounded(x), "{x:e}");
+        }
+        let mut rng = crate::rng::Rng::seeded(5);
+        for _ in 0..1_000_000 {
+            let x = ((rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64 * 310.0 - 10.0) as f32;
+            assert_eq!(grey_level(x), rounded(x), "{x:e}");
+        }
     }
 }

@@ -16,6 +16,9 @@ use super::render::GrayImage;
 /// Profile samples per pixel along a normal.
 const STEPS_PER_PX: f64 = 4.0;
 
+/// Room for a profile's samples: `refine_corners` reaches at most 3 px either side.
+const MAX_PROFILE: usize = 32;
+
 /// Normals per pixel of a side's length.
 const NORMALS_PER_PX: f64 = 2.0;
 
@@ -23,39 +26,49 @@ const NORMALS_PER_PX: f64 = 2.0;
 /// other side's edge would enter the profile.
 const SIDE_SPAN: (f64, f64) = (0.12, 0.88);
 
-/// The grey level at the sub-pixel point `p` (pixel centres at whole coordinates), bilinear;
-/// None outside the image's pixel centres.
-fn sample(image: &GrayImage, p: Vector2<f64>) -> Option<f64> {
-    let (u0, v0) = (p.x.floor(), p.y.floor());
-    if u0 < 0.0 || v0 < 0.0 || u0 + 1.0 >= f64::from(image.width) || v0 + 1.0 >= f64::from(image.height) {
-        return None;
-    }
-    let (fu, fv) = (p.x - u0, p.y - v0);
-    let (u, v) = (u0 as u32, v0 as u32);
-    let g = |du: u32, dv: u32| f64::from(image.at(u + du, v + dv));
-    let top = g(0, 0) * (1.0 - fu) + g(1, 0) * fu;
-    let bottom = g(0, 1) * (1.0 - fu) + g(1, 1) * fu;
-    Some(top * (1.0 - fv) + bottom * fv)
-}
-
 /// The edge's offset (px) along `normal` (unit, black to white) from `p`, by the area of the
-/// profile over [−reach, reach]; the levels are the profile's means over its first and last
-/// half pixel. None when the profile leaves the image or has no contrast.
+/// profile over [−reach, reach], the grey levels sampled bilinearly (pixel centres at whole
+/// coordinates); black and white are the profile's means over its first and last half
+/// pixel. None when the profile leaves the image's pixel centres or has no contrast.
 fn edge_offset(image: &GrayImage, p: Vector2<f64>, normal: Vector2<f64>, reach: f64) -> Option<f64> {
     let n = (2.0 * reach * STEPS_PER_PX).round() as usize;
     let ds = 2.0 * reach / n as f64;
-    let profile: Option<Vec<f64>> =
-        (0..=n).map(|i| sample(image, p + normal * (-reach + i as f64 * ds))).collect();
-    let profile = profile?;
     let end = (0.5 / ds).round().max(1.0) as usize;
-    let mean = |xs: &[f64]| xs.iter().sum::<f64>() / xs.len() as f64;
-    let (black, white) = (mean(&profile[..end]), mean(&profile[n + 1 - end..]));
+    let start = p - normal * reach;
+    let (stop, step) = (p + normal * reach, normal * ds);
+    let inside = |q: Vector2<f64>| {
+        q.x >= 0.0 && q.y >= 0.0 && q.x + 1.0 < f64::from(image.width) && q.y + 1.0 < f64::from(image.height)
+    };
+    // The profile is a segment: inside the image's pixel centres when both its ends are.
+    if !(inside(start) && inside(stop)) || n >= MAX_PROFILE {
+        return None;
+    }
+    let (width, height) = (image.width as usize, image.height as usize);
+    let mut profile = [0.0f64; MAX_PROFILE];
+    for (i, g) in profile[..=n].iter_mut().enumerate() {
+        let q = start + step * i as f64;
+        // Truncation through i32 is the floor here (q ≥ 0), one instruction on this target;
+        // the clamp only guards the last step's rounding past the end.
+        let (u, v) = ((q.x as i32 as usize).min(width - 2), (q.y as i32 as usize).min(height - 2));
+        let (fu, fv) = (q.x - u as f64, q.y - v as f64);
+        let at = v * width + u;
+        let (top, bottom) = (&image.pixels[at..at + 2], &image.pixels[at + width..at + width + 2]);
+        let top = f64::from(top[0]) + (f64::from(top[1]) - f64::from(top[0])) * fu;
+        let bottom = f64::from(bottom[0]) + (f64::from(bottom[1]) - f64::from(bottom[0])) * fu;
+        *g = top + (bottom - top) * fv;
+    }
+    let profile = &profile[..=n];
+    let first: f64 = profile[..end].iter().sum();
+    let last: f64 = profile[n + 1 - end..].iter().sum();
+    let ends = profile[0] + profile[n];
+    let inner: f64 = profile[1..n].iter().sum();
+    // The trapezoid's area of the profile scaled to black 0, white 1: the scaling is affine,
+    // so it is applied to the sums.
+    let (black, white) = (first / end as f64, last / end as f64);
     if white - black < 10.0 {
         return None;
     }
-    let scaled = |g: f64| (g - black) / (white - black);
-    let inner: f64 = profile[1..n].iter().map(|&g| scaled(g)).sum();
-    let area = ds * (inner + 0.5 * (scaled(profile[0]) + scaled(profile[n])));
+    let area = ds * ((inner - (n - 1) as f64 * black) + 0.5 * (ends - 2.0 * black)) / (white - black);
     Some(reach - area)
 }
 

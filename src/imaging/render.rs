@@ -4,14 +4,21 @@
 //!
 //! Pixel centres are at whole coordinates (OpenCV's and the AprilTag detector's
 //! convention): pixel (u, v) covers [u − ½, u + ½] × [v − ½, v + ½].
+//!
+//! Only pixels on an edge between shades are sampled. A pixel's four corners, mapped onto
+//! the marker's plane, bound its footprint there (a convex quadrilateral: a homography keeps
+//! straight lines); when the box they span in the tag's cell coordinates meets one shade
+//! only, the pixel has that shade. Any window of a frame can be rendered alone, with the
+//! pixels the whole frame has there (the noise is keyed by the pixel, `SensorNoise`).
 
-use nalgebra::{Isometry3, Matrix3, Point3, Vector2, Vector3};
+use nalgebra::{Isometry3, Point3, Vector2};
 
-use super::noise::NormalTable;
+use super::footprint::Footprints;
+use super::noise::RowAt;
+use super::scene::Meets;
+pub use super::scene::Scene;
 use super::spec::SensingSpec;
-use super::tag::{TagPattern, TAG_BLACK_CELLS, TAG_CELLS};
-use crate::rng::Rng;
-use crate::vision::{distort_pixel, Camera, Marker, MIN_DEPTH};
+use crate::vision::{distort_pixel, Camera, MIN_DEPTH};
 
 /// An 8-bit grey image, row-major, one byte per pixel.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -29,137 +36,54 @@ impl GrayImage {
     pub fn at(&self, u: u32, v: u32) -> u8 {
         self.pixels[(v * self.width + u) as usize]
     }
-}
 
-/// What the camera looks at: the tag on its plate, in the marker's frame, and the grey levels.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Scene {
-    pattern: TagPattern,
-    /// The tag's top-left outer black corner (the marker's corner 1), marker frame (m).
-    origin: Vector2<f64>,
-    /// Unit vectors along the tag's columns (corner 1 → 2) and rows (corner 1 → 4).
-    col_axis: Vector2<f64>,
-    row_axis: Vector2<f64>,
-    /// One cell's side (m) and half the plate's side (m).
-    cell_m: f64,
-    half_plate_m: f64,
-    /// The plate's four corners in the marker frame (m).
-    plate_corners: [Vector3<f64>; 4],
-    /// The corners where a region that is not convex turns inward (the plate's, for the
-    /// background, and the tag's white ring's outer corners, for the plate), marker frame (m).
-    reflex_corners: [Vector3<f64>; 8],
-    /// The sensor noise's standard normal draws.
-    normal: NormalTable,
-    black: f32,
-    white: f32,
-    background: f32,
-}
-
-impl Scene {
-    /// The tag `pattern` printed so that its outer black square's corners are `marker`'s
-    /// corners 1–4 (top-left, top-right, bottom-right, bottom-left seen from the front), on
-    /// a plate of `spec`'s side.
-    pub fn new(pattern: TagPattern, marker: &Marker, spec: &SensingSpec) -> Scene {
-        let c = marker.corners.map(|c| c.xy());
-        let side = marker.side;
-        let (col_axis, row_axis) = ((c[1] - c[0]) / side, (c[3] - c[0]) / side);
-        let half = spec.plate_side(side) / 2.0;
-        let centre = (c[0] + c[1] + c[2] + c[3]) / 4.0;
-        let corner = |s: f64, t: f64| {
-            let p = centre + col_axis * (s * half) + row_axis * (t * half);
-            Vector3::new(p.x, p.y, 0.0)
-        };
-        let ring = |s: f64, t: f64| {
-            let p = centre
-                + (col_axis * s + row_axis * t) * (side * TAG_CELLS as f64 / TAG_BLACK_CELLS as f64 / 2.0);
-            Vector3::new(p.x, p.y, 0.0)
-        };
-        let plate_corners = [corner(-1.0, -1.0), corner(1.0, -1.0), corner(1.0, 1.0), corner(-1.0, 1.0)];
-        let ring_corners = [ring(-1.0, -1.0), ring(1.0, -1.0), ring(1.0, 1.0), ring(-1.0, 1.0)];
-        let mut reflex_corners = [Vector3::zeros(); 8];
-        reflex_corners[..4].copy_from_slice(&plate_corners);
-        reflex_corners[4..].copy_from_slice(&ring_corners);
-        Scene {
-            pattern,
-            reflex_corners,
-            normal: NormalTable::new(),
-            origin: c[0],
-            col_axis,
-            row_axis,
-            cell_m: side / TAG_BLACK_CELLS as f64,
-            half_plate_m: half,
-            plate_corners,
-            black: f32::from(spec.black),
-            white: f32::from(spec.white),
-            background: f32::from(spec.background),
+    /// The part of the image inside `window` (which it must hold).
+    pub fn crop(&self, window: &Window) -> GrayImage {
+        let mut pixels = Vec::with_capacity((window.width * window.height) as usize);
+        for v in window.v0..window.v0 + window.height {
+            let row = (v * self.width + window.u0) as usize;
+            pixels.extend_from_slice(&self.pixels[row..row + window.width as usize]);
         }
-    }
-
-    /// Which region the point (x, y) of the marker's plane (marker frame, m) is in: a cell
-    /// of the tag (row · 10 + column, the white ring's cells included), the plate around it
-    /// ([`PLATE`]) or the background ([`BACKGROUND`]).
-    fn cell(&self, p: Vector2<f64>) -> i32 {
-        let d = p - self.origin;
-        let (along_col, along_row) = (d.dot(&self.col_axis), d.dot(&self.row_axis));
-        // The plate is centred on the tag, four cells from its corner along each axis.
-        let half_tag = 4.0 * self.cell_m;
-        if (along_col - half_tag).abs() > self.half_plate_m
-            || (along_row - half_tag).abs() > self.half_plate_m
-        {
-            return BACKGROUND;
-        }
-        let (row, col) = (along_row / self.cell_m + 1.0, along_col / self.cell_m + 1.0);
-        let cells = 0.0..TAG_CELLS as f64;
-        if cells.contains(&row) && cells.contains(&col) {
-            (row as i32) * TAG_CELLS as i32 + col as i32
-        } else {
-            PLATE
-        }
-    }
-
-    /// The grey level of a region [`Scene::cell`] names.
-    fn shade_of(&self, cell: i32) -> f32 {
-        match cell {
-            BACKGROUND => self.background,
-            PLATE => self.white,
-            c => {
-                let (row, col) = ((c / TAG_CELLS as i32) as usize, (c % TAG_CELLS as i32) as usize);
-                if self.pattern.black[row][col] {
-                    self.black
-                } else {
-                    self.white
-                }
-            }
-        }
+        GrayImage { width: window.width, height: window.height, pixels }
     }
 }
 
-/// [`Scene::cell`] of a point off the plate.
-const BACKGROUND: i32 = -1;
-
-/// [`Scene::cell`] of a point on the plate but outside the tag.
-const PLATE: i32 = -2;
-
-/// G = H⁻¹, with H the homography from the marker plane (x, y, 1) to the camera's ideal
-/// normalised image: H = [r₁ r₂ t] of `camera`·`base_from_marker`. G of a normalised point
-/// gives the plane point in homogeneous form, third entry positive in front of the camera.
-fn image_to_plane(camera: &Camera, base_from_marker: &Isometry3<f64>) -> Option<Matrix3<f64>> {
-    let a = camera.rotation * base_from_marker.rotation.to_rotation_matrix().into_inner();
-    let b = camera.rotation * base_from_marker.translation.vector + camera.translation;
-    Matrix3::from_columns(&[a.column(0).into_owned(), a.column(1).into_owned(), b]).try_inverse()
+/// A rectangle of a camera's pixels: columns u0 … u0 + width − 1, rows v0 … v0 + height − 1.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Window {
+    /// The first column.
+    pub u0: u32,
+    /// The first row.
+    pub v0: u32,
+    /// Columns.
+    pub width: u32,
+    /// Rows.
+    pub height: u32,
 }
 
-/// The pixel rectangle [u0, u1) × [v0, v1) the plate can cover at any of `poses` (with a
-/// margin for the lens and the samples), or the whole image when a plate corner is behind
-/// the camera.
-fn region(camera: &Camera, scene: &Scene, poses: &[Isometry3<f64>]) -> [u32; 4] {
-    let (w, h) = (camera.width, camera.height);
+impl Window {
+    /// The whole of `camera`'s image.
+    pub fn full(camera: &Camera) -> Window {
+        Window { u0: 0, v0: 0, width: camera.width, height: camera.height }
+    }
+
+    /// Whether the window is the whole of `camera`'s image.
+    pub fn is_full(&self, camera: &Camera) -> bool {
+        *self == Window::full(camera)
+    }
+}
+
+/// The pixel rectangle [u0, u1) × [v0, v1) of `window` the plate can cover at any of
+/// `poses` (with a margin for the lens and the samples), or the whole window when a plate
+/// corner is behind the camera.
+fn region(camera: &Camera, scene: &Scene, poses: &[Isometry3<f64>], window: &Window) -> [u32; 4] {
+    let (w0, w1, h0, h1) = (window.u0, window.u0 + window.width, window.v0, window.v0 + window.height);
     let (mut lo, mut hi) = (Vector2::repeat(f64::INFINITY), Vector2::repeat(f64::NEG_INFINITY));
     for pose in poses {
         for c in &scene.plate_corners {
             let p_cam = camera.to_camera(&(pose * Point3::from(*c)).coords);
             if p_cam.z <= MIN_DEPTH {
-                return [0, w, 0, h];
+                return [w0, w1, h0, h1];
             }
             let px = distort_pixel(camera, &camera.pixel_of_camera_point(&p_cam));
             lo = lo.inf(&px);
@@ -168,13 +92,9 @@ fn region(camera: &Camera, scene: &Scene, poses: &[Isometry3<f64>]) -> [u32; 4] 
     }
     // Barrel distortion can bow a straight edge outward past its corners' box.
     let margin = 3.0 + if camera.distortion.is_none() { 0.0 } else { 0.05 * (hi - lo).max() };
-    let clip = |x: f64, n: u32| x.clamp(0.0, f64::from(n)) as u32;
-    [
-        clip((lo.x - margin).floor(), w),
-        clip((hi.x + margin).ceil() + 1.0, w),
-        clip((lo.y - margin).floor(), h),
-        clip((hi.y + margin).ceil() + 1.0, h),
-    ]
+    let clip = |x: f64, a: u32, b: u32| x.clamp(f64::from(a), f64::from(b)) as u32;
+    let (u0, v0) = (clip((lo.x - margin).floor(), w0, w1), clip((lo.y - margin).floor(), h0, h1));
+    [u0, clip((hi.x + margin).ceil() + 1.0, u0, w1), v0, clip((hi.y + margin).ceil() + 1.0, v0, h1)]
 }
 
 /// The n × n sample points of a pixel, offsets from its centre: a grid sheared by a cell's
@@ -190,205 +110,297 @@ fn sample_offsets(n: u32) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// The region ([`Scene::cell`]) a ray meets through a sub-pose's image-to-plane map.
-type CellOf<'a> = dyn Fn(&Option<Matrix3<f64>>, &Vector3<f64>) -> i32 + 'a;
-
-/// The region of every pixel corner (u ± ½, v ± ½) of the `size` grid from pixel `origin`,
-/// at every sub-pose's map (pose-major, then rows): a pixel whose four corners lie in one
-/// convex region (a tag cell) lies wholly in it and needs no samples.
-fn corner_cells(
-    maps: &[Option<Matrix3<f64>>],
-    origin: [u32; 2],
-    size: [usize; 2],
-    ray: &dyn Fn(Vector2<f64>) -> Vector3<f64>,
-    cell: &CellOf<'_>,
-) -> Vec<i32> {
-    let [cw, ch] = size;
-    let mut corners = vec![BACKGROUND; cw * ch * maps.len()];
-    for j in 0..ch {
-        for i in 0..cw {
-            let r = ray(Vector2::new(
-                f64::from(origin[0]) + i as f64 - 0.5,
-                f64::from(origin[1]) + j as f64 - 0.5,
-            ));
-            for (m, map) in maps.iter().enumerate() {
-                corners[(m * ch + j) * cw + i] = cell(map, &r);
-            }
-        }
-    }
-    corners
-}
-
-/// Which pixels of the `size` block from `origin` lie within a pixel of an inward corner of
-/// the background or the plate (regions that are not convex) at any sub-pose: they are
-/// sampled whatever their corners say.
-fn near_reflex_corners(
-    camera: &Camera,
-    scene: &Scene,
-    poses: &[Isometry3<f64>],
-    origin: [u32; 2],
-    size: [usize; 2],
-) -> Vec<bool> {
-    let [pw, ph] = size;
-    let mut near = vec![false; pw * ph];
-    for pose in poses {
-        for c in &scene.reflex_corners {
-            let p_cam = camera.to_camera(&(pose * Point3::from(*c)).coords);
-            if p_cam.z <= MIN_DEPTH {
-                continue;
-            }
-            let px = distort_pixel(camera, &camera.pixel_of_camera_point(&p_cam));
-            let (cu, cv) =
-                (px.x.round() as i64 - i64::from(origin[0]), px.y.round() as i64 - i64::from(origin[1]));
-            for dv in -1..=1 {
-                for du in -1..=1 {
-                    let (iu, iv) = (cu + du, cv + dv);
-                    if (0..pw as i64).contains(&iu) && (0..ph as i64).contains(&iv) {
-                        near[iv as usize * pw + iu as usize] = true;
-                    }
-                }
-            }
-        }
-    }
-    near
-}
+/// Pixels along a side of the blocks a region is judged by first: a block whose footprint
+/// meets one shade is filled without looking at its pixels.
+const BLOCK: u32 = 4;
 
 /// `camera`'s frame of `scene` over the exposure's sub-poses `poses` (at least one), into
-/// `image` (resized to the camera's resolution); noise drawn from `rng` when `spec` asks.
+/// `image` (resized to the camera's resolution); the sensor's noise keyed by `noise_key`
+/// (`noise::frame_key`) when `spec` asks for noise.
 pub fn render(
     camera: &Camera,
     scene: &Scene,
     poses: &[Isometry3<f64>],
     spec: &SensingSpec,
-    rng: &mut Rng,
+    noise_key: u64,
     image: &mut GrayImage,
 ) {
-    let (w, h) = (camera.width, camera.height);
-    image.width = w;
-    image.height = h;
-    let mut levels = vec![scene.background; (w * h) as usize];
-    let maps: Vec<Option<Matrix3<f64>>> = poses.iter().map(|p| image_to_plane(camera, p)).collect();
-    let [u0, u1, v0, v1] = region(camera, scene, poses);
-    let ray = |px: Vector2<f64>| {
-        let ideal = camera.distortion.undistort(&camera.normalise(&px));
-        Vector3::new(ideal.x, ideal.y, 1.0)
-    };
-    let cell = |map: &Option<Matrix3<f64>>, ray: &Vector3<f64>| match map.map(|g| g * ray) {
-        Some(q) if q.z > 0.0 => scene.cell(q.xy() / q.z),
-        _ => BACKGROUND,
-    };
-    let (cw, ch) = ((u1 - u0 + 1) as usize, (v1 - v0 + 1) as usize);
-    let corners = corner_cells(&maps, [u0, v0], [cw, ch], &ray, &cell);
-    let (pw, ph) = (cw - 1, ch - 1);
-    let sample_anyway = near_reflex_corners(camera, scene, poses, [u0, v0], [pw, ph]);
-    let n = spec.supersampling.max(1);
-    let offsets = sample_offsets(n);
-    let weight = 1.0 / (n * n) as f32 / maps.len() as f32;
-    for v in v0..v1 {
-        for u in u0..u1 {
-            let (i, j) = ((u - u0) as usize, (v - v0) as usize);
-            let uniform = |m: usize| {
-                let at = |di: usize, dj: usize| corners[(m * ch + j + dj) * cw + i + di];
-                let c = at(0, 0);
-                (at(1, 0) == c && at(0, 1) == c && at(1, 1) == c && c >= 0).then_some(c)
-            };
-            // A pixel wholly inside one cell in every sub-pose takes those cells' shades
-            // (summed without a buffer: this runs once per pixel).
-            let whole = if sample_anyway[j * pw + i] {
-                None
-            } else {
-                (0..maps.len()).try_fold(0.0f32, |sum, m| uniform(m).map(|c| sum + scene.shade_of(c)))
-            };
-            levels[(v * w + u) as usize] = match whole {
-                Some(sum) => sum / maps.len() as f32,
-                None => {
-                    let mut sum = 0.0f32;
-                    for (du, dv) in &offsets {
-                        let r = ray(Vector2::new(f64::from(u) + du, f64::from(v) + dv));
-                        for map in &maps {
-                            sum += scene.shade_of(cell(map, &r));
-                        }
-                    }
-                    sum * weight
-                }
-            };
-        }
-    }
-    image.pixels.clear();
-    image.pixels.reserve(levels.len());
-    add_noise_into(&levels, spec, &scene.normal, rng, &mut image.pixels);
+    render_window(camera, scene, poses, spec, noise_key, &Window::full(camera), image);
 }
 
-/// `levels` with shot noise (Poisson in the electrons, drawn as its Gaussian limit) and read
-/// noise when `spec` has them (one draw of `rng` per pixel, through `normal`; none drawn
-/// otherwise), each rounded to its 8-bit grey level and appended to `pixels`. One pass: σ is
-/// computed once per run of equal levels (the background's, mostly), the same bits as per pixel.
-fn add_noise_into(
-    levels: &[f32],
+/// The part `window` of [`render`]'s frame, the same pixels, into `image` (resized to the
+/// window).
+pub fn render_window(
+    camera: &Camera,
+    scene: &Scene,
+    poses: &[Isometry3<f64>],
     spec: &SensingSpec,
-    normal: &NormalTable,
-    rng: &mut Rng,
-    pixels: &mut Vec<u8>,
+    noise_key: u64,
+    window: &Window,
+    image: &mut GrayImage,
 ) {
-    let gain = if spec.full_well_e > 0.0 { f64::from(spec.white) / spec.full_well_e } else { 0.0 };
-    let read = spec.read_noise_dn;
-    if gain == 0.0 && read == 0.0 {
-        pixels.extend(levels.iter().map(|&l| grey_level(l)));
-        return;
-    }
-    let sigma_of = |l: f32| (f64::from(l).max(0.0) * gain + read * read).sqrt();
-    let mut last = (f32::NAN, 0.0);
-    for &l in levels {
-        if l != last.0 {
-            last = (l, sigma_of(l));
+    let view = Footprints::new(camera, scene, poses);
+    let [u0, u1, v0, v1] = region(camera, scene, poses, window);
+    let levels = region_levels(&view, spec, [u0, u1, v0, v1]);
+    let rw = (u1 - u0) as usize;
+    image.width = window.width;
+    image.height = window.height;
+    image.pixels.clear();
+    image.pixels.reserve((window.width * window.height) as usize);
+    let (noise, bg, out) = (&scene.noise, scene.background, &mut image.pixels);
+    let w_end = window.u0 + window.width;
+    for v in window.v0..window.v0 + window.height {
+        let at = |u0: u32| RowAt { key: noise_key, width: camera.width, v, u0 };
+        if (v0..v1).contains(&v) && rw > 0 {
+            noise.flat_row_into(at(window.u0), (u0 - window.u0) as usize, bg, out);
+            noise.row_into(at(u0), &levels[(v - v0) as usize * rw..][..rw], out);
+            noise.flat_row_into(at(u1), (w_end - u1) as usize, bg, out);
+        } else {
+            noise.flat_row_into(at(window.u0), window.width as usize, bg, out);
         }
-        pixels.push(grey_level((f64::from(l) + last.1 * normal.draw(rng)) as f32));
     }
 }
 
-/// `x.round().clamp(0.0, 255.0) as u8` (halves away from zero, NaN to 0) without the call
-/// `round` is on this target: the truncation and the fraction are exact for 0 < x < 255.
-fn grey_level(x: f32) -> u8 {
-    if x.is_nan() || x <= 0.0 {
-        return 0;
+/// The grey levels (before noise) of the pixels [u0, u1) × [v0, v1), row-major.
+fn region_levels(view: &Footprints<'_>, spec: &SensingSpec, [u0, u1, v0, v1]: [u32; 4]) -> Vec<f32> {
+    let maps = view.maps.len();
+    let width = (u1 - u0) as usize;
+    let mut levels = vec![view.scene.background; width * (v1 - v0) as usize];
+    let offsets = sample_offsets(spec.supersampling.max(1));
+    let mut grid = Vec::new();
+    for bv in (v0..v1).step_by(BLOCK as usize) {
+        for bu in (u0..u1).step_by(BLOCK as usize) {
+            let (eu, ev) = ((bu + BLOCK).min(u1), (bv + BLOCK).min(v1));
+            let at = |u: u32, v: u32| (v - v0) as usize * width + (u - u0) as usize;
+            let square = [(bu, bv), (eu, bv), (bu, ev), (eu, ev)]
+                .map(|(u, v)| Vector2::new(f64::from(u) - 0.5, f64::from(v) - 0.5));
+            let whole =
+                (0..maps).try_fold(0.0f32, |sum, m| match view.meets(square.map(|c| view.cells_at(m, c))) {
+                    Meets::Whole(s) => Some(sum + s),
+                    _ => None,
+                });
+            if let Some(sum) = whole {
+                for v in bv..ev {
+                    levels[at(bu, v)..at(eu, v)].fill(sum / maps as f32);
+                }
+                continue;
+            }
+            let (cw, ch) = ((eu - bu + 1) as usize, (ev - bv + 1) as usize);
+            view.corners_into([bu, bv], [cw, ch], &mut grid);
+            for v in bv..ev {
+                for u in bu..eu {
+                    let (i, j) = ((u - bu) as usize, (v - bv) as usize);
+                    let corners = |m: usize| {
+                        let at = (m * ch + j) * cw + i;
+                        [grid[at], grid[at + 1], grid[at + cw], grid[at + cw + 1]]
+                    };
+                    levels[at(u, v)] = pixel_level(view, &offsets, u, v, corners);
+                }
+            }
+        }
     }
-    if x >= 255.0 {
-        return 255;
+    levels
+}
+
+/// Pixel (u, v)'s grey level before noise, its corners at sub-pose m given by `corner(m)`:
+/// a pixel whose footprint meets one shade in every sub-pose takes those shades; otherwise
+/// the mean over the sub-poses of its area's shades: the exact share of each side where one
+/// straight line splits the footprint in two shades (without a lens), the mean of its
+/// point samples elsewhere.
+fn pixel_level(
+    view: &Footprints<'_>,
+    offsets: &[(f64, f64)],
+    u: u32,
+    v: u32,
+    corner: impl Fn(usize) -> [Option<Vector2<f64>>; 4],
+) -> f32 {
+    let maps = view.maps.len();
+    let (mut whole, mut all_whole, mut total) = (0.0f32, true, 0.0f32);
+    for m in 0..maps {
+        match view.meets(corner(m)) {
+            Meets::Whole(s) => {
+                whole += s;
+                total += s * offsets.len() as f32;
+            }
+            Meets::Split(split) => {
+                all_whole = false;
+                total += match view.split_share(m, u, v, &split) {
+                    Some(share) => {
+                        let (lo, hi) = (f64::from(split.below), f64::from(split.above));
+                        ((lo + share * (hi - lo)) * offsets.len() as f64) as f32
+                    }
+                    None => view.sample_sum(m, u, v, offsets, Some(&split)),
+                };
+            }
+            Meets::Mixed => {
+                all_whole = false;
+                total += view.sample_sum(m, u, v, offsets, None);
+            }
+        }
     }
-    let whole = x as u32;
-    (whole + u32::from(x - whole as f32 >= 0.5)) as u8
+    if all_whole {
+        whole / maps as f32
+    } else {
+        total * (1.0 / offsets.len() as f32 / maps as f32)
+    }
 }
 
 #[cfg(test)]
 mod tests {
-    use super::grey_level;
+    use super::*;
+    use crate::imaging::noise::frame_key;
+    use crate::imaging::TagPattern;
+    use crate::vision::Marker;
+    use nalgebra::{Translation3, UnitQuaternion, Vector3};
 
-    /// The reference: what the renderer wrote before `grey_level`.
-    fn rounded(x: f32) -> u8 {
-        x.round().clamp(0.0, 255.0) as u8
+    fn camera() -> Camera {
+        Camera::centred(600.0, 640, 480, &Isometry3::identity())
+    }
+
+    fn pose(distance_m: f64, yaw: f64, roll: f64, x: f64) -> Isometry3<f64> {
+        let facing = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI);
+        let slant = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), yaw);
+        let turn = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), roll);
+        Isometry3::from_parts(Translation3::new(x, -0.02, distance_m), facing * slant * turn)
+    }
+
+    /// The reference: every pixel sampled, none taken whole and none split.
+    fn sampled_everywhere(
+        camera: &Camera,
+        scene: &Scene,
+        poses: &[Isometry3<f64>],
+        spec: &SensingSpec,
+    ) -> Vec<u8> {
+        let view = Footprints::new(camera, scene, poses);
+        let offsets = sample_offsets(spec.supersampling);
+        let mut out = Vec::new();
+        for v in 0..camera.height {
+            for u in 0..camera.width {
+                out.push(super::super::noise::grey_level(view.sampled(u, v, &offsets)));
+            }
+        }
+        out
+    }
+
+    /// How pixel (u, v)'s footprint meets the scene at the pose of `view` (one sub-pose).
+    fn meets_of(view: &Footprints<'_>, u: u32, v: u32) -> Meets {
+        let corners = [(0, 0), (1, 0), (0, 1), (1, 1)]
+            .map(|(i, j)| Vector2::new(f64::from(u + i) - 0.5, f64::from(v + j) - 0.5));
+        view.meets(corners.map(|c| view.cells_at(0, c)))
     }
 
     #[test]
-    fn grey_levels_are_rounded_as_before_bit_for_bit() {
-        // Every f32 within 64 representable steps of each half and whole number in
-        // [−2, 258] but zero, the specials, and a million values spread over [−10, 300].
-        for k in (-4..=516).filter(|k| *k != 0) {
-            let centre = k as f32 / 2.0;
-            let bits = centre.to_bits();
-            for step in 0..=128u32 {
-                let x = f32::from_bits(bits - 64 + step);
-                assert_eq!(grey_level(x), rounded(x), "{x:e} ({:#x})", x.to_bits());
+    fn pixels_are_their_areas_shades() {
+        let marker = Marker::square(0.1);
+        let spec = SensingSpec { plate_side_m: 0.14, ..SensingSpec::default() };
+        let scene = Scene::new(TagPattern::tag36h11(3).unwrap(), &marker, &spec);
+        let cam = camera();
+        // A 64 × 64 grid of point samples: a straight edge's share within 2/64 of the area.
+        let grid: Vec<(f64, f64)> = (0..64)
+            .flat_map(|i| {
+                (0..64).map(move |j| ((f64::from(i) + 0.5) / 64.0 - 0.5, (f64::from(j) + 0.5) / 64.0 - 0.5))
+            })
+            .collect();
+        // Small and large, slanted and turned, so that pixels meet cells' corners and edges
+        // at every angle, the plate's corners included.
+        for (d, yaw, roll, x) in
+            [(0.9, 0.0, 0.0, 0.0), (0.45, 0.9, 0.4, 0.05), (1.6, -1.1, 2.2, -0.1), (0.3, 0.2, 0.78, 0.0)]
+        {
+            let p = pose(d, yaw, roll, x);
+            let mut image = GrayImage::default();
+            render(&cam, &scene, &[p], &spec, 0, &mut image);
+            let reference = sampled_everywhere(&cam, &scene, &[p], &spec);
+            let view = Footprints::new(&cam, &scene, &[p]);
+            let mut splits = 0;
+            for v in 0..cam.height {
+                for u in 0..cam.width {
+                    let k = (v * cam.width + u) as usize;
+                    let Meets::Split(split) = meets_of(&view, u, v) else {
+                        // Taken whole or sampled: the reference's pixel, bit for bit.
+                        assert_eq!(image.pixels[k], reference[k], "pose {d} {yaw} {roll}: pixel ({u}, {v})");
+                        continue;
+                    };
+                    splits += 1;
+                    // Every sample of the pixel has the shade of its side of the line ...
+                    let (mut above, mut total) = (0usize, 0usize);
+                    for (du, dv) in &grid {
+                        let px = Vector2::new(f64::from(u) + du, f64::from(v) + dv);
+                        let a = view.cells_at(0, px).expect("in front");
+                        let on_side = scene.split_shade(&split, a[split.axis]);
+                        assert_eq!(
+                            scene.shade_at(a),
+                            on_side,
+                            "pose {d} {yaw} {roll}: pixel ({u}, {v}) {split:?}"
+                        );
+                        above += usize::from(a[split.axis] >= split.at);
+                        total += 1;
+                    }
+                    // ... and the line's share of the area is the samples' share.
+                    let share = view.split_share(0, u, v, &split).expect("no lens");
+                    let sampled = above as f64 / total as f64;
+                    assert!(
+                        (share - sampled).abs() <= 2.0 / 64.0,
+                        "pose {d} {yaw} {roll}: ({u}, {v}) {share} vs {sampled}"
+                    );
+                }
             }
+            assert!(splits > 100, "the poses have edges");
         }
-        let specials =
-            [f32::NAN, f32::INFINITY, f32::NEG_INFINITY, -0.0, 0.0, f32::MIN_POSITIVE, -f32::MIN_POSITIVE];
-        for x in specials.into_iter().chain([0.49999997, 0.5, 254.49998, 254.5, 255.5, 1e-30]) {
-            assert_eq!(grey_level(x), rounded(x), "{x:e}");
+    }
+
+    #[test]
+    fn a_half_planes_share_of_a_pixel_is_its_area() {
+        use crate::imaging::footprint::half_plane_share;
+        // x ≥ u: half; y ≥ v + 0.25: a quarter; x + y ≥ u + v: half (diagonal); the corner
+        // x + y ≥ u + v + 0.5: an eighth; no crossing: all or nothing.
+        let (u, v) = (7.0, 3.0);
+        let cases = [
+            ((1.0, 0.0, -u), 0.5),
+            ((0.0, 1.0, -(v + 0.25)), 0.25),
+            ((1.0, 1.0, -(u + v)), 0.5),
+            ((1.0, 1.0, -(u + v + 0.5)), 0.125),
+            ((1.0, 0.0, -(u + 2.0)), 0.0),
+            ((-1.0, 0.0, u + 2.0), 1.0),
+        ];
+        for ((a, b, c), share) in cases {
+            let got = half_plane_share(a, b, c, u, v);
+            assert!((got - share).abs() < 1e-12, "{a} {b} {c}: {got}");
+            // The other side has the rest.
+            assert!((half_plane_share(-a, -b, -c, u, v) - (1.0 - share)).abs() < 1e-12);
         }
-        let mut rng = crate::rng::Rng::seeded(5);
-        for _ in 0..1_000_000 {
-            let x = ((rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64 * 310.0 - 10.0) as f32;
-            assert_eq!(grey_level(x), rounded(x), "{x:e}");
+    }
+
+    #[test]
+    fn a_window_has_the_pixels_of_the_whole_frame_there() {
+        let marker = Marker::square(0.1);
+        let spec = SensingSpec {
+            full_well_e: 9000.0,
+            read_noise_dn: 2.0,
+            exposure_s: 0.01,
+            ..SensingSpec::default()
+        };
+        let scene = Scene::new(TagPattern::tag36h11(0).unwrap(), &marker, &spec);
+        let mut cam = camera();
+        cam.distortion.k1 = -0.2;
+        let poses = [pose(0.7, 0.3, 0.1, 0.0), pose(0.7, 0.32, 0.12, 0.004)];
+        let key = frame_key(11, 7, 1);
+        let mut whole = GrayImage::default();
+        render(&cam, &scene, &poses, &spec, key, &mut whole);
+        for window in [
+            Window { u0: 0, v0: 0, width: 640, height: 480 },
+            Window { u0: 200, v0: 120, width: 256, height: 224 },
+            Window { u0: 3, v0: 1, width: 7, height: 5 },
+            Window { u0: 600, v0: 400, width: 40, height: 80 },
+        ] {
+            let mut part = GrayImage::default();
+            render_window(&cam, &scene, &poses, &spec, key, &window, &mut part);
+            assert_eq!(part, whole.crop(&window), "{window:?}");
         }
+        // Another key, another noise; the same key, the same frame.
+        let mut other = GrayImage::default();
+        render(&cam, &scene, &poses, &spec, frame_key(11, 8, 1), &mut other);
+        assert_ne!(other.pixels, whole.pixels);
+        render(&cam, &scene, &poses, &spec, key, &mut other);
+        assert_eq!(other, whole);
     }
 }

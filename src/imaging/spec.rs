@@ -15,6 +15,18 @@ pub enum SensingKind {
     Images,
 }
 
+/// Where the detector searches each frame for the tag.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DetectorSearch {
+    /// In a window around where it found the tag in the camera's last frame, as a tracker
+    /// does; in the whole frame when it has not found it there (the default).
+    #[default]
+    Tracked,
+    /// In the whole frame, every frame.
+    Whole,
+}
+
 /// `[sensing]`: the kind of frame and, for images, the scene and the sensor.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -47,6 +59,9 @@ pub struct SensingSpec {
     /// The detector's decimation of the image for its quad search (default 2, as the
     /// reference detector's); corners are refined on the full image.
     pub detector_decimate: usize,
+    /// `"tracked"` (default): the detector searches a window around its last detection, the
+    /// whole frame when that finds no tag; `"whole"`: the whole frame every time.
+    pub detector_search: DetectorSearch,
 }
 
 impl Default for SensingSpec {
@@ -64,6 +79,7 @@ impl Default for SensingSpec {
             full_well_e: 0.0,
             read_noise_dn: 0.0,
             detector_decimate: 2,
+            detector_search: DetectorSearch::Tracked,
         }
     }
 }

@@ -10,11 +10,11 @@
 use nalgebra::{DMatrix, DVector, Isometry3, Translation3, UnitQuaternion, Vector2, Vector3};
 
 use super::detect::TagDetector;
+use super::noise::frame_key;
 use super::render::{render, GrayImage, Scene};
 use super::spec::SensingSpec;
 use super::tag::TagPattern;
 use crate::error::Result;
-use crate::rng::Rng;
 use crate::vision::{distort_pixel, Camera, Marker};
 
 /// The grid a study covers.
@@ -131,7 +131,7 @@ pub fn corner_study(
     camera.translation = Vector3::zeros();
     let scene = Scene::new(TagPattern::tag36h11(spec.tag_id)?, marker, spec);
     let mut detector = TagDetector::new(spec.detector_decimate);
-    let mut rng = Rng::seeded(seed);
+    let mut frames = 0u64;
     let mut image = GrayImage::default();
     let mut cells = Vec::new();
     for &d in &grid.distances_m {
@@ -146,7 +146,8 @@ pub fn corner_study(
             };
             for k in 0..grid.draws {
                 let pose = study_pose(d, slant, 360.0 * k as f64 / grid.draws as f64 + 7.0);
-                render(&camera, &scene, &[pose], spec, &mut rng, &mut image);
+                render(&camera, &scene, &[pose], spec, frame_key(seed, frames, 0), &mut image);
+                frames += 1;
                 let Some(found) = detector.detect(&image, spec.tag_id) else { continue };
                 cell.detected += 1;
                 for (f, c) in found.iter().zip(marker.corners_in_base(&pose)) {
@@ -206,6 +207,7 @@ pub fn fit_noise(cells: &[StudyCell]) -> Option<NoiseFit> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::rng::Rng;
 
     fn cell(d: f64, slant: f64, sigma: f64, rng: &mut Rng) -> StudyCell {
         let errors_px =

@@ -215,6 +215,11 @@ impl CameraPath {
         self.sensor.frame()
     }
 
+    /// The last exposure's frame with each camera's whole image, in images mode.
+    pub fn whole_frame(&self) -> Option<crate::imaging::ImageFrame> {
+        self.sensor.whole_frame()
+    }
+
     /// Whether [`CameraPath::remember`] wants every physics step's pose.
     pub fn wants_every_pose(&self) -> bool {
         self.sensor.wants_every_pose()

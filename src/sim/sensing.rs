@@ -127,7 +127,8 @@ impl Sensing {
             tally.add(&self.true_rig, &run.marker, pose, frame);
         }
         if self.image_every > 0 && self.exposures % self.image_every == 0 {
-            self.frames.push(RecordedFrame { t, frame: frame.clone() });
+            let whole = self.camera.whole_frame().expect("images mode has frames");
+            self.frames.push(RecordedFrame { t, frame: whole });
         }
         self.exposures += 1;
     }

@@ -77,10 +77,19 @@ impl Sensor {
         self.exposure_steps > 0
     }
 
-    /// The images and detections of the last exposure, in images mode; None in points mode.
+    /// The images and detections of the last exposure, in images mode (each image the
+    /// window the detector searched); None in points mode.
     pub fn frame(&self) -> Option<&ImageFrame> {
         match &self.source {
             FrameSource::Images(imager) => Some(imager.frame()),
+            FrameSource::Points(_) => None,
+        }
+    }
+
+    /// The last exposure's frame with each camera's whole image, in images mode.
+    pub fn whole_frame(&self) -> Option<ImageFrame> {
+        match &self.source {
+            FrameSource::Images(imager) => Some(imager.whole_frame()),
             FrameSource::Points(_) => None,
         }
     }
