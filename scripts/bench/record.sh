@@ -9,6 +9,9 @@ cd "$(dirname "$0")/../.."
 command -v jq >/dev/null || { echo "record.sh: needs jq" >&2; exit 1; }
 date_utc=$(date -u +%Y-%m-%dT%H:%M:%SZ)
 out="docs/bench/${date_utc%%T*}.json"
+# A second record of the same day keeps the first: it is named by the time too (and sorts
+# after it, so it is the newest).
+[[ -e "$out" ]] && out="docs/bench/${date_utc//:/}.json"
 revision=$(git rev-parse --short=12 HEAD 2>/dev/null || echo unknown)
 dirty=$(git diff --quiet HEAD -- 2>/dev/null && echo false || echo true)
 cpu=$(grep -m1 'model name' /proc/cpuinfo 2>/dev/null | cut -d: -f2- | sed 's/^ *//' || true)
