@@ -5,7 +5,7 @@
 /// Every metric a claim may test, in the order an error lists them: fields of a run's line
 /// of `summary.json` (docs/outputs.md), and the few `batch::metric_values` derives from them
 /// (`line_deviation_ratio`, `constraint_violations`, `min_constraint_margin`).
-pub const CLAIM_METRICS: [&str; 31] = [
+pub const CLAIM_METRICS: [&str; 32] = [
     "status",
     "convergence_time_s",
     "final_error_px",
@@ -37,6 +37,7 @@ pub const CLAIM_METRICS: [&str; 31] = [
     "detector_corner_rms_px",
     "detector_corner_max_px",
     "detector_miss_rate",
+    "detector_whole_frame_rate",
 ];
 
 /// Whether a claim may test metric `name`.

@@ -84,7 +84,12 @@ mod tests {
             *x = Some(5.0);
         }
         let d = &mut m.detector;
-        for x in [&mut d.detector_corner_rms_px, &mut d.detector_corner_max_px, &mut d.detector_miss_rate] {
+        for x in [
+            &mut d.detector_corner_rms_px,
+            &mut d.detector_corner_max_px,
+            &mut d.detector_miss_rate,
+            &mut d.detector_whole_frame_rate,
+        ] {
             *x = Some(0.5);
         }
         let c = ConstraintMetrics { min_distance_m: 0.25, violations: 2, active_s: 1.0 };

@@ -86,8 +86,12 @@ fn print_text(r: &BenchReport) {
     }
     let images = &r.images;
     println!(
-        "images mode ({}): render one camera frame {:9.0} µs, detect the tag {:9.0} µs",
+        "images mode ({}): render one camera's whole frame {:9.0} µs, detect the tag in it {:9.0} µs",
         images.scenario, images.render_us, images.detect_us
+    );
+    println!(
+        "images mode, the tracked search's {} px window: render {:9.0} µs, detect {:9.0} µs",
+        images.window_px, images.render_window_us, images.detect_window_us
     );
     if let Some(rt) = images.realtime_factor {
         println!("real-time factor, images mode, {} ({} s, 1 thread)  {rt:.2} ×", images.law, images.run_s);

@@ -4,7 +4,9 @@
 use std::hint::black_box;
 
 use serde::Serialize;
-use vs6d_sim::imaging::{frame_key, render, GrayImage, Scene, TagDetector, TagPattern};
+use vs6d_sim::imaging::{
+    frame_key, render, render_window, search_window, GrayImage, Scene, TagDetector, TagPattern,
+};
 
 use super::bench_measure::{median_us, realtime};
 
@@ -20,11 +22,18 @@ const RUN_S: f64 = 10.0;
 pub struct ImagesFigures {
     /// The scenario measured.
     pub scenario: &'static str,
-    /// One camera's frame rendered at the scenario's start: supersampling and sensor noise as
-    /// the scenario sets them (µs, median).
+    /// One camera's whole frame rendered at the scenario's start: supersampling and sensor
+    /// noise as the scenario sets them (µs, median).
     pub render_us: f64,
     /// The tag found in that frame and its corners refined (µs, median).
     pub detect_us: f64,
+    /// The side of the square window the tracked search looks in at the scenario's start,
+    /// around the tag found in the whole frame (px).
+    pub window_px: u32,
+    /// That window of the frame rendered alone (µs, median): what a tracked frame costs.
+    pub render_window_us: f64,
+    /// The tag found in that window and its corners refined (µs, median).
+    pub detect_window_us: f64,
     /// The law of the timed run.
     pub law: &'static str,
     /// Its simulated seconds.
@@ -82,12 +91,21 @@ pub fn measure(repeats: usize, batch_repeats: usize, quick: bool) -> anyhow::Res
         render(&solved.rig.left, &scene, black_box(&[pose]), spec, frame_key(7, 0, 0), &mut image);
     });
     let mut detector = TagDetector::new(spec.detector_decimate);
-    anyhow::ensure!(
-        detector.detect(&image, spec.tag_id).is_some(),
-        "{SCENARIO}: the tag is not found in the left camera's frame at the start"
-    );
+    let found = detector
+        .detect(&image, spec.tag_id)
+        .ok_or_else(|| anyhow::anyhow!("{SCENARIO}: the tag is not found in the left camera's frame at the start"))?;
     let detect_us = median_us(repeats, 20, |_| {
         black_box(detector.detect(black_box(&image), spec.tag_id));
+    });
+    let window = search_window(&solved.rig.left, &found)
+        .ok_or_else(|| anyhow::anyhow!("{SCENARIO}: the tag's search window is the whole frame"))?;
+    let key = frame_key(7, 0, 0);
+    let mut part = GrayImage::default();
+    let render_window_us = median_us(repeats, 20, |_| {
+        render_window(&solved.rig.left, &scene, black_box(&[pose]), spec, key, &window, &mut part);
+    });
+    let detect_window_us = median_us(repeats, 20, |_| {
+        black_box(detector.detect(black_box(&part), spec.tag_id));
     });
     let (realtime_factor, recording) = if quick {
         (None, None)
@@ -103,6 +121,9 @@ pub fn measure(repeats: usize, batch_repeats: usize, quick: bool) -> anyhow::Res
         scenario: SCENARIO,
         render_us,
         detect_us,
+        window_px: window.width,
+        render_window_us,
+        detect_window_us,
         law: LAW,
         run_s: RUN_S,
         realtime_factor,

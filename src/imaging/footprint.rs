@@ -143,13 +143,20 @@ impl<'a> Footprints<'a> {
         sum
     }
 
-    /// The share of pixel (u, v)'s area on the `above` side of `split` at sub-pose `m`,
-    /// exactly (the line is straight in the image without a lens); None with a lens.
-    pub(super) fn split_share(&self, m: usize, u: u32, v: u32, split: &Split) -> Option<f64> {
+    /// The line of `split` at sub-pose `m` in pixel coordinates: (a, b, c) with
+    /// a·u + b·v + c ≥ 0 on its `above` side; None with a lens (the line is not straight).
+    pub(super) fn split_line(&self, m: usize, split: &Split) -> Option<[f64; 3]> {
         let map = self.pixel_maps.as_ref()?[m]?;
         // a ≥ at ⟺ h[axis] − at·h_z ≥ 0 (h_z > 0 in front): a line in pixel coordinates.
         let line = map.row(split.axis) - map.row(2) * split.at;
-        Some(half_plane_share(line[0], line[1], line[2], f64::from(u), f64::from(v)))
+        Some([line[0], line[1], line[2]])
+    }
+
+    /// The share of pixel (u, v)'s area on the `above` side of `split` at sub-pose `m`,
+    /// exactly (the line is straight in the image without a lens); None with a lens.
+    pub(super) fn split_share(&self, m: usize, u: u32, v: u32, split: &Split) -> Option<f64> {
+        let [a, b, c] = self.split_line(m, split)?;
+        Some(half_plane_share(a, b, c, f64::from(u), f64::from(v)))
     }
 }
 

@@ -64,7 +64,7 @@ pub struct Imager {
 const MIN_WINDOW_PX: f64 = 64.0;
 /// The search window's margin around the last detected corners: this share of their span,
 /// plus [`WINDOW_MARGIN_PX`] (room for the tag's white ring and for the motion between frames).
-const WINDOW_MARGIN_SHARE: f64 = 0.25;
+const WINDOW_MARGIN_SHARE: f64 = 0.15;
 /// See [`WINDOW_MARGIN_SHARE`] (px).
 const WINDOW_MARGIN_PX: f64 = 16.0;
 /// Window sides are multiples of this (px), so that a few sizes recur and the detector keeps

@@ -175,33 +175,43 @@ impl SensorNoise {
     /// The pixels from `at` on along its row, of grey levels `levels` before noise, with
     /// their noise, each rounded to its 8-bit grey level and appended to `out`.
     pub fn row_into(&self, at: RowAt, levels: &[f32], out: &mut Vec<u8>) {
-        let RowAt { key, width, v, u0 } = at;
         if !self.is_active() {
             out.extend(levels.iter().map(|&l| grey_level(l)));
             return;
         }
-        let mut last: (u32, Option<&[u8; 1 << BITS]>, f64) = (f32::NAN.to_bits(), None, 0.0);
-        let mut pixel = |l: f32, bin: usize| {
-            if l.to_bits() != last.0 {
-                last = (l.to_bits(), self.table(l), self.sigma_of(l));
-            }
-            match last.1 {
-                Some(table) => table[bin],
-                None => grey_level((f64::from(l) + last.2 * self.normal.quantiles[bin]) as f32),
-            }
-        };
+        // Runs of one tabulated level go through the table; the rest pixel by pixel.
         let mut i = 0;
-        self.bins(key, width, v, u0, levels.len(), |bin| {
-            out.push(pixel(levels[i], bin));
-            i += 1;
-        });
+        while i < levels.len() {
+            let l = levels[i];
+            let run = levels[i..].iter().take_while(|x| x.to_bits() == l.to_bits()).count();
+            let here = RowAt { u0: at.u0 + i as u32, ..at };
+            match self.table(l) {
+                Some(_) => self.flat_row_into(here, run, l, out),
+                None => {
+                    let sigma = self.sigma_of(l);
+                    let RowAt { key, width, v, u0 } = here;
+                    self.bins(key, width, v, u0, run, |bin| {
+                        out.push(grey_level((f64::from(l) + sigma * self.normal.quantiles[bin]) as f32))
+                    });
+                }
+            }
+            i += run;
+        }
     }
 
     /// `n` pixels from `at` on along its row, all of the grey level `level` before noise, as
     /// [`SensorNoise::row_into`] would append them.
     pub fn flat_row_into(&self, at: RowAt, n: usize, level: f32, out: &mut Vec<u8>) {
         let Some(table) = self.table(level) else {
-            return self.row_into(at, &vec![level; n], out);
+            let sigma = self.sigma_of(level);
+            if !self.is_active() {
+                out.extend(std::iter::repeat_n(grey_level(level), n));
+                return;
+            }
+            let RowAt { key, width, v, u0 } = at;
+            return self.bins(key, width, v, u0, n, |bin| {
+                out.push(grey_level((f64::from(level) + sigma * self.normal.quantiles[bin]) as f32))
+            });
         };
         let RowAt { key, width, v, u0 } = at;
         let start = out.len();

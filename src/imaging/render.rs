@@ -13,7 +13,7 @@
 
 use nalgebra::{Isometry3, Point3, Vector2};
 
-use super::footprint::Footprints;
+use super::footprint::{half_plane_share, Footprints};
 use super::noise::RowAt;
 use super::scene::Meets;
 pub use super::scene::Scene;
@@ -167,21 +167,32 @@ fn region_levels(view: &Footprints<'_>, spec: &SensingSpec, [u0, u1, v0, v1]: [u
     let width = (u1 - u0) as usize;
     let mut levels = vec![view.scene.background; width * (v1 - v0) as usize];
     let offsets = sample_offsets(spec.supersampling.max(1));
-    let mut grid = Vec::new();
+    let (mut grid, mut block) = (Vec::new(), Vec::new());
     for bv in (v0..v1).step_by(BLOCK as usize) {
         for bu in (u0..u1).step_by(BLOCK as usize) {
             let (eu, ev) = ((bu + BLOCK).min(u1), (bv + BLOCK).min(v1));
             let at = |u: u32, v: u32| (v - v0) as usize * width + (u - u0) as usize;
             let square = [(bu, bv), (eu, bv), (bu, ev), (eu, ev)]
                 .map(|(u, v)| Vector2::new(f64::from(u) - 0.5, f64::from(v) - 0.5));
-            let whole =
-                (0..maps).try_fold(0.0f32, |sum, m| match view.meets(square.map(|c| view.cells_at(m, c))) {
-                    Meets::Whole(s) => Some(sum + s),
-                    _ => None,
-                });
+            block.clear();
+            block.extend((0..maps).map(|m| view.meets(square.map(|c| view.cells_at(m, c)))));
+            let whole = block.iter().try_fold(0.0f32, |sum, b| match b {
+                Meets::Whole(s) => Some(sum + s),
+                _ => None,
+            });
             if let Some(sum) = whole {
                 for v in bv..ev {
                     levels[at(bu, v)..at(eu, v)].fill(sum / maps as f32);
+                }
+                continue;
+            }
+            // A block one straight line splits (in every sub-pose): each pixel is on one side
+            // of it or split by it, judged by its corners against the line alone.
+            if let Some(lines) = split_lines(view, &block) {
+                for v in bv..ev {
+                    for u in bu..eu {
+                        levels[at(u, v)] = split_block_level(&lines, offsets.len(), u, v);
+                    }
                 }
                 continue;
             }
@@ -200,6 +211,72 @@ fn region_levels(view: &Footprints<'_>, spec: &SensingSpec, [u0, u1, v0, v1]: [u
         }
     }
     levels
+}
+
+/// A sub-pose's footprint of a block: one shade, or two on either side of a line in pixel
+/// coordinates (a·u + b·v + c ≥ 0 on the `above` side).
+#[derive(Clone, Copy, Debug)]
+enum BlockSide {
+    Whole(f32),
+    Line { line: [f64; 3], below: f32, above: f32 },
+}
+
+/// Each sub-pose's [`BlockSide`] of a block that `block` (its footprints) says is one shade
+/// or split by one straight line in every sub-pose; None when a footprint meets more, or with
+/// a lens.
+fn split_lines(view: &Footprints<'_>, block: &[Meets]) -> Option<Vec<BlockSide>> {
+    block
+        .iter()
+        .enumerate()
+        .map(|(m, b)| match b {
+            Meets::Whole(s) => Some(BlockSide::Whole(*s)),
+            Meets::Split(split) => view.split_line(m, split).map(|line| BlockSide::Line {
+                line,
+                below: split.below,
+                above: split.above,
+            }),
+            Meets::Mixed => None,
+        })
+        .collect()
+}
+
+/// Pixel (u, v)'s grey level in a block split by `lines` (one per sub-pose), as
+/// [`pixel_level`] gives it: a pixel whose corners are all on one side of a sub-pose's line
+/// takes that side's shade there, one the line crosses takes each side's share of its area.
+fn split_block_level(lines: &[BlockSide], samples: usize, u: u32, v: u32) -> f32 {
+    let (x, y) = (f64::from(u), f64::from(v));
+    let (mut whole, mut all_whole, mut total) = (0.0f32, true, 0.0f32);
+    for side in lines {
+        let shade = match *side {
+            BlockSide::Whole(s) => Ok(s),
+            BlockSide::Line { line: [a, b, c], below, above } => {
+                let f = |dx: f64, dy: f64| a * (x + dx) + b * (y + dy) + c >= 0.0;
+                let corners = [f(-0.5, -0.5), f(0.5, -0.5), f(-0.5, 0.5), f(0.5, 0.5)];
+                if corners.iter().all(|&k| k) {
+                    Ok(above)
+                } else if corners.iter().all(|&k| !k) {
+                    Ok(below)
+                } else {
+                    Err(below as f64 + half_plane_share(a, b, c, x, y) * (above - below) as f64)
+                }
+            }
+        };
+        match shade {
+            Ok(s) => {
+                whole += s;
+                total += s * samples as f32;
+            }
+            Err(mean) => {
+                all_whole = false;
+                total += (mean * samples as f64) as f32;
+            }
+        }
+    }
+    if all_whole {
+        whole / lines.len() as f32
+    } else {
+        total * (1.0 / samples as f32 / lines.len() as f32)
+    }
 }
 
 /// Pixel (u, v)'s grey level before noise, its corners at sub-pose m given by `corner(m)`:

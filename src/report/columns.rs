@@ -79,6 +79,7 @@ pub const COLUMNS: &[Column] = &[
     col("detector_corner_rms_px", "detector RMS", D(3), false),
     col("detector_corner_max_px", "detector max", D(2), false),
     col("detector_miss_rate", "detector misses", D(3), false),
+    col("detector_whole_frame_rate", "whole-frame searches", D(3), false),
 ];
 
 /// The fields shown apart from the columns.

@@ -21,6 +21,9 @@ pub struct DetectorTally {
     pub sum_sq_px2: f64,
     /// The largest |detected − true| (px).
     pub max_px: f64,
+    /// Images whose tag was searched for in the whole frame (no window to track it in, or
+    /// the window held no tag).
+    pub whole_frame_searches: usize,
 }
 
 /// The detector's figures of a run (`summary.json`; every field null in points mode).
@@ -33,6 +36,9 @@ pub struct DetectorMetrics {
     pub detector_corner_max_px: Option<f64>,
     /// The share of exposed images in which the detector found no tag.
     pub detector_miss_rate: Option<f64>,
+    /// The share of exposed images whose tag was searched for in the whole frame, not in a
+    /// window around the last detection (the first frame, and every frame after a miss).
+    pub detector_whole_frame_rate: Option<f64>,
 }
 
 impl DetectorTally {
@@ -46,8 +52,9 @@ impl DetectorTally {
     ) {
         let corners = marker.corners_in_base(base_from_marker);
         let cameras = [(&rig.left, &frame.left_corners), (&rig.right, &frame.right_corners)];
-        for (camera, found) in cameras.into_iter().take(if rig.mono { 1 } else { 2 }) {
+        for (c, (camera, found)) in cameras.into_iter().take(if rig.mono { 1 } else { 2 }).enumerate() {
             self.images += 1;
+            self.whole_frame_searches += usize::from(frame.searched_whole[c]);
             let Some(found) = found else { continue };
             self.detected += 1;
             for (f, c) in found.iter().zip(&corners) {
@@ -68,6 +75,8 @@ impl DetectorTally {
                 .then(|| (self.sum_sq_px2 / self.corners as f64).sqrt()),
             detector_corner_max_px: (self.corners > 0).then_some(self.max_px),
             detector_miss_rate: (self.images > 0).then(|| 1.0 - self.detected as f64 / self.images as f64),
+            detector_whole_frame_rate: (self.images > 0)
+                .then(|| self.whole_frame_searches as f64 / self.images as f64),
         }
     }
 }
@@ -93,6 +102,7 @@ mod tests {
         let frame = ImageFrame {
             left_corners: Some(truth.map(|p| p + Vector2::new(0.3, 0.4))),
             right_corners: None,
+            searched_whole: [true, false],
             ..ImageFrame::default()
         };
         let mut tally = DetectorTally::default();
@@ -101,6 +111,7 @@ mod tests {
         assert!((m.detector_corner_rms_px.unwrap() - 0.5).abs() < 1e-12);
         assert!((m.detector_corner_max_px.unwrap() - 0.5).abs() < 1e-12);
         assert_eq!(m.detector_miss_rate, Some(0.5));
+        assert_eq!(m.detector_whole_frame_rate, Some(0.5));
         assert_eq!(DetectorTally::default().metrics(), DetectorMetrics::default());
     }
 }
