@@ -79,8 +79,15 @@ fn recording_size(
     })
 }
 
-/// Measure the images-mode figures; `batch_repeats` of the timed run unless `quick`.
+/// Measure the images-mode figures; `batch_repeats` of the timed run unless `quick`. Per core:
+/// on a thread of a one-thread pool, so that the detector's own parallel loops (kornia-apriltag
+/// splits its passes with rayon) run on that core too, as they do in a batch whose workers are
+/// all busy.
 pub fn measure(repeats: usize, batch_repeats: usize, quick: bool) -> anyhow::Result<ImagesFigures> {
+    rayon::ThreadPoolBuilder::new().num_threads(1).build()?.install(|| measure_here(repeats, batch_repeats, quick))
+}
+
+fn measure_here(repeats: usize, batch_repeats: usize, quick: bool) -> anyhow::Result<ImagesFigures> {
     let scenario = vs6d_sim::scenario::load(std::path::Path::new(SCENARIO))?;
     let solved = vs6d_sim::scenario::solve(&scenario)?;
     let spec = &scenario.spec.sensing;
