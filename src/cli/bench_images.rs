@@ -84,7 +84,10 @@ fn recording_size(
 /// splits its passes with rayon) run on that core too, as they do in a batch whose workers are
 /// all busy.
 pub fn measure(repeats: usize, batch_repeats: usize, quick: bool) -> anyhow::Result<ImagesFigures> {
-    rayon::ThreadPoolBuilder::new().num_threads(1).build()?.install(|| measure_here(repeats, batch_repeats, quick))
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()?
+        .install(|| measure_here(repeats, batch_repeats, quick))
 }
 
 fn measure_here(repeats: usize, batch_repeats: usize, quick: bool) -> anyhow::Result<ImagesFigures> {
@@ -98,9 +101,9 @@ fn measure_here(repeats: usize, batch_repeats: usize, quick: bool) -> anyhow::Re
         render(&solved.rig.left, &scene, black_box(&[pose]), spec, frame_key(7, 0, 0), &mut image);
     });
     let mut detector = TagDetector::new(spec.detector_decimate);
-    let found = detector
-        .detect(&image, spec.tag_id)
-        .ok_or_else(|| anyhow::anyhow!("{SCENARIO}: the tag is not found in the left camera's frame at the start"))?;
+    let found = detector.detect(&image, spec.tag_id).ok_or_else(|| {
+        anyhow::anyhow!("{SCENARIO}: the tag is not found in the left camera's frame at the start")
+    })?;
     let detect_us = median_us(repeats, 20, |_| {
         black_box(detector.detect(black_box(&image), spec.tag_id));
     });
