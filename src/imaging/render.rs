@@ -1,14 +1,16 @@
 //! Rendering one camera's frame: the tag on its plate over the background, seen through the
-//! camera's lens, each pixel the mean of point samples over its area and over the sub-poses
-//! of the exposure, then shot and read noise.
+//! camera's lens, each pixel the mean shade of its area over the sub-poses of the exposure,
+//! then shot and read noise.
 //!
 //! Pixel centres are at whole coordinates (OpenCV's and the AprilTag detector's
 //! convention): pixel (u, v) covers [u − ½, u + ½] × [v − ½, v + ½].
 //!
-//! Only pixels on an edge between shades are sampled. A pixel's four corners, mapped onto
-//! the marker's plane, bound its footprint there (a convex quadrilateral: a homography keeps
-//! straight lines); when the box they span in the tag's cell coordinates meets one shade
-//! only, the pixel has that shade. Any window of a frame can be rendered alone, with the
+//! A pixel's four corners, mapped onto the marker's plane, bound its footprint there (a
+//! convex quadrilateral: a homography keeps straight lines), and the box they span in the
+//! tag's cell coordinates says what the footprint meets (judged for 4 px blocks first): one
+//! shade, which the pixel takes; two on either side of one straight line, whose share of
+//! the pixel's area is exact (without a lens); or more, when the pixel is the mean of its
+//! `supersampling`² point samples. Any window of a frame can be rendered alone, with the
 //! pixels the whole frame has there (the noise is keyed by the pixel, `SensorNoise`).
 
 use nalgebra::{Isometry3, Point3, Vector2};
