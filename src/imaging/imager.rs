@@ -37,6 +37,35 @@ pub struct ImageFrame {
     pub searched_whole: [bool; 2],
 }
 
+impl ImageFrame {
+    /// Camera `c`'s image (0: left, 1: right).
+    fn image_mut(&mut self, c: usize) -> &mut GrayImage {
+        if c == 0 {
+            &mut self.left
+        } else {
+            &mut self.right
+        }
+    }
+
+    /// Camera `c`'s detected corners (0: left, 1: right).
+    fn corners(&self, c: usize) -> Option<[Vector2<f64>; 4]> {
+        if c == 0 {
+            self.left_corners
+        } else {
+            self.right_corners
+        }
+    }
+
+    /// Camera `c`'s detected corners, to set.
+    fn corners_mut(&mut self, c: usize) -> &mut Option<[Vector2<f64>; 4]> {
+        if c == 0 {
+            &mut self.left_corners
+        } else {
+            &mut self.right_corners
+        }
+    }
+}
+
 /// What the last exposure was: enough to render its frames again.
 #[derive(Clone, Debug)]
 struct Exposure {
@@ -54,8 +83,6 @@ pub struct Imager {
     /// Frames exposed so far (each one image per camera).
     exposures: u64,
     last: Option<Exposure>,
-    /// Each camera's last detected corners, the centre of its next search window.
-    tracks: [Option<[Vector2<f64>; 4]>; 2],
     detectors: [TagDetector; 2],
     frame: ImageFrame,
 }
@@ -111,31 +138,31 @@ impl Imager {
             seed,
             exposures: 0,
             last: None,
-            tracks: [None; 2],
             detectors: [detector.clone(), detector],
             frame: ImageFrame::default(),
         })
     }
 
     /// The corners the detector finds in both cameras' frames of the marker over the
-    /// exposure's sub-poses `poses` (the last is the frame's instant): a camera whose image
-    /// holds no detection sees no corner.
-    pub fn observe(&mut self, rig: &StereoRig, poses: &[Isometry3<f64>]) -> StereoObservation {
+    /// exposure's sub-poses `poses` (the last is the frame's instant; kept to render the
+    /// frame again whole): a camera whose image holds no detection sees no corner.
+    pub fn observe(&mut self, rig: &StereoRig, poses: Vec<Isometry3<f64>>) -> StereoObservation {
         let keys = [0, 1].map(|c| frame_key(self.seed, self.exposures, c));
         self.exposures += 1;
-        let exposure = Exposure { rig: *rig, poses: poses.to_vec(), keys };
+        let exposure = Exposure { rig: *rig, poses, keys };
         for (c, camera) in [&rig.left, &rig.right].into_iter().enumerate() {
             self.search(c, camera, &exposure);
         }
         self.last = Some(exposure);
-        let seen = |c: Option<[Vector2<f64>; 4]>| c.map_or([None; 4], |c| c.map(Some));
-        StereoObservation { left: seen(self.frame.left_corners), right: seen(self.frame.right_corners) }
+        let seen = |c: usize| self.frame.corners(c).map_or([None; 4], |c| c.map(Some));
+        StereoObservation { left: seen(0), right: seen(1) }
     }
 
     /// Camera `c`'s detection in its window, and in its whole frame when that finds nothing.
     fn search(&mut self, c: usize, camera: &Camera, exposure: &Exposure) {
         let tracked = match self.spec.detector_search {
-            DetectorSearch::Tracked => self.tracks[c].and_then(|t| search_window(camera, &t)),
+            // The last frame's corners, where the tag was last found.
+            DetectorSearch::Tracked => self.frame.corners(c).and_then(|t| search_window(camera, &t)),
             DetectorSearch::Whole => None,
         };
         let mut window = tracked.unwrap_or_else(|| Window::full(camera));
@@ -145,10 +172,9 @@ impl Imager {
             window = Window::full(camera);
             found = self.detect_in(c, camera, exposure, &window);
         }
-        self.tracks[c] = found;
         self.frame.windows[c] = window;
         self.frame.searched_whole[c] = whole;
-        *self.corners_mut(c) = found;
+        *self.frame.corners_mut(c) = found;
     }
 
     /// Render camera `c`'s `window` of `exposure` and detect the tag in it (corners in the
@@ -160,18 +186,10 @@ impl Imager {
         exposure: &Exposure,
         window: &Window,
     ) -> Option<[Vector2<f64>; 4]> {
-        let image = if c == 0 { &mut self.frame.left } else { &mut self.frame.right };
+        let image = self.frame.image_mut(c);
         render_window(camera, &self.scene, &exposure.poses, &self.spec, exposure.keys[c], window, image);
         let offset = Vector2::new(f64::from(window.u0), f64::from(window.v0));
         self.detectors[c].detect(image, self.spec.tag_id).map(|k| k.map(|p| p + offset))
-    }
-
-    fn corners_mut(&mut self, c: usize) -> &mut Option<[Vector2<f64>; 4]> {
-        if c == 0 {
-            &mut self.frame.left_corners
-        } else {
-            &mut self.frame.right_corners
-        }
     }
 
     /// The last frame [`Imager::observe`] made: each camera's searched window.
@@ -186,7 +204,7 @@ impl Imager {
         if let Some(e) = &self.last {
             for (c, camera) in [&e.rig.left, &e.rig.right].into_iter().enumerate() {
                 if !frame.windows[c].is_full(camera) {
-                    let image = if c == 0 { &mut frame.left } else { &mut frame.right };
+                    let image = frame.image_mut(c);
                     let window = Window::full(camera);
                     render_window(camera, &self.scene, &e.poses, &self.spec, e.keys[c], &window, image);
                 }

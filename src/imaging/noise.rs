@@ -175,96 +175,70 @@ impl SensorNoise {
     /// The pixels from `at` on along its row, of grey levels `levels` before noise, with
     /// their noise, each rounded to its 8-bit grey level and appended to `out`.
     pub fn row_into(&self, at: RowAt, levels: &[f32], out: &mut Vec<u8>) {
-        if !self.is_active() {
-            out.extend(levels.iter().map(|&l| grey_level(l)));
-            return;
-        }
-        // Runs of one tabulated level go through the table; the rest pixel by pixel.
+        // Run by run of one level: most of a row is one flat shade, tabulated.
         let mut i = 0;
         while i < levels.len() {
             let l = levels[i];
             let run = levels[i..].iter().take_while(|x| x.to_bits() == l.to_bits()).count();
-            let here = RowAt { u0: at.u0 + i as u32, ..at };
-            match self.table(l) {
-                Some(_) => self.flat_row_into(here, run, l, out),
-                None => {
-                    let sigma = self.sigma_of(l);
-                    let RowAt { key, width, v, u0 } = here;
-                    self.bins(key, width, v, u0, run, |bin| {
-                        out.push(grey_level((f64::from(l) + sigma * self.normal.quantiles[bin]) as f32))
-                    });
-                }
-            }
+            self.flat_row_into(RowAt { u0: at.u0 + i as u32, ..at }, run, l, out);
             i += run;
         }
     }
 
-    /// `n` pixels from `at` on along its row, all of the grey level `level` before noise, as
-    /// [`SensorNoise::row_into`] would append them.
+    /// `n` pixels from `at` on along its row, all of the grey level `level` before noise, with
+    /// their noise, as [`SensorNoise::row_into`] appends them.
     pub fn flat_row_into(&self, at: RowAt, n: usize, level: f32, out: &mut Vec<u8>) {
+        if !self.is_active() {
+            out.extend(std::iter::repeat_n(grey_level(level), n));
+            return;
+        }
         let Some(table) = self.table(level) else {
             let sigma = self.sigma_of(level);
-            if !self.is_active() {
-                out.extend(std::iter::repeat_n(grey_level(level), n));
-                return;
-            }
-            let RowAt { key, width, v, u0 } = at;
-            return self.bins(key, width, v, u0, n, |bin| {
-                out.push(grey_level((f64::from(level) + sigma * self.normal.quantiles[bin]) as f32))
-            });
+            let (q, start) = (&self.normal.quantiles, out.len());
+            out.resize(start + n, 0);
+            return at
+                .bins_into(&mut out[start..], |bin| grey_level((f64::from(level) + sigma * q[bin]) as f32));
         };
-        let RowAt { key, width, v, u0 } = at;
         let start = out.len();
         out.resize(start + n, 0);
-        let pixels = &mut out[start..];
-        let groups = u64::from(width.div_ceil(PER_WORD));
-        let row = u64::from(v) * groups + 1;
-        let word = |u: u32| mix64(key.wrapping_add((row + u64::from(u / PER_WORD)).wrapping_mul(GOLDEN)));
-        let bin = |w: u64, slot: u32| ((w >> (64 - BITS * (slot + 1))) & ((1 << BITS) - 1)) as usize;
-        // The first hash's bins from u0's on, then whole hashes of five, then the rest.
-        let first = u0 % PER_WORD;
-        let head = (((PER_WORD - first) % PER_WORD) as usize).min(n);
-        let w = word(u0);
-        for (k, p) in pixels[..head].iter_mut().enumerate() {
-            *p = table[bin(w, first + k as u32)];
-        }
-        let mut u = u0 + head as u32;
-        let mut chunks = pixels[head..].chunks_exact_mut(PER_WORD as usize);
-        for chunk in &mut chunks {
-            let w = word(u);
-            chunk[0] = table[((w >> 52) & 0xfff) as usize];
-            chunk[1] = table[((w >> 40) & 0xfff) as usize];
-            chunk[2] = table[((w >> 28) & 0xfff) as usize];
-            chunk[3] = table[((w >> 16) & 0xfff) as usize];
-            chunk[4] = table[((w >> 4) & 0xfff) as usize];
-            u += PER_WORD;
-        }
-        let rest = chunks.into_remainder();
-        let w = word(u);
-        for (k, p) in rest.iter_mut().enumerate() {
-            *p = table[bin(w, k as u32)];
-        }
+        at.bins_into(&mut out[start..], |bin| table[bin]);
     }
 
     /// The grey levels the flat shade `l` becomes, one per bin, if tabulated.
     fn table(&self, l: f32) -> Option<&[u8; 1 << BITS]> {
         self.flat.iter().find(|(f, _)| f.to_bits() == l.to_bits()).map(|(_, t)| &**t)
     }
+}
 
-    /// The bins of `n` pixels of row `v` from column `u0` on, in order, given to `each`.
-    fn bins(&self, key: u64, width: u32, v: u32, u0: u32, n: usize, mut each: impl FnMut(usize)) {
-        let groups = u64::from(width.div_ceil(PER_WORD));
-        let row = u64::from(v) * groups + 1;
-        let (mut u, mut left) = (u0, n);
-        while left > 0 {
-            let word = mix64(key.wrapping_add((row + u64::from(u / PER_WORD)).wrapping_mul(GOLDEN)));
-            let first = u % PER_WORD;
-            let take = ((PER_WORD - first) as usize).min(left);
-            for slot in first..first + take as u32 {
-                each(((word >> (64 - BITS * (slot + 1))) & ((1 << BITS) - 1)) as usize);
+impl RowAt {
+    /// The hash whose bins pixels u − u mod 5 … of this row take.
+    fn word(&self, u: u32) -> u64 {
+        let row = u64::from(self.v) * u64::from(self.width.div_ceil(PER_WORD)) + 1;
+        mix64(self.key.wrapping_add((row + u64::from(u / PER_WORD)).wrapping_mul(GOLDEN)))
+    }
+
+    /// `pixels` from this column on, each `pixel` of its bin: the first hash's bins from
+    /// u0's on, then whole hashes of five, then the rest.
+    fn bins_into(&self, pixels: &mut [u8], pixel: impl Fn(usize) -> u8) {
+        let bin = |w: u64, slot: u32| ((w >> (64 - BITS * (slot + 1))) & ((1 << BITS) - 1)) as usize;
+        let first = self.u0 % PER_WORD;
+        let head = (((PER_WORD - first) % PER_WORD) as usize).min(pixels.len());
+        let w = self.word(self.u0);
+        for (k, p) in pixels[..head].iter_mut().enumerate() {
+            *p = pixel(bin(w, first + k as u32));
+        }
+        let mut u = self.u0 + head as u32;
+        let mut chunks = pixels[head..].chunks_exact_mut(PER_WORD as usize);
+        for chunk in &mut chunks {
+            let w = self.word(u);
+            for (slot, p) in chunk.iter_mut().enumerate() {
+                *p = pixel(bin(w, slot as u32));
             }
-            u += take as u32;
-            left -= take;
+            u += PER_WORD;
+        }
+        let w = self.word(u);
+        for (k, p) in chunks.into_remainder().iter_mut().enumerate() {
+            *p = pixel(bin(w, k as u32));
         }
     }
 }

@@ -169,7 +169,7 @@ fn region_levels(view: &Footprints<'_>, spec: &SensingSpec, [u0, u1, v0, v1]: [u
     let width = (u1 - u0) as usize;
     let mut levels = vec![view.scene.background; width * (v1 - v0) as usize];
     let offsets = sample_offsets(spec.supersampling.max(1));
-    let (mut grid, mut block) = (Vec::new(), Vec::new());
+    let (mut grid, mut block, mut lines) = (Vec::new(), Vec::new(), Vec::new());
     for bv in (v0..v1).step_by(BLOCK as usize) {
         for bu in (u0..u1).step_by(BLOCK as usize) {
             let (eu, ev) = ((bu + BLOCK).min(u1), (bv + BLOCK).min(v1));
@@ -190,7 +190,7 @@ fn region_levels(view: &Footprints<'_>, spec: &SensingSpec, [u0, u1, v0, v1]: [u
             }
             // A block one straight line splits (in every sub-pose): each pixel is on one side
             // of it or split by it, judged by its corners against the line alone.
-            if let Some(lines) = split_lines(view, &block) {
+            if split_lines(view, &block, &mut lines) {
                 for v in bv..ev {
                     for u in bu..eu {
                         levels[at(u, v)] = split_block_level(&lines, offsets.len(), u, v);
@@ -224,22 +224,65 @@ enum BlockSide {
 }
 
 /// Each sub-pose's [`BlockSide`] of a block that `block` (its footprints) says is one shade
-/// or split by one straight line in every sub-pose; None when a footprint meets more, or with
-/// a lens.
-fn split_lines(view: &Footprints<'_>, block: &[Meets]) -> Option<Vec<BlockSide>> {
-    block
-        .iter()
-        .enumerate()
-        .map(|(m, b)| match b {
-            Meets::Whole(s) => Some(BlockSide::Whole(*s)),
-            Meets::Split(split) => view.split_line(m, split).map(|line| BlockSide::Line {
-                line,
-                below: split.below,
-                above: split.above,
-            }),
-            Meets::Mixed => None,
-        })
-        .collect()
+/// or split by one straight line in every sub-pose, into `lines`; false when a footprint
+/// meets more, or with a lens.
+fn split_lines(view: &Footprints<'_>, block: &[Meets], lines: &mut Vec<BlockSide>) -> bool {
+    lines.clear();
+    for (m, b) in block.iter().enumerate() {
+        let side = match b {
+            Meets::Whole(s) => BlockSide::Whole(*s),
+            Meets::Split(split) => match view.split_line(m, split) {
+                Some(line) => BlockSide::Line { line, below: split.below, above: split.above },
+                None => return false,
+            },
+            Meets::Mixed => return false,
+        };
+        lines.push(side);
+    }
+    true
+}
+
+/// A pixel's mean shade over the sub-poses, one sub-pose at a time: the mean of the shades
+/// when every sub-pose took one whole, otherwise the sum over the sub-poses of `samples` ×
+/// their mean shade, over `samples` × the sub-poses.
+struct PixelMean {
+    samples: usize,
+    whole: f32,
+    all_whole: bool,
+    total: f32,
+}
+
+impl PixelMean {
+    fn new(samples: usize) -> PixelMean {
+        PixelMean { samples, whole: 0.0, all_whole: true, total: 0.0 }
+    }
+
+    /// A sub-pose whose footprint has the one shade `s`.
+    fn whole(&mut self, s: f32) {
+        self.whole += s;
+        self.total += s * self.samples as f32;
+    }
+
+    /// A sub-pose whose footprint's shades sum to `sum` over `samples` samples.
+    fn sum(&mut self, sum: f32) {
+        self.all_whole = false;
+        self.total += sum;
+    }
+
+    /// A sub-pose whose footprint is `below` and `above` with `share` of its area above.
+    fn split(&mut self, below: f32, above: f32, share: f64) {
+        let (lo, hi) = (f64::from(below), f64::from(above));
+        self.sum(((lo + share * (hi - lo)) * self.samples as f64) as f32);
+    }
+
+    /// The mean over `maps` sub-poses.
+    fn level(&self, maps: usize) -> f32 {
+        if self.all_whole {
+            self.whole / maps as f32
+        } else {
+            self.total * (1.0 / self.samples as f32 / maps as f32)
+        }
+    }
 }
 
 /// Pixel (u, v)'s grey level in a block split by `lines` (one per sub-pose), as
@@ -247,38 +290,24 @@ fn split_lines(view: &Footprints<'_>, block: &[Meets]) -> Option<Vec<BlockSide>>
 /// takes that side's shade there, one the line crosses takes each side's share of its area.
 fn split_block_level(lines: &[BlockSide], samples: usize, u: u32, v: u32) -> f32 {
     let (x, y) = (f64::from(u), f64::from(v));
-    let (mut whole, mut all_whole, mut total) = (0.0f32, true, 0.0f32);
+    let mut mean = PixelMean::new(samples);
     for side in lines {
-        let shade = match *side {
-            BlockSide::Whole(s) => Ok(s),
+        match *side {
+            BlockSide::Whole(s) => mean.whole(s),
             BlockSide::Line { line: [a, b, c], below, above } => {
                 let f = |dx: f64, dy: f64| a * (x + dx) + b * (y + dy) + c >= 0.0;
                 let corners = [f(-0.5, -0.5), f(0.5, -0.5), f(-0.5, 0.5), f(0.5, 0.5)];
                 if corners.iter().all(|&k| k) {
-                    Ok(above)
+                    mean.whole(above)
                 } else if corners.iter().all(|&k| !k) {
-                    Ok(below)
+                    mean.whole(below)
                 } else {
-                    Err(below as f64 + half_plane_share(a, b, c, x, y) * (above - below) as f64)
+                    mean.split(below, above, half_plane_share(a, b, c, x, y))
                 }
-            }
-        };
-        match shade {
-            Ok(s) => {
-                whole += s;
-                total += s * samples as f32;
-            }
-            Err(mean) => {
-                all_whole = false;
-                total += (mean * samples as f64) as f32;
             }
         }
     }
-    if all_whole {
-        whole / lines.len() as f32
-    } else {
-        total * (1.0 / samples as f32 / lines.len() as f32)
-    }
+    mean.level(lines.len())
 }
 
 /// Pixel (u, v)'s grey level before noise, its corners at sub-pose m given by `corner(m)`:
@@ -294,34 +323,18 @@ fn pixel_level(
     corner: impl Fn(usize) -> [Option<Vector2<f64>>; 4],
 ) -> f32 {
     let maps = view.maps.len();
-    let (mut whole, mut all_whole, mut total) = (0.0f32, true, 0.0f32);
+    let mut mean = PixelMean::new(offsets.len());
     for m in 0..maps {
         match view.meets(corner(m)) {
-            Meets::Whole(s) => {
-                whole += s;
-                total += s * offsets.len() as f32;
-            }
-            Meets::Split(split) => {
-                all_whole = false;
-                total += match view.split_share(m, u, v, &split) {
-                    Some(share) => {
-                        let (lo, hi) = (f64::from(split.below), f64::from(split.above));
-                        ((lo + share * (hi - lo)) * offsets.len() as f64) as f32
-                    }
-                    None => view.sample_sum(m, u, v, offsets, Some(&split)),
-                };
-            }
-            Meets::Mixed => {
-                all_whole = false;
-                total += view.sample_sum(m, u, v, offsets, None);
-            }
+            Meets::Whole(s) => mean.whole(s),
+            Meets::Split(split) => match view.split_share(m, u, v, &split) {
+                Some(share) => mean.split(split.below, split.above, share),
+                None => mean.sum(view.sample_sum(m, u, v, offsets, Some(&split))),
+            },
+            Meets::Mixed => mean.sum(view.sample_sum(m, u, v, offsets, None)),
         }
     }
-    if all_whole {
-        whole / maps as f32
-    } else {
-        total * (1.0 / offsets.len() as f32 / maps as f32)
-    }
+    mean.level(maps)
 }
 
 #[cfg(test)]

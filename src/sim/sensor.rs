@@ -121,7 +121,7 @@ impl Sensor {
             FrameSource::Images(imager) => {
                 let poses =
                     exposure_poses(&self.recent, base_from_marker, self.exposure_steps, self.blur_samples);
-                imager.observe(rig, &poses)
+                imager.observe(rig, poses)
             }
         };
         StereoObservation {
